@@ -1,16 +1,22 @@
 """Values, admissibility and the assume-admissible (AA) reduction on product games.
 
-A *product game* is an arena times a finite-word task automaton (DFA) times the
-assumption's deterministic Büchi automata (ASSUME-ADMISSIBLE.md, "Setting"):
+A *product game* is an arena times the task automaton (a DFA for a finite-word task, a
+deterministic Büchi automaton for an infinite-word one) times the assumption's
+deterministic Büchi automata (ASSUME-ADMISSIBLE.md, "Setting"):
 
-* the task DFA is frozen once it accepts, so the system objective ``φ1`` is Büchi (and
+* a task DFA is frozen once it accepts, so the system objective ``φ1`` is Büchi (and
   reachability) on the absorbing set ``done`` of product vertices whose DFA state accepts;
+* a task DBA (e.g. ``G F a & G F b`` from :func:`hrspec.translators.ltl2dba.ltl_to_dba`,
+  whose round-robin counter degeneralises the conjunction) is read like an assumption DBA:
+  ``φ1`` is Büchi on the set ``accept`` of vertices that read a letter into an accepting
+  DBA state, which is not absorbing;
 * the assumption ``ζ = ∧_k GF B_k`` (one DBA per conjunct, or one DBA) becomes Büchi on
   the vertices ``goal`` of a counter product (:func:`hrspec.solver.buchi.degeneralize`)
   when there is more than one DBA; without an assumption ``goal`` is every vertex;
 * every *exit* vertex leads to an absorbing *tail* vertex that reads no letter: the play
-  ends at the exit, the task holds iff the DFA accepts there, and the assumption counts
-  as satisfied (tails are in every Büchi set) — "Local games end at their exits".
+  ends at the exit, the task holds iff its automaton (DFA or DBA) is in an accepting state
+  there, and the assumption counts as satisfied (tails are in every assumption Büchi set)
+  — "Local games end at their exits".
 
 On a product game, per player ``i`` with prefix-independent objective ``φi``
 (Brenguier, Raskin, Sassolas 2014): ``Val_i = 1`` where ``i`` wins alone, ``0`` where
@@ -22,7 +28,9 @@ outcomes of ``i``'s admissible strategies are ``Φ_i^adm = G ¬D_i ∧ (φi ∨ 
 :func:`aa_parity_game` builds the zero-sum game whose winning strategies are the AA-winning
 ones (Brenguier, Raskin, Sankur 2015): the system wins
 ``Ω = Φ_1^adm ∧ (Φ_2^adm ⇒ φ1)``, a 4-priority max-parity condition on the product
-with a copy bit (copy 1 = "the environment has taken a dominated move").
+with a copy bit (copy 1 = "the environment has taken a dominated move").  The reduction
+needs ``φ1 = GF B1`` only, not an absorbing ``B1``: it holds unchanged for infinite-word
+tasks (see :func:`aa_parity_game`).
 """
 
 from __future__ import annotations
@@ -32,6 +40,7 @@ from collections import OrderedDict
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
+from hrspec.automata.dfa import DBA
 from hrspec.errors import GameError, LimitExceededError
 from hrspec.games.arena import ENVIRONMENT, SYSTEM, Arena, csr_from_lists
 from hrspec.games.product import read_mask
@@ -47,6 +56,7 @@ __all__ = [
     "values",
     "dominated_edges",
     "help_states",
+    "system_objective",
     "system_admissibility",
     "environment_admissibility",
     "aa_parity_game",
@@ -86,7 +96,7 @@ class _FrozenTask:
 
 @dataclass(frozen=True, slots=True)
 class ProductGame:
-    """Arena × task DFA × assumption DBAs (× counter), with exits made absorbing.
+    """Arena × task automaton × assumption DBAs (× counter), with exits made absorbing.
 
     Parameters
     ----------
@@ -97,13 +107,15 @@ class ProductGame:
     base : array('i')
         Product vertex -> vertex of ``source`` (a tail maps to its exit).
     task_state : array('i')
-        Product vertex -> state of the task DFA.
+        Product vertex -> state of the task automaton.
     assumption_states : tuple of array('i')
         Per assumption DBA, product vertex -> its state.
     counter : array('i')
         Product vertex -> degeneralisation counter (0 when there are < 2 DBAs).
     done : bytes
-        Mask of the vertices where the task is satisfied (absorbing).
+        Mask of the vertices where the task is satisfied for good (absorbing): a finite-word
+        task's accepting vertices; for an infinite-word task only the tails where its DBA
+        accepts.
     goal : bytes
         Mask of the assumption's Büchi set (every vertex when there is no assumption).
     tail : bytes
@@ -118,6 +130,11 @@ class ProductGame:
         The automata.
     read : bytes
         Mask over ``source`` of the vertices whose labels the automata read.
+    accept : bytes or None
+        Mask of the system's Büchi set ``B1`` (the task holds iff the play visits it
+        infinitely often); None stands for ``done`` and is only allowed for a finite task.
+    infinite : bool
+        Whether the task is an infinite-word task (a DBA).
     """
 
     arena: Arena
@@ -135,9 +152,17 @@ class ProductGame:
     task: object = field(repr=False, default=None)
     assumptions: tuple = field(repr=False, default=())
     read: bytes = b""
+    accept: bytes | None = None
+    infinite: bool = False
 
     def __post_init__(self) -> None:
         n = self.arena.num_vertices
+        if self.accept is None:
+            if self.infinite:
+                raise GameError("product game: an infinite-word task needs its Büchi set accept")
+            object.__setattr__(self, "accept", self.done)
+        elif len(self.accept) != n:
+            raise GameError("product game: accept needs one entry per product vertex")
         for name in ("base", "task_state", "counter", "done", "goal", "tail", "moves"):
             if len(getattr(self, name)) != n:
                 raise GameError(f"product game: {name} needs one entry per product vertex")
@@ -173,13 +198,16 @@ def _as_dbas(assumption) -> tuple:
 def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable[int],
                        exits: Iterable[int] = (), read: str | Iterable[int] = "env",
                        max_vertices: int = 5_000_000) -> ProductGame:
-    """Build the product game of an arena, a task DFA and assumption DBAs.
+    """Build the product game of an arena, a task automaton and assumption DBAs.
 
     Parameters
     ----------
     arena : Arena
-    task : DFA
-        Finite-word task; it is satisfied once the letters read so far are accepted.
+    task : DFA or DBA
+        A DFA is a finite-word task: it is satisfied once the letters read so far (at least
+        one) are accepted.  A DBA is an infinite-word task: it is satisfied when its run
+        over the play's letters visits an accepting state infinitely often, or when the
+        play ends at an exit where the DBA is in an accepting state.
     assumption : None, DBA or sequence of DBA
         Büchi assumptions, all to hold (a conjunction); None means ``true``.
     initial : iterable of int
@@ -187,7 +215,10 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
     exits : iterable of int
         Vertices where the play ends (their edges are ignored).
     read : {"env", "sys", "all"} or iterable of int
-        Whose labels the automata read (see :mod:`hrspec.games.product`).
+        Whose labels the automata read (see :mod:`hrspec.games.product`).  Task and
+        assumption read the same letters: the labels of the selected vertices in play
+        order, starting with the initial vertex's; a vertex that is not read leaves every
+        automaton where it is and is in no Büchi set.
     max_vertices : int
         Size limit of the product.
 
@@ -215,7 +246,8 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
     rmask = read_mask(arena, read)
     aug = _augmented(arena, ex, rmask)
     inits = sorted(set(initial))
-    auts = (_FrozenTask(task), *dbas)
+    infinite = isinstance(task, DBA)
+    auts = (task if infinite else _FrozenTask(task), *dbas)
     na = len(auts)
     naug = aug.num_vertices
     asucc, acls, classes = aug.succs, aug.cls, aug.classes
@@ -300,11 +332,16 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
     pstates = [array("i", map(comp.__getitem__, kq)) for comp in comps]
     tacc = task.accepting
     done_q = [1 if x in tacc else 0 for x in comps[0]]
-    done = bytes(map(done_q.__getitem__, kq))
     pbase_of = aug.base  # augmented vertex -> source vertex (a tail -> its exit)
     pbase = array("i", map(pbase_of.__getitem__, kv))
     is_tail = bytes([v >= n0 for v in kv])
     aread = aug.read
+    if infinite:
+        # B1: reads a letter into an accepting state, or a tail whose DBA state accepts.
+        accept = bytes([1 if done_q[q] and (aread[v] or v >= n0) else 0 for v, q in zip(kv, kq)])
+        done = bytes([1 if done_q[q] and v >= n0 else 0 for v, q in zip(kv, kq)])
+    else:
+        done = accept = bytes(map(done_q.__getitem__, kq))
     insets = []
     for i, dba in enumerate(dbas):
         acc = dba.accepting
@@ -338,6 +375,7 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
         gbase = array("i", [0]) * m
         gstates = [array("i", [0]) * m for _ in pstates]
         gdone = bytearray(m)
+        gaccept = bytearray(m) if infinite else gdone
         gtail_ = bytearray(m)
         for j in range(k):
             gowner[j::k] = powner
@@ -346,6 +384,8 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
             for gs, ps in zip(gstates, pstates):
                 gs[j::k] = ps
             gdone[j::k] = done
+            if infinite:
+                gaccept[j::k] = accept
             gtail_[j::k] = is_tail
         gowner = bytes(gowner)
         garena = Arena.trusted(gowner, off, tgt, gnames, glabels)
@@ -354,12 +394,14 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
         goal = bytes(goal_)
         counter = array("i", range(k)) * n
         done = bytes(gdone)
+        accept = bytes(gaccept) if infinite else done
         gtail = bytes(gtail_)
         init_map = {v: p * k for v, p in init_map.items()}
     bget = gbase.__getitem__
     moves = tuple([dict(zip(map(bget, ss), ss)) if not t else {} for ss, t in zip(gsucc, gtail)])
     return ProductGame(garena, arena, gbase, gstates[0], tuple(gstates[1:]), counter, done, goal,
-                       gtail, frozenset(ex), init_map, moves, task, dbas, bytes(rmask))
+                       gtail, frozenset(ex), init_map, moves, task, dbas, bytes(rmask), accept,
+                       infinite)
 
 
 class _Augmented:
@@ -572,9 +614,17 @@ def admissibility(arena: Arena, objective: Objective) -> Admissibility:
     return Admissibility(p, val, dominated_edges(arena, val, p), help_states(arena, val, p))
 
 
+def system_objective(game: ProductGame) -> Reach | Buchi:
+    """The system's objective ``φ1`` on the product: reach ``done`` for a finite-word task,
+    Büchi on ``accept`` for an infinite-word task."""
+    if game.infinite:
+        return Buchi(frozenset(_members(game.accept)), SYSTEM)
+    return Reach(frozenset(_members(game.done)), SYSTEM)
+
+
 def system_admissibility(game: ProductGame) -> Admissibility:
-    """Admissibility data of the system for the task (reach ``done``)."""
-    return admissibility(game.arena, Reach(frozenset(_members(game.done)), SYSTEM))
+    """Admissibility data of the system for the task (:func:`system_objective`)."""
+    return admissibility(game.arena, system_objective(game))
 
 
 def environment_admissibility(game: ProductGame) -> Admissibility:
@@ -596,9 +646,17 @@ def aa_parity_game(game: ProductGame, sys_adm: Admissibility, env_adm: Admissibi
     Vertex ``p`` (copy 0) and ``N + p`` (copy 1) for each product vertex ``p``
     (``N`` product vertices).  The system's dominated moves are deleted; the
     environment's dominated moves lead from copy 0 into copy 1, which it never leaves.
-    Priorities, with ``B1 = done``, ``A = goal ∪ L_2 ∪ H_2`` and ``M = L_1 ∪ H_1``:
+    Priorities, with ``B1 = accept`` (``done`` for a finite-word task),
+    ``A = goal ∪ L_2 ∪ H_2`` and ``M = L_1 ∪ H_1``:
     copy 0: 4 on ``B1``, 3 on ``A \\ B1``, 2 on ``M \\ (A ∪ B1)``, 1 elsewhere;
     copy 1 (only ``Φ_1^adm`` is left): 2 on ``B1 ∪ M``, 1 elsewhere.
+
+    ``B1`` need not be absorbing.  Along a play without dominated moves each ``Val_i`` is
+    eventually constant (it can only change at a vertex of the other player of value 0,
+    and never returns to 0), so ``FG L_i ∨ GF H_i = GF M`` and
+    ``¬(GF B2 ∨ FG L_2 ∨ GF H_2) = FG ¬A``; hence
+    ``Ω = GF B1 ∨ (GF M ∧ FG ¬A)`` in copy 0 and ``Ω = GF (B1 ∪ M)`` in copy 1 for any
+    Büchi set ``B1`` — which is what the priorities say.
 
     Returns
     -------
@@ -625,7 +683,7 @@ def aa_parity_game(game: ProductGame, sys_adm: Admissibility, env_adm: Admissibi
             succs[s] = [n + t if v2[t] < vs else t for t in out]
             succs[n + s] = [n + t for t in out]
     h1, h2 = sys_adm.help, env_adm.help
-    done, goal = game.done, game.goal
+    done, goal = game.accept, game.goal
     # L_i = {Val_i < 0}
     prio0 = [4 if done[s] else 3 if (goal[s] or v2[s] < 0 or s in h2)
              else 2 if (v1[s] < 0 or s in h1) else 1 for s in range(n)]
@@ -637,9 +695,10 @@ def aa_parity_game(game: ProductGame, sys_adm: Admissibility, env_adm: Admissibi
 
 
 def naive_parity_game(game: ProductGame) -> tuple[Arena, list[int]]:
-    """The zero-sum game ``ζ ⇒ φ1`` as max-parity: 2 on ``done``, 1 on ``goal``, 0 elsewhere.
+    """The zero-sum game ``ζ ⇒ φ1`` as max-parity: 2 on ``accept`` (``B1``), 1 on ``goal``,
+    0 elsewhere.
 
     Unsafe as a synthesis rule: the system may win by falsifying the assumption.
     """
-    return game.arena, [2 if game.done[s] else 1 if game.goal[s] else 0
-                        for s in range(game.num_vertices)]
+    acc, goal = game.accept, game.goal
+    return game.arena, [2 if acc[s] else 1 if goal[s] else 0 for s in range(game.num_vertices)]

@@ -4,18 +4,33 @@
 :class:`Strategy` whose :meth:`Strategy.move` is a dictionary lookup plus an automaton
 step, so a controller can call it at every step.
 
+Tasks
+-----
+* **Finite-word** (a DFA, or an LTLf formula): the play satisfies the task when some
+  non-empty prefix of its letters is accepted.
+* **Infinite-word** (a :class:`~hrspec.automata.dfa.DBA`, e.g. a recurrence-class LTL
+  formula such as ``G F a & G F b``, ``G (req -> F grant)`` or ``G safe & G F goal``
+  translated by :func:`hrspec.translators.ltl2dba.ltl_to_dba`): the play satisfies the task
+  when the DBA's run over the play's infinite letter sequence visits an accepting state
+  infinitely often.  The letters are read exactly as for the assumption: the first letter
+  is the label of the history's first vertex, then one letter per read vertex entered.
+  A play that ends at an exit satisfies the task iff the DBA is in an accepting state
+  after the exit's letter (the DBA read as a DFA on the finite play).
+
 Conventions
 -----------
 * **Blocking** (``def:SolAA``): the strategy returns ``None`` instead of a move that would
   leave the prefix closure of the task, i.e. enter a product state of system value ``-1``
-  (no play of the game can satisfy the task any more; this includes every state where no
-  accepting DFA state is reachable).  It also returns ``None`` outside the winning region
-  of the chosen concept (the paper's ``Sol`` has an empty domain there: ``GotStuck``).
+  (no play of the game can satisfy the task any more: for a DFA no accepting state is
+  reachable; for a DBA no cycle through an accepting state is reachable, nor an exit
+  where the DBA accepts).  It also returns ``None`` outside the winning region of the
+  chosen concept (the paper's ``Sol`` has an empty domain there: ``GotStuck``).
 * **Done** (DESIGN.md §5, convention (1)): a strategy for a finite-word task has no move
   once the history satisfies the task (the product state is accepting): ``move`` returns
-  ``None`` there, which is what makes ``Done`` true in Algorithm 1.
+  ``None`` there, which is what makes ``Done`` true in Algorithm 1.  An infinite-word
+  task is never done before the play ends: its strategy keeps moving.
 * **Exits** end the play: ``move`` returns ``None`` at an exit; the task holds there iff
-  the DFA accepts, and the assumption counts as satisfied.
+  its automaton accepts, and the assumption counts as satisfied.
 * **Letters**: the automata read the labels of the vertices selected by ``read``
   (default ``"env"``, the letters of a game graph's arena; ``hrspec game`` uses ``"all"``).
 
@@ -43,9 +58,11 @@ from dataclasses import dataclass, field
 from hrspec.errors import GameError
 from hrspec.games.arena import ENVIRONMENT, SYSTEM, Arena
 from hrspec.solver.aa import (Admissibility, ProductGame, aa_parity_game, build_product_game,
-                              environment_admissibility, naive_parity_game, system_admissibility)
+                              environment_admissibility, naive_parity_game, system_admissibility,
+                              system_objective)
 from hrspec.solver.attractor import solve_reachability
-from hrspec.solver.objectives import Reach, solve_cooperative
+from hrspec.solver.buchi import solve_buchi
+from hrspec.solver.objectives import solve_cooperative
 from hrspec.solver.parity import solve_parity
 
 __all__ = ["CONCEPTS", "Memory", "Strategy", "Solution", "solve"]
@@ -210,7 +227,9 @@ class Strategy:
         return self.choose(mem)
 
     def won(self, history_or_state) -> bool:
-        """Whether the history satisfies the task (its product state is accepting)."""
+        """Whether the history satisfies the task for good (its product state is done:
+        accepting for a finite-word task; for an infinite-word task only at an exit where
+        the DBA accepts)."""
         return bool(self.game.done[self._memory(history_or_state).vertex])
 
     def describe(self, memory: Memory) -> str:
@@ -371,9 +390,12 @@ def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, in
     ----------
     arena : Arena
         The game (every non-exit vertex has a successor).
-    task : DFA, Formula or str
-        The finite-word task ``φ`` (a formula is translated with
-        :func:`hrspec.translators.ltlf2dfa.ltlf_to_dfa`).
+    task : DFA, DBA, Formula or str
+        The task ``φ``: a DFA or an LTLf formula (translated with
+        :func:`hrspec.translators.ltlf2dfa.ltlf_to_dfa`) is a finite-word task; a DBA is an
+        infinite-word task (for an LTL formula, pass
+        :func:`hrspec.translators.ltl2dba.ltl_to_dba` of it).  See "Tasks" in the module
+        docstring.
     assumption : None, DBA, sequence of DBA, Formula or str
         The environment's assumption ``ζ`` (all DBAs of a list must hold); None is ``true``.
     concept : {"aa", "winning", "cooperative", "naive"}, optional
@@ -443,7 +465,9 @@ def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, in
         witness = _witness_aa(game, sys_adm, env_adm, sol, n)
     elif concept in ("winning", "naive"):
         if concept == "winning":
-            sol = solve_reachability(game.arena, [p for p in range(n) if game.done[p]], SYSTEM)
+            target = [p for p in range(n) if game.accept[p]]
+            sol = (solve_buchi(game.arena, target, SYSTEM) if game.infinite
+                   else solve_reachability(game.arena, target, SYSTEM))
         else:
             parena, prio = naive_parity_game(game)
             sol = solve_parity(parena, prio, parity_algorithm)
@@ -457,7 +481,7 @@ def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, in
                     env_strategy[Memory(p, 0)] = base[sol.choice[p]]
         witness = _witness_plain(game, sol)
     else:  # cooperative
-        sol = solve_cooperative(game.arena, Reach(frozenset(p for p in range(n) if game.done[p]), SYSTEM))
+        sol = solve_cooperative(game.arena, system_objective(game))
         for p in range(n):
             if sol.winner[p] == 0:
                 if owner[p] == SYSTEM and sol.choice[p] >= 0:
@@ -541,6 +565,9 @@ def _explain(game: ProductGame, concept: str, sys_adm, env_adm, inits, env_regio
     cyc_p = [k % n for k in loop]
     if any(game.tail[p] for p in cyc_p):
         x = names[game.base[cyc_p[0]]]
+        if game.infinite:
+            return (f"the environment can force the play to end at exit {x}, where the task "
+                    f"{task} does not hold")
         return (f"the environment can force the play to end at exit {x} before the task {task} "
                 "is satisfied")
     cycle = [names[game.base[p]] for p in cyc_p]
@@ -553,7 +580,10 @@ def _explain(game: ProductGame, concept: str, sys_adm, env_adm, inits, env_regio
             if mv not in env_moves:
                 env_moves.append(mv)
     how = f" (choosing {', '.join(env_moves)})" if env_moves else ""
-    head = f"the environment may repeat the cycle {cyc_text} forever{how}, so the task {task} is never satisfied"
+    # The environment wins the cycle, so it never meets the task's Büchi set B1.
+    outcome = "the task {} is violated" if game.infinite else "the task {} is never satisfied"
+    head = (f"the environment may repeat the cycle {cyc_text} forever{how}, so "
+            + outcome.format(task))
     if not dbas:
         return f"{head}: no assumption forbids it"
     if concept == "winning":
