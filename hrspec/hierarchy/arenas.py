@@ -12,7 +12,7 @@ import functools
 from hrspec.errors import LimitExceededError
 from hrspec.hierarchy.specs import context_atom
 from hrspec.logic.ast import Formula, atoms_of
-from hrspec.world import LoadedSpec, World, context_of, local_game
+from hrspec.world import LoadedSpec, World, context_of, local_game, observed_assumption
 
 __all__ = ["TOP", "local_arena", "local_assumptions"]
 
@@ -31,21 +31,21 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
     Raises
     ------
     LimitExceededError
-        When the environment's moves alone would exceed ``max_env_moves`` edges (every
-        subset of the context's doors is an env state, and each can follow each).
+        When the environment's moves alone would exceed ``max_env_moves`` edges.
     """
     from hrspec.games.arena import arena_from_game_graph
 
     g = local_game(world, layer, ctx)
-    n_env = 2 ** len(g.env_atoms)
-    bound = n_env * n_env * len(g.inside)
+    some_x = next(iter(g.env_states()))  # holds nothing: the most env moves
+    counts = [(sum(1 for _ in g.env_states_at(y)), len(g.env_moves(some_x, y))) for y in g.inside]
+    bound = sum(a * b for a, b in counts)
     if bound > max_env_moves:
         raise LimitExceededError(
             f"local game of {ctx} (layer {layer}) needs about {bound:,} environment moves "
-            f"({n_env} states of {len(g.env_atoms)} env variables, each reachable from each, "
-            f"times {len(g.inside)} inside states; limit {max_env_moves:,}): split the context "
-            f"into smaller ones or give it fewer doors")
-    env_states = list(g.env_states())
+            f"(up to {max(a for a, _ in counts):,} env states with up to "
+            f"{max(b for _, b in counts):,} moves each, at {len(g.inside)} inside states; "
+            f"limit {max_env_moves:,}): split the context into smaller ones or give it fewer "
+            f"doors")
 
     def ctx_of(y):
         return ctx if layer >= TOP else context_of(world, layer, y)
@@ -62,7 +62,7 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
     def label(x, y):
         return g.label(x, y) | {context_atom(ctx_of(y))}
 
-    initial = [(x, y) for y in g.inside for x in env_states]
+    initial = [(x, y) for y in g.inside for x in g.env_states_at(y)]
     arena, ids = arena_from_game_graph(
         initial, env_moves, sys_moves, label, dead_ends="loop", max_vertices=max_vertices,
         name=lambda kind, x, y: f"{kind}({','.join(sorted(x))}|{g.name(y)})")
@@ -70,6 +70,8 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
 
 
 def local_assumptions(spec: LoadedSpec, layer: int, ctx: str) -> tuple[Formula, ...]:
-    """The assumption conjuncts over the context's own variables (split by locality)."""
+    """The assumption conjuncts over the context's own variables (split by locality); on a
+    floor (layer 1) read on observed doors (:func:`hrspec.world.observed_assumption`)."""
     local_vars = set(local_game(spec.world, layer, ctx).env_atoms)
-    return tuple(c for c in spec.assumption_conjuncts if atoms_of(c) <= local_vars)
+    own = (c for c in spec.assumption_conjuncts if atoms_of(c) <= local_vars)
+    return tuple(observed_assumption(c) if layer == 1 else c for c in own)

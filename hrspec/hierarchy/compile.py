@@ -108,7 +108,7 @@ def _game_json(spec: LoadedSpec, layer: int, ctx: str, used: list[int],
         return head, None
     keys = sorted(ids.items(), key=lambda kv: kv[1])
     n = len(keys)
-    initial = {(x, y) for y in g.inside for x in g.env_states()}
+    initial = {(x, y) for y in g.inside for x in g.env_states_at(y)}
     vertices = []
     for (kind, x, y), v in keys:
         vertices.append({

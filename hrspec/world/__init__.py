@@ -3,7 +3,7 @@
 >>> from hrspec.world import load_reference_spec, local_game
 >>> spec = load_reference_spec()
 >>> local_game(spec.world, 1, "f1").env_atoms
-('holding_bottle', 'open_d1', 'open_d2')
+('closed_d1', 'closed_d2', 'holding_bottle', 'open_d1', 'open_d2')
 """
 
 from __future__ import annotations
@@ -15,19 +15,20 @@ from hrspec.world.build import (LAYER_OF_KIND, LoadedSpec, ResolvedAssumption, R
                                 load_spec, load_spec_file, resolve_spec)
 from hrspec.world.local import (LAYERS, TOP_LAYER, FlatGame, LocalGameGraph, PoseSpace, State,
                                 alpha_e, alpha_s, context_of, contexts, flat_game, initial_state,
-                                local_game, pose_moves, post, restrict, visible_atoms)
+                                local_game, observed_assumption, pose_moves, post, restrict,
+                                visible_atoms)
 from hrspec.world.model import (Cell, Door, Floor, Item, Pose, Room, Stair, World, at_atom,
-                                holding_atom, mangle, open_atom)
+                                closed_atom, holding_atom, mangle, open_atom)
 
 __all__ = [
-    "Cell", "Door", "Floor", "Item", "Pose", "Room", "Stair", "World", "at_atom", "holding_atom",
-    "mangle", "open_atom",
+    "Cell", "Door", "Floor", "Item", "Pose", "Room", "Stair", "World", "at_atom", "closed_atom",
+    "holding_atom", "mangle", "open_atom",
     "LAYER_OF_KIND", "LoadedSpec", "ResolvedAssumption", "ResolvedEnvAction",
     "ResolvedExpectation", "ResolvedScenario", "ResolvedTask", "SpecWarning", "load_spec",
     "load_spec_file", "resolve_spec",
     "LAYERS", "TOP_LAYER", "FlatGame", "LocalGameGraph", "PoseSpace", "State", "alpha_e",
     "alpha_s", "context_of", "contexts", "flat_game", "initial_state", "local_game",
-    "pose_moves", "post", "restrict", "visible_atoms", "reference_spec_text",
+    "observed_assumption", "pose_moves", "post", "restrict", "visible_atoms", "reference_spec_text",
     "load_reference_spec",
 ]
 

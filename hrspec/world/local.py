@@ -5,13 +5,18 @@ Layers (L = 2):
 * layer 0 — system state :class:`~hrspec.world.model.Pose` (cell, held items); env state the
   set of ``open_<door>`` atoms that are true (the environment sets any door configuration
   at every step).  Context: a room (qualified name ``f1.hall``).
-* layer 1 — system state a qualified room name; env state ``open_*`` atoms ∪ observed
-  ``holding_*`` atoms.  Context: a floor (``f1``).
+* layer 1 — system state a qualified room name; env state what the robot observed of the doors
+  of the room it was in at the previous step (``open_d`` or ``closed_d`` for each of them,
+  nothing for the floor's other doors) ∪ observed ``holding_*`` atoms.  Context: a floor
+  (``f1``).  The environment sets any configuration of the current room's doors at every step.
 * layer 2 — system state a floor name; env state the observed ``holding_*`` atoms (stairs are
   static).  Context: the building (the world's name, ``building`` in the reference spec);
   this local game is the whole of G², it has no exits.
 
-Env states are always ``frozenset[str]`` of the env atoms that are true.  The abstract
+Env states are always ``frozenset[str]`` of the env atoms that are true.  Observing only the
+current room's doors at layer 1 is what keeps a floor game small: its env states number
+``Σ_rooms 2^doors(room)`` instead of ``2^doors(floor)``; a floor's assumptions are read with
+unobserved doors counting in the environment's favour (:func:`observed_assumption`).  The abstract
 transitions are those Def. ``def:Gl`` gives for this world: above layer 0 every system move
 changes the room / floor (a projected play only records changes), a room → room move exists
 exactly when a door between them is open in the new env state or a stair joins them, and
@@ -27,12 +32,15 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 
 from hrspec.errors import LimitExceededError
-from hrspec.world.model import Cell, Pose, World, at_atom, holding_atom, open_atom
+from hrspec.logic import ast as A
+from hrspec.logic.ast import Formula, Op
+from hrspec.logic.nnf import nnf
+from hrspec.world.model import Cell, Pose, World, at_atom, closed_atom, holding_atom, open_atom
 
 __all__ = [
     "State", "PoseSpace", "LocalGameGraph", "FlatGame", "local_game", "contexts", "context_of",
     "post", "initial_state", "visible_atoms", "flat_game", "alpha_s", "alpha_e", "restrict",
-    "pose_moves", "LAYERS", "TOP_LAYER",
+    "pose_moves", "observed_assumption", "LAYERS", "TOP_LAYER",
 ]
 
 State = Pose | str
@@ -107,16 +115,47 @@ def alpha_e(world: World, layer: int, x: frozenset[str], y_prev: State) -> froze
     """α_e^layer(x, y): env state of layer ``layer`` from the env state below and the
     *previous* system state below (DESIGN.md §5).
 
-    Layer 1 adds the observed ``holding_*`` atoms of the pose ``y_prev``; layer 2 keeps only
-    the ``holding_*`` atoms.
+    Layer 1 keeps the doors of ``y_prev``'s room, each as ``open_d`` or ``closed_d``, and adds
+    the observed ``holding_*`` atoms of the pose ``y_prev``; layer 2 keeps only the
+    ``holding_*`` atoms.
     """
     if layer == 1:
         if not isinstance(y_prev, Pose):
             raise TypeError("alpha_e(1) reads a Pose")
-        return frozenset(x) | frozenset(holding_atom(i) for i in y_prev.held)
+        doors = world.room_doors(world.room_of(y_prev.cell))
+        return _observe(doors, x) | frozenset(holding_atom(i) for i in y_prev.held)
     if layer == 2:
         return frozenset(a for a in x if a.startswith("holding_"))
     raise ValueError(f"alpha_e is defined for layers 1 and 2, not {layer}")
+
+
+def _observe(doors: Sequence[str], x: frozenset[str]) -> frozenset[str]:
+    """``open_d`` or ``closed_d`` for each door of ``doors``, as ``x`` has it."""
+    return frozenset(open_atom(d) if open_atom(d) in x else closed_atom(d) for d in doors)
+
+
+def _observations(doors: Sequence[str]) -> Iterator[frozenset[str]]:
+    """Every observation of ``doors``: each open or closed (``2^len(doors)`` sets)."""
+    for opened in _subsets(doors):
+        yield _observe(doors, frozenset(open_atom(d) for d in opened))
+
+
+def observed_assumption(formula: Formula) -> Formula:
+    """A floor-layer reading of an assumption over ``open_*`` atoms: in negation normal form,
+    each ``open_d`` becomes ``!closed_d``, so a door the robot does not see counts as open
+    where the formula asks it open and as closed where it asks it closed.
+
+    On a letter that observes every door the result means the same as ``formula``; on a
+    partial observation it is weaker (a strategy that wins under it wins under ``formula``).
+    """
+    def rename(node: Formula, kids: tuple[Formula, ...]) -> Formula:
+        if node.op is Op.ATOM and node.name.startswith("open_"):  # type: ignore[union-attr]
+            return A.not_(A.atom("closed_" + node.name[len("open_"):]))  # type: ignore[union-attr]
+        if node.op is Op.NOT or not node.args:
+            return node
+        return A.make(node.op, kids, node.name)
+
+    return A.fold(nnf(formula, "ltl"), rename)
 
 
 def restrict(world: World, layer: int, context: str, x: frozenset[str]) -> frozenset[str]:
@@ -194,7 +233,9 @@ def _env_atoms(world: World, layer: int, context: str) -> tuple[str, ...]:
     if layer == 0:
         return tuple(sorted(open_atom(d) for d in world.room_doors(context)))
     if layer == 1:
-        return tuple(sorted([open_atom(d) for d in world.floor(context).doors] + holding))
+        doors = world.floor(context).doors
+        return tuple(sorted([open_atom(d) for d in doors] + [closed_atom(d) for d in doors]
+                            + holding))
     return tuple(sorted(holding))
 
 
@@ -290,8 +331,46 @@ class LocalGameGraph:
         return y in self.exits
 
     def env_states(self) -> Iterator[frozenset[str]]:
-        """X^layer_context: every subset of ``env_atoms`` (lazily)."""
-        return _subsets(self.env_atoms)
+        """X^layer_context = r(X^layer) (lazily): every subset of ``env_atoms``; at layer 1
+        every observation of one room's doors, restricted to the floor's doors, with every
+        held set."""
+        if self.layer != 1:
+            return _subsets(self.env_atoms)
+        w = self.world
+        doors = set(w.floor(self.context).doors)
+        seen = {o for y in self.inside for o in _observations(w.room_doors(str(y)))}
+        if any(not doors & set(w.room_doors(r)) for r in w.rooms):
+            seen.add(frozenset())  # r(x) of a room's observation that sees none of the doors
+        return self._with_held(sorted(seen, key=_set_key))
+
+    def env_states_at(self, y: State) -> Iterator[frozenset[str]]:
+        """The env states x of the env vertices (x, y) (lazily): every env state, except at
+        layer 1, where x observes the doors of the room the robot came from — y's room or
+        a neighbour — or no door, when y is reached by a stair from another floor."""
+        if self.layer != 1:
+            return _subsets(self.env_atoms)
+        return self._with_held(self._observations_at(str(y)))
+
+    def _with_held(self, seen: Sequence[frozenset[str]]) -> Iterator[frozenset[str]]:
+        held = [a for a in self.env_atoms if a.startswith("holding_")]
+        return (o | h for o in seen for h in _subsets(held))
+
+    def _observations_at(self, room: str) -> list[frozenset[str]]:
+        """Observations of the room the robot was in one step before standing in ``room``:
+        ``room`` itself, a neighbour whose door into ``room`` was open, a neighbour joined by
+        a stair on this floor, or (by a stair from another floor) no door at all."""
+        w = self.world
+        floor = w.floor_of_room(room)
+        out = set(_observations(w.room_doors(room)))
+        for r in _room_neighbours(w, room):
+            if w.floor_of_room(r) != floor:
+                out.add(frozenset())
+                continue
+            joins = [open_atom(d.name) for d in w.doors.values() if set(d.rooms) == {r, room}]
+            stair = any(set(st.rooms) == {r, room} for st in w.stairs.values())
+            out.update(o for o in _observations(w.room_doors(r))
+                       if stair or any(a in o for a in joins))
+        return sorted(out, key=_set_key)
 
     def _check_x(self, x: frozenset[str]) -> frozenset[str]:
         x = frozenset(x)
@@ -325,11 +404,10 @@ class LocalGameGraph:
             return tuple(_subsets(self.env_atoms))
         held = frozenset(a for a in x if a.startswith("holding_"))
         if self.layer == 1:
-            doors = [a for a in self.env_atoms if a.startswith("open_")]
             new = [holding_atom(i) for i in w.room_items(str(y)) if holding_atom(i) not in held]
             gains: list[frozenset[str]] = list(_subsets(sorted(new)))
-            return tuple(sorted((d | held | g for d in _subsets(doors) for g in gains),
-                                key=_set_key))
+            return tuple(sorted((d | held | g for d in _observations(w.room_doors(str(y)))
+                                 for g in gains), key=_set_key))
         gains_set: set[frozenset[str]] = set()
         for part in _floor_parts(w, str(y)):
             new = sorted(holding_atom(i) for r in part for i in w.room_items(r)

@@ -3,7 +3,8 @@
 Names: floors are ``f1``; rooms, doors' and items' rooms are qualified ``f1.hall``;
 doors, stairs and items have building-wide names.  Atoms (DSL.md) are mangled with
 :func:`mangle`: ``at(f1.hall)`` → ``at_f1_hall``, ``at(f1)`` → ``at_f1``,
-``open(d1)`` → ``open_d1``, ``holding(bottle)`` → ``holding_bottle``.
+``open(d1)`` → ``open_d1``, ``holding(bottle)`` → ``holding_bottle``.  Above the cell layer a
+door the robot saw shut is ``closed_d1`` (:func:`closed_atom`; no DSL spelling).
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from types import MappingProxyType
 
 __all__ = [
     "Cell", "Room", "Door", "Stair", "Item", "Floor", "World", "Pose",
-    "mangle", "at_atom", "open_atom", "holding_atom",
+    "mangle", "at_atom", "open_atom", "closed_atom", "holding_atom",
 ]
 
 
@@ -31,6 +32,11 @@ def at_atom(place: str) -> str:
 def open_atom(door: str) -> str:
     """Atom of ``open(door)``."""
     return "open_" + mangle(door)
+
+
+def closed_atom(door: str) -> str:
+    """Atom of "``door`` was observed closed" (floor-layer env states only)."""
+    return "closed_" + mangle(door)
 
 
 def holding_atom(item: str) -> str:

@@ -145,7 +145,7 @@ def test_game_json(no_dot_tree):
                 if e["from"] != e["to"]:
                     assert owners[e["from"]] != owners[e["to"]]
             initial = [v for v in data["vertices"] if v["initial"]]
-            assert len(initial) == len(g.inside) * (1 << len(g.env_atoms))
+            assert len(initial) == sum(1 for y in g.inside for _ in g.env_states_at(y))
             exits = {v["sys"] for v in data["vertices"] if v["exit"]}
             assert exits <= {g.name(y) for y in g.exits}
             if layer < 2:
@@ -153,6 +153,9 @@ def test_game_json(no_dot_tree):
             # assumptions: G F open(d) for the context's own doors
             want = [n for n, a in enumerate(("open_d1", "open_d2", "open_d3"))
                     if a in g.env_atoms]
+            if layer == 1:  # read on observed doors
+                assert {f"closed_{a[5:]}" for a in g.env_atoms if a.startswith("open_")} <= set(
+                    g.env_atoms)
             assert data["assumptions"] == want
             dot = (root / "games" / f"l{layer}_{safe_name(c)}.dot").read_text(encoding="utf-8")
             assert dot.startswith("digraph") and dot.count(" -> ") == data["num_edges"]

@@ -49,7 +49,7 @@ def test_layers(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "layer 0" in out and "layer 1" in out and "layer 2" in out
     assert "  context f1.kitchen\n    env: open_d1, open_d2\n    inside: 8 cells" in out
-    assert "  context f1\n    env: holding_bottle, open_d1, open_d2\n" in out
+    assert "  context f1\n    env: closed_d1, closed_d2, holding_bottle, open_d1, open_d2\n" in out
     assert "exits: f2.office" in out
 
 

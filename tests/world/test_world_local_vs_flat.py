@@ -114,8 +114,16 @@ def compare_layer(world, graphs, layer):
             assert set(post(world, layer, nu)) == post_ref(graphs[layer + 1], nu)
         assert set(g.exits) == ref.exits
         for y in ref.inside:
+            after_env = set()  # the env states of the system's vertices (x', y)
+            at_y = set()  # the env states of the env vertices (x, y)
             for xl in local_envs:
-                assert set(g.env_moves(xl, y)) == ref.env_moves(xl, y), (layer, nu, xl, y)
+                moves = ref.env_moves(xl, y)
+                if moves:
+                    at_y.add(xl)
+                    assert set(g.env_moves(xl, y)) == moves, (layer, nu, xl, y)
+                after_env |= moves
+            assert at_y == set(g.env_states_at(y)), (layer, nu, y)
+            for xl in after_env:
                 assert set(g.sys_moves(xl, y)) == ref.sys_moves(xl, y), (layer, nu, xl, y)
         # Assumption ass:Xbinlnu (truly local): restricting the env keeps every move
         if layer < 2:
@@ -160,9 +168,13 @@ def test_generator_covers_doors_items_and_stairs():
     assert len(world.doors) == 4 and len(world.items) == 2 and len(world.stairs) == 1
     flat = flat_game(world)
     graphs = reference_graphs(world, flat)
-    # by hand: from room ra holding nothing, the observed holding set may grow by i0 only
-    ge = graphs[1].env_moves(frozenset(), "f0.ra")
-    assert ge >= {frozenset({"holding_i0"})}
+    # by hand: from room ra holding nothing, the observed holding set may grow by i0 only,
+    # and the env state observes ra's doors d1 and d2 (each open or closed), no other door
+    ge = graphs[1].env_moves(frozenset({"closed_d1", "closed_d2"}), "f0.ra")
+    assert frozenset({"holding_i0", "closed_d1", "closed_d2"}) in ge
     assert not any("holding_i1" in x for x in ge)
+    assert {frozenset(a[-2:] for a in x if not a.startswith("holding_")) for x in ge} == {
+        frozenset({"d1", "d2"})}
+    assert len(ge) == 8
     for layer in (0, 1, 2):
         compare_layer(world, graphs, layer)

@@ -109,7 +109,7 @@ def test_exits_and_post(world):
     assert post(world, 0, "f1.lab") == ("f1.kitchen", "f2.office")
     assert post(world, 0, "f1.hall") == ("f1.kitchen",)
     g1 = local_game(world, 1, "f1")
-    assert g1.env_atoms == ("holding_bottle", "open_d1", "open_d2")
+    assert g1.env_atoms == ("closed_d1", "closed_d2", "holding_bottle", "open_d1", "open_d2")
     assert set(g1.inside) == {"f1.hall", "f1.kitchen", "f1.lab"} and tuple(g1.exits) == ("f2.office",)
     assert g1.exit_context("f2.office") == "f2"
     assert tuple(local_game(world, 1, "f2").exits) == ("f1.lab",)
@@ -137,17 +137,31 @@ def test_layer0_moves(world):
 
 def test_layer1_and_layer2_moves(world):
     g = local_game(world, 1, "f1")
-    assert g.sys_moves(frozenset(), "f1.kitchen") == ()
-    assert g.sys_moves(frozenset({"open_d1"}), "f1.kitchen") == ("f1.lab",)
+    shut = frozenset({"closed_d1", "closed_d2"})
+    assert g.sys_moves(shut, "f1.kitchen") == ()
+    assert g.sys_moves(frozenset({"open_d1", "closed_d2"}), "f1.kitchen") == ("f1.lab",)
     assert set(g.sys_moves(frozenset({"open_d1", "open_d2"}), "f1.kitchen")) == {"f1.lab", "f1.hall"}
-    assert g.sys_moves(frozenset(), "f1.lab") == ("f2.office",)
-    # no item on f1: holding cannot grow there
-    assert set(g.env_moves(frozenset(), "f1.kitchen")) == {
-        frozenset(), frozenset({"open_d1"}), frozenset({"open_d2"}), frozenset({"open_d1", "open_d2"})}
+    assert g.sys_moves(frozenset({"closed_d1"}), "f1.lab") == ("f2.office",)
+    # the env sets the doors of the robot's room, whatever it observed before; no item on
+    # f1: holding cannot grow there
+    for x in (shut, frozenset({"open_d2"}), frozenset()):
+        assert set(g.env_moves(x, "f1.kitchen")) == {
+            shut, frozenset({"open_d1", "closed_d2"}), frozenset({"closed_d1", "open_d2"}),
+            frozenset({"open_d1", "open_d2"})}
+    assert set(g.env_moves(shut, "f1.hall")) == {frozenset({"open_d2"}), frozenset({"closed_d2"})}
+    # at the hall the robot came from the hall (d2 either way) or from the kitchen through
+    # d2 (open); never from the lab
+    assert set(g.env_states_at("f1.hall")) == {
+        frozenset(o) | h for h in (frozenset(), frozenset({"holding_bottle"}))
+        for o in (("open_d2",), ("closed_d2",), ("open_d1", "open_d2"), ("closed_d1", "open_d2"))}
+    # after the stair from f2 the robot has seen no door of f1
+    assert frozenset() in set(g.env_states_at("f1.lab"))
     g2f = local_game(world, 1, "f2")
     assert set(g2f.env_moves(frozenset(), "f2.storage")) == {
-        frozenset(s) for s in ((), ("open_d3",), ("holding_bottle",), ("open_d3", "holding_bottle"))}
-    assert set(g2f.env_moves(frozenset(), "f2.office")) == {frozenset(), frozenset({"open_d3"})}
+        frozenset(s) for s in (("closed_d3",), ("open_d3",), ("closed_d3", "holding_bottle"),
+                               ("open_d3", "holding_bottle"))}
+    assert set(g2f.env_moves(frozenset(), "f2.office")) == {frozenset({"closed_d3"}),
+                                                           frozenset({"open_d3"})}
     # held items stay held
     assert all("holding_bottle" in x for x in g2f.env_moves(frozenset({"holding_bottle"}), "f2.office"))
     top = local_game(world, 2, "building")
@@ -160,7 +174,8 @@ def test_layer1_and_layer2_moves(world):
 def test_abstraction_and_restriction(world):
     p = Pose(f2(2, 8), frozenset({"bottle"}))
     assert alpha_s(world, 1, p) == "f2.storage" and alpha_s(world, 2, "f2.storage") == "f2"
-    assert alpha_e(world, 1, frozenset({"open_d1"}), p) == {"open_d1", "holding_bottle"}
+    assert alpha_e(world, 1, frozenset({"open_d1"}), p) == {"closed_d3", "holding_bottle"}
+    assert alpha_e(world, 1, frozenset({"open_d1"}), Pose(f1(1, 4))) == {"open_d1", "closed_d2"}
     assert alpha_e(world, 2, frozenset({"open_d1", "holding_bottle"}), "f1.lab") == {"holding_bottle"}
     assert restrict(world, 0, "f1.hall", frozenset({"open_d1", "open_d2", "open_d3"})) == {"open_d2"}
     assert restrict(world, 1, "f2", frozenset({"open_d1", "open_d3", "holding_bottle"})) == {
