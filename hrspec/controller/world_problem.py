@@ -195,6 +195,7 @@ class WorldProblem:
         self.initial = (x0, initial_state(self.world))
         self.cache: dict[tuple, WorldStrategy] = {}
         self._arenas: dict[tuple, tuple] = {}
+        self._dbas: dict[tuple, object] = {}
         self.solves = 0
 
     def _context_name(self, layer: int, context: Hashable) -> str:
@@ -220,6 +221,14 @@ class WorldProblem:
             data = self._arenas[(layer, ctx)] = (arena, ids, g, states, exits, starts)
         return data
 
+    def _assumption(self, layer: int, ctx: str):
+        """One DBA for the conjunction of the context's assumptions (None without any)."""
+        key = (layer, ctx)
+        if key not in self._dbas:
+            conjuncts = local_assumptions(self.spec, layer, ctx)
+            self._dbas[key] = _dba(and_(*conjuncts)) if conjuncts else None
+        return self._dbas[key]
+
     def _solve(self, layer: int, ctx: str, target: str | None) -> WorldStrategy:
         from hrspec.solver.sol import solve
 
@@ -227,9 +236,8 @@ class WorldProblem:
         arena, ids, g, states, exits, starts = self._arena(layer, ctx)
         task = _task_dfa(self.spec.task(ctx))
         spec_dfa = task if target is None else task_then_exit(task, ctx, target)
-        conjuncts = local_assumptions(self.spec, layer, ctx)
-        dbas = [_dba(and_(*conjuncts))] if conjuncts else []
-        solution = solve(arena, spec_dfa, dbas or None, concept=self.concept if dbas else "winning",
+        dba = self._assumption(layer, ctx)
+        solution = solve(arena, spec_dfa, dba, concept=self.concept if dba else "winning",
                          initial=starts, exits=exits)
         return WorldStrategy(layer, ctx, target, solution, ids, states, g, task,
                              solution.realizable, solution.reason, frozenset(g.env_atoms))

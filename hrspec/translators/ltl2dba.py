@@ -37,12 +37,13 @@ exact set of letters with the same successor, never by enumerating letters.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterable
 from typing import Any
 
 from hrspec.automata.bdd import Guard, guard_key, manager, pick_letter, var
 from hrspec.automata.dfa import DBA
-from hrspec.errors import LimitExceededError
+from hrspec.errors import LimitExceededError, UnsupportedFormulaError
 from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula, Op
 from hrspec.logic.printer import to_str
@@ -469,8 +470,37 @@ def ltl_to_dba(formula: Formula, *, max_states: int = DEFAULT_MAX_STATES,
     alphabet = tuple(sorted(set(atoms) | own if atoms is not None else own))
     for a in alphabet:
         var(a)
+    text = to_str(formula, logic="ltl") if label is None else label
+    # The construction depends on the atoms only through their order, so formulas equal up
+    # to an order-preserving renaming (G F open(d) for the doors of each room) share one
+    # translation.  Errors are raised by the direct translation, which names the user's atoms.
+    canon = {a: f"#a{i}" for i, a in enumerate(alphabet)}
+    try:
+        shared = _translate(_renamed(formula, canon), tuple(canon.values()), max_states)
+    except (UnsupportedFormulaError, LimitExceededError):
+        return _translate(formula, alphabet, max_states, text)
+    bdd = manager()
+    back = {c: var(a) for a, c in canon.items()}
+    edges = tuple(tuple((t, bdd.let(back, g) if back else g) for t, g in out)
+                  for out in shared.edges)
+    return DBA(alphabet, shared.initial, shared.accepting, edges, text)
+
+
+def _renamed(formula: Formula, names: dict[str, str]) -> Formula:
+    def step(node: Formula, kids: tuple[Formula, ...]) -> Formula:
+        if node.op is Op.ATOM:
+            return A.atom(names[node.name])  # type: ignore[index]
+        return A.make(node.op, kids, node.name) if node.args else node
+
+    return A.fold(formula, step)
+
+
+@functools.lru_cache(maxsize=1024)
+def _translate(formula: Formula, alphabet: tuple[str, ...], max_states: int,
+               label: str = "") -> DBA:
+    for a in alphabet:
+        var(a)
     prep = prepare(formula)
     states, edges = _explore(prep, alphabet, max_states)
     accepting = [s != _SINK and s[3] for s in states]
-    text = to_str(formula, logic="ltl") if label is None else label
-    return _reduce(len(states), accepting, edges, alphabet, text)
+    return _reduce(len(states), accepting, edges, alphabet, label)

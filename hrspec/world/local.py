@@ -122,7 +122,7 @@ def alpha_e(world: World, layer: int, x: frozenset[str], y_prev: State) -> froze
     if layer == 1:
         if not isinstance(y_prev, Pose):
             raise TypeError("alpha_e(1) reads a Pose")
-        doors = world.room_doors(world.room_of(y_prev.cell))
+        doors = _room_doors(world, world.room_of(y_prev.cell))
         return _observe(doors, x) | frozenset(holding_atom(i) for i in y_prev.held)
     if layer == 2:
         return frozenset(a for a in x if a.startswith("holding_"))
@@ -134,10 +134,11 @@ def _observe(doors: Sequence[str], x: frozenset[str]) -> frozenset[str]:
     return frozenset(open_atom(d) if open_atom(d) in x else closed_atom(d) for d in doors)
 
 
-def _observations(doors: Sequence[str]) -> Iterator[frozenset[str]]:
+@functools.lru_cache(maxsize=4096)
+def _observations(doors: tuple[str, ...]) -> tuple[frozenset[str], ...]:
     """Every observation of ``doors``: each open or closed (``2^len(doors)`` sets)."""
-    for opened in _subsets(doors):
-        yield _observe(doors, frozenset(open_atom(d) for d in opened))
+    return tuple(_observe(doors, frozenset(open_atom(d) for d in opened))
+                 for opened in _subsets(doors))
 
 
 def observed_assumption(formula: Formula) -> Formula:
@@ -284,6 +285,29 @@ def _floor_parts(world: World, floor: str) -> tuple[frozenset[str], ...]:
     return tuple(frozenset(g) for g in groups.values())
 
 
+@functools.lru_cache(maxsize=65536)
+def _room_doors(world: World, room: str) -> tuple[str, ...]:
+    return world.room_doors(room)
+
+
+@functools.lru_cache(maxsize=65536)
+def _observations_at(w: World, room: str) -> tuple[frozenset[str], ...]:
+    """Observations of the room the robot was in one step before standing in ``room``:
+    ``room`` itself, a neighbour whose door into ``room`` was open, a neighbour joined by
+    a stair on this floor, or (by a stair from another floor) no door at all."""
+    floor = w.floor_of_room(room)
+    out = set(_observations(_room_doors(w, room)))
+    for r in _room_neighbours(w, room):
+        if w.floor_of_room(r) != floor:
+            out.add(frozenset())
+            continue
+        joins = [open_atom(d.name) for d in w.doors.values() if set(d.rooms) == {r, room}]
+        stair = any(set(st.rooms) == {r, room} for st in w.stairs.values())
+        out.update(o for o in _observations(_room_doors(w, r))
+                   if stair or any(a in o for a in joins))
+    return tuple(sorted(out, key=_set_key))
+
+
 # --------------------------------------------------------------------------- local games
 
 
@@ -338,8 +362,8 @@ class LocalGameGraph:
             return _subsets(self.env_atoms)
         w = self.world
         doors = set(w.floor(self.context).doors)
-        seen = {o for y in self.inside for o in _observations(w.room_doors(str(y)))}
-        if any(not doors & set(w.room_doors(r)) for r in w.rooms):
+        seen = {o for y in self.inside for o in _observations(_room_doors(w, str(y)))}
+        if any(not doors & set(_room_doors(w, r)) for r in w.rooms):
             seen.add(frozenset())  # r(x) of a room's observation that sees none of the doors
         return self._with_held(sorted(seen, key=_set_key))
 
@@ -349,28 +373,11 @@ class LocalGameGraph:
         a neighbour — or no door, when y is reached by a stair from another floor."""
         if self.layer != 1:
             return _subsets(self.env_atoms)
-        return self._with_held(self._observations_at(str(y)))
+        return self._with_held(_observations_at(self.world, str(y)))
 
     def _with_held(self, seen: Sequence[frozenset[str]]) -> Iterator[frozenset[str]]:
         held = [a for a in self.env_atoms if a.startswith("holding_")]
         return (o | h for o in seen for h in _subsets(held))
-
-    def _observations_at(self, room: str) -> list[frozenset[str]]:
-        """Observations of the room the robot was in one step before standing in ``room``:
-        ``room`` itself, a neighbour whose door into ``room`` was open, a neighbour joined by
-        a stair on this floor, or (by a stair from another floor) no door at all."""
-        w = self.world
-        floor = w.floor_of_room(room)
-        out = set(_observations(w.room_doors(room)))
-        for r in _room_neighbours(w, room):
-            if w.floor_of_room(r) != floor:
-                out.add(frozenset())
-                continue
-            joins = [open_atom(d.name) for d in w.doors.values() if set(d.rooms) == {r, room}]
-            stair = any(set(st.rooms) == {r, room} for st in w.stairs.values())
-            out.update(o for o in _observations(w.room_doors(r))
-                       if stair or any(a in o for a in joins))
-        return sorted(out, key=_set_key)
 
     def _check_x(self, x: frozenset[str]) -> frozenset[str]:
         x = frozenset(x)
@@ -406,7 +413,7 @@ class LocalGameGraph:
         if self.layer == 1:
             new = [holding_atom(i) for i in w.room_items(str(y)) if holding_atom(i) not in held]
             gains: list[frozenset[str]] = list(_subsets(sorted(new)))
-            return tuple(sorted((d | held | g for d in _observations(w.room_doors(str(y)))
+            return tuple(sorted((d | held | g for d in _observations(_room_doors(w, str(y)))
                                  for g in gains), key=_set_key))
         gains_set: set[frozenset[str]] = set()
         for part in _floor_parts(w, str(y)):

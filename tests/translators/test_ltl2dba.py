@@ -320,3 +320,22 @@ def test_unsupported_names_subformula_and_class(text, sub, klass):
 def test_trivial_persistence_is_not_an_error():
     assert ltl_to_dba(P("F G (p | !p)")).num_states == 1
     assert ltl_to_dba(P("F G (p & !p)")).accepting == frozenset()
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(recurrence(2), st.permutations(["x", "b", "z"]))
+def test_renamed_formulas_share_one_translation(f, names):
+    """The translation is cached up to an order-preserving renaming of the atoms; the result
+    must equal the direct, uncached translation of the same formula, for every renaming."""
+    from hrspec.translators import ltl2dba as M
+
+    f2 = M._renamed(f, dict(zip(ATOMS, names)))
+    for g in (f, f2):
+        alphabet = tuple(sorted(A.atoms_of(g)))
+        direct = M._translate.__wrapped__(g, alphabet, M.DEFAULT_MAX_STATES, M.to_str(g, "ltl"))
+        assert ltl_to_dba(g) == direct
+
+
+def test_errors_name_the_users_atoms_not_the_shared_ones():
+    with pytest.raises(UnsupportedFormulaError, match="door_open"):
+        ltl_to_dba(P("G F x & F G door_open"))
