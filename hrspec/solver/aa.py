@@ -114,8 +114,8 @@ class ProductGame:
         Product vertex -> degeneralisation counter (0 when there are < 2 DBAs).
     done : bytes
         Mask of the vertices where the task is satisfied for good (absorbing): a finite-word
-        task's accepting vertices; for an infinite-word task only the tails where its DBA
-        accepts.
+        task's accepting vertices; for an infinite-word task only the exits and tails where
+        its DBA accepts (the play ends there).
     goal : bytes
         Mask of the assumption's Büchi set (every vertex when there is no assumption).
     tail : bytes
@@ -337,9 +337,14 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
     is_tail = bytes([v >= n0 for v in kv])
     aread = aug.read
     if infinite:
-        # B1: reads a letter into an accepting state, or a tail whose DBA state accepts.
+        # B1: reads a letter into an accepting state, or a tail whose DBA state accepts;
+        # done: the play ends (an exit or its tail) with the DBA accepting.
+        ends = bytearray(naug)
+        ends[n0:] = bytes([1]) * (naug - n0)
+        for x in ex:
+            ends[x] = 1
         accept = bytes([1 if done_q[q] and (aread[v] or v >= n0) else 0 for v, q in zip(kv, kq)])
-        done = bytes([1 if done_q[q] and v >= n0 else 0 for v, q in zip(kv, kq)])
+        done = bytes([1 if done_q[q] and ends[v] else 0 for v, q in zip(kv, kq)])
     else:
         done = accept = bytes(map(done_q.__getitem__, kq))
     insets = []

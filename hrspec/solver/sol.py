@@ -228,8 +228,8 @@ class Strategy:
 
     def won(self, history_or_state) -> bool:
         """Whether the history satisfies the task for good (its product state is done:
-        accepting for a finite-word task; for an infinite-word task only at an exit where
-        the DBA accepts)."""
+        accepting for a finite-word task; for an infinite-word task only when the history
+        ends at an exit where the DBA accepts)."""
         return bool(self.game.done[self._memory(history_or_state).vertex])
 
     def describe(self, memory: Memory) -> str:

@@ -74,3 +74,21 @@ def random_automaton(cls, atoms, n, table, accepting, label="random"):
     letters = all_letters(atoms)
     index = {a: i for i, a in enumerate(letters)}
     return from_function(cls, atoms, n, 0, accepting, lambda q, a: table[q][index[a]], label=label)
+
+
+def dba_response(req="a", grant="b"):
+    """``G (req -> F grant)``: state 1 while a request is pending, state 0 accepting."""
+    def delta(q, a):
+        if grant in a:
+            return 0
+        return 1 if q == 1 or req in a else 0
+    return from_function(DBA, [req, grant], 2, 0, {0}, delta, label=f"G ({req} -> F {grant})")
+
+
+def dba_safe_gf(bad="b", goal="g"):
+    """``G !bad & G F goal``: state 1 just saw ``goal``, state 2 the rejecting sink."""
+    def delta(q, a):
+        if q == 2 or bad in a:
+            return 2
+        return 1 if goal in a else 0
+    return from_function(DBA, [bad, goal], 3, 0, {1}, delta, label=f"G !{bad} & G F {goal}")

@@ -7,9 +7,12 @@ nested fixpoint ``νZ. ∩_k μY. (B_k ∩ CPre(Z)) ∪ CPre(Y)``, cooperative v
 networkx SCCs), and analyses the graph of the outcomes of the strategy under test with
 networkx SCCs.  The strategy is only used through ``start`` / ``advance`` / ``choose``.
 
-Conventions (ASSUME-ADMISSIBLE.md): the letters are the labels of every visited vertex;
-the task holds once the DFA has accepted a non-empty prefix; an exit ends the play, the
-task holds there iff the DFA accepted, and the assumption counts as satisfied.
+Conventions (ASSUME-ADMISSIBLE.md): the letters are the labels of every visited vertex,
+starting with the initial vertex's; a finite-word task (DFA) holds once the DFA has
+accepted a non-empty prefix; an infinite-word task (DBA, ``kind == "dba"``) holds when
+the DBA's run visits an accepting state infinitely often (the checker's ``b1``: nodes whose
+DBA state accepts); an exit ends the play, the task holds there iff its automaton is in an
+accepting state, and the assumption counts as satisfied.
 """
 
 from __future__ import annotations
@@ -25,7 +28,8 @@ SYS, ENV = 0, 1
 class CheckerProduct:
     nodes: list = field(default_factory=list)         # (v, q, ps)
     succ: dict = field(default_factory=dict)          # node -> list of nodes
-    done: set = field(default_factory=set)
+    done: set = field(default_factory=set)            # the task holds for good
+    b1: set = field(default_factory=set)              # the task's Büchi set
     exits: set = field(default_factory=set)
     buchi: list = field(default_factory=list)         # per DBA: set of nodes
     owner: dict = field(default_factory=dict)
@@ -33,6 +37,10 @@ class CheckerProduct:
 
 def letter(arena, v):
     return arena.labels[v]
+
+
+def infinite(task) -> bool:
+    return getattr(task, "kind", "dfa") == "dba"
 
 
 def start_node(arena, dfa, dbas, v):
@@ -45,7 +53,7 @@ def start_node(arena, dfa, dbas, v):
 def next_node(arena, dfa, dbas, node, w):
     v, q, ps = node
     lab = letter(arena, w)
-    q2 = q if q in dfa.accepting else dfa.step(q, lab)
+    q2 = q if q in dfa.accepting and not infinite(dfa) else dfa.step(q, lab)
     return (w, q2, tuple(a.step(p, lab) for a, p in zip(dbas, ps)))
 
 
@@ -59,7 +67,9 @@ def build(arena, dfa, dbas, starts, exits) -> CheckerProduct:
         v, q, ps = node
         cp.owner[node] = arena.owner[v]
         if q in dfa.accepting:
-            cp.done.add(node)
+            cp.b1.add(node)
+            if not infinite(dfa) or v in exits:
+                cp.done.add(node)
         if v in exits:
             cp.exits.add(node)
             cp.succ[node] = [node]
@@ -142,22 +152,25 @@ class Values:
     h2: set
 
 
-def compute_values(cp, has_assumption: bool) -> Values:
-    done = cp.done
-    w1 = attractor(cp, SYS, done)
-    rev = {n: [] for n in cp.nodes}
-    for n in cp.nodes:
-        for s in cp.succ[n]:
-            rev[s].append(n)
-    c1 = set(done)
-    todo = list(done)
-    while todo:
-        n = todo.pop()
-        for m in rev[n]:
-            if m not in c1:
-                c1.add(m)
-                todo.append(m)
-    v1 = values(cp, w1, c1)
+def compute_values(cp, has_assumption: bool, buchi_task: bool = False) -> Values:
+    if buchi_task:
+        v1 = values(cp, gen_buchi_win(cp, SYS, [cp.b1]), cooperative_gen_buchi(cp, [cp.b1]))
+    else:
+        done = cp.done
+        w1 = attractor(cp, SYS, done)
+        rev = {n: [] for n in cp.nodes}
+        for n in cp.nodes:
+            for s in cp.succ[n]:
+                rev[s].append(n)
+        c1 = set(done)
+        todo = list(done)
+        while todo:
+            n = todo.pop()
+            for m in rev[n]:
+                if m not in c1:
+                    c1.add(m)
+                    todo.append(m)
+        v1 = values(cp, w1, c1)
     if has_assumption:
         sets = cp.buchi
         v2 = values(cp, gen_buchi_win(cp, ENV, sets), cooperative_gen_buchi(cp, sets))
@@ -229,15 +242,15 @@ def check_aa(arena, dfa, dbas, strategy, history, exits=frozenset()) -> Report:
     with an admissible environment satisfies the task."""
     dbas = list(dbas or [])
     cp = build(arena, dfa, dbas, [start_node(arena, dfa, dbas, history[0])], exits)
-    val = compute_values(cp, bool(dbas))
+    val = compute_values(cp, bool(dbas), infinite(dfa))
     root, nodes, edges, problems = outcome_graph(arena, dfa, dbas, cp, strategy, history, exits)
     if problems:
         return Report(False, f"strategy problem {problems[0][0]} at {problems[0][1]}", len(nodes))
     for (n, _), (n2, _) in edges:
         if arena.owner[n[0]] == SYS and val.v1[n2] < val.v1[n]:
             return Report(False, f"dominated move {n} -> {n2} ({val.v1[n]} -> {val.v1[n2]})", len(nodes))
-    # Φ_1^adm on every outcome: no reachable cycle avoiding done ∪ L1 ∪ H1.
-    bad1 = {x for x in nodes if x[0] not in cp.done and x[0] not in cp.exits
+    # Φ_1^adm on every outcome: no reachable cycle avoiding B1 ∪ L1 ∪ H1 (B1 = done for a DFA).
+    bad1 = {x for x in nodes if x[0] not in cp.b1 and x[0] not in cp.exits
             and x[0] not in val.l1 and x[0] not in val.h1}
     for comp in _nontrivial_sccs(bad1, [(a, b) for a, b in edges if a in bad1 and b in bad1]):
         return Report(False, f"outcome not admissible for the system: cycle through {next(iter(comp))}",
@@ -259,7 +272,8 @@ def check_aa(arena, dfa, dbas, strategy, history, exits=frozenset()) -> Report:
     for x in reach:
         if x[0] in cp.exits and x[0] not in cp.done:
             return Report(False, f"admissible environment reaches exit {x[0]} before the task", len(nodes))
-    live = {x for x in reach if x[0] not in cp.done}
+    # An outcome that avoids B1 from some point on stays in a cycle of nodes outside B1.
+    live = {x for x in reach if x[0] not in cp.b1}
     for comp in _nontrivial_sccs(live, [(a, b) for a, b in adm_edges if a in live and b in live]):
         states = {x[0] for x in comp}
         if (states <= val.l2 or states & val.h2
@@ -280,9 +294,28 @@ def check_implication(arena, dfa, dbas, strategy, history, exits=frozenset(), *,
     for x in nodes:
         if x[0] in cp.exits and x[0] not in cp.done:
             return Report(False, f"outcome ends at exit {x[0]} before the task", len(nodes))
-    live = {x for x in nodes if x[0] not in cp.done}
+    live = {x for x in nodes if x[0] not in cp.b1}
     for comp in _nontrivial_sccs(live, [(a, b) for a, b in edges if a in live and b in live]):
         states = {x[0] for x in comp}
         if not use_assumption or not dbas or all(states & b for b in cp.buchi):
             return Report(False, f"outcome avoids the task forever through {next(iter(comp))}", len(nodes))
     return Report(True, "", len(nodes))
+
+
+def check_cooperative(arena, dfa, dbas, strategy, history, exits=frozenset()) -> Report:
+    """Some outcome of the strategy satisfies the task (the environment cooperating): it
+    reaches ``done``, or (infinite-word task) a cycle of outcomes through ``b1``.  Where the
+    strategy has no move the outcome just stops."""
+    dbas = list(dbas or [])
+    cp = build(arena, dfa, dbas, [start_node(arena, dfa, dbas, history[0])], exits)
+    root, nodes, edges, problems = outcome_graph(arena, dfa, dbas, cp, strategy, history, exits)
+    bad = [p for p in problems if p[0] != "blocks"]
+    if bad:
+        return Report(False, f"strategy problem {bad[0][0]} at {bad[0][1]}", len(nodes))
+    if any(x[0] in cp.done for x in nodes):
+        return Report(True, "", len(nodes))
+    if infinite(dfa):
+        for comp in _nontrivial_sccs(nodes, edges):
+            if any(x[0] in cp.b1 for x in comp):
+                return Report(True, "", len(nodes))
+    return Report(False, "no outcome satisfies the task", len(nodes))

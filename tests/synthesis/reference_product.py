@@ -6,6 +6,7 @@ from __future__ import annotations
 from array import array
 from collections.abc import Iterable
 
+from hrspec.automata.dfa import DBA
 from hrspec.errors import GameError
 from hrspec.games.arena import Arena, csr_from_lists
 from hrspec.games.product import product, read_mask
@@ -26,8 +27,10 @@ def build_product_game_reference(arena: Arena, task, assumption=None, *, initial
     Parameters
     ----------
     arena : Arena
-    task : DFA
-        Finite-word task; it is satisfied once the letters read so far are accepted.
+    task : DFA or DBA
+        Finite-word task (satisfied once the letters read so far are accepted) or
+        infinite-word task (Büchi on the vertices that read a letter into an accepting
+        state, and on tails where the DBA accepts).
     assumption : None, DBA or sequence of DBA
         Büchi assumptions, all to hold (a conjunction); None means ``true``.
     initial : iterable of int
@@ -71,13 +74,22 @@ def build_product_game_reference(arena: Arena, task, assumption=None, *, initial
     rmask = read_mask(arena, read)
     reads = [v for v in range(n0) if rmask[v]]
     inits = sorted(set(initial))
-    prod = product(aug, (_FrozenTask(task), *dbas), inits, read=reads, max_vertices=max_vertices)
+    infinite = isinstance(task, DBA)
+    prod = product(aug, (task if infinite else _FrozenTask(task), *dbas), inits, read=reads,
+                   max_vertices=max_vertices)
     pa = prod.arena
     n = pa.num_vertices
     is_tail = bytes(1 if prod.base[p] >= n0 else 0 for p in range(n))
     exit_of = {n0 + i: x for i, x in enumerate(ex)}
     pbase = array("i", (exit_of.get(b, b) for b in prod.base))
-    done = bytes(1 if prod.states[0][p] in task.accepting else 0 for p in range(n))
+    if infinite:
+        in_acc = prod.in_accepting(0)
+        b1 = prod.accepting(0) | {p for p in in_acc if is_tail[p]}
+        accept = bytes(1 if p in b1 else 0 for p in range(n))
+        done = bytes(1 if p in in_acc and (is_tail[p] or pbase[p] in tail_of) else 0
+                     for p in range(n))
+    else:
+        done = accept = bytes(1 if prod.states[0][p] in task.accepting else 0 for p in range(n))
     sets = []
     for i in range(len(dbas)):
         acc = prod.accepting(i + 1)
@@ -98,12 +110,14 @@ def build_product_game_reference(arena: Arena, task, assumption=None, *, initial
         gstates = tuple(array("i", (s[v // k] for v in range(m))) for s in prod.states)
         counter = array("i", (v % k for v in range(m)))
         done = bytes(done[v // k] for v in range(m))
+        accept = bytes(accept[v // k] for v in range(m))
         gtail = bytes(is_tail[v // k] for v in range(m))
         init_map = {v: p * k for v, p in init_map.items()}
     soff, stgt = garena.succ_offsets, garena.succ_targets
     moves = tuple({gbase[w]: w for w in stgt[soff[p]:soff[p + 1]]} if not gtail[p] else {}
                   for p in range(garena.num_vertices))
     return ProductGame(garena, arena, gbase, gstates[0], tuple(gstates[1:]), counter, done, goal,
-                       gtail, frozenset(ex), init_map, moves, task, dbas, bytes(rmask))
+                       gtail, frozenset(ex), init_map, moves, task, dbas, bytes(rmask), accept,
+                       infinite)
 
 

@@ -1,0 +1,357 @@
+"""Infinite-word (Büchi / generalised Büchi) system tasks: checks (a), (b), (d) of
+ASSUME-ADMISSIBLE.md on random small games, and the fast paths against their references.
+
+Tasks are DBAs: patrols ``G F a & G F b`` (a generalised Büchi condition degeneralised by
+the automaton's own round-robin state, hand-built and translated by ``ltl2dba``),
+``G F g``, ``G (a -> F b)``, ``G !b & G F g`` and random DBAs.  The strategies are judged
+by the independent checker of :mod:`tests.synthesis.checker`.
+"""
+
+from __future__ import annotations
+
+import itertools
+import random
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from hrspec.games.arena import Arena
+from hrspec.grammar.formula import parse_formula
+from hrspec.solver import aa
+from hrspec.solver.sol import Memory, solve
+from hrspec.translators.ltl2dba import ltl_to_dba
+from tests.synthesis import automata as AU
+from tests.synthesis import checker as CK
+from tests.synthesis.reference_product import build_product_game_reference
+from tests.synthesis.test_aa_complete import Table
+from tests.synthesis.test_aa_random import ATOMS, arenas, assumptions
+from tests.synthesis.test_perf_paths import _game_fields
+
+SETTINGS = settings(max_examples=300, deadline=None,
+                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+PATROL = "G F a & G F b"
+LTL_TASKS = (PATROL, "G F a & G F b & G F g", "G (a -> F b)", "G !b & G F g", "G F g", "G a")
+
+
+def _ltl(text):
+    return ltl_to_dba(parse_formula(text, logic="ltl"))
+
+
+TRANSLATED = {text: _ltl(text) for text in LTL_TASKS}
+
+
+@st.composite
+def buchi_tasks(draw):
+    kind = draw(st.sampled_from(["patrol", "patrol3", "response", "safe", "GF g", "ltl", "random"]))
+    if kind == "patrol":
+        return AU.dba_gf2("a", "b")
+    if kind == "patrol3":
+        return TRANSLATED["G F a & G F b & G F g"]
+    if kind == "response":
+        return AU.dba_response("a", "b")
+    if kind == "safe":
+        return AU.dba_safe_gf("b", "g")
+    if kind == "GF g":
+        return AU.dba_gf("g")
+    if kind == "ltl":
+        return TRANSLATED[draw(st.sampled_from(LTL_TASKS))]
+    n = draw(st.integers(2, 3))
+    letters = AU.all_letters(("a", "g"))
+    table = [[draw(st.integers(0, n - 1)) for _ in letters] for _ in range(n)]
+    acc = draw(st.sets(st.integers(0, n - 1), min_size=1))
+    return AU.random_automaton(AU.DBA, ("a", "g"), n, table, acc, label="random DBA task")
+
+
+@st.composite
+def door_rings(draw):
+    """Patrol-shaped games: a ring of rooms ``r_i`` (system), each left through a door
+    ``d_i`` (environment: open ``o_i``, labelled ``e``, or stay closed), with an optional
+    lock sink, a few random extra edges, owner flips and an exit — games where AA differs
+    from plain winning far more often than on unstructured random graphs."""
+    k = draw(st.integers(2, 3))
+    owners, labels, succs = [], [], []
+    rooms = draw(st.lists(st.sampled_from(["a", "b", "a", "b", "g", None]), min_size=k, max_size=k))
+    for i in range(k):
+        r, d, o = 3 * i, 3 * i + 1, 3 * i + 2
+        owners += [0, 1, 0]
+        labels += [frozenset([rooms[i]] if rooms[i] else []), frozenset(), frozenset({"e"})]
+        succs += [[d], [o, r], [(3 * (i + 1)) % (3 * k), d]]
+    n = 3 * k
+    if draw(st.booleans()):
+        owners.append(0)
+        labels.append(frozenset())
+        succs.append([n])
+        succs[3 * draw(st.integers(0, k - 1))].append(n)
+        n += 1
+    for _ in range(draw(st.integers(0, 3))):
+        succs[draw(st.integers(0, n - 1))].append(draw(st.integers(0, n - 1)))
+    for v in draw(st.sets(st.integers(0, n - 1), max_size=2)):
+        owners[v] = 1 - owners[v]
+    ex = frozenset(draw(st.sets(st.integers(1, n - 1), max_size=1)))
+    off, tgt = [0], []
+    for out in succs:
+        tgt.extend(sorted(set(out)))
+        off.append(len(tgt))
+    return Arena.from_csr(owners, off, tgt, [f"v{i}" for i in range(n)], labels), ex
+
+
+def _solve(arena, task, dbas, concept, exits, blocking=False, read="all"):
+    return solve(arena, task, dbas, concept=concept, initial=0, exits=exits, read=read,
+                 blocking=blocking)
+
+
+def _checker_game(arena, task, dbas, exits):
+    dbl = list(dbas or [])
+    cp = CK.build(arena, task, dbl, [CK.start_node(arena, task, dbl, 0)], exits)
+    return dbl, cp, CK.compute_values(cp, bool(dbl), buchi_task=True)
+
+
+@SETTINGS
+@given(arenas(), buchi_tasks(), assumptions())
+def test_d_aa_strategies_for_buchi_tasks_pass_the_independent_checker(game, task, dbas):
+    arena, exits = game
+    sol = _solve(arena, task, dbas, "aa", exits)
+    assert sol.game.infinite
+    if sol.realizable:
+        rep = CK.check_aa(arena, task, dbas, sol.strategy, [0], exits)
+        assert rep.ok, rep.reason
+    # In copy 1 only Φ_1^adm is left: the system always has an admissible strategy.
+    assert all(Memory(p, 1) not in sol.env_region for p in range(sol.game.num_vertices))
+
+
+@SETTINGS
+@given(door_rings(), st.sampled_from([AU.dba_gf2("a", "b"), AU.dba_response("a", "b"),
+                                      AU.dba_safe_gf("b", "g"), TRANSLATED[PATROL]]),
+       st.sampled_from([None, [AU.dba_gf("e")], [AU.dba_gf2()], [TRANSLATED["G F g"]]]))
+def test_d_on_door_rings(game, task, dbas):
+    arena, exits = game
+    sol = _solve(arena, task, dbas, "aa", exits)
+    if sol.realizable:
+        rep = CK.check_aa(arena, task, dbas, sol.strategy, [0], exits)
+        assert rep.ok, rep.reason
+    win = _solve(arena, task, dbas, "winning", exits)
+    assert not win.realizable or sol.realizable
+    if dbas is None:
+        assert sol.realizable == win.realizable
+
+
+@SETTINGS
+@given(arenas(), buchi_tasks(), assumptions())
+def test_buchi_values_agree_with_the_checker(game, task, dbas):
+    arena, exits = game
+    sol = _solve(arena, task, dbas, "aa", exits)
+    _, _, val = _checker_game(arena, task, dbas, exits)
+    g = sol.game
+    for p in range(g.num_vertices):
+        if g.tail[p]:
+            continue
+        node = (g.base[p], g.task_state[p], tuple(s[p] for s in g.assumption_states))
+        assert sol.sys_adm.value[p] == val.v1[node], (node, "system value")
+        assert sol.env_adm.value[p] == val.v2[node], (node, "environment value")
+
+
+@SETTINGS
+@given(arenas(), buchi_tasks(), assumptions())
+def test_concepts_for_buchi_tasks_are_ordered_and_their_strategies_win(game, task, dbas):
+    arena, exits = game
+    res = {c: _solve(arena, task, dbas, c, exits) for c in ("aa", "winning", "cooperative", "naive")}
+    aa_, win, coop, naive = res["aa"], res["winning"], res["cooperative"], res["naive"]
+    assert not win.realizable or aa_.realizable
+    assert not aa_.realizable or coop.realizable
+    assert not win.realizable or naive.realizable
+    if win.realizable:
+        rep = CK.check_implication(arena, task, dbas, win.strategy, [0], exits, use_assumption=False)
+        assert rep.ok, rep.reason
+    if naive.realizable:
+        rep = CK.check_implication(arena, task, dbas, naive.strategy, [0], exits)
+        assert rep.ok, rep.reason
+    if coop.realizable:
+        rep = CK.check_cooperative(arena, task, dbas, coop.strategy, [0], exits)
+        assert rep.ok, rep.reason
+    else:
+        _, cp, val = _checker_game(arena, task, dbas, exits)
+        assert val.v1[CK.start_node(arena, task, list(dbas or []), 0)] == -1
+    for s in res.values():
+        assert s.realizable == (not s.reason)
+        g = s.game
+        assert not any(g.done[p] and not (g.tail[p] or g.base[p] in exits) for p in range(g.num_vertices))
+
+
+@SETTINGS
+@given(arenas(), buchi_tasks())
+def test_a_without_assumption_aa_is_winning_for_buchi_tasks(game, task):
+    arena, exits = game
+    win = _solve(arena, task, None, "winning", exits)
+    for dbas in (None, [AU.dba_true()]):
+        assert _solve(arena, task, dbas, "aa", exits).realizable == win.realizable
+
+
+@SETTINGS
+@given(arenas(), buchi_tasks(), assumptions())
+def test_sol_blocks_only_where_the_task_cannot_hold_any_more(game, task, dbas):
+    """With a Büchi task the blocking strategy never stops because of "done" (before an
+    exit) and never enters a state from which no play satisfies the task."""
+    arena, exits = game
+    raw = _solve(arena, task, dbas, "aa", exits)
+    sol = _solve(arena, task, dbas, "aa", exits, blocking=True)
+    dbl, cp, val = _checker_game(arena, task, dbas, exits)
+    start = (CK.start_node(arena, task, dbl, 0), sol.strategy.start([0]))
+    seen = {start}
+    todo = [start]
+    while todo:
+        node, mem = todo.pop()
+        v = node[0]
+        if node in cp.exits:
+            assert sol.strategy.choose(mem) is None
+            continue
+        if arena.owner[v] == 0:
+            w = sol.strategy.choose(mem)
+            r = raw.strategy.choose(mem)
+            if w is None:
+                assert r is None or val.v1[CK.next_node(arena, task, dbl, node, r)] < 0
+                continue
+            assert w == r
+            assert val.v1[CK.next_node(arena, task, dbl, node, w)] >= 0
+            moves = [w]
+        else:
+            moves = list(arena.successors(v))
+        for w in moves:
+            nxt = (CK.next_node(arena, task, dbl, node, w), sol.strategy.advance(mem, w))
+            if nxt not in seen:
+                seen.add(nxt)
+                todo.append(nxt)
+        assert not sol.strategy.won(mem)
+
+
+def _random_arena(rng, n_max=7, atoms=ATOMS):
+    n = rng.randint(2, n_max)
+    owners = [rng.randint(0, 1) for _ in range(n)]
+    succs = [sorted(set(rng.randrange(n) for _ in range(rng.randint(1, 3)))) for _ in range(n)]
+    labels = [frozenset(rng.sample(atoms, rng.randint(0, 2))) for _ in range(n)]
+    off, tgt = [0], []
+    for s in succs:
+        tgt.extend(s)
+        off.append(len(tgt))
+    return Arena.from_csr(owners, off, tgt, [f"v{i}" for i in range(n)], labels)
+
+
+def test_b_environment_controls_its_assumption_buchi_tasks():
+    """(b) for patrol tasks: where the environment wins its assumption alone everywhere,
+    AA-realizable = realizable for ``ζ ⇒ φ`` (naive), and the AA strategy is admissible."""
+    rng = random.Random(20261214)
+    hits = wins = 0
+    for _ in range(800):
+        arena = _random_arena(rng)
+        task = rng.choice([AU.dba_gf2("a", "b"), AU.dba_response("a", "b"), AU.dba_safe_gf("b", "g"),
+                           TRANSLATED[PATROL]])
+        dbas = rng.choice([[AU.dba_gf("e")], [AU.dba_gf2()], [AU.dba_gf("e1"), AU.dba_gf("e2")]])
+        _, _, val = _checker_game(arena, task, dbas, frozenset())
+        if any(x != 1 for x in val.v2.values()):
+            continue
+        hits += 1
+        sol = _solve(arena, task, dbas, "aa", frozenset())
+        naive = _solve(arena, task, dbas, "naive", frozenset())
+        assert sol.realizable == naive.realizable
+        if sol.realizable:
+            wins += 1
+            rep = CK.check_aa(arena, task, dbas, sol.strategy, [0])
+            assert rep.ok, rep.reason
+    assert hits >= 30 and wins >= 5, (hits, wins)
+
+
+def test_brute_force_finds_no_aa_strategy_the_solver_misses_for_patrols():
+    """Completeness for Büchi tasks: brute force over the strategies positional on the
+    checker's product × copy bit, each judged by the checker."""
+    rng = random.Random(11)
+    checked = found = 0
+    for _ in range(500):
+        arena = _random_arena(rng, 6, ("a", "b", "g", "e"))
+        task = rng.choice([AU.dba_gf2("a", "b"), AU.dba_response("a", "b"), AU.dba_gf("g")])
+        dbas = [AU.dba_gf("e")]
+        dbl, cp, val = _checker_game(arena, task, dbas, frozenset())
+        keys, options = [], []
+        for node in cp.nodes:
+            if cp.owner[node] != CK.SYS:
+                continue
+            opts = [w for w in arena.successors(node[0])
+                    if val.v1[CK.next_node(arena, task, dbas, node, w)] >= val.v1[node]]
+            for c in (0, 1):
+                keys.append((node, c))
+                options.append(opts)
+        total = 1
+        for o in options:
+            total *= len(o)
+        if total > 64:
+            continue
+        checked += 1
+        sol = _solve(arena, task, dbas, "aa", frozenset())
+        exists = any(CK.check_aa(arena, task, dbas, Table(arena, task, dbas, val, dict(zip(keys, combo))),
+                                 [0]).ok for combo in itertools.product(*options))
+        found += exists
+        assert sol.realizable == exists, (arena.owner, [list(arena.successors(v))
+                                                        for v in range(arena.num_vertices)],
+                                          arena.labels, task.label)
+    assert checked >= 100 and found >= 10, (checked, found)
+
+
+@settings(max_examples=150, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(arenas(), buchi_tasks(), st.sampled_from([None, [AU.dba_gf("e")],
+                                                 [AU.dba_gf("e1"), AU.dba_gf("e2")]]),
+       st.sampled_from(["all", "env", "sys"]), st.booleans())
+def test_fused_product_game_with_a_dba_task_equals_the_reference(game, task, dbas, read, two_inits):
+    arena, exits = game
+    inits = [0, arena.num_vertices - 1] if two_inits else [0]
+    fast = aa.build_product_game(arena, task, dbas, initial=inits, exits=exits, read=read)
+    ref = build_product_game_reference(arena, task, dbas, initial=inits, exits=exits, read=read)
+    assert _game_fields(fast) + (fast.accept, fast.infinite) == _game_fields(ref) + (ref.accept, ref.infinite)
+    assert fast.infinite and ref.infinite
+
+
+@settings(max_examples=100, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(arenas(), buchi_tasks(), assumptions(), st.sampled_from(["all", "env"]))
+def test_aa_parity_game_of_a_buchi_task_has_b1_at_priority_4(game, task, dbas, read):
+    arena, exits = game
+    g = aa.build_product_game(arena, task, dbas, initial=[0], exits=exits, read=read)
+    s1, s2 = aa.system_admissibility(g), aa.environment_admissibility(g)
+    _, prio = aa.aa_parity_game(g, s1, s2)
+    n = g.num_vertices
+    for p in range(n):
+        assert (prio[p] == 4) == bool(g.accept[p])
+        assert prio[n + p] == (2 if g.accept[p] or s1.value[p] < 0 or p in s1.help else 1)
+
+
+def test_a_dfa_task_keeps_accept_equal_to_done():
+    a = Arena.from_edges([("x", 0, {"g"}), ("y", 1)], [("x", "y"), ("y", "x")])
+    g = aa.build_product_game(a, AU.dfa_eventually("g"), [AU.dba_gf("e")], initial=[0], read="all")
+    assert not g.infinite and g.accept is g.done
+
+
+def test_letters_of_a_buchi_task_start_with_the_initial_vertex():
+    """``G a`` holds on ``a^ω`` only if the first letter (the initial vertex) carries ``a``."""
+    arena = Arena.from_edges([("s", 0), ("t", 0, {"a"})], [("s", "t"), ("t", "t")])
+    ga = TRANSLATED["G a"]
+    assert not solve(arena, ga, initial="s", read="all").realizable
+    assert solve(arena, ga, initial="t", read="all").realizable
+    # with read="env" no vertex is read at all: no letter, no accepting visit
+    assert not solve(arena, ga, initial="t", read="env").realizable
+
+
+@pytest.mark.parametrize("accepting_at_exit", [True, False])
+def test_an_exit_satisfies_a_buchi_task_iff_the_dba_accepts_there(accepting_at_exit):
+    labels = {"a"} if accepting_at_exit else set()
+    arena = Arena.from_edges([("s", 0, {"a"}), ("x", 0, labels)], [("s", "x"), ("x", "x")])
+    sol = solve(arena, AU.dba_gf("a"), initial="s", exits=["x"], read="all")
+    assert sol.realizable == accepting_at_exit
+    assert sol.won(["s", "x"]) == accepting_at_exit and not sol.won(["s"])
+
+
+def test_the_environment_ending_the_play_at_a_rejecting_exit_is_explained():
+    arena = Arena.from_edges([("s", 1, {"a"}), ("x", 0), ("t", 0, {"a"})],
+                             [("s", "x"), ("s", "t"), ("x", "x"), ("t", "t")])
+    sol = solve(arena, AU.dba_gf("a"), initial="s", exits=["x"], read="all")
+    assert not sol.realizable
+    assert sol.reason == ("the environment can force the play to end at exit x, where the task "
+                          "G F a does not hold")
