@@ -9,7 +9,9 @@
 * ``games/l<layer>_<context>.dot|json`` — the local game G^l_ν as the turn-based arena the
   controller solves (:mod:`hrspec.controller.world_problem`): env vertices are the play's
   letters ``(x, y)``, sys vertices ``(x', y)``; exits are absorbing sinks; above layer 0 the
-  system may also stay; letters carry the context atom ``ctx:NAME``;
+  system may also stay; letters carry the context atom ``ctx:NAME``; ``assumptions`` lists
+  the conjuncts the game uses and ``assumptions_solved`` the formulas it is solved under (a
+  floor reads them on observed doors, :func:`hrspec.world.observed_assumption`);
 * ``concat/l<layer>_<context>__<target>.dot|json`` — φ·ψ^l_ν(ν') for every ν' ∈ Post(ν)
   and for ν' = ν (stay), at layers 0 and 1 (the top layer only ever plays its task);
 * ``index.html`` listing all of them per layer and context, with inline SVG drawn by
@@ -32,7 +34,7 @@ from pathlib import Path
 from hrspec.automata.dfa import SymbolicAutomaton
 from hrspec.automata.export import to_dot, to_json_dict
 from hrspec.errors import HrspecError, LimitExceededError
-from hrspec.hierarchy.arenas import local_arena
+from hrspec.hierarchy.arenas import local_arena, local_assumptions
 from hrspec.hierarchy.specs import psi_formula, task_then_exit
 from hrspec.logic.ast import atoms_of
 from hrspec.logic.printer import to_str
@@ -99,6 +101,7 @@ def _game_json(spec: LoadedSpec, layer: int, ctx: str, used: list[int],
         "inside": [g.name(y) for y in g.inside],
         "exits": [{"state": g.name(y), "context": g.exit_context(y)} for y in g.exits],
         "assumptions": used,
+        "assumptions_solved": [to_str(c, "ltl") for c in local_assumptions(spec, layer, ctx)],
         "stay_moves": layer > 0,
     }
     try:

@@ -153,9 +153,10 @@ def test_game_json(no_dot_tree):
             # assumptions: G F open(d) for the context's own doors
             want = [n for n, a in enumerate(("open_d1", "open_d2", "open_d3"))
                     if a in g.env_atoms]
-            if layer == 1:  # read on observed doors
-                assert {f"closed_{a[5:]}" for a in g.env_atoms if a.startswith("open_")} <= set(
-                    g.env_atoms)
+            # as solved: a floor reads G F open(d) on observed doors
+            doors = [a[len("open_"):] for a in ("open_d1", "open_d2", "open_d3") if a in g.env_atoms]
+            spelled = "G F !closed_{}" if layer == 1 else "G F open_{}"
+            assert data["assumptions_solved"] == [spelled.format(d) for d in doors]
             assert data["assumptions"] == want
             dot = (root / "games" / f"l{layer}_{safe_name(c)}.dot").read_text(encoding="utf-8")
             assert dot.startswith("digraph") and dot.count(" -> ") == data["num_edges"]
