@@ -5,7 +5,9 @@ realizable, one line per decision of the system strategy met from the initial hi
 ``VERTEX -> SUCCESSOR``, or ``VERTEX @ MEMORY -> SUCCESSOR`` where the move depends on the
 memory (the automaton states ``task=``, ``assume=``, the degeneralisation counter
 ``count=`` and, for ``aa``, the copy bit ``copy=`` — 1 once the environment has left its
-admissible behaviour).  The strategy has no move where the task is already satisfied.
+admissible behaviour).  The strategy has no move where a finite-word ``task`` is already
+satisfied; for an infinite-word ``objective`` (LTL, e.g. a patrol ``G F r1 & G F r2``) it
+keeps moving, and ``task=`` is the state of the objective's Büchi automaton.
 When unrealizable: ``env region:`` (vertices from which the environment wins),
 ``env strategy:`` lines (its counter-strategy from the initial history) and ``reason:``
 (one sentence).  ``-o dot`` draws the product game with both players' values and the
@@ -18,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import textwrap
 import sys
 from collections import defaultdict
 
@@ -29,10 +32,27 @@ from hrspec.solver.sol import CONCEPTS, Memory, Solution, solve
 __all__ = ["register", "run", "solve_json_game", "format_text", "format_dot"]
 
 
+_EPILOG = textwrap.dedent("""\
+    game file (JSON):
+      {"vertices": [{"id": "s0", "player": "sys" | "env", "labels": ["atom", ...]}, ...],
+       "edges": [["s0", "e"], ...],
+       "initial": "s0" (or a path ["s0", "e", ...]),
+       "task": "LTLf"  or  "objective": "LTL",
+       "assumption": "LTL" (optional), "exits": ["x", ...] (optional)}
+
+    Letters are the labels of every visited vertex, the initial vertex's first. Give exactly
+    one of "task" (LTLf: holds once a non-empty prefix of the play satisfies it) and
+    "objective" (LTL in the recurrence class, e.g. "G F r1 & G F r2", "G (req -> F grant)",
+    "G safe & G F goal": holds when the infinite play satisfies it). "assumption" (LTL, same
+    class) is the environment's; the play ends at an exit, where the assumption counts as
+    satisfied.""")
+
+
 def register(subparsers) -> None:
     """Add the ``game`` subcommand."""
     p = subparsers.add_parser("game", help="solve one small JSON game (AA, winning, cooperative, naive)",
-                              description=__doc__.split("\n\n")[0])
+                              description=__doc__.split("\n\n")[0], epilog=_EPILOG,
+                              formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("file", metavar="FILE.json", help="the game (see hrspec.games.jsongame)")
     p.add_argument("--concept", choices=CONCEPTS, default=None,
                    help="solution concept (default: aa with an assumption, else winning)")
@@ -43,24 +63,24 @@ def register(subparsers) -> None:
 
 
 def _automata(game: JsonGame):
-    from hrspec.translators.ltlf2dfa import ltlf_to_dfa
+    """``(task automaton, assumption DBA or None)``: a DFA for a ``task``, a DBA for an
+    ``objective``; translation errors name the file and the field."""
+    from hrspec.translators.ltl2dba import ltl_to_dba
 
-    try:
-        dfa = ltlf_to_dfa(game.task)
-    except HrspecError as exc:
-        raise type(exc)(f"{game.source}: task: {exc}") from None
-    dba = None
-    if game.assumption is not None:
+    def translate(field_name, translator, formula):
         try:
-            from hrspec.translators.ltl2dba import ltl_to_dba
-        except ImportError:  # pragma: no cover - depends on the translator being installed
-            raise HrspecError(f"{game.source}: assumption: LTL assumptions need "
-                              "hrspec.translators.ltl2dba, which is not available") from None
-        try:
-            dba = ltl_to_dba(game.assumption)
+            return translator(formula)
         except HrspecError as exc:
-            raise type(exc)(f"{game.source}: assumption: {exc}") from None
-    return dfa, dba
+            raise type(exc)(f"{game.source}: {field_name}: {exc}") from None
+
+    if game.task is not None:
+        from hrspec.translators.ltlf2dfa import ltlf_to_dfa
+
+        task = translate("task", ltlf_to_dfa, game.task)
+    else:
+        task = translate("objective", ltl_to_dba, game.objective)
+    dba = None if game.assumption is None else translate("assumption", ltl_to_dba, game.assumption)
+    return task, dba
 
 
 def solve_json_game(game: JsonGame, concept: str | None = None) -> Solution:

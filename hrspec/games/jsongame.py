@@ -13,10 +13,17 @@ Format::
 * ``labels`` (optional, default none) are the atoms true at the vertex.
 * ``initial`` is a vertex id, or a list of ids (a history: a path of the graph whose
   last vertex is where the play continues).
-* ``task`` (LTLf, required) holds when some non-empty prefix of the play satisfies it; the
+* ``task`` (LTLf) holds when some non-empty prefix of the play satisfies it; the
   letters are the labels of *every* visited vertex, system and environment alike,
   starting with the initial vertex.  Bare ``X`` is an error (DESIGN.md §2) unless a
   ``next_mode`` is given.
+* ``objective`` (LTL), the alternative to ``task`` for an infinite-word goal such as a
+  patrol ``G F r1 & G F r2``, ``G (req -> F grant)`` or ``G safe & G F goal``: it holds
+  when the infinite play (the same letters, the initial vertex's first) satisfies it.  It
+  must be in the recurrence class that :func:`hrspec.translators.ltl2dba.ltl_to_dba`
+  translates (``hrspec game`` reports other formulas, e.g. ``F G p``).  A play that ends at
+  an exit satisfies it iff the automaton is in an accepting state there.  Exactly one of
+  ``task`` and ``objective`` must be given.
 * ``assumption`` (LTL, optional; absent, ``null`` or ``"true"`` means none) is read over
   the same letters of the infinite play.
 * ``exits`` (optional) are vertices where the play ends (the local games of a hierarchy:
@@ -44,7 +51,7 @@ from hrspec.logic import ast as A
 __all__ = ["JsonGame", "parse_game", "load_game", "PLAYERS"]
 
 PLAYERS = {"sys": SYSTEM, "env": ENVIRONMENT}
-_TOP_KEYS = ("vertices", "edges", "initial", "task", "assumption", "exits")
+_TOP_KEYS = ("vertices", "edges", "initial", "task", "objective", "assumption", "exits")
 _VERTEX_KEYS = ("id", "player", "labels")
 
 
@@ -58,8 +65,8 @@ class JsonGame:
         The arena (vertices in file order; exits get a self-loop in place of their edges).
     initial : tuple of int
         The initial history (at least one vertex; consecutive vertices are edges).
-    task : Formula
-        The LTLf task.
+    task : Formula or None
+        The LTLf task (None when the game has an ``objective`` instead).
     assumption : Formula or None
         The LTL assumption, None when there is none (``true``).
     exits : frozenset of int
@@ -68,17 +75,22 @@ class JsonGame:
         File name (or ``<game>``) used in messages.
     warnings : tuple of str
         Non-fatal problems (e.g. task atoms that no vertex carries).
+    objective : Formula or None
+        The LTL (infinite-word) objective, None when the game has a ``task``.
     """
 
     arena: Arena
     initial: tuple[int, ...]
-    task: A.Formula
+    task: A.Formula | None
     assumption: A.Formula | None
     exits: frozenset[int]
     source: str = "<game>"
     warnings: tuple[str, ...] = ()
+    objective: A.Formula | None = None
 
     def __post_init__(self) -> None:
+        if (self.task is None) == (self.objective is None):
+            raise GameError(f"{self.source}: a game has exactly one of a task and an objective")
         n = self.arena.num_vertices
         if not self.initial:
             raise GameError(f"{self.source}: initial: empty history")
@@ -88,8 +100,8 @@ class JsonGame:
 
     @property
     def task_text(self) -> str:
-        """The task, printed."""
-        return str(self.task)
+        """The task, or the objective when there is no task, printed."""
+        return str(self.task if self.task is not None else self.objective)
 
     @property
     def assumption_text(self) -> str:
@@ -142,9 +154,15 @@ def parse_game(data: Any, *, source: str = "<game>", next_mode: NextMode = None)
     for key in data:
         if key not in _TOP_KEYS:
             warnings.append(f"{source}: {key}: unknown field ignored (known: {', '.join(_TOP_KEYS)})")
-    for key in ("vertices", "edges", "initial", "task"):
+    for key in ("vertices", "edges", "initial"):
         if key not in data:
             raise _err(source, "", f"missing field {key!r}")
+    if "task" in data and "objective" in data:
+        raise _err(source, "objective", "give either \"task\" (LTLf, met by a finite prefix) or "
+                   "\"objective\" (LTL, met by the infinite play), not both")
+    if "task" not in data and "objective" not in data:
+        raise _err(source, "", "missing field 'task' (LTLf, met by a finite prefix) or "
+                   "'objective' (LTL, met by the infinite play)")
 
     verts = data["vertices"]
     if not isinstance(verts, list):
@@ -249,8 +267,13 @@ def parse_game(data: Any, *, source: str = "<game>", next_mode: NextMode = None)
             raise _err(source, path, f"the initial history continues after exit {names[history[-1]]!r}")
         history.append(v)
 
-    task_text = _string(data["task"], source, "task", "the task")
-    task = parse_formula(task_text, logic="ltlf", next_mode=next_mode, source=f"{source}: task")
+    task = objective = None
+    if "task" in data:
+        task_text = _string(data["task"], source, "task", "the task")
+        task = parse_formula(task_text, logic="ltlf", next_mode=next_mode, source=f"{source}: task")
+    else:
+        obj_text = _string(data["objective"], source, "objective", "the objective")
+        objective = parse_formula(obj_text, logic="ltl", source=f"{source}: objective")
     assumption = None
     raw_ass = data.get("assumption")
     if raw_ass is not None:
@@ -260,7 +283,7 @@ def parse_game(data: Any, *, source: str = "<game>", next_mode: NextMode = None)
             assumption = None
 
     carried = frozenset().union(*labels)
-    for field_name, f in (("task", task), ("assumption", assumption)):
+    for field_name, f in (("task", task), ("objective", objective), ("assumption", assumption)):
         if f is None:
             continue
         missing = sorted(A.atoms_of(f) - carried)
@@ -271,7 +294,8 @@ def parse_game(data: Any, *, source: str = "<game>", next_mode: NextMode = None)
 
     arena = Arena.from_edges([(names[v], owners[v], labels[v]) for v in range(len(names))],
                              [(names[v], names[w]) for v in range(len(names)) for w in succs[v]])
-    return JsonGame(arena, tuple(history), task, assumption, frozenset(exits), source, tuple(warnings))
+    return JsonGame(arena, tuple(history), task, assumption, frozenset(exits), source, tuple(warnings),
+                    objective)
 
 
 def load_game(path: str | os.PathLike, *, next_mode: NextMode = None) -> JsonGame:
