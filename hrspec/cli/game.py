@@ -20,8 +20,8 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import textwrap
 import sys
+import textwrap
 from collections import defaultdict
 
 from hrspec.errors import HrspecError

@@ -157,6 +157,8 @@ class ProductGame:
 
     def __post_init__(self) -> None:
         n = self.arena.num_vertices
+        if not isinstance(self.infinite, bool):
+            raise GameError(f"product game: infinite must be a bool, not {self.infinite!r}")
         if self.accept is None:
             if self.infinite:
                 raise GameError("product game: an infinite-word task needs its Büchi set accept")

@@ -308,7 +308,7 @@ def check_cooperative(arena, dfa, dbas, strategy, history, exits=frozenset()) ->
     strategy has no move the outcome just stops."""
     dbas = list(dbas or [])
     cp = build(arena, dfa, dbas, [start_node(arena, dfa, dbas, history[0])], exits)
-    root, nodes, edges, problems = outcome_graph(arena, dfa, dbas, cp, strategy, history, exits)
+    _, nodes, edges, problems = outcome_graph(arena, dfa, dbas, cp, strategy, history, exits)
     bad = [p for p in problems if p[0] != "blocks"]
     if bad:
         return Report(False, f"strategy problem {bad[0][0]} at {bad[0][1]}", len(nodes))

@@ -170,7 +170,7 @@ def test_concepts_for_buchi_tasks_are_ordered_and_their_strategies_win(game, tas
         rep = CK.check_cooperative(arena, task, dbas, coop.strategy, [0], exits)
         assert rep.ok, rep.reason
     else:
-        _, cp, val = _checker_game(arena, task, dbas, exits)
+        _, _, val = _checker_game(arena, task, dbas, exits)
         assert val.v1[CK.start_node(arena, task, list(dbas or []), 0)] == -1
     for s in res.values():
         assert s.realizable == (not s.reason)
@@ -227,7 +227,7 @@ def test_sol_blocks_only_where_the_task_cannot_hold_any_more(game, task, dbas):
 def _random_arena(rng, n_max=7, atoms=ATOMS):
     n = rng.randint(2, n_max)
     owners = [rng.randint(0, 1) for _ in range(n)]
-    succs = [sorted(set(rng.randrange(n) for _ in range(rng.randint(1, 3)))) for _ in range(n)]
+    succs = [sorted({rng.randrange(n) for _ in range(rng.randint(1, 3))}) for _ in range(n)]
     labels = [frozenset(rng.sample(atoms, rng.randint(0, 2))) for _ in range(n)]
     off, tgt = [0], []
     for s in succs:
@@ -269,7 +269,7 @@ def test_brute_force_finds_no_aa_strategy_the_solver_misses_for_patrols():
         arena = _random_arena(rng, 6, ("a", "b", "g", "e"))
         task = rng.choice([AU.dba_gf2("a", "b"), AU.dba_response("a", "b"), AU.dba_gf("g")])
         dbas = [AU.dba_gf("e")]
-        dbl, cp, val = _checker_game(arena, task, dbas, frozenset())
+        _, cp, val = _checker_game(arena, task, dbas, frozenset())
         keys, options = [], []
         for node in cp.nodes:
             if cp.owner[node] != CK.SYS:

@@ -62,8 +62,11 @@ def test_aa_patrol_strategy_passes_the_independent_checker():
     # the translated objective gives the same strategy as the hand-built automaton
     tr = solve(g.arena, ltl_to_dba(g.objective), ltl_to_dba(g.assumption), concept="aa",
                initial=g.initial, read="all")
-    moves = lambda s: {(g.arena.names[s.game.base[m.vertex]], g.arena.names[w])  # noqa: E731
-                       for m, w in s.strategy.decisions(s.initial)}
+
+    def moves(s):
+        return {(g.arena.names[s.game.base[m.vertex]], g.arena.names[w])
+                for m, w in s.strategy.decisions(s.initial)}
+
     assert moves(tr) == moves(sol) == {("r1", "d1"), ("o1", "r2"), ("r2", "d2"), ("o2", "r1")}
     # Büchi tasks are never done: the blocking strategy keeps patrolling
     m = sol.strategy.start(["r1", "d1", "o1", "r2", "d2", "o2", "r1"])
@@ -119,12 +122,12 @@ def _write(tmp_path, data):
 
 
 @pytest.mark.parametrize("change,drop,message", [
-    ({"task": "F r1"}, (), 'objective: give either "task" (LTLf, met by a finite prefix) or '
-                           '"objective" (LTL, met by the infinite play), not both'),
-    ({}, ("objective",), "missing field 'task' (LTLf, met by a finite prefix) or 'objective' "
-                         "(LTL, met by the infinite play)"),
-    ({"objective": "F G r1"}, (), "objective: F G r1 has no deterministic Büchi automaton: it is a "
-                                  "persistence property"),
+    ({"task": "F r1"}, (), ('objective: give either "task" (LTLf, met by a finite prefix) or '
+                            '"objective" (LTL, met by the infinite play), not both')),
+    ({}, ("objective",), ("missing field 'task' (LTLf, met by a finite prefix) or 'objective' "
+                          "(LTL, met by the infinite play)")),
+    ({"objective": "F G r1"}, (), ("objective: F G r1 has no deterministic Büchi automaton: it is a "
+                                   "persistence property")),
     ({"objective": "F (r1 W r2)"}, (), "objective: F (r1 W r2) is outside the recurrence class"),
     ({"objective": 3}, (), "objective: the objective must be a string, not a number"),
     ({"objective": ""}, (), "objective: the objective must not be empty"),
