@@ -2,7 +2,10 @@
 
 A letter is the set of atoms that are true. Each state has a tuple of ``(target, guard)``
 edges whose guards (BDDs over ``atoms`` in the shared manager) are pairwise disjoint and
-cover every letter: the automaton is complete and deterministic.
+cover every letter: the automaton is complete and deterministic.  The edges are either a
+tuple of such rows or a :class:`hrspec.automata.diagram.DiagramEdges` (all transitions as
+one shared decision diagram, rows built on demand), which the constructions of this
+package produce.
 """
 
 from __future__ import annotations
@@ -11,7 +14,8 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import ClassVar
 
-from hrspec.automata.bdd import Guard, manager, var
+from hrspec.automata.bdd import Guard, declare, manager, var
+from hrspec.automata.diagram import Diagram, DiagramEdges, from_rows
 
 __all__ = ["SymbolicAutomaton", "DFA", "DBA", "Letter"]
 
@@ -30,8 +34,9 @@ class SymbolicAutomaton:
         The initial state; states are ``0 .. len(edges) - 1``.
     accepting : frozenset of int
         Accepting states (final states of a DFA, Büchi states of a DBA).
-    edges : tuple
-        ``edges[q]`` is a tuple of ``(target, guard)`` pairs, one per target.
+    edges : tuple or DiagramEdges
+        ``edges[q]`` is a tuple of ``(target, guard)`` pairs, one per target, sorted by
+        target.
     label : str
         What the automaton stands for (usually the formula), for output.
     """
@@ -56,6 +61,11 @@ class SymbolicAutomaton:
         bad = [q for q in self.accepting if not 0 <= q < n]
         if bad:
             raise ValueError(f"accepting state {bad[0]} out of range 0..{n - 1}")
+        if isinstance(self.edges, DiagramEdges):
+            # a diagram is complete, deterministic and over its atoms by construction
+            if sorted(self.edges.diagram.atoms) != list(self.atoms):
+                raise ValueError("the diagram's atoms differ from the automaton's")
+            return
         bdd = manager()
         atoms = set(self.atoms)
         for q, out in enumerate(self.edges):
@@ -81,10 +91,30 @@ class SymbolicAutomaton:
 
     @property
     def num_edges(self) -> int:
+        if isinstance(self.edges, DiagramEdges):
+            d = self.edges.diagram
+            return sum(len(d.targets(q)) for q in range(d.num_states))
         return sum(len(out) for out in self.edges)
+
+    @property
+    def diagram(self) -> Diagram:
+        """All transitions as one shared decision diagram (built once from the rows when
+        the edges are a tuple)."""
+        if isinstance(self.edges, DiagramEdges):
+            return self.edges.diagram
+        d = self._cache.get("diagram")
+        if d is None:
+            # the shared manager's variable order (kept good by its reordering) as levels
+            declare(self.atoms)
+            bdd = manager()
+            order = tuple(sorted(self.atoms, key=bdd.level_of_var))
+            d = self._cache["diagram"] = from_rows(order, self.edges)
+        return d
 
     def step(self, state: int, letter: Iterable[str]) -> int:
         """The successor of ``state`` on ``letter`` (atoms outside ``self.atoms`` are ignored)."""
+        if isinstance(self.edges, DiagramEdges):
+            return self.edges.diagram.step(state, letter)
         key = (state, frozenset(a for a in letter if a in self._atom_set()))
         cached = self._cache.get(key)
         if cached is not None:
@@ -111,6 +141,9 @@ class SymbolicAutomaton:
         return q
 
     def successors(self, state: int) -> tuple[int, ...]:
+        """The targets of ``state``'s edges, increasing."""
+        if isinstance(self.edges, DiagramEdges):
+            return tuple(sorted(self.edges.diagram.targets(state)))
         return tuple(t for t, _ in self.edges[state])
 
     def guard(self, source: int, target: int) -> Guard:

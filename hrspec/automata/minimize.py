@@ -14,9 +14,9 @@ from typing import Any, TypeVar
 
 from hrspec.automata.bdd import Guard, guard_key, manager
 from hrspec.automata.dfa import DBA, DFA, SymbolicAutomaton
+from hrspec.automata.diagram import DiagramEdges, minimize_diagram
 
-__all__ = ["minimize", "reachable", "canonical", "partition_refinement", "refine_splits",
-           "build_unchecked"]
+__all__ = ["minimize", "reachable", "canonical", "partition_refinement", "build_unchecked"]
 
 Aut = TypeVar("Aut", bound=SymbolicAutomaton)
 
@@ -86,55 +86,6 @@ def partition_refinement(n: int, initial: Sequence[Hashable], predecessors: Sequ
                 moved.extend(part)
         dirty = {p for q in moved for p in predecessors[q]}
     return block_of
-
-
-# --- refinement over "splits" (the translator's decision-diagram transitions) --------------
-
-
-def _split_targets(nodes: list[tuple[int, int, int]], root: int) -> set[int]:
-    if root < 0:
-        return {-1 - root}
-    out: set[int] = set()
-    for _, lo, hi in nodes:
-        if lo < 0:
-            out.add(-1 - lo)
-        if hi < 0:
-            out.add(-1 - hi)
-    return out
-
-
-def refine_splits(n: int, accepting: Sequence[bool],
-                  trans: Sequence[tuple[list[tuple[int, int, int]], int]]) -> list[int]:
-    """Myhill–Nerode classes of an automaton whose transitions are decision diagrams.
-
-    ``trans[q] = (nodes, root)``: ``nodes`` children-first as ``(level, low, high)``, a ref
-    ``>= 0`` indexes ``nodes``, a ref ``< 0`` is the successor state ``-1 - ref``.
-    """
-    preds: list[list[int]] = [[] for _ in range(n)]
-    for q, (nodes, root) in enumerate(trans):
-        for t in _split_targets(nodes, root):
-            preds[t].append(q)
-    table: dict[tuple, int] = {}
-
-    def signature(q: int, block_of: list[int]) -> Hashable:
-        nodes, root = trans[q]
-        if root < 0:
-            return ~block_of[-1 - root]
-        keys: list[int] = []
-        for lev, lo, hi in nodes:
-            klo = keys[lo] if lo >= 0 else ~block_of[-1 - lo]
-            khi = keys[hi] if hi >= 0 else ~block_of[-1 - hi]
-            if klo == khi:
-                keys.append(klo)
-            else:
-                t = (lev, klo, khi)
-                k = table.get(t)
-                if k is None:
-                    k = table[t] = len(table)
-                keys.append(k)
-        return keys[root]
-
-    return partition_refinement(n, accepting, preds, signature)
 
 
 # --- DFA / DBA level -----------------------------------------------------------------------
@@ -220,22 +171,5 @@ def minimize(aut: DFA) -> DFA:
     """
     if isinstance(aut, DBA):
         raise TypeError("minimize works on DFAs (Büchi minimisation is not partition refinement)")
-    states = reachable(aut)
-    index = {q: i for i, q in enumerate(states)}
-    n = len(states)
-    preds: list[list[int]] = [[] for _ in range(n)]
-    for i, q in enumerate(states):
-        for t, _ in aut.edges[q]:
-            preds[index[t]].append(i)
-    bdd = manager()
-
-    def signature(i: int, block_of: list[int]) -> Hashable:
-        acc: dict[int, Any] = {}
-        for t, g in aut.edges[states[i]]:
-            b = block_of[index[t]]
-            acc[b] = acc[b] | g if b in acc else g
-        return frozenset(acc.items())
-
-    block = partition_refinement(n, [q in aut.accepting for q in states], preds, signature)
-    del bdd
-    return _quotient(aut, {q: block[i] for i, q in enumerate(states)})
+    d, accepting = minimize_diagram(aut.diagram, aut.initial, aut.accepting.__contains__)
+    return build_unchecked(type(aut), aut.atoms, 0, accepting, DiagramEdges(d), aut.label)

@@ -12,6 +12,8 @@ from typing import Literal
 
 from hrspec.automata.bdd import Guard, manager, pick_letter
 from hrspec.automata.dfa import DFA
+from hrspec.automata.diagram import DiagramEdges, minimize_diagram
+from hrspec.automata.diagram import product as diagram_product
 from hrspec.automata.minimize import build_unchecked, minimize
 from hrspec.errors import LimitExceededError
 
@@ -109,13 +111,11 @@ def product(a: DFA, b: DFA, op: BoolOp = "and") -> DFA:
     symbol = {"and": "&", "or": "|", "xor": "xor", "diff": "minus"}[op]
     label = f"({a.label}) {symbol} ({b.label})" if a.label or b.label else ""
 
-    def succ(s: tuple[int, int]) -> list[tuple[Guard, tuple[int, int]]]:
-        p, q = s
-        parts = _refine([(manager().true, ())], a.edges[p])
-        return [(g, key) for g, key in _refine(parts, b.edges[q])]
-
-    return _build(_union_atoms(a, b), (a.initial, b.initial), succ,
-                  lambda s: f(s[0] in a.accepting, s[1] in b.accepting), label)
+    d, pairs = diagram_product(a.diagram, a.initial, b.diagram, b.initial)
+    acc_a, acc_b = a.accepting, b.accepting
+    m, accepting = minimize_diagram(
+        d, 0, lambda j: f(pairs[j][0] in acc_a, pairs[j][1] in acc_b))
+    return build_unchecked(DFA, _union_atoms(a, b), 0, accepting, DiagramEdges(m), label)
 
 
 def complement(a: DFA) -> DFA:

@@ -25,7 +25,8 @@ from dd import cudd as _cudd
 
 from hrspec.automata import bdd as _shared
 from hrspec.automata.dfa import DFA
-from hrspec.automata.minimize import build_unchecked, refine_splits
+from hrspec.automata.diagram import Diagram, DiagramEdges, NodeTable, minimize_diagram
+from hrspec.automata.minimize import build_unchecked
 from hrspec.errors import LimitExceededError
 from hrspec.grammar.formula import NextMode, parse_formula
 from hrspec.logic import ast as A
@@ -55,9 +56,11 @@ def last_stats() -> TranslationStats | None:
 
 # --------------------------------------------------------------------------------------------
 # Each translation gets its own BDD manager (cheap to create): the formula's atoms occupy the
-# top levels, in order of first occurrence (a good static order for most specs), the state
-# variables ``#o<k>`` lie below them, and the order is never changed.  This makes splitting a
-# successor BDD into (letter guard, successor state) a walk over its top part.
+# top levels, in order of first occurrence in the whole formula (a good static order for
+# most specs; the same for every part of a compositional translation, so that their
+# diagrams combine), the state variables ``#o<k>`` lie below them, and the order is never
+# changed.  This makes splitting a successor BDD into (letter, successor state) a walk over
+# its top part, which is the DFA's shared transition diagram.
 
 
 class _Manager:
@@ -94,15 +97,6 @@ def _plan_manager() -> _Manager:
     if not _PLAN:
         _PLAN.append(_Manager([]))
     return _PLAN[0]
-
-
-def _atom_order(root: Formula) -> list[str]:
-    """Atoms in order of first occurrence (left to right)."""
-    seen: dict[str, None] = {}
-    for node in A.postorder(root):
-        if node.op is Op.ATOM:
-            seen.setdefault(node.name, None)  # type: ignore[arg-type]
-    return list(seen)
 
 
 # --------------------------------------------------------------------------------------------
@@ -151,7 +145,7 @@ class _Encoder:
     over state variables) and ``cur(χ)`` (χ holds on ``a·ξ``, over the atoms of ``a`` and
     state variables speaking of ``ξ``)."""
 
-    def __init__(self, mgr: _Manager, atoms: list[str], plan: bool = False) -> None:
+    def __init__(self, mgr: _Manager, plan: bool = False) -> None:
         self.mgr = mgr
         # plan mode: only enc() and the creation order / dependencies of state variables
         # (no expansions, no facts), used to choose the state variable order
@@ -285,39 +279,86 @@ class _Encoder:
                               lambda v: self.bdd.true)
 
 
-def _split(root: Any, natoms: int, state_of) -> tuple[list[tuple[int, int, int]], int]:
-    """Walk the atom part of ``root``; return its nodes children-first as
-    ``(level, low_ref, high_ref)`` and the root's ref.  A ref ``>= 0`` indexes the node list;
-    ``< 0`` is ``-1 - state`` for a successor state.  Successors are numbered (via
-    ``state_of``) in order of their least letter."""
-    index: dict[int, int] = {}
-    nodes: list[tuple[int, int, int]] = []
-    # iterative DFS, low child first; leaves get numbered on first reach (least letter)
-    stack: list[tuple[Any, int]] = [(root, 0)]
-    pending: list[list] = []
-    while stack:
-        u, phase = stack.pop()
-        key = int(u)
-        if phase == 0:
-            if key in index:
+class _Splitter:
+    """Turns successor BDDs (atoms above state variables) into one shared diagram: a node
+    per atom-level BDD node (hash-consed across states), a leaf per successor state."""
+
+    def __init__(self, natoms: int, state_of) -> None:
+        self.natoms = natoms
+        self.state_of = state_of
+        self.build = NodeTable()
+        self.ref: dict[int, int] = {}
+        self.alive: list[Any] = []  # keeps the BDD nodes behind the keys of ``ref`` alive
+
+    def split(self, root: Any) -> int:
+        """The diagram ref of ``root``; new successor states are numbered (via
+        ``state_of``) in order of their least letter."""
+        ref, natoms = self.ref, self.natoms
+        stack: list[Any] = [root]
+        while stack:
+            u = stack[-1]
+            key = int(u)
+            if key in ref:
+                stack.pop()
                 continue
-            lev = u.level
-            if lev >= natoms:
-                index[key] = -1 - state_of(u)
+            if u.level >= natoms:
+                ref[key] = ~self.state_of(u)
+                self.alive.append(u)
+                stack.pop()
                 continue
             lo, hi = u.low, u.high
             if u.negated:
                 lo, hi = ~lo, ~hi
-            index[key] = -2 ** 62  # in progress
-            pending.append([lev, lo, hi])
-            stack.append((u, 1))
-            stack.append((hi, 0))
-            stack.append((lo, 0))
-        else:
-            lev, lo, hi = pending.pop()
-            index[key] = len(nodes)
-            nodes.append((lev, index[int(lo)], index[int(hi)]))
-    return nodes, index[int(root)]
+            rlo, rhi = ref.get(int(lo)), ref.get(int(hi))
+            if rlo is None or rhi is None:
+                if rhi is None:
+                    stack.append(hi)
+                if rlo is None:
+                    stack.append(lo)
+                continue
+            stack.pop()
+            ref[key] = self.build.mk(u.level, rlo, rhi)
+            self.alive.append(u)
+        return ref[int(root)]
+
+
+class _Composer:
+    """``s[v := subst(v)]`` for state BDDs ``s``, by if-then-else from the bottom, memoised
+    across states (states share most of their sub-diagrams)."""
+
+    def __init__(self, bdd: Any, subst: dict[str, Any]) -> None:
+        self.bdd = bdd
+        self.subst = subst
+        self.memo: dict[int, Any] = {}
+        self.alive: list[Any] = []
+
+    def __call__(self, root: Any) -> Any:
+        memo, bdd = self.memo, self.bdd
+        stack = [root]
+        while stack:
+            u = stack[-1]
+            key = int(u)
+            if key in memo:
+                stack.pop()
+                continue
+            if u.level == _LEAF_LEVEL:
+                memo[key] = u
+                stack.pop()
+                continue
+            lo, hi = u.low, u.high
+            if u.negated:
+                lo, hi = ~lo, ~hi
+            clo, chi = memo.get(int(lo)), memo.get(int(hi))
+            if clo is None or chi is None:
+                if chi is None:
+                    stack.append(hi)
+                if clo is None:
+                    stack.append(lo)
+                continue
+            stack.pop()
+            memo[key] = bdd.ite(self.subst[u.var], chi, clo)
+            self.alive.append(u)
+        return memo[int(root)]
 
 
 def ltlf_to_dfa(formula: Formula | str, *, next_mode: NextMode = None,
@@ -366,15 +407,32 @@ def ltlf_to_dfa(formula: Formula | str, *, next_mode: NextMode = None,
     if minimal and compositional:
         dfa = _compositional(formula, max_states)
         return build_unchecked(DFA, dfa.atoms, dfa.initial, dfa.accepting, dfa.edges, label)
-    return _monolithic(formula, max_states, label, minimal)
+    return _monolithic(formula, max_states, label, minimal, _atom_order(formula))
 
 
 _BOOL = (Op.NOT, Op.AND, Op.OR, Op.IMPLIES, Op.IFF)
 
 
+_SORTED_LEVELS_MAX_ATOMS = 24
+
+
+def _atom_order(root: Formula) -> list[str]:
+    """The order of the atoms in the BDDs and diagrams of a translation: sorted (the order
+    of the canonical numbering, which is then a plain walk of the diagram) for formulas
+    with few atoms; for more, the order of first occurrence, left to right (it keeps
+    related atoms together, which matters for many atoms: ``G (p0 -> q0) & G (p1 -> q1)
+    & …`` is exponential in the sorted order)."""
+    seen: dict[str, None] = {}
+    for node in A.postorder(root):
+        if node.op is Op.ATOM:
+            seen.setdefault(node.name, None)  # type: ignore[arg-type]
+    return sorted(seen) if len(seen) <= _SORTED_LEVELS_MAX_ATOMS else list(seen)
+
+
 def _compositional(formula: Formula, max_states: int) -> DFA:
     from hrspec.automata import ops
 
+    order = _atom_order(formula)
     temporal: dict[Formula, bool] = {}
     for node in A.postorder(formula):
         temporal[node] = node.op in A.TEMPORAL_OPS or any(temporal[k] for k in node.args)
@@ -386,13 +444,13 @@ def _compositional(formula: Formula, max_states: int) -> DFA:
             continue
         if node.op not in _BOOL or not temporal[node] or \
                 sum(temporal[k] for k in node.args) < (1 if node.op is Op.NOT else 2):
-            done[node] = _monolithic(node, max_states, "", True)
+            done[node] = _monolithic(node, max_states, "", True, order)
             continue
         if not expanded:
             # small automata are cheaper to build in one go than as products: try that
             # first with a small exploration budget, split only when it runs out
             try:
-                done[node] = _monolithic(node, max_states, "", True, budget=_TRY_BUDGET)
+                done[node] = _monolithic(node, max_states, "", True, order, budget=_TRY_BUDGET)
                 continue
             except _OverBudget:
                 pass
@@ -426,28 +484,32 @@ class _OverBudget(Exception):
 
 
 def _monolithic(formula: Formula, max_states: int, label: str, minimal: bool,
-                budget: int | None = None) -> DFA:
+                atom_order: list[str], budget: int | None = None) -> DFA:
     core = A.fold(formula, _core)
-    order = _atom_order(core)
-    atoms = sorted(order)
-    natoms = natoms_formula = len(atoms)
-    plan = _Encoder(_plan_manager(), order, plan=True)
+    atoms = tuple(sorted(A.atoms_of(core)))
+    natoms = len(atoms)
+    # the diagram's levels: ``atom_order`` restricted to the formula's atoms
+    levels = [a for a in atom_order if a in A.atoms_of(core)]
+    plan = _Encoder(_plan_manager(), plan=True)
     plan.encode(core)
-    mgr = _Manager(order, plan.variable_order())
+    mgr = _Manager(levels, plan.variable_order())
     bdd = mgr.bdd
-    enc = _Encoder(mgr, order)
+    enc = _Encoder(mgr)
     init = enc.encode(core)
-    assert enc.nvars == plan.nvars
+    if enc.nvars != plan.nvars:  # pragma: no cover - both passes create the same variables
+        raise RuntimeError("the planning and the encoding pass disagree")
     ne = enc._nonempty()
     care = enc.care
     for v in enc._atom_vars:
         care &= ~v | ne
-    level_atom = {bdd.level_of_var(a): a for a in order}
-    subst = {k: v & care for k, v in enc.subst.items()}
+    # substitutes agreeing with the expansions on the care set suffice (successors are
+    # conjoined with it); CUDD's restrict makes them small
+    compose = _Composer(bdd, {k: _cudd.restrict(v, care) for k, v in enc.subst.items()})
 
     # exploration ------------------------------------------------------------------------
     ids: dict[int, int] = {}
     states: list[Any] = []
+    keep: list[Any] = []  # the BDDs whose node ids are the keys of ``ids``
 
     def state_of(u: Any) -> int:
         # identity modulo the valid facts; a small representative (CUDD's restrict to the
@@ -462,41 +524,30 @@ def _monolithic(formula: Formula, max_states: int, label: str, minimal: bool,
             if q >= max_states:
                 raise LimitExceededError(
                     f"LTLf to DFA: more than {max_states} states explored for a formula over "
-                    f"{natoms_formula} atoms; raise max_states (--max-states) to go further")
+                    f"{natoms} atoms; raise max_states (--max-states) to go further")
             ids[k] = q
+            keep.append(u)
             states.append(_cudd.restrict(u, care))
         return q
 
+    splitter = _Splitter(natoms, state_of)
     state_of(init)
-    trans: list[tuple[list[tuple[int, int, int]], int]] = []
+    roots: list[int] = []
     accepting: list[bool] = []
     q = 0
     while q < len(states):
         s = states[q]
         accepting.append(_eval_zero(s, bdd))
-        succ = (bdd.let(subst, s) & care) if s.level != _LEAF_LEVEL else s
-        trans.append(_split(succ, natoms, state_of))
+        roots.append(splitter.split(compose(s) & care))
         q += 1
     n = len(states)
-    states.clear()
-    ids.clear()
+    diagram = Diagram.unchecked(tuple(levels), splitter.build.nodes, roots)
+    del splitter, compose, states, keep, ids
 
-    # minimisation ------------------------------------------------------------------------
-    if minimal:
-        block_of = refine_splits(n, accepting, trans)
-    else:
-        block_of = list(range(n))
-    _shared.declare(order)  # new atoms enter the shared manager in the good order
-    shared = _shared.manager()
-    reordering = shared.configure()["reordering"]
-    # guards are small; sifting the shared manager while thousands of them are built costs
-    # far more than it saves
-    shared.configure(reordering=False)
-    try:
-        dfa = _assemble(n, accepting, trans, block_of, tuple(atoms), level_atom,
-                        order == atoms, label)
-    finally:
-        shared.configure(reordering=reordering)
+    # minimisation and canonical numbering ------------------------------------------------
+    final, acc = minimize_diagram(diagram, 0, accepting.__getitem__, merge=minimal)
+    _shared.declare(levels)  # new atoms enter the shared manager (for guards) in this order
+    dfa = build_unchecked(DFA, atoms, 0, acc, DiagramEdges(final), label)
     _last_stats.clear()
     _last_stats.append(TranslationStats(n, dfa.num_states, enc.nvars))
     return dfa
@@ -511,91 +562,3 @@ def _eval_zero(u: Any, bdd: Any) -> bool:
     return u == bdd.true
 
 
-def _assemble(n: int, accepting: list[bool], trans, block_of: list[int], atoms: tuple[str, ...],
-              level_atom: dict[int, str], sorted_levels: bool, label: str) -> DFA:
-    """The DFA over blocks, canonically numbered (see :mod:`hrspec.automata.minimize`),
-    guards in the shared manager."""
-    shared = _shared.manager()
-    lit = {lev: _shared.var(a) for lev, a in level_atom.items()}
-    rep: dict[int, int] = {}
-    for q in range(n):
-        rep.setdefault(block_of[q], q)
-    new_id: dict[int, int] = {block_of[0]: 0}
-    order = [block_of[0]]
-    edges: list[tuple[tuple[int, Any], ...]] = []
-    i = 0
-    while i < len(order):
-        b = order[i]
-        i += 1
-        nodes, root = trans[rep[b]]
-        out = _guards(nodes, root, block_of, lit, shared)
-        fresh = [(tb, g) for tb, g in out if tb not in new_id]
-        if len(fresh) > 1 and not sorted_levels:
-            fresh.sort(key=lambda e: _shared.guard_key(e[1], atoms))
-        for tb, _ in fresh:
-            new_id[tb] = len(order)
-            order.append(tb)
-        edges.append(tuple(sorted((new_id[tb], g) for tb, g in out)))
-    acc = frozenset(new_id[b] for b in order if accepting[rep[b]])
-    return build_unchecked(DFA, atoms, 0, acc, tuple(edges), label)
-
-
-def _guards(nodes, root: int, block_of: list[int], lit: dict, shared) -> list[tuple[int, Any]]:
-    """Merged guards per target block, in least-letter order."""
-    if root < 0:
-        return [(block_of[-1 - root], shared.true)]
-    # reduce: node refs -> either ('b', block) or a reduced node index
-    red: list[Any] = []
-    rnodes: list[tuple[int, Any, Any]] = []
-    table: dict[tuple, int] = {}
-    for lev, lo, hi in nodes:
-        klo = red[lo] if lo >= 0 else ~block_of[-1 - lo]
-        khi = red[hi] if hi >= 0 else ~block_of[-1 - hi]
-        if klo == khi:
-            red.append(klo)
-            continue
-        t = (lev, klo, khi)
-        k = table.get(t)
-        if k is None:
-            k = table[t] = len(rnodes)
-            rnodes.append(t)
-        red.append(k)
-    top = red[root]
-    if top < 0:
-        return [(~top, shared.true)]
-    # least-letter order of leaves: DFS low first from the top
-    first: list[int] = []
-    seen_leaf: set[int] = set()
-    seen: set[int] = set()
-    stack = [top]
-    while stack:
-        r = stack.pop()
-        if r < 0:
-            if r not in seen_leaf:
-                seen_leaf.add(r)
-                first.append(~r)
-            continue
-        if r in seen:
-            continue
-        seen.add(r)
-        _, lo, hi = rnodes[r]
-        stack.append(hi)
-        stack.append(lo)
-    # path conditions: parents before children = decreasing index (children are created first)
-    pc: dict[int, Any] = {top: shared.true}
-    gl: dict[int, Any] = {}
-    for r in range(top, -1, -1):
-        c = pc.pop(r, None)
-        if c is None:
-            continue
-        lev, lo, hi = rnodes[r]
-        x = lit[lev]
-        for child, g in ((lo, c & ~x), (hi, c & x)):
-            if child < 0:
-                b = ~child
-                prev = gl.get(b)
-                gl[b] = g if prev is None else prev | g
-            else:
-                prev = pc.get(child)
-                pc[child] = g if prev is None else prev | g
-    return [(b, gl[b]) for b in first]

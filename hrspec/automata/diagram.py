@@ -1,0 +1,507 @@
+"""Shared transition diagrams: the transitions of all states of an automaton as one
+multi-terminal decision diagram (MONA's representation).
+
+A diagram tests the atoms in a fixed order (its own, not necessarily sorted); its leaves
+are states.  State ``q``'s
+transition function is the sub-diagram at ``roots[q]``; sub-diagrams are hash-consed
+across states, so an automaton whose states have many targets each (``F p1 & … & F pn``:
+``3^n`` (state, target) pairs) still has a small diagram.  Per-pair guards (the ``edges``
+of :class:`hrspec.automata.dfa.SymbolicAutomaton`) are built from it only on demand.
+
+References: a ref ``>= 0`` is the index of a node, a ref ``< 0`` is the leaf of state
+``~ref``.  Nodes are ``(level, low, high)`` tuples, children before parents.
+"""
+
+from __future__ import annotations
+
+import operator
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from hrspec.automata.bdd import Guard, guard_key, manager, var
+from hrspec.errors import LimitExceededError
+
+__all__ = ["Diagram", "DiagramEdges", "NodeTable", "from_rows", "product", "minimize_diagram"]
+
+Node = tuple[int, int, int]
+
+
+@dataclass(frozen=True, slots=True)
+class Diagram:
+    """A reduced, ordered, hash-consed multi-terminal decision diagram with one root per
+    state.
+
+    Parameters
+    ----------
+    atoms : tuple of str
+        Distinct, in the order of the levels: level ``i`` tests ``atoms[i]`` (low child:
+        false).
+    nodes : tuple of (int, int, int)
+        ``(level, low, high)``; children are earlier nodes of a greater level, or leaves;
+        ``low != high`` and no two nodes are equal.
+    roots : tuple of int
+        ``roots[q]``: the transition function of state ``q``; states are ``0 .. len(roots)-1``.
+    """
+
+    atoms: tuple[str, ...]
+    nodes: tuple[Node, ...]
+    roots: tuple[int, ...]
+
+    def __post_init__(self) -> None:
+        n, m = len(self.roots), len(self.atoms)
+        if len(set(self.atoms)) != m:
+            raise ValueError("atoms must be distinct")
+        if n == 0:
+            raise ValueError("a diagram needs at least one state")
+        seen: set[Node] = set()
+        for i, (lev, lo, hi) in enumerate(self.nodes):
+            if not 0 <= lev < m:
+                raise ValueError(f"node {i}: level {lev} out of range 0..{m - 1}")
+            if lo == hi:
+                raise ValueError(f"node {i}: equal children (not reduced)")
+            for c in (lo, hi):
+                if c >= 0 and not (c < i and self.nodes[c][0] > lev):
+                    raise ValueError(f"node {i}: child {c} is not an earlier node of a greater level")
+                if c < 0 and ~c >= n:
+                    raise ValueError(f"node {i}: leaf state {~c} out of range 0..{n - 1}")
+            if (lev, lo, hi) in seen:
+                raise ValueError(f"node {i}: duplicate node (not hash-consed)")
+            seen.add((lev, lo, hi))
+        for q, r in enumerate(self.roots):
+            if (r >= 0 and r >= len(self.nodes)) or (r < 0 and ~r >= n):
+                raise ValueError(f"state {q}: root {r} out of range")
+
+    @classmethod
+    def unchecked(cls, atoms: tuple[str, ...], nodes: Sequence[Node],
+                  roots: Sequence[int]) -> Diagram:
+        """A diagram built without validation (for constructions correct by design)."""
+        obj = object.__new__(cls)
+        object.__setattr__(obj, "atoms", atoms)
+        object.__setattr__(obj, "nodes", tuple(nodes))
+        object.__setattr__(obj, "roots", tuple(roots))
+        return obj
+
+    @property
+    def num_states(self) -> int:
+        return len(self.roots)
+
+    def step(self, state: int, letter: Iterable[str]) -> int:
+        """The successor of ``state`` on ``letter`` (the set of true atoms)."""
+        true = set(letter)
+        atoms, nodes = self.atoms, self.nodes
+        r = self.roots[state]
+        while r >= 0:
+            lev, lo, hi = nodes[r]
+            r = hi if atoms[lev] in true else lo
+        return ~r
+
+    def targets(self, state: int) -> list[int]:
+        """The successors of ``state`` (in least-letter order over ``atoms`` in level
+        order, false before true)."""
+        out: list[int] = []
+        seen: set[int] = set()
+        stack = [self.roots[state]]
+        nodes = self.nodes
+        while stack:
+            r = stack.pop()
+            if r in seen:
+                continue
+            seen.add(r)
+            if r < 0:
+                out.append(~r)
+            else:
+                _, lo, hi = nodes[r]
+                stack.append(hi)
+                stack.append(lo)
+        return out
+
+    def row(self, state: int) -> tuple[tuple[int, Guard], ...]:
+        """``(target, guard)`` pairs of ``state`` sorted by target, guards in the shared
+        manager."""
+        nodes = self.nodes
+        root = self.roots[state]
+        bdd = manager()
+        if root < 0:
+            return ((~root, bdd.true),)
+        reach: set[int] = set()
+        stack = [root]
+        while stack:
+            r = stack.pop()
+            if r >= 0 and r not in reach:
+                reach.add(r)
+                _, lo, hi = nodes[r]
+                stack.append(lo)
+                stack.append(hi)
+        lits = {lev: var(self.atoms[lev]) for lev in {nodes[r][0] for r in reach}}
+        pc: dict[int, Guard] = {root: bdd.true}
+        gl: dict[int, Guard] = {}
+        for r in sorted(reach, reverse=True):  # parents before children
+            c = pc.pop(r)
+            lev, lo, hi = nodes[r]
+            x = lits[lev]
+            for child, g in ((lo, c & ~x), (hi, c & x)):
+                acc = gl if child < 0 else pc
+                prev = acc.get(child)
+                acc[child] = g if prev is None else prev | g
+        return tuple(sorted((~leaf, g) for leaf, g in gl.items()))
+
+
+class DiagramEdges(Sequence):
+    """The ``edges`` of an automaton stored as a :class:`Diagram`: a read-only sequence of
+    rows (one per state, as in the per-pair representation) built on first access."""
+
+    __slots__ = ("diagram", "_rows")
+
+    def __init__(self, diagram: Diagram) -> None:
+        if not isinstance(diagram, Diagram):
+            raise TypeError(f"a Diagram is expected, got {type(diagram).__name__}")
+        self.diagram = diagram
+        self._rows: dict[int, tuple[tuple[int, Guard], ...]] = {}
+
+    def __len__(self) -> int:
+        return len(self.diagram.roots)
+
+    def __getitem__(self, q: Any) -> Any:
+        if isinstance(q, slice):
+            return tuple(self[i] for i in range(*q.indices(len(self))))
+        q = operator.index(q)
+        if q < 0:
+            q += len(self)
+        if not 0 <= q < len(self):
+            raise IndexError("state out of range")
+        row = self._rows.get(q)
+        if row is None:
+            row = self._rows[q] = self.diagram.row(q)
+        return row
+
+    def __iter__(self) -> Iterator[tuple[tuple[int, Guard], ...]]:
+        return (self[q] for q in range(len(self)))
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, DiagramEdges) and other.diagram == self.diagram:
+            return True
+        if not isinstance(other, Sequence) or len(other) != len(self):
+            return NotImplemented if not isinstance(other, Sequence) else False
+        return all(a == b for a, b in zip(self, other))
+
+    def __hash__(self) -> int:
+        return hash(tuple(self))
+
+    def __repr__(self) -> str:
+        return f"DiagramEdges({len(self)} states, {len(self.diagram.nodes)} nodes)"
+
+
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(slots=True)
+class NodeTable:
+    """Hash-consing node table."""
+
+    nodes: list[Node] = field(default_factory=list)
+    table: dict[Node, int] = field(default_factory=dict)
+
+    def mk(self, lev: int, lo: int, hi: int) -> int:
+        if lo == hi:
+            return lo
+        t = (lev, lo, hi)
+        k = self.table.get(t)
+        if k is None:
+            k = self.table[t] = len(self.nodes)
+            self.nodes.append(t)
+        return k
+
+
+def from_rows(atoms: tuple[str, ...], rows: Sequence[Sequence[tuple[int, Guard]]]) -> Diagram:
+    """The diagram of per-pair rows (guards pairwise disjoint and covering, per state) with
+    the levels in ``atoms`` order."""
+    bdd = manager()
+    b = NodeTable()
+    index = {a: i for i, a in enumerate(atoms)}
+    memo: dict[tuple, int] = {}
+    roots = []
+    for row in rows:
+        top = tuple((t, g) for t, g in row if g != bdd.false)
+        stack = [top]
+        while stack:
+            items = stack[-1]
+            key = tuple((t, int(g)) for t, g in items)
+            if key in memo:
+                stack.pop()
+                continue
+            if len(items) == 1:
+                memo[key] = ~items[0][0]
+                stack.pop()
+                continue
+            sup: set[str] = set()
+            for _, g in items:
+                sup |= bdd.support(g)
+            lev = min(index[a] for a in sup)
+            a = atoms[lev]
+            kids = [tuple((t, h) for t, g in items
+                          if (h := bdd.let({a: val}, g)) != bdd.false) for val in (False, True)]
+            keys = [tuple((t, int(g)) for t, g in k) for k in kids]
+            missing = [k for k, kk in zip(kids, keys) if kk not in memo]
+            if missing:
+                stack.extend(missing)
+                continue
+            stack.pop()
+            memo[key] = b.mk(lev, memo[keys[0]], memo[keys[1]])
+        roots.append(memo[tuple((t, int(g)) for t, g in top)])
+    return Diagram.unchecked(atoms, b.nodes, roots)
+
+
+def product(a: Diagram, a_init: int, b: Diagram, b_init: int,
+            max_states: int = 10 ** 6) -> tuple[Diagram, list[tuple[int, int]]]:
+    """The synchronous product from ``(a_init, b_init)`` over the union of the atoms.
+
+    Returns the product diagram (reachable pairs only, numbered as discovered; state 0 is
+    the initial pair) and the pair of each product state.  When the two level orders
+    disagree on their common atoms, ``b`` is first rebuilt in ``a``'s order.
+    """
+    atoms = _merge_orders(a.atoms, b.atoms)
+    if atoms is None:
+        common = set(a.atoms) & set(b.atoms)
+        ranks = iter([x for x in a.atoms if x in common])
+        b = from_rows(tuple(next(ranks) if x in common else x for x in b.atoms),
+                      [b.row(q) for q in range(b.num_states)])
+        atoms = _merge_orders(a.atoms, b.atoms)
+        assert atoms is not None
+    pos = {x: i for i, x in enumerate(atoms)}
+    an = [(pos[a.atoms[lev]], lo, hi) for lev, lo, hi in a.nodes]
+    bn = [(pos[b.atoms[lev]], lo, hi) for lev, lo, hi in b.nodes]
+    big = len(atoms)
+    out = NodeTable()
+    pairs: list[tuple[int, int]] = [(a_init, b_init)]
+    pair_id: dict[tuple[int, int], int] = {(a_init, b_init): 0}
+    memo: dict[tuple[int, int], int] = {}
+    roots: list[int] = []
+    i = 0
+    while i < len(pairs):
+        p, q = pairs[i]
+        i += 1
+        stack = [(a.roots[p], b.roots[q])]
+        while stack:
+            u, v = stack[-1]
+            if (u, v) in memo:
+                stack.pop()
+                continue
+            if u < 0 and v < 0:
+                key = (~u, ~v)
+                j = pair_id.get(key)
+                if j is None:
+                    if len(pairs) >= max_states:
+                        raise LimitExceededError(
+                            f"automaton construction exceeded {max_states} states")
+                    j = pair_id[key] = len(pairs)
+                    pairs.append(key)
+                memo[u, v] = ~j
+                stack.pop()
+                continue
+            lu = an[u][0] if u >= 0 else big
+            lv = bn[v][0] if v >= 0 else big
+            lev = min(lu, lv)
+            u0, u1 = (an[u][1], an[u][2]) if lu == lev else (u, u)
+            v0, v1 = (bn[v][1], bn[v][2]) if lv == lev else (v, v)
+            r0, r1 = memo.get((u0, v0)), memo.get((u1, v1))
+            if r0 is None or r1 is None:
+                if r1 is None:
+                    stack.append((u1, v1))
+                if r0 is None:
+                    stack.append((u0, v0))
+                continue
+            stack.pop()
+            memo[u, v] = out.mk(lev, r0, r1)
+        roots.append(memo[a.roots[p], b.roots[q]])
+    return Diagram.unchecked(atoms, out.nodes, roots), pairs
+
+
+def _merge_orders(x: tuple[str, ...], y: tuple[str, ...]) -> tuple[str, ...] | None:
+    """An order of the atoms of both that extends both (sorted when both are), or None
+    when they disagree on their common atoms."""
+    common = set(x) & set(y)
+    if [a for a in x if a in common] != [a for a in y if a in common]:
+        return None
+    out: list[str] = []
+    i = j = 0
+    while i < len(x) and j < len(y):
+        a, b = x[i], y[j]
+        if a == b:
+            out.append(a)
+            i += 1
+            j += 1
+        elif b in common or (a not in common and a < b):
+            out.append(a)
+            i += 1
+        else:
+            out.append(b)
+            j += 1
+    out.extend(x[i:])
+    out.extend(y[j:])
+    return tuple(out)
+
+
+def minimize_diagram(d: Diagram, initial: int, accepting: Callable[[int], bool],
+                     merge: bool = True) -> tuple[Diagram, frozenset[int]]:
+    """The minimal automaton of ``(d, initial, accepting)``, canonically numbered (with
+    ``merge=False``: its reachable part, canonically numbered, no states merged).
+
+    Moore refinement on the shared diagram (a state's signature is its root after the
+    leaves are relabelled by blocks, hash-consed across states), then breadth-first
+    numbering from ``initial`` where the new targets of a state are numbered in
+    least-letter order.
+
+    Returns
+    -------
+    (Diagram, frozenset of int)
+        The reachable, minimal, canonically numbered diagram and its accepting states.
+    """
+    n = len(d.roots)
+    nodes, roots = d.nodes, d.roots
+    acc = [bool(accepting(q)) for q in range(n)]
+    block = list(range(n)) if not merge else [int(x) for x in acc]
+    count = len(set(block))
+    while merge:
+        keys, table = _relabel(nodes, block)
+        sig: dict[tuple[int, int], int] = {}
+        new = [sig.setdefault((block[q], keys[r] if r >= 0 else ~block[~r]), len(sig))
+               for q, r in enumerate(roots)]
+        if len(sig) == count:
+            break
+        block, count = new, len(sig)
+    if not merge:
+        keys, table = _relabel(nodes, block)
+    qnodes = list(table)  # children first: a key is created after its children's
+    rootkey = [keys[r] if r >= 0 else ~block[~r] for r in roots]
+    rep: dict[int, int] = {}
+    for q in range(n):
+        rep.setdefault(block[q], q)
+    # breadth-first numbering; a node is expanded once: afterwards its leaves are numbered
+    new_id = {block[initial]: 0}
+    order = [block[initial]]
+    done: set[int] = set()
+    fresh_of = _fresh_dfs if list(d.atoms) == sorted(d.atoms) else _fresh_by_guards
+    i = 0
+    while i < len(order):
+        for b in fresh_of(d.atoms, qnodes, rootkey[rep[order[i]]], new_id, done):
+            new_id[b] = len(order)
+            order.append(b)
+        i += 1
+    out = _canonical_nodes(d.atoms, qnodes, [rootkey[rep[b]] for b in order], new_id)
+    final = frozenset(new_id[b] for b in order if acc[rep[b]])
+    return out, final
+
+
+def _fresh_dfs(atoms: tuple[str, ...], qnodes: list[Node], root: int, known: dict[int, int],
+               done: set[int]) -> list[int]:
+    """Leaves under ``root`` not in ``known``, in least-letter order (levels sorted)."""
+    out: dict[int, None] = {}
+    stack = [root]
+    pop, push = stack.pop, stack.append
+    while stack:
+        r = pop()
+        if r < 0:
+            if ~r not in known:
+                out[~r] = None
+        elif r not in done:
+            done.add(r)
+            _, lo, hi = qnodes[r]
+            push(hi)
+            push(lo)
+    return list(out)
+
+
+def _fresh_by_guards(atoms: tuple[str, ...], qnodes: list[Node], root: int,
+                     known: dict[int, int], done: set[int]) -> list[int]:
+    """Leaves under ``root`` not in ``known``, in least-letter order over the sorted atoms
+    (by their guards: the levels are not sorted)."""
+    reach: list[int] = []
+    leaves: list[int] = []
+    stack = [root]
+    seen: set[int] = set()
+    while stack:
+        r = stack.pop()
+        if r in seen:
+            continue
+        seen.add(r)
+        if r < 0:
+            if ~r not in known:
+                leaves.append(~r)
+        elif r not in done:
+            done.add(r)
+            reach.append(r)
+            _, lo, hi = qnodes[r]
+            stack.append(hi)
+            stack.append(lo)
+    if len(leaves) <= 1:
+        return leaves
+    bdd = manager()
+    inside = set(reach)
+    pc: dict[int, Guard] = {root: bdd.true}
+    gl: dict[int, Guard] = {}
+    for r in sorted(reach, reverse=True):  # parents before children
+        c = pc.pop(r)
+        lev, lo, hi = qnodes[r]
+        x = var(atoms[lev])
+        for child, g in ((lo, c & ~x), (hi, c & x)):
+            if child < 0:
+                if ~child in known:
+                    continue
+                acc = gl
+            elif child in inside:
+                acc = pc
+            else:  # expanded by an earlier state: no new leaves below
+                continue
+            prev = acc.get(child)
+            acc[child] = g if prev is None else prev | g
+    key_atoms = tuple(sorted(atoms))
+    return sorted(leaves, key=lambda b: guard_key(gl[~b], key_atoms))
+
+
+def _relabel(nodes: Sequence[Node], block: list[int]) -> tuple[list[int], dict[Node, int]]:
+    """Keys of all nodes with leaf ``~q`` read as ``~block[q]`` (hash-consed, reduced)."""
+    keys = [0] * len(nodes)
+    table: dict[Node, int] = {}
+    for i, (lev, lo, hi) in enumerate(nodes):
+        kl = keys[lo] if lo >= 0 else ~block[~lo]
+        kh = keys[hi] if hi >= 0 else ~block[~hi]
+        if kl == kh:
+            keys[i] = kl
+        else:
+            t = (lev, kl, kh)
+            k = table.get(t)
+            if k is None:
+                k = table[t] = len(table)
+            keys[i] = k
+    return keys, table
+
+
+def _canonical_nodes(atoms: tuple[str, ...], qnodes: list[Node], roots: list[int],
+                     leaf_id: dict[int, int]) -> Diagram:
+    """The sub-diagram of ``roots`` with leaf ``~b`` renamed ``~leaf_id[b]``, its nodes
+    numbered in post-order (low child first) from the roots in order."""
+    index: dict[int, int] = {}
+    out: list[Node] = []
+    new_roots = []
+    for root in roots:
+        stack = [root]
+        while stack:
+            r = stack[-1]
+            if r < 0 or r in index:
+                stack.pop()
+                continue
+            lev, lo, hi = qnodes[r]
+            ilo = ~leaf_id[~lo] if lo < 0 else index.get(lo)
+            ihi = ~leaf_id[~hi] if hi < 0 else index.get(hi)
+            if ilo is None or ihi is None:
+                if ihi is None:
+                    stack.append(hi)
+                if ilo is None:
+                    stack.append(lo)
+                continue
+            stack.pop()
+            index[r] = len(out)
+            out.append((lev, ilo, ihi))
+        new_roots.append(index[root] if root >= 0 else ~leaf_id[~root])
+    return Diagram.unchecked(atoms, out, new_roots)
