@@ -12,8 +12,9 @@ Tasks
   formula such as ``G F a & G F b``, ``G (req -> F grant)`` or ``G safe & G F goal``
   translated by :func:`hrspec.translators.ltl2dba.ltl_to_dba`): the play satisfies the task
   when the DBA's run over the play's infinite letter sequence visits an accepting state
-  infinitely often.  The letters are read exactly as for the assumption: the first letter
-  is the label of the history's first vertex, then one letter per read vertex entered.
+  infinitely often.  The letters are read exactly as for the assumption: the labels of the
+  vertices selected by ``read``, in play order, starting with the history's first vertex
+  (when it is read; with ``"all"`` its label is the first letter).
   A play that ends at an exit satisfies the task iff the DBA is in an accepting state
   after the exit's letter (the DBA read as a DFA on the finite play).
 
@@ -360,7 +361,8 @@ def _histories(arena: Arena, initial) -> list[tuple[int, ...]]:
     return [hist]
 
 
-def _to_dfa(task):
+def _task_automaton(task):
+    """An LTLf formula as its DFA; a DFA or DBA as it is."""
     if isinstance(task, str) or type(task).__name__ == "Formula":
         from hrspec.translators.ltlf2dfa import ltlf_to_dfa
         return ltlf_to_dfa(task)
@@ -423,7 +425,7 @@ def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, in
         concept = "aa" if assumption is not None else "winning"
     if concept not in CONCEPTS:
         raise GameError(f"unknown solution concept {concept!r} (choose from {', '.join(CONCEPTS)})")
-    dfa = _to_dfa(task)
+    task_aut = _task_automaton(task)
     dbas = _to_dbas(assumption)
     hists = _histories(arena, initial)
     exit_ids = frozenset(arena.index(x) if isinstance(x, str) else x for x in exits)
@@ -431,7 +433,7 @@ def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, in
         for i, v in enumerate(h[:-1]):
             if v in exit_ids:
                 raise GameError(f"initial history continues after exit {arena.names[v]!r}")
-    game = build_product_game(arena, dfa, dbas, initial=[h[0] for h in hists], exits=exit_ids,
+    game = build_product_game(arena, task_aut, dbas, initial=[h[0] for h in hists], exits=exit_ids,
                               read=read, max_vertices=max_vertices)
     t1 = time.perf_counter()
     sys_adm = system_admissibility(game)
@@ -493,7 +495,7 @@ def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, in
     inits = tuple(strategy.start(h) for h in hists)
     realizable = all(m not in env_region for m in inits)
     reason = "" if realizable else _explain(game, concept, sys_adm, env_adm, inits, env_region,
-                                            witness, dfa, dbas)
+                                            witness, task_aut, dbas)
     stats["seconds_product"] = t1 - t0
     stats["seconds_values"] = t2 - t1
     stats["seconds"] = time.perf_counter() - t0
@@ -548,10 +550,10 @@ def _lasso(step, start: int) -> tuple[list[int], list[int]]:
 
 
 def _explain(game: ProductGame, concept: str, sys_adm, env_adm, inits, env_region, witness,
-             dfa, dbas) -> str:
+             task_aut, dbas) -> str:
     src = game.source
     names = src.names
-    task = getattr(dfa, "label", "") or "the task"
+    task = getattr(task_aut, "label", "") or "the task"
     ass = " & ".join(getattr(a, "label", "") or "the assumption" for a in dbas) if dbas else ""
     bad = next(m for m in inits if m in env_region)
     where = names[game.base[bad.vertex]]
