@@ -160,3 +160,17 @@ def test_json_game_needs_exactly_one_of_task_and_objective():
         JsonGame(g.arena, g.initial, None, None, g.exits)
     with pytest.raises(GameError, match="exactly one of a task and an objective"):
         dataclasses.replace(g, task=g.objective)
+
+
+def test_patrol_moves_that_depend_on_the_automaton_state_print_the_memory(capsys, tmp_path):
+    # from hub the robot alternates between a and b: the move depends on the DBA state
+    game = {"vertices": [{"id": "hub", "player": "sys"}, {"id": "a", "player": "sys", "labels": ["a"]},
+                         {"id": "b", "player": "sys", "labels": ["b"]}],
+            "edges": [["hub", "a"], ["hub", "b"], ["a", "hub"], ["b", "hub"]],
+            "initial": "hub", "objective": "G F a & G F b"}
+    rc, out, _ = run(capsys, _write(tmp_path, game))
+    lines = out.splitlines()
+    assert rc == 0 and lines[0] == "REALIZABLE"
+    hub = [ln for ln in lines if ln.startswith("hub @ task=")]
+    assert len(hub) == 2 and {ln.split(" -> ")[1] for ln in hub} == {"a", "b"}
+    assert "a -> hub" in lines and "b -> hub" in lines
