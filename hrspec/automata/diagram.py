@@ -252,15 +252,25 @@ def from_rows(atoms: tuple[str, ...], rows: Sequence[Sequence[tuple[int, Guard]]
     return Diagram.unchecked(atoms, b.nodes, roots)
 
 
-def product(a: Diagram, a_init: int, b: Diagram, b_init: int,
-            max_states: int = 10 ** 6) -> tuple[Diagram, list[tuple[int, int]]]:
+def product(a: Diagram, a_init: int, b: Diagram, b_init: int, max_states: int = 10 ** 6,
+            levels: Sequence[str] | None = None) -> tuple[Diagram, list[tuple[int, int]]]:
     """The synchronous product from ``(a_init, b_init)`` over the union of the atoms.
 
     Returns the product diagram (reachable pairs only, numbered as discovered; state 0 is
-    the initial pair) and the pair of each product state.  When the two level orders
-    disagree on their common atoms, ``b`` is first rebuilt in ``a``'s order.
+    the initial pair) and the pair of each product state.  The levels follow ``levels``
+    (a preferred order of all atoms) when both operands' orders agree with it, else they
+    merge the operands' orders; when those disagree on their common atoms, ``b`` is first
+    rebuilt in ``a``'s order.
     """
-    atoms = _merge_orders(a.atoms, b.atoms)
+    atoms = None
+    if levels is not None:
+        union = set(a.atoms) | set(b.atoms)
+        pref = tuple(x for x in levels if x in union)
+        if len(pref) == len(union) and all(
+                [x for x in pref if x in d.atoms] == list(d.atoms) for d in (a, b)):
+            atoms = pref
+    if atoms is None:
+        atoms = _merge_orders(a.atoms, b.atoms)
     if atoms is None:
         common = set(a.atoms) & set(b.atoms)
         ranks = iter([x for x in a.atoms if x in common])
@@ -269,10 +279,16 @@ def product(a: Diagram, a_init: int, b: Diagram, b_init: int,
         atoms = _merge_orders(a.atoms, b.atoms)
         assert atoms is not None
     pos = {x: i for i, x in enumerate(atoms)}
-    an = [(pos[a.atoms[lev]], lo, hi) for lev, lo, hi in a.nodes]
-    bn = [(pos[b.atoms[lev]], lo, hi) for lev, lo, hi in b.nodes]
     big = len(atoms)
+    # node u of a (or leaf, u < 0) as level / children lists; a leaf's level is ``big``
+    alev = [pos[a.atoms[lev]] for lev, _, _ in a.nodes]
+    alo = [lo for _, lo, _ in a.nodes]
+    ahi = [hi for _, _, hi in a.nodes]
+    blev = [pos[b.atoms[lev]] for lev, _, _ in b.nodes]
+    blo = [lo for _, lo, _ in b.nodes]
+    bhi = [hi for _, _, hi in b.nodes]
     out = NodeTable()
+    table, nodes = out.table, out.nodes
     pairs: list[tuple[int, int]] = [(a_init, b_init)]
     pair_id: dict[tuple[int, int], int] = {(a_init, b_init): 0}
     memo: dict[tuple[int, int], int] = {}
@@ -281,48 +297,62 @@ def product(a: Diagram, a_init: int, b: Diagram, b_init: int,
     while i < len(pairs):
         p, q = pairs[i]
         i += 1
-        stack = [(a.roots[p], b.roots[q])]
+        top = (a.roots[p], b.roots[q])
+        stack = [top]
         while stack:
-            u, v = stack[-1]
-            if (u, v) in memo:
-                stack.pop()
+            key = stack.pop()
+            if key in memo:
                 continue
+            u, v = key
             if u < 0 and v < 0:
-                key = (~u, ~v)
-                j = pair_id.get(key)
+                leaf = (~u, ~v)
+                j = pair_id.get(leaf)
                 if j is None:
                     if len(pairs) >= max_states:
                         raise LimitExceededError(
                             f"automaton construction exceeded {max_states} states")
-                    j = pair_id[key] = len(pairs)
-                    pairs.append(key)
-                memo[u, v] = ~j
-                stack.pop()
+                    j = pair_id[leaf] = len(pairs)
+                    pairs.append(leaf)
+                memo[key] = ~j
                 continue
-            lu = an[u][0] if u >= 0 else big
-            lv = bn[v][0] if v >= 0 else big
-            lev = min(lu, lv)
-            u0, u1 = (an[u][1], an[u][2]) if lu == lev else (u, u)
-            v0, v1 = (bn[v][1], bn[v][2]) if lv == lev else (v, v)
-            r0, r1 = memo.get((u0, v0)), memo.get((u1, v1))
+            lu = alev[u] if u >= 0 else big
+            lv = blev[v] if v >= 0 else big
+            if lu < lv:
+                k0, k1, lev = (alo[u], v), (ahi[u], v), lu
+            elif lv < lu:
+                k0, k1, lev = (u, blo[v]), (u, bhi[v]), lv
+            else:
+                k0, k1, lev = (alo[u], blo[v]), (ahi[u], bhi[v]), lu
+            r0 = memo.get(k0)
+            r1 = memo.get(k1)
             if r0 is None or r1 is None:
+                stack.append(key)
                 if r1 is None:
-                    stack.append((u1, v1))
+                    stack.append(k1)
                 if r0 is None:
-                    stack.append((u0, v0))
+                    stack.append(k0)
                 continue
-            stack.pop()
-            memo[u, v] = out.mk(lev, r0, r1)
-        roots.append(memo[a.roots[p], b.roots[q]])
+            if r0 == r1:
+                memo[key] = r0
+                continue
+            t = (lev, r0, r1)
+            r = table.get(t)
+            if r is None:
+                r = table[t] = len(nodes)
+                nodes.append(t)
+            memo[key] = r
+        roots.append(memo[top])
     return Diagram.unchecked(atoms, out.nodes, roots), pairs
 
 
 def _merge_orders(x: tuple[str, ...], y: tuple[str, ...]) -> tuple[str, ...] | None:
-    """An order of the atoms of both that extends both (sorted when both are), or None
-    when they disagree on their common atoms."""
+    """An order of the atoms of both that extends both, or None when they disagree on their
+    common atoms: sorted when both are, else ``x``'s atoms before ``y``'s where free (an
+    order that keeps each one's atoms together)."""
     common = set(x) & set(y)
     if [a for a in x if a in common] != [a for a in y if a in common]:
         return None
+    both_sorted = list(x) == sorted(x) and list(y) == sorted(y)
     out: list[str] = []
     i = j = 0
     while i < len(x) and j < len(y):
@@ -331,7 +361,7 @@ def _merge_orders(x: tuple[str, ...], y: tuple[str, ...]) -> tuple[str, ...] | N
             out.append(a)
             i += 1
             j += 1
-        elif b in common or (a not in common and a < b):
+        elif b in common or (a not in common and (a < b or not both_sorted)):
             out.append(a)
             i += 1
         else:

@@ -90,7 +90,7 @@ def _build(atoms: tuple[str, ...], start: Hashable,
     return minimize(raw)
 
 
-def product(a: DFA, b: DFA, op: BoolOp = "and") -> DFA:
+def product(a: DFA, b: DFA, op: BoolOp = "and", *, levels: Sequence[str] | None = None) -> DFA:
     """The synchronous product: accepts the words ``w`` with ``op(w ∈ a, w ∈ b)``.
 
     Parameters
@@ -98,6 +98,9 @@ def product(a: DFA, b: DFA, op: BoolOp = "and") -> DFA:
     a, b : DFA
     op : {"and", "or", "xor", "diff"}
         Intersection, union, symmetric difference or ``a`` minus ``b``.
+    levels : sequence of str, optional
+        A preferred order of the atoms in the result's transition diagram (used when the
+        operands' diagrams agree with it; it changes sizes, never the result).
 
     Returns
     -------
@@ -111,7 +114,7 @@ def product(a: DFA, b: DFA, op: BoolOp = "and") -> DFA:
     symbol = {"and": "&", "or": "|", "xor": "xor", "diff": "minus"}[op]
     label = f"({a.label}) {symbol} ({b.label})" if a.label or b.label else ""
 
-    d, pairs = diagram_product(a.diagram, a.initial, b.diagram, b.initial)
+    d, pairs = diagram_product(a.diagram, a.initial, b.diagram, b.initial, levels=levels)
     acc_a, acc_b = a.accepting, b.accepting
     m, accepting = minimize_diagram(
         d, 0, lambda j: f(pairs[j][0] in acc_a, pairs[j][1] in acc_b))

@@ -18,6 +18,7 @@ No step enumerates the ``2^|AP|`` letters: the work is proportional to BDD sizes
 
 from __future__ import annotations
 
+import heapq
 from dataclasses import dataclass
 from typing import Any
 
@@ -322,45 +323,6 @@ class _Splitter:
         return ref[int(root)]
 
 
-class _Composer:
-    """``s[v := subst(v)]`` for state BDDs ``s``, by if-then-else from the bottom, memoised
-    across states (states share most of their sub-diagrams)."""
-
-    def __init__(self, bdd: Any, subst: dict[str, Any]) -> None:
-        self.bdd = bdd
-        self.subst = subst
-        self.memo: dict[int, Any] = {}
-        self.alive: list[Any] = []
-
-    def __call__(self, root: Any) -> Any:
-        memo, bdd = self.memo, self.bdd
-        stack = [root]
-        while stack:
-            u = stack[-1]
-            key = int(u)
-            if key in memo:
-                stack.pop()
-                continue
-            if u.level == _LEAF_LEVEL:
-                memo[key] = u
-                stack.pop()
-                continue
-            lo, hi = u.low, u.high
-            if u.negated:
-                lo, hi = ~lo, ~hi
-            clo, chi = memo.get(int(lo)), memo.get(int(hi))
-            if clo is None or chi is None:
-                if chi is None:
-                    stack.append(hi)
-                if clo is None:
-                    stack.append(lo)
-                continue
-            stack.pop()
-            memo[key] = bdd.ite(self.subst[u.var], chi, clo)
-            self.alive.append(u)
-        return memo[int(root)]
-
-
 def ltlf_to_dfa(formula: Formula | str, *, next_mode: NextMode = None,
                 max_states: int = 10 ** 6, label: str | None = None,
                 minimal: bool = True, compositional: bool = True) -> DFA:
@@ -434,21 +396,27 @@ def _compositional(formula: Formula, max_states: int) -> DFA:
 
     order = _atom_order(formula)
     temporal: dict[Formula, bool] = {}
+    size: dict[Formula, int] = {}
     for node in A.postorder(formula):
         temporal[node] = node.op in A.TEMPORAL_OPS or any(temporal[k] for k in node.args)
+        size[node] = 1 + sum(size[k] for k in node.args)
     done: dict[Formula, DFA] = {}
     stack: list[tuple[Formula, bool]] = [(formula, False)]
     while stack:
         node, expanded = stack.pop()
         if node in done:
             continue
-        if node.op not in _BOOL or not temporal[node] or \
-                sum(temporal[k] for k in node.args) < (1 if node.op is Op.NOT else 2):
+        if node.op not in _BOOL or not temporal[node]:
             done[node] = _monolithic(node, max_states, "", True, order)
             continue
         if not expanded:
-            # small automata are cheaper to build in one go than as products: try that
-            # first with a small exploration budget, split only when it runs out
+            # small automata of small formulas are cheaper to build in one go than as
+            # products: try that first with a small exploration budget, split only when it
+            # runs out (for a large formula, the attempt alone costs more than the products)
+            if size[node] > _TRY_MAX_SIZE:
+                stack.append((node, True))
+                stack.extend((k, False) for k in node.args)
+                continue
             try:
                 done[node] = _monolithic(node, max_states, "", True, order, budget=_TRY_BUDGET)
                 continue
@@ -461,14 +429,22 @@ def _compositional(formula: Formula, max_states: int) -> DFA:
         if node.op is Op.NOT:
             res = ops.complement(kids[0])
         elif node.op in (Op.AND, Op.OR):
-            kids.sort(key=lambda d: d.num_states)
-            res = kids[0]
-            for k in kids[1:]:
-                res = ops.product(res, k, "and" if node.op is Op.AND else "or")
+            # the two smallest first, as in a Huffman code (deterministic: ties by position)
+            how = "and" if node.op is Op.AND else "or"
+            heap = [(d.num_states, i, d) for i, d in enumerate(kids)]
+            heapq.heapify(heap)
+            serial = len(heap)
+            while len(heap) > 1:
+                _, _, x = heapq.heappop(heap)
+                _, _, y = heapq.heappop(heap)
+                z = ops.product(x, y, how, levels=order)
+                heapq.heappush(heap, (z.num_states, serial, z))
+                serial += 1
+            res = heap[0][2]
         elif node.op is Op.IMPLIES:
-            res = ops.product(ops.complement(kids[0]), kids[1], "or")
+            res = ops.product(ops.complement(kids[0]), kids[1], "or", levels=order)
         else:
-            res = ops.complement(ops.product(kids[0], kids[1], "xor"))
+            res = ops.complement(ops.product(kids[0], kids[1], "xor", levels=order))
         if res.num_states > max_states:
             raise LimitExceededError(f"LTLf to DFA: more than {max_states} states; raise "
                                      f"max_states (--max-states) to go further")
@@ -477,6 +453,7 @@ def _compositional(formula: Formula, max_states: int) -> DFA:
 
 
 _TRY_BUDGET = 64
+_TRY_MAX_SIZE = 60
 
 
 class _OverBudget(Exception):
@@ -486,10 +463,11 @@ class _OverBudget(Exception):
 def _monolithic(formula: Formula, max_states: int, label: str, minimal: bool,
                 atom_order: list[str], budget: int | None = None) -> DFA:
     core = A.fold(formula, _core)
-    atoms = tuple(sorted(A.atoms_of(core)))
+    present = A.atoms_of(core)
+    atoms = tuple(sorted(present))
     natoms = len(atoms)
     # the diagram's levels: ``atom_order`` restricted to the formula's atoms
-    levels = [a for a in atom_order if a in A.atoms_of(core)]
+    levels = [a for a in atom_order if a in present]
     plan = _Encoder(_plan_manager(), plan=True)
     plan.encode(core)
     mgr = _Manager(levels, plan.variable_order())
@@ -504,7 +482,7 @@ def _monolithic(formula: Formula, max_states: int, label: str, minimal: bool,
         care &= ~v | ne
     # substitutes agreeing with the expansions on the care set suffice (successors are
     # conjoined with it); CUDD's restrict makes them small
-    compose = _Composer(bdd, {k: _cudd.restrict(v, care) for k, v in enc.subst.items()})
+    subst = {k: v & care for k, v in enc.subst.items()}
 
     # exploration ------------------------------------------------------------------------
     ids: dict[int, int] = {}
@@ -538,11 +516,12 @@ def _monolithic(formula: Formula, max_states: int, label: str, minimal: bool,
     while q < len(states):
         s = states[q]
         accepting.append(_eval_zero(s, bdd))
-        roots.append(splitter.split(compose(s) & care))
+        succ = (bdd.let(subst, s) & care) if s.level != _LEAF_LEVEL else s
+        roots.append(splitter.split(succ))
         q += 1
     n = len(states)
     diagram = Diagram.unchecked(tuple(levels), splitter.build.nodes, roots)
-    del splitter, compose, states, keep, ids
+    del splitter, subst, states, keep, ids
 
     # minimisation and canonical numbering ------------------------------------------------
     final, acc = minimize_diagram(diagram, 0, accepting.__getitem__, merge=minimal)
