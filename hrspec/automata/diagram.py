@@ -179,11 +179,11 @@ class DiagramEdges(Sequence):
         return (self[q] for q in range(len(self)))
 
     def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Sequence):
+            return NotImplemented
         if isinstance(other, DiagramEdges) and other.diagram == self.diagram:
             return True
-        if not isinstance(other, Sequence) or len(other) != len(self):
-            return NotImplemented if not isinstance(other, Sequence) else False
-        return all(a == b for a, b in zip(self, other))
+        return len(other) == len(self) and all(a == b for a, b in zip(self, other))
 
     def __hash__(self) -> int:
         return hash(tuple(self))

@@ -1,5 +1,8 @@
 """Minimisation of symbolic DFAs by partition refinement, and canonical state numbering.
 
+:func:`minimize` refines on the automaton's shared transition diagram
+(:func:`hrspec.automata.diagram.minimize_diagram`); the helpers below work on per-pair rows.
+
 Two deterministic automata with the same language get the same minimal automaton with the
 same numbering.  Canonical numbering: breadth-first from the initial state (number 0); the
 targets a state discovers are numbered in :func:`hrspec.automata.bdd.guard_key` order of
@@ -10,7 +13,7 @@ their (merged) guards, i.e. by least satisfying letter over the sorted atoms; ea
 from __future__ import annotations
 
 from collections.abc import Callable, Hashable, Sequence
-from typing import Any, TypeVar
+from typing import TypeVar
 
 from hrspec.automata.bdd import Guard, guard_key, manager
 from hrspec.automata.dfa import DBA, DFA, SymbolicAutomaton

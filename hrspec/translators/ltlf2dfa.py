@@ -5,11 +5,14 @@ equivalence: each temporal subformula (after rewriting every operator into stron
 ``X[!]`` and ``U``) and each atom "at the next position" is a BDD variable, and a state is a
 BDD over those variables.  Successors come from one vector composition per state with the
 expansion laws; the resulting BDD (atoms ordered above state variables) is split into
-guards and successor states by walking its atom part.  The automaton is then minimised by
-partition refinement on the symbolic transitions and numbered in BFS order, visiting the
-edges of a state in :func:`hrspec.automata.bdd.guard_key` order.
+letters and successor states by walking its atom part, which gives all transitions as one
+shared decision diagram (:mod:`hrspec.automata.diagram`, hash-consed across states).  The
+automaton is then minimised by partition refinement on that diagram and numbered in BFS
+order, the new targets of a state in :func:`hrspec.automata.bdd.guard_key` order.  Large
+Boolean combinations of temporal formulas are translated part by part and combined by
+minimised products of diagrams.
 
-No step enumerates the ``2^|AP|`` letters: the work is proportional to BDD sizes.
+No step enumerates the ``2^|AP|`` letters: the work is proportional to diagram sizes.
 
 >>> dfa = ltlf_to_dfa("F a")
 >>> dfa.num_states, dfa.accepts([]), dfa.accepts([{"a"}])
@@ -521,7 +524,10 @@ def _monolithic(formula: Formula, max_states: int, label: str, minimal: bool,
         q += 1
     n = len(states)
     diagram = Diagram.unchecked(tuple(levels), splitter.build.nodes, roots)
-    del splitter, subst, states, keep, ids
+    del splitter, subst
+    states.clear()
+    keep.clear()
+    ids.clear()
 
     # minimisation and canonical numbering ------------------------------------------------
     final, acc = minimize_diagram(diagram, 0, accepting.__getitem__, merge=minimal)
