@@ -14,6 +14,7 @@ References: a ref ``>= 0`` is the index of a node, a ref ``< 0`` is the leaf of 
 
 from __future__ import annotations
 
+import heapq
 import operator
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
@@ -377,7 +378,7 @@ def minimize_diagram(d: Diagram, initial: int, accepting: Callable[[int], bool],
     """The minimal automaton of ``(d, initial, accepting)``, canonically numbered (with
     ``merge=False``: its reachable part, canonically numbered, no states merged).
 
-    Moore refinement on the shared diagram (a state's signature is its root after the
+    Partition refinement on the shared diagram (a state's signature is its root after the
     leaves are relabelled by blocks, hash-consed across states), then breadth-first
     numbering from ``initial`` where the new targets of a state are numbered in
     least-letter order.
@@ -390,18 +391,12 @@ def minimize_diagram(d: Diagram, initial: int, accepting: Callable[[int], bool],
     n = len(d.roots)
     nodes, roots = d.nodes, d.roots
     acc = [bool(accepting(q)) for q in range(n)]
-    block = list(range(n)) if not merge else [int(x) for x in acc]
-    count = len(set(block))
-    while merge:
-        keys, table = _relabel(nodes, block)
-        sig: dict[tuple[int, int], int] = {}
-        new = [sig.setdefault((block[q], keys[r] if r >= 0 else ~block[~r]), len(sig))
-               for q, r in enumerate(roots)]
-        if len(sig) == count:
-            break
-        block, count = new, len(sig)
-    if not merge:
-        keys, table = _relabel(nodes, block)
+    block = [int(x) for x in acc] if merge else list(range(n))
+    keys = [0] * len(nodes)
+    table: dict[Node, int] = {}
+    _relabel(nodes, block, keys, table)
+    if merge:
+        _refine(nodes, roots, block, keys, table)
     qnodes = list(table)  # children first: a key is created after its children's
     rootkey = [keys[r] if r >= 0 else ~block[~r] for r in roots]
     rep: dict[int, int] = {}
@@ -489,10 +484,97 @@ def _fresh_by_guards(atoms: tuple[str, ...], qnodes: list[Node], root: int,
     return sorted(leaves, key=lambda b: guard_key(gl[~b], key_atoms))
 
 
-def _relabel(nodes: Sequence[Node], block: list[int]) -> tuple[list[int], dict[Node, int]]:
-    """Keys of all nodes with leaf ``~q`` read as ``~block[q]`` (hash-consed, reduced)."""
-    keys = [0] * len(nodes)
-    table: dict[Node, int] = {}
+def _refine(nodes: Sequence[Node], roots: Sequence[int], block: list[int], keys: list[int],
+            table: dict[Node, int]) -> None:
+    """Refine ``block`` in place to the coarsest partition in which states of a block have
+    equal signatures (their roots' keys), keeping ``keys``/``table`` (the nodes with leaves
+    read as blocks) up to date.  A splitting block keeps its number for its largest part;
+    when few states moved, only the nodes above them and the states above changed nodes are
+    looked at again (long chains of splits cost linear, not quadratic, time)."""
+    n = len(roots)
+    parents: list[list[int]] = []
+    leaf_parents: list[list[int]] = []
+    rooted: dict[int, list[int]] = {}
+    members: dict[int, list[int]] = {}
+    for q in range(n):
+        members.setdefault(block[q], []).append(q)
+    sig = [keys[r] if r >= 0 else ~block[~r] for r in roots]
+    fresh = max(block) + 1
+    touched = set(members)
+    while touched:
+        moved: list[int] = []
+        for b in sorted(touched):
+            groups: dict[int, list[int]] = {}
+            for q in members[b]:
+                groups.setdefault(sig[q], []).append(q)
+            if len(groups) == 1:
+                continue
+            parts = sorted(groups.values(), key=len, reverse=True)
+            members[b] = parts[0]
+            for part in parts[1:]:
+                members[fresh] = part
+                for q in part:
+                    block[q] = fresh
+                moved.extend(part)
+                fresh += 1
+        if 8 * len(moved) > n:  # many moved: one pass over everything is cheaper
+            _relabel(nodes, block, keys, table)
+            touched = set()
+            for q, r in enumerate(roots):
+                s = keys[r] if r >= 0 else ~block[~r]
+                if s != sig[q]:
+                    sig[q] = s
+                    touched.add(block[q])
+            continue
+        if not rooted:  # first incremental round: the reverse edges
+            parents = [[] for _ in nodes]
+            leaf_parents = [[] for _ in range(n)]
+            for i, (_, lo, hi) in enumerate(nodes):
+                for c in (lo, hi):
+                    (parents[c] if c >= 0 else leaf_parents[~c]).append(i)
+            for q, r in enumerate(roots):
+                rooted.setdefault(r, []).append(q)
+        affected: set[int] = set()
+        heap: list[int] = []
+        queued: set[int] = set()
+        for t in moved:
+            affected.update(rooted.get(~t, ()))
+            for i in leaf_parents[t]:
+                if i not in queued:
+                    queued.add(i)
+                    heapq.heappush(heap, i)
+        while heap:  # children before parents
+            i = heapq.heappop(heap)
+            lev, lo, hi = nodes[i]
+            kl = keys[lo] if lo >= 0 else ~block[~lo]
+            kh = keys[hi] if hi >= 0 else ~block[~hi]
+            if kl == kh:
+                k = kl
+            else:
+                t3 = (lev, kl, kh)
+                k = table.get(t3)
+                if k is None:
+                    k = table[t3] = len(table)
+            if k != keys[i]:
+                keys[i] = k
+                affected.update(rooted.get(i, ()))
+                for p in parents[i]:
+                    if p not in queued:
+                        queued.add(p)
+                        heapq.heappush(heap, p)
+        touched = set()
+        for q in affected:
+            r = roots[q]
+            s = keys[r] if r >= 0 else ~block[~r]
+            if s != sig[q]:
+                sig[q] = s
+                touched.add(block[q])
+
+
+def _relabel(nodes: Sequence[Node], block: list[int], keys: list[int],
+             table: dict[Node, int]) -> None:
+    """Set ``keys`` of all nodes, with leaf ``~q`` read as ``~block[q]`` (hash-consed in
+    ``table``, reduced)."""
     for i, (lev, lo, hi) in enumerate(nodes):
         kl = keys[lo] if lo >= 0 else ~block[~lo]
         kh = keys[hi] if hi >= 0 else ~block[~hi]
@@ -504,7 +586,6 @@ def _relabel(nodes: Sequence[Node], block: list[int]) -> tuple[list[int], dict[N
             if k is None:
                 k = table[t] = len(table)
             keys[i] = k
-    return keys, table
 
 
 def _canonical_nodes(atoms: tuple[str, ...], qnodes: list[Node], roots: list[int],

@@ -131,3 +131,15 @@ def test_valid_diagram_and_automaton_checks():
         DFA(("a", "c"), 0, frozenset(), DiagramEdges(dg))
     with pytest.raises(ValueError, match="distinct"):
         Diagram(("a", "a"), (), (-1,))
+
+
+@pytest.mark.parametrize("k", [1, 5, 30, 120])
+def test_refinement_of_long_chains(k):
+    """A chain splits one state per round (the incremental refinement path)."""
+    text = "X[!] " * k + "a"
+    small = ltlf_to_dfa(text, label="chain")
+    assert small.num_states == k + 3  # k + 1 positions, an accepting and a rejecting sink
+    big = ltlf_to_dfa("(" + text + ") | (" + "X[!] " * (k + 1) + "(a & !a))", minimal=False,
+                      label="chain")
+    assert minimize(big) == minimize(per_pair(big)) == small
+    assert small.accepts([set()] * k + [{"a"}]) and not small.accepts([set()] * (k + 1))
