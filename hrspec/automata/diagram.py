@@ -517,7 +517,7 @@ def _refine(nodes: Sequence[Node], roots: Sequence[int], block: list[int], keys:
                     block[q] = fresh
                 moved.extend(part)
                 fresh += 1
-        if 8 * len(moved) > n:  # many moved: one pass over everything is cheaper
+        if n < 256 or 8 * len(moved) > n:  # small, or many moved: one pass over all
             _relabel(nodes, block, keys, table)
             touched = set()
             for q, r in enumerate(roots):
