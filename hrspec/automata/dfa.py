@@ -115,7 +115,8 @@ class SymbolicAutomaton:
         """The successor of ``state`` on ``letter`` (atoms outside ``self.atoms`` are ignored)."""
         if isinstance(self.edges, DiagramEdges):
             return self.edges.diagram.step(state, letter)
-        key = (state, frozenset(a for a in letter if a in self._atom_set()))
+        seen = letter if isinstance(letter, frozenset) else frozenset(letter)
+        key = (state, seen & self._atom_set())
         cached = self._cache.get(key)
         if cached is not None:
             return cached
