@@ -474,7 +474,8 @@ def ltl_to_dba(formula: Formula, *, max_states: int = DEFAULT_MAX_STATES,
     # The construction depends on the atoms only through their order, so formulas equal up
     # to an order-preserving renaming (G F open(d) for the doors of each room) share one
     # translation.  Errors are raised by the direct translation, which names the user's atoms.
-    canon = {a: f"#a{i}" for i, a in enumerate(alphabet)}
+    width = len(str(len(alphabet)))  # zero-padded, so the names sort as the atoms do
+    canon = {a: f"#a{i:0{width}d}" for i, a in enumerate(alphabet)}
     try:
         shared = _translate(_renamed(formula, canon), tuple(canon.values()), max_states)
     except (UnsupportedFormulaError, LimitExceededError):

@@ -336,6 +336,17 @@ def test_renamed_formulas_share_one_translation(f, names):
         assert ltl_to_dba(g) == direct
 
 
+def test_shared_translation_with_more_than_ten_atoms():
+    """The shared names must sort like the atoms also past ten of them."""
+    from hrspec.translators import ltl2dba as M
+
+    f = A.and_(*(A.always(A.eventually(A.atom(f"p{i}"))) for i in range(12)))
+    alphabet = tuple(sorted(A.atoms_of(f)))
+    dba = ltl_to_dba(f)
+    assert dba.num_states == 13
+    assert dba == M._translate.__wrapped__(f, alphabet, M.DEFAULT_MAX_STATES, M.to_str(f, "ltl"))
+
+
 def test_errors_name_the_users_atoms_not_the_shared_ones():
     with pytest.raises(UnsupportedFormulaError, match="door_open"):
         ltl_to_dba(P("G F x & F G door_open"))
