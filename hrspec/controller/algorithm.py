@@ -49,10 +49,13 @@ class HierarchicalProblem(Protocol):
     layering: Layering
     initial: Letter
 
-    def strategy(self, layer: int, context: Hashable, target: Hashable | None) -> LocalStrategy:
+    def strategy(self, layer: int, context: Hashable, target: Hashable | None,
+                 start: Letter | None = None) -> LocalStrategy:
         """``h^l`` (``target`` None) or ``f^l_{νν'}`` for ν = ``context`` and ν' = ``target``.
 
-        At the top layer ``context`` is None. Implementations cache by the key.
+        At the top layer ``context`` is None. ``start`` is the first letter of the local
+        history the strategy will be asked about (None: any): an implementation may solve
+        only the part of the local game such histories reach. Implementations cache.
         """
 
 
@@ -136,7 +139,7 @@ class Controller:
 
     def _solve(self, layer: int, context: Hashable, target: Hashable | None) -> LocalStrategy:
         start = time.perf_counter()
-        strategy = self.problem.strategy(layer, context, target)
+        strategy = self.problem.strategy(layer, context, target, self.layers[layer].history[0])
         self.solve_seconds += time.perf_counter() - start
         self.solves += 1
         return strategy

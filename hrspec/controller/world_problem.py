@@ -4,7 +4,8 @@ Each local game G^l_ν of the world becomes an explicit turn-based arena (exits 
 sinks) whose letters carry the world's atoms plus the context atom of
 :mod:`hrspec.hierarchy.specs`; it is solved with :func:`hrspec.solver.sol.solve` for the
 context's task (``h^l``) or for φ·ψ_ν(ν') (``f^l_{νν'}``), under the assumption conjuncts
-over the context's own variables. Solutions are cached by (layer, context, target).
+over the context's own variables. Solutions are cached by (layer, context, target, items
+held at the local history's start).
 
 Modelling choices (documented in ``docs/semantics.md``):
 
@@ -22,10 +23,13 @@ from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
 
 from hrspec.errors import HrspecError
-from hrspec.hierarchy.arenas import local_arena, local_assumptions
+from hrspec.hierarchy.arenas import held_atoms, local_arena, local_assumptions
 from hrspec.hierarchy.plays import Layering
 from hrspec.hierarchy.specs import context_atom, task_then_exit
 from hrspec.logic.ast import and_, atoms_of
+from hrspec.solver.sol import solve
+from hrspec.translators.ltl2dba import ltl_to_dba
+from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 from hrspec.world import (
     LoadedSpec,
     World,
@@ -201,24 +205,32 @@ class WorldProblem:
     def _context_name(self, layer: int, context: Hashable) -> str:
         return self.world.name if layer >= TOP else str(context)
 
-    def strategy(self, layer: int, context: Hashable, target: Hashable | None) -> WorldStrategy:
+    def strategy(self, layer: int, context: Hashable, target: Hashable | None,
+                 start: tuple | None = None) -> WorldStrategy:
+        """``h^l`` / ``f^l_{νν'}``, solved from every start of the context, or with ``start``
+        (the local history's first letter) from the starts holding the same items only:
+        items are never dropped, so histories that start holding other items are in a part
+        of the local game those plays never reach (solved when such a history comes)."""
         ctx = self._context_name(layer, context)
-        key = (layer, ctx, target)
+        held = None if start is None else held_atoms(layer, *start)
+        key = (layer, ctx, target, held)
         cached = self.cache.get(key)
         if cached is None:
-            cached = self.cache[key] = self._solve(layer, ctx, None if target is None else str(target))
+            cached = self.cache[key] = self._solve(layer, ctx, None if target is None else str(target),
+                                                   held)
         return cached
 
-    def _arena(self, layer: int, ctx: str) -> tuple:
-        """``(arena, ids, g, states, exits, starts)`` of G^layer_ctx, built once."""
-        data = self._arenas.get((layer, ctx))
+    def _arena(self, layer: int, ctx: str, held: frozenset[str] | None = None) -> tuple:
+        """``(arena, ids, g, states, exits, starts)`` of G^layer_ctx (the part reached from
+        the starts holding ``held``, when given), built once."""
+        data = self._arenas.get((layer, ctx, held))
         if data is None:
-            arena, ids, g = local_arena(self.world, layer, ctx)
+            arena, ids, g = local_arena(self.world, layer, ctx, held=held)
             states = {v: k for k, v in ids.items()}
             exits = [v for (kind, _, y), v in ids.items() if kind == "env" and g.is_exit(y)]
             starts = frozenset(v for (kind, _, y), v in ids.items()
                                if kind == "env" and not g.is_exit(y))
-            data = self._arenas[(layer, ctx)] = (arena, ids, g, states, exits, starts)
+            data = self._arenas[(layer, ctx, held)] = (arena, ids, g, states, exits, starts)
         return data
 
     def _assumption(self, layer: int, ctx: str):
@@ -229,11 +241,10 @@ class WorldProblem:
             self._dbas[key] = _dba(and_(*conjuncts)) if conjuncts else None
         return self._dbas[key]
 
-    def _solve(self, layer: int, ctx: str, target: str | None) -> WorldStrategy:
-        from hrspec.solver.sol import solve
-
+    def _solve(self, layer: int, ctx: str, target: str | None,
+               held: frozenset[str] | None = None) -> WorldStrategy:
         self.solves += 1
-        arena, ids, g, states, exits, starts = self._arena(layer, ctx)
+        arena, ids, g, states, exits, starts = self._arena(layer, ctx, held)
         task = _task_dfa(self.spec.task(ctx))
         spec_dfa = task if target is None else task_then_exit(task, ctx, target)
         dba = self._assumption(layer, ctx)
@@ -245,8 +256,6 @@ class WorldProblem:
 
 @functools.lru_cache(maxsize=1024)
 def _task_dfa(formula):
-    from hrspec.translators.ltlf2dfa import ltlf_to_dfa
-
     return ltlf_to_dfa(formula)
 
 
@@ -254,8 +263,6 @@ def _task_dfa(formula):
 def _dba(formula):
     """One DBA for the conjunction of a context's assumptions: for ``G F`` conjunctions it
     has k + 1 states, where separate DBAs would give a product of 2^k states times a counter."""
-    from hrspec.translators.ltl2dba import ltl_to_dba
-
     return ltl_to_dba(formula)
 
 

@@ -12,9 +12,16 @@ import functools
 from hrspec.errors import LimitExceededError
 from hrspec.hierarchy.specs import context_atom
 from hrspec.logic.ast import Formula, atoms_of
-from hrspec.world import LoadedSpec, World, context_of, local_game, observed_assumption
+from hrspec.world import (
+    LoadedSpec,
+    World,
+    context_of,
+    holding_atom,
+    local_game,
+    observed_assumption,
+)
 
-__all__ = ["TOP", "local_arena", "local_assumptions"]
+__all__ = ["TOP", "held_atoms", "local_arena", "local_assumptions"]
 
 TOP = 2
 
@@ -24,9 +31,12 @@ MAX_ENV_MOVES = 5_000_000
 
 @functools.lru_cache(maxsize=1024)
 def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_000,
-                max_env_moves: int = MAX_ENV_MOVES):
+                max_env_moves: int = MAX_ENV_MOVES, held: frozenset[str] | None = None):
     """``(arena, ids, g)``: the arena of G^layer_ctx, its vertex map ``{(kind, x, y): id}``
-    and the local game graph. Built from every (env state, inside state) letter.
+    and the local game graph. Built from every (env state, inside state) letter, or with
+    ``held`` (a set of ``holding_*`` atoms) from the letters whose held set is ``held``: the
+    part of the game that plays starting with those items in hand reach (items are never
+    dropped, so it is the game's restriction to held sets containing ``held``).
 
     Raises
     ------
@@ -62,11 +72,20 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
     def label(x, y):
         return g.label(x, y) | {context_atom(ctx_of(y))}
 
-    initial = [(x, y) for y in g.inside for x in g.env_states_at(y)]
+    initial = [(x, y) for y in g.inside for x in g.env_states_at(y)
+               if held is None or held_atoms(layer, x, y) == held]
     arena, ids = arena_from_game_graph(
         initial, env_moves, sys_moves, label, dead_ends="loop", max_vertices=max_vertices,
         name=lambda kind, x, y: f"{kind}({','.join(sorted(x))}|{g.name(y)})")
     return arena, ids, g
+
+
+def held_atoms(layer: int, x: frozenset[str], y) -> frozenset[str]:
+    """The ``holding_*`` atoms of the letter (x, y) of a layer-``layer`` local game: the
+    pose's items at layer 0, the observed ``holding_*`` env atoms above."""
+    if layer == 0:
+        return frozenset(holding_atom(i) for i in y.held)
+    return frozenset(a for a in x if a.startswith("holding_"))
 
 
 def local_assumptions(spec: LoadedSpec, layer: int, ctx: str) -> tuple[Formula, ...]:

@@ -646,13 +646,15 @@ def _members(mask: bytes) -> list[int]:
 # --------------------------------------------------------------------------- reductions
 
 
-def aa_parity_game(game: ProductGame, sys_adm: Admissibility, env_adm: Admissibility
-                   ) -> tuple[Arena, list[int]]:
+def aa_parity_game(game: ProductGame, sys_adm: Admissibility, env_adm: Admissibility,
+                   *, full: bool = True) -> tuple[Arena, list[int]]:
     """The zero-sum max-parity game whose system-winning strategies are AA-winning.
 
     Vertex ``p`` (copy 0) and ``N + p`` (copy 1) for each product vertex ``p``
     (``N`` product vertices).  The system's dominated moves are deleted; the
     environment's dominated moves lead from copy 0 into copy 1, which it never leaves.
+    With ``full=False`` copy 1 is left out when the environment has no dominated move
+    (no play reaches it; e.g. a door-liveness assumption the environment meets alone).
     Priorities, with ``B1 = accept`` (``done`` for a finite-word task),
     ``A = goal ∪ L_2 ∪ H_2`` and ``M = L_1 ∪ H_1``:
     copy 0: 4 on ``B1``, 3 on ``A \\ B1``, 2 on ``M \\ (A ∪ B1)``, 1 elsewhere;
@@ -675,7 +677,8 @@ def aa_parity_game(game: ProductGame, sys_adm: Admissibility, env_adm: Admissibi
     owner = pa.owner
     ol, tl = pa.succ_offsets.tolist(), pa.succ_targets.tolist()
     v1, v2 = sys_adm.value.tolist(), env_adm.value.tolist()
-    succs: list = [None] * (2 * n)
+    copies = 2 if full or env_adm.dominated else 1
+    succs: list = [None] * (copies * n)
     for s in range(n):
         out = tl[ol[s]:ol[s + 1]]
         if owner[s] == SYSTEM:
@@ -684,21 +687,24 @@ def aa_parity_game(game: ProductGame, sys_adm: Admissibility, env_adm: Admissibi
             if not keep:  # pragma: no cover - values always keep a successor
                 raise RuntimeError(f"AA reduction: system vertex {pa.names[s]!r} has only dominated moves")
             succs[s] = keep
-            succs[n + s] = [n + t for t in keep]
+            if copies == 2:
+                succs[n + s] = [n + t for t in keep]
         else:
             vs = v2[s]
             succs[s] = [n + t if v2[t] < vs else t for t in out]
-            succs[n + s] = [n + t for t in out]
+            if copies == 2:
+                succs[n + s] = [n + t for t in out]
     h1, h2 = sys_adm.help, env_adm.help
     done, goal = game.accept, game.goal
     # L_i = {Val_i < 0}
-    prio0 = [4 if done[s] else 3 if (goal[s] or v2[s] < 0 or s in h2)
-             else 2 if (v1[s] < 0 or s in h1) else 1 for s in range(n)]
-    prio1 = [2 if (done[s] or v1[s] < 0 or s in h1) else 1 for s in range(n)]
+    prio = [4 if done[s] else 3 if (goal[s] or v2[s] < 0 or s in h2)
+            else 2 if (v1[s] < 0 or s in h1) else 1 for s in range(n)]
+    if copies == 2:
+        prio += [2 if (done[s] or v1[s] < 0 or s in h1) else 1 for s in range(n)]
     soff, stgt = csr_from_lists(succs)
-    names = [f"{nm}/0" for nm in pa.names] + [f"{nm}/1" for nm in pa.names]
-    parena = Arena.trusted(bytes(owner) * 2, soff, stgt, names, pa.labels * 2)
-    return parena, prio0 + prio1
+    names = [f"{nm}/{c}" for c in range(copies) for nm in pa.names]
+    parena = Arena.trusted(bytes(owner) * copies, soff, stgt, names, pa.labels * copies)
+    return parena, prio
 
 
 def naive_parity_game(game: ProductGame) -> tuple[Arena, list[int]]:

@@ -450,7 +450,7 @@ def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, in
     if concept == "aa":
         if env_adm is None:
             env_adm = environment_admissibility(game)
-        parena, prio = aa_parity_game(game, sys_adm, env_adm)
+        parena, prio = aa_parity_game(game, sys_adm, env_adm, full=False)
         sol = solve_parity(parena, prio, parity_algorithm)
         stats.update(parity_vertices=parena.num_vertices, parity_edges=parena.num_edges,
                      parity_stats=dict(sol.stats))

@@ -59,7 +59,7 @@ class Problem:
         self.goal = goal
         self.calls = []
 
-    def strategy(self, layer, context, target):
+    def strategy(self, layer, context, target, start=None):
         self.calls.append((layer, context, target))
         if layer == 1:
             return TopReach(self.goal)
