@@ -18,12 +18,14 @@ Modelling choices (documented in ``docs/semantics.md``):
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
 
 from hrspec.errors import HrspecError
 from hrspec.hierarchy.arenas import held_atoms, local_arena, local_assumptions
+from hrspec.hierarchy.congruence import congruence, state_map
 from hrspec.hierarchy.plays import Layering
 from hrspec.hierarchy.specs import context_atom, task_then_exit
 from hrspec.logic.ast import and_, atoms_of
@@ -32,6 +34,7 @@ from hrspec.translators.ltl2dba import ltl_to_dba
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 from hrspec.world import (
     LoadedSpec,
+    Pose,
     World,
     alpha_e,
     alpha_s,
@@ -41,7 +44,7 @@ from hrspec.world import (
     restrict,
 )
 
-__all__ = ["WorldLayering", "WorldProblem", "WorldStrategy"]
+__all__ = ["CongruentStrategy", "WorldLayering", "WorldProblem", "WorldStrategy"]
 
 TOP = 2
 
@@ -176,6 +179,83 @@ class WorldStrategy:
         return self.states[v][2]
 
 
+class CongruentStrategy:
+    """The solved local game of a congruent context, read through the isomorphism
+    (``LocalStrategy`` protocol): letters are mapped to the solved context, answers back.
+
+    Parameters
+    ----------
+    base : WorldStrategy
+        The solved context's strategy (its solution is shared, its memory is not).
+    layer, context, target
+        This context and target.
+    states, atoms : dict
+        This context's local states (cells at layer 0, rooms at layer 1) and atoms -> the
+        solved context's (:func:`hrspec.hierarchy.congruence.state_map`).
+    """
+
+    __slots__ = ("base", "layer", "context", "target", "states", "atoms", "_back", "_src",
+                 "_mapped")
+
+    def __init__(self, base: WorldStrategy, layer: int, context: str, target: str | None,
+                 states: dict, atoms: dict) -> None:
+        self.base = dataclasses.replace(base, _memory=None, _seen=())
+        self.layer, self.context, self.target = layer, context, target
+        self.states, self.atoms = states, atoms
+        self._back = {v: k for k, v in states.items()}
+        self._src: Sequence | None = None
+        self._mapped: list = []
+
+    @property
+    def realizable(self) -> bool:
+        return self.base.realizable
+
+    @property
+    def reason(self) -> str:
+        return self.base.reason
+
+    @property
+    def solution(self):
+        return self.base.solution
+
+    def _y(self, y, table: dict):
+        return Pose(table[y.cell], y.held) if isinstance(y, Pose) else table[y]
+
+    def _letter(self, letter: tuple) -> tuple:
+        x, y = letter
+        return frozenset(self.atoms.get(a, a) for a in x), self._y(y, self.states)
+
+    def _history(self, history: Sequence[tuple]) -> list:
+        """The mapped history; the same list while ``history`` grows (strategy memory)."""
+        if history is not self._src or len(history) < len(self._mapped):
+            self._src, self._mapped = history, []
+        self._mapped.extend(map(self._letter, history[len(self._mapped):]))
+        return self._mapped
+
+    def won(self, history: Sequence[tuple]) -> bool:
+        try:
+            return self.base.won(self._history(history))
+        except KeyError:  # a state outside this local game
+            return False
+
+    def move(self, history: Sequence[tuple], x_new: frozenset[str], step: int = -1):
+        try:
+            v = self.base.move(self._history(history), self._letter((x_new, history[-1][1]))[0],
+                               step)
+        except KeyError:
+            return None
+        return None if v is None else self._y(v, self._back)
+
+    def alternatives(self, history: Sequence[tuple], x_new: frozenset[str], step: int = -1
+                     ) -> tuple[Hashable, ...]:
+        try:
+            out = self.base.alternatives(self._history(history),
+                                         self._letter((x_new, history[-1][1]))[0], step)
+        except KeyError:
+            return ()
+        return tuple(sorted((self._y(v, self._back) for v in out), key=str))
+
+
 class WorldProblem:
     """Local games, specifications and cached solutions of a loaded spec.
 
@@ -187,9 +267,13 @@ class WorldProblem:
         Solution concept for every local game (``"aa"`` by default).
     open_doors : iterable of str, optional
         Doors open at time 0 (default: all).
+    share : bool
+        Let congruent contexts share one solve (default True; ``solves`` counts the solves
+        made, ``reused`` the strategies read from a congruent context's solve).
     """
 
-    def __init__(self, spec: LoadedSpec, *, concept: str = "aa", open_doors=None) -> None:
+    def __init__(self, spec: LoadedSpec, *, concept: str = "aa", open_doors=None,
+                 share: bool = True) -> None:
         self.spec = spec
         self.world = spec.world
         self.concept = concept
@@ -200,24 +284,41 @@ class WorldProblem:
         self.cache: dict[tuple, WorldStrategy] = {}
         self._arenas: dict[tuple, tuple] = {}
         self._dbas: dict[tuple, object] = {}
+        self._classes: dict[tuple, tuple] = {}
+        self.share = share
         self.solves = 0
+        self.reused = 0
 
     def _context_name(self, layer: int, context: Hashable) -> str:
         return self.world.name if layer >= TOP else str(context)
 
     def strategy(self, layer: int, context: Hashable, target: Hashable | None,
-                 start: tuple | None = None) -> WorldStrategy:
+                 start: tuple | None = None) -> WorldStrategy | CongruentStrategy:
         """``h^l`` / ``f^l_{νν'}``, solved from every start of the context, or with ``start``
         (the local history's first letter) from the starts holding the same items only:
         items are never dropped, so histories that start holding other items are in a part
-        of the local game those plays never reach (solved when such a history comes)."""
+        of the local game those plays never reach (solved when such a history comes).
+
+        A context congruent to one already solved with a realizable result
+        (:mod:`hrspec.hierarchy.congruence`) reuses that solution through the isomorphism."""
         ctx = self._context_name(layer, context)
         held = None if start is None else held_atoms(layer, *start)
         key = (layer, ctx, target, held)
         cached = self.cache.get(key)
         if cached is None:
-            cached = self.cache[key] = self._solve(layer, ctx, None if target is None else str(target),
-                                                   held)
+            tgt = None if target is None else str(target)
+            cong = congruence(self.spec, layer, ctx, tgt) if self.share else None
+            klass = None if cong is None else (cong.signature, held)
+            base = self._classes.get(klass) if klass is not None else None
+            if base is not None:
+                self.reused += 1
+                states, atoms = state_map(cong, base[1])
+                cached = CongruentStrategy(base[0], layer, ctx, tgt, states, atoms)
+            else:
+                cached = self._solve(layer, ctx, tgt, held)
+                if klass is not None and cached.solution.realizable:
+                    self._classes[klass] = (cached, cong)
+            self.cache[key] = cached
         return cached
 
     def _arena(self, layer: int, ctx: str, held: frozenset[str] | None = None) -> tuple:

@@ -18,6 +18,7 @@ from hrspec.world import (
     context_of,
     holding_atom,
     local_game,
+    open_atom,
     observed_assumption,
 )
 
@@ -57,27 +58,80 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
             f"limit {max_env_moves:,}): split the context into smaller ones or give it fewer "
             f"doors")
 
-    def ctx_of(y):
-        return ctx if layer >= TOP else context_of(world, layer, y)
+    reads = _move_reads(world, layer, g)
+    held_env = frozenset(a for a in g.env_atoms if a.startswith("holding_"))
+    env_memo: dict = {}
+    sys_memo: dict = {}
+    base_memo: dict = {}
+    x_names: dict = {}
+    y_names: dict = {}
 
     def env_moves(x, y):
-        return (x,) if g.is_exit(y) else g.env_moves(x, y)
+        if g.is_exit(y):
+            return (x,)
+        key = (x & held_env, y)  # env moves read the held items only
+        out = env_memo.get(key)
+        if out is None:
+            out = env_memo[key] = g.env_moves(x, y)
+        return out
 
     def sys_moves(x, y):
-        if g.is_exit(y):
-            return ()
-        moves = tuple(g.sys_moves(x, y))
-        return moves + (y,) if layer > 0 and y not in moves else moves
+        key = (x & reads(y), y)  # the doors the system may pass from y
+        out = sys_memo.get(key)
+        if out is None:
+            if g.is_exit(y):
+                out = ()
+            else:
+                out = tuple(g.sys_moves(key[0], y))
+                if layer > 0 and y not in out:
+                    out += (y,)
+            sys_memo[key] = out
+        return out
 
     def label(x, y):
-        return g.label(x, y) | {context_atom(ctx_of(y))}
+        base = base_memo.get(y)
+        if base is None:
+            ctx_y = ctx if layer >= TOP else context_of(world, layer, y)
+            base = base_memo[y] = g.label(frozenset(), y) | {context_atom(ctx_y)}
+        return x | base
 
-    initial = [(x, y) for y in g.inside for x in g.env_states_at(y)
-               if held is None or held_atoms(layer, x, y) == held]
+    def name(kind, x, y):
+        xs = x_names.get(x)
+        if xs is None:
+            xs = x_names[x] = ",".join(sorted(x))
+        ys = y_names.get(y)
+        if ys is None:
+            ys = y_names[y] = g.name(y)
+        return f"{kind}({xs}|{ys})"
+
+    starts = [y for y in g.inside
+              if held is None or layer > 0 or held_atoms(0, frozenset(), y) == held]
+    initial = [(x, y) for y in starts for x in g.env_states_at(y)
+               if held is None or layer == 0 or held_atoms(layer, x, y) == held]
     arena, ids = arena_from_game_graph(
         initial, env_moves, sys_moves, label, dead_ends="loop", max_vertices=max_vertices,
-        name=lambda kind, x, y: f"{kind}({','.join(sorted(x))}|{g.name(y)})")
+        name=name)
     return arena, ids, g
+
+
+def _move_reads(world: World, layer: int, g):
+    """``reads(y)``: the env atoms the system's moves from ``y`` depend on (the open doors
+    it may pass), memoised per state."""
+    memo: dict = {}
+
+    def reads(y) -> frozenset[str]:
+        out = memo.get(y)
+        if out is None:
+            if layer == 0:
+                doors = world.doors_at(y.cell)
+            elif layer == 1 and not g.is_exit(y):
+                doors = world.room_doors(str(y))
+            else:
+                doors = ()
+            out = memo[y] = frozenset(open_atom(d) for d in doors)
+        return out
+
+    return reads
 
 
 def held_atoms(layer: int, x: frozenset[str], y) -> frozenset[str]:

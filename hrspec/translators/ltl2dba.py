@@ -47,7 +47,14 @@ from hrspec.errors import LimitExceededError, UnsupportedFormulaError
 from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula, Op
 from hrspec.logic.printer import to_str
-from hrspec.translators._ltl2dba_classify import COS, Prepared, is_gf, prepare
+from hrspec.translators._ltl2dba_classify import (
+    COS,
+    Prepared,
+    _is_propositional,
+    _prop_guard,
+    is_gf,
+    prepare,
+)
 
 __all__ = ["ltl_to_dba", "DEFAULT_MAX_STATES"]
 
@@ -502,6 +509,52 @@ def _translate(formula: Formula, alphabet: tuple[str, ...], max_states: int,
     for a in alphabet:
         var(a)
     prep = prepare(formula)
+    goals = _recurrence_goals(prep.formula)
+    if goals is not None:
+        accepting, edges = _round_robin(goals)
+        return _reduce(len(edges), accepting, edges, alphabet, label)
     states, edges = _explore(prep, alphabet, max_states)
     accepting = [s != _SINK and s[3] for s in states]
     return _reduce(len(states), accepting, edges, alphabet, label)
+
+
+def _recurrence_goals(f: Formula) -> list[Guard] | None:
+    """The guards ``g_i`` of a normal form ``G F g_1 & … & G F g_k`` with propositional
+    ``g_i`` (in conjunct order), else None."""
+    conj = _conjuncts(f)
+    if not all(is_gf(c) and _is_propositional(c.args[0].args[0]) for c in conj):
+        return None
+    return [_prop_guard(c.args[0].args[0]) for c in conj]
+
+
+def _round_robin(goals: list[Guard]) -> tuple[list[bool], list[dict[int, Guard]]]:
+    """The states :func:`_explore` reaches for ``G F g_1 & … & G F g_k``, built directly:
+    phase ``p`` waits for ``g_p``; a letter completes the phases it satisfies in order, and
+    completing the last one enters the accepting state (phase 0 again, also the initial
+    state)."""
+    bdd = manager()
+    k = len(goals)
+    index: dict[tuple[int, bool], int] = {(0, True): 0}
+    order = [(0, True)]
+    edges: list[dict[int, Guard]] = []
+    i = 0
+    while i < len(order):
+        p = order[i][0]
+        i += 1
+        out: dict[int, Guard] = {}
+        prefix = bdd.true
+        for q in range(p, k + 1):
+            succ = (0, True) if q == k else (q, False)
+            guard = prefix if q == k else prefix & ~goals[q]
+            if guard != bdd.false:
+                j = index.get(succ)
+                if j is None:
+                    j = index[succ] = len(order)
+                    order.append(succ)
+                out[j] = guard
+            if q < k:
+                prefix &= goals[q]
+                if prefix == bdd.false:
+                    break
+        edges.append(out)
+    return [acc for _, acc in order], edges

@@ -1,0 +1,166 @@
+"""Congruent local games: contexts whose local games and specifications are the same up to
+renaming, so that one solve serves them all.
+
+A generated building repeats the same room on every floor, and a real one repeats offices
+along a corridor. :func:`congruence` describes the local game ``G^l_ν`` of a room
+(layer 0) or a floor (layer 1), with the spec for a target ``ν'``, in *canonical* terms:
+states by their geometry relative to the context (cells by their offset from the room's
+corner, rooms by their rank on the floor), doors by their rank in the context, neighbouring
+contexts by first appearance, and the task and assumption formulas with every local atom
+renamed accordingly (``holding_*`` and atoms no letter of the game carries keep their
+names). The description lists every inside state with all that its moves and labels depend
+on, so two contexts with equal :attr:`Congruence.signature` have isomorphic local games —
+the state and atom maps of :func:`state_map` are an isomorphism of the game graphs that
+carries one spec and assumption onto the other — and an assume-admissible solution of
+one, read through the maps, is one of the other.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Hashable, Mapping
+from dataclasses import dataclass
+
+from hrspec.hierarchy.specs import context_atom
+from hrspec.logic import ast as A
+from hrspec.logic.ast import Formula, Op
+from hrspec.world import LoadedSpec, at_atom, closed_atom, local_game, open_atom
+from hrspec.world.local import _observations_at
+from hrspec.world.model import Cell
+
+__all__ = ["Congruence", "congruence", "state_map"]
+
+
+@dataclass(frozen=True, slots=True)
+class Congruence:
+    """The canonical description of one local game with its spec.
+
+    Attributes
+    ----------
+    signature : tuple
+        Equal signatures mean isomorphic local games, specs and assumptions.
+    keys : Mapping
+        Local state (a cell at layer 0, a room at layer 1) -> its canonical key.
+    atoms : Mapping[str, str]
+        Atom of the context -> its canonical name.
+    """
+
+    signature: tuple
+    keys: Mapping[Hashable, Hashable]
+    atoms: Mapping[str, str]
+
+
+def congruence(spec: LoadedSpec, layer: int, ctx: str, target: str | None) -> Congruence | None:
+    """The canonical description of ``G^layer_ctx`` with the spec for ``target`` (None for
+    the context's own task); None at the top layer, where there is one context."""
+    if layer == 0:
+        return _room(spec, ctx, target)
+    if layer == 1:
+        return _floor(spec, ctx, target)
+    return None
+
+
+def state_map(a: Congruence, b: Congruence) -> tuple[dict, dict]:
+    """``(states, atoms)``: the maps from the local states and atoms of ``a``'s context to
+    ``b``'s, for two congruences with equal signatures."""
+    if a.signature != b.signature:
+        raise ValueError("the local games are not congruent")
+    by_key = {k: s for s, k in b.keys.items()}
+    by_atom = {c: x for x, c in b.atoms.items()}
+    return ({s: by_key[k] for s, k in a.keys.items()},
+            {x: by_atom[c] for x, c in a.atoms.items()})
+
+
+def _renamed(formula: Formula, names: Mapping[str, str]) -> Formula:
+    def step(node: Formula, kids: tuple[Formula, ...]) -> Formula:
+        if node.op is Op.ATOM:
+            return A.atom(names.get(node.name, node.name))  # type: ignore[arg-type]
+        return A.make(node.op, kids, node.name) if node.args else node
+
+    return A.fold(formula, step)
+
+
+def _specs(spec: LoadedSpec, layer: int, ctx: str, atoms: Mapping[str, str]) -> tuple:
+    from hrspec.hierarchy.arenas import local_assumptions
+
+    return (_renamed(spec.task(ctx), atoms),
+            tuple(_renamed(f, atoms) for f in local_assumptions(spec, layer, ctx)))
+
+
+def _first_seen(names: list[str], prefix: str) -> dict[str, str]:
+    out: dict[str, str] = {}
+    for n in names:
+        if n not in out:
+            out[n] = f"{prefix}{len(out)}"
+    return out
+
+
+def _room(spec: LoadedSpec, room: str, target: str | None) -> Congruence:
+    w = spec.world
+    g = local_game(w, 0, room)
+    cells, exits = g.inside.cells, g.exits.cells  # type: ignore[attr-defined]
+    r0 = min(c.row for c in cells)
+    c0 = min(c.col for c in cells)
+    floor = w.rooms[room].floor
+
+    def rel(c) -> tuple[int, int]:
+        return (c.row - r0, c.col - c0)
+
+    order = sorted(exits, key=lambda c: (c.floor != floor, rel(c), c.floor))
+    floors = _first_seen([floor] + [c.floor for c in order], "F")
+    rooms = _first_seen([room] + [w.room_of(c) for c in order], "R")
+    keys: dict = {c: ("in", rel(c)) for c in cells}
+    keys.update({c: ("out", floors[c.floor], rel(c)) for c in order})
+    doors = g.env_atoms  # open_<door> of the room's doors, sorted
+    atoms = {a: f"@open{i}" for i, a in enumerate(doors)}
+    atoms.update({at_atom(f): f"@at_{k}" for f, k in floors.items()})
+    atoms.update({at_atom(r): f"@at_{k}" for r, k in rooms.items()})
+    atoms.update({context_atom(r): f"@ctx_{k}" for r, k in rooms.items()})
+    inside = []
+    for c in cells:
+        near = sorted(keys[n] for n in _grid_neighbours(c) if w.cell_room.get(n) == room)
+        through = sorted((atoms[open_atom(d)], keys[w.doors[d].other(c)]) for d in w.doors_at(c))
+        s = w.stair_at(c)
+        inside.append((keys[c], tuple(near), tuple(through),
+                       keys[w.stairs[s].other(c)] if s is not None else None,
+                       tuple(sorted(w.items_at(c)))))
+    outside = tuple((keys[c], rooms[w.room_of(c)]) for c in order)
+    aim = None if target is None else rooms.get(target, ("?", target))
+    signature = (0, tuple(inside), outside, len(doors), aim, _specs(spec, 0, room, atoms))
+    return Congruence(signature, keys, atoms)
+
+
+def _grid_neighbours(c: Cell) -> list[Cell]:
+    return [Cell(c.floor, c.row + dr, c.col + dc) for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1))]
+
+
+def _floor(spec: LoadedSpec, floor: str, target: str | None) -> Congruence:
+    w = spec.world
+    g = local_game(w, 1, floor)
+    inside = list(g.inside)
+    rank = {r: i for i, r in enumerate(inside)}
+    stairs = sorted(((rank[r], s.name) for s in w.stairs.values() for r in s.rooms if r in rank),
+                    key=lambda e: e[0])
+    exit_order = [o for i, name in stairs for o in w.stairs[name].rooms if o not in rank]
+    exits = _first_seen(exit_order, "X")
+    floors = _first_seen([floor] + [w.floor_of_room(x) for x in exit_order], "F")
+    keys: dict = {r: f"R{i}" for r, i in rank.items()}
+    keys.update(exits)
+    doors = sorted(w.floor(floor).doors)
+    atoms = {open_atom(d): f"@open{i}" for i, d in enumerate(doors)}
+    atoms.update({closed_atom(d): f"@closed{i}" for i, d in enumerate(doors)})
+    atoms.update({at_atom(f): f"@at_{k}" for f, k in floors.items()})
+    atoms.update({context_atom(f): f"@ctx_{k}" for f, k in floors.items()})
+    atoms.update({at_atom(r): f"@at_{k}" for r, k in keys.items()})
+    desc = []
+    for r in inside:
+        through = sorted((atoms[open_atom(d)], keys[w.doors[d].rooms[1] if w.doors[d].rooms[0] == r
+                                                   else w.doors[d].rooms[0]])
+                         for d in w.room_doors(r))
+        up = sorted(keys[o] for s in w.stairs.values() if r in s.rooms for o in s.rooms if o != r)
+        seen = sorted(tuple(sorted(atoms[a] for a in o)) for o in _observations_at(w, r))
+        desc.append((keys[r], tuple(through), tuple(up), tuple(sorted(w.room_items(r))),
+                     tuple(seen)))
+    outside = tuple((k, floors[w.floor_of_room(x)]) for x, k in exits.items())
+    aim = None if target is None else floors.get(target, ("?", target))
+    signature = (1, tuple(desc), outside, len(doors), aim, _specs(spec, 1, floor, atoms))
+    return Congruence(signature, keys, atoms)
