@@ -86,6 +86,10 @@ class _FrozenTask:
     def num_states(self) -> int:
         return self.dfa.num_states + 1
 
+    @property
+    def atoms(self) -> tuple[str, ...]:
+        return self.dfa.atoms
+
     def step(self, state: int, letter: frozenset[str]) -> int:
         if state == self.initial:
             return self.dfa.step(self.dfa.initial, letter)
@@ -259,11 +263,13 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
     qtuples: list[tuple[int, ...]] = []
     qids: dict[tuple[int, ...], int] = {}
     trans: dict[int, int] = {}
+    # Each automaton reads its own atoms only: its steps are memoised per (state, label
+    # class restricted to those atoms).
+    reads = [_projection(classes, a) for a in auts]
 
     def step(q: int, c: int) -> int:
         qs = qtuples[q]
-        lab = classes[c]
-        nxt = tuple(auts[i].step(qs[i], lab) for i in range(na))
+        nxt = tuple(r(qs[i], c) for i, r in enumerate(reads))
         r = qids.get(nxt)
         if r is None:
             r = qids[nxt] = len(qtuples)
@@ -409,6 +415,36 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
     return ProductGame(garena, arena, gbase, gstates[0], tuple(gstates[1:]), counter, done, goal,
                        gtail, frozenset(ex), init_map, moves, task, dbas, bytes(rmask), accept,
                        infinite)
+
+
+def _projection(classes: list[frozenset[str]], aut) -> object:
+    """``read(q, c)``: the automaton's successor of ``q`` on label class ``c``, memoised per
+    state and class restricted to the automaton's atoms."""
+    keep = frozenset(aut.atoms)
+    ids: dict[frozenset[str], int] = {}
+    letters: list[frozenset[str]] = []
+    pid = []
+    for lab in classes:
+        key = lab & keep
+        i = ids.get(key)
+        if i is None:
+            i = ids[key] = len(letters)
+            letters.append(key)
+        pid.append(i)
+    width = len(letters)
+    memo: dict[int, int] = {}
+    get = memo.get
+    autstep = aut.step
+
+    def read(q: int, c: int) -> int:
+        p = pid[c]
+        k = q * width + p
+        r = get(k)
+        if r is None:
+            r = memo[k] = autstep(q, letters[p])
+        return r
+
+    return read
 
 
 class _Augmented:
