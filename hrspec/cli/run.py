@@ -67,7 +67,7 @@ def _progress(record) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from hrspec.controller.run import run_mission, trace_json
+    from hrspec.controller.run import run_mission, solves_text, trace_json
 
     if args.steps < 0:
         raise HrspecError("--steps must be non-negative")
@@ -90,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
         if args.html:
             Path(args.html).write_text(render_html(spec.world, trace), encoding="utf-8")
     ctl = result.controller
-    print(f"{spec.name}: {result.steps} steps, {result.problem.solves} local solves, "
+    print(f"{spec.name}: {result.steps} steps, {solves_text(result.problem)}, "
           f"{ctl.solve_seconds:.3f} s solving")
     print(result.verdict)
     print(result.monitors.line())

@@ -533,8 +533,8 @@ def _summary_rows(world: World, trace: Mapping[str, Any]) -> list[tuple[str, str
     rows = [("spec", str(trace.get("spec", world.name))), ("env", str(trace.get("env", "?"))),
             ("seed", str(trace.get("seed", "?"))), ("verdict", str(trace.get("verdict", "?"))),
             ("steps", str(len(steps)))]
-    for key in ("monitors", "solves"):  # optional keys written by ``hrspec run``
-        if key in trace:
+    for key in ("monitors", "solves", "shared"):  # optional keys written by ``hrspec run``
+        if trace.get(key):
             rows.append((key, str(trace[key])))
     if cells:
         rows.append(("start cell", f"{cells[0]} ({world.cell_room.get(cells[0], '?')})"))

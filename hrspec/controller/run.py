@@ -12,7 +12,7 @@ from hrspec.controller.monitors import MonitorReport, check_play
 from hrspec.controller.world_problem import WorldProblem
 from hrspec.world import LoadedSpec, Pose, open_atom
 
-__all__ = ["RunResult", "run_mission", "trace_of", "trace_json", "verdict_line"]
+__all__ = ["RunResult", "run_mission", "solves_text", "trace_of", "trace_json", "verdict_line"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -35,7 +35,7 @@ class RunResult:
     # ------------------------------------------------------------------ notebook display
     def _repr_text(self) -> str:
         """The three lines ``hrspec run`` prints: summary, verdict, monitors."""
-        return (f"{self.spec.name}: {self.steps} steps, {self.problem.solves} local solves "
+        return (f"{self.spec.name}: {self.steps} steps, {solves_text(self.problem)} "
                 f"(env {self.env}, seed {self.seed})\n{self.verdict}\n{self.monitors.line()}")
 
     def _repr_pretty_(self, p, cycle: bool) -> None:
@@ -48,6 +48,12 @@ class RunResult:
         from hrspec.controller.picture import render_svg
 
         return render_svg(self.spec.world, trace_of(self))
+
+
+def solves_text(problem: WorldProblem) -> str:
+    """``13 local solves`` or ``8 local solves (+5 shared)`` (congruent contexts)."""
+    shared = f" (+{problem.reused} shared)" if problem.reused else ""
+    return f"{problem.solves} local solves{shared}"
 
 
 def verdict_line(controller: Controller) -> str:
@@ -116,7 +122,8 @@ def trace_of(result: RunResult) -> dict:
     return {"spec": result.spec.name, "env": result.env, "seed": result.seed,
             "verdict": result.verdict.removeprefix("verdict: "),
             "monitors": result.monitors.line().removeprefix("monitors: "),
-            "doors": doors, "solves": result.problem.solves, "steps": steps}
+            "doors": doors, "solves": result.problem.solves, "shared": result.problem.reused,
+            "steps": steps}
 
 
 def trace_json(result: RunResult) -> str:

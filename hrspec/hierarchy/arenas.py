@@ -134,6 +134,11 @@ def _move_reads(world: World, layer: int, g):
     return reads
 
 
+@functools.lru_cache(maxsize=65536)
+def _atoms(formula: Formula) -> frozenset[str]:
+    return atoms_of(formula)
+
+
 def held_atoms(layer: int, x: frozenset[str], y) -> frozenset[str]:
     """The ``holding_*`` atoms of the letter (x, y) of a layer-``layer`` local game: the
     pose's items at layer 0, the observed ``holding_*`` env atoms above."""
@@ -146,5 +151,5 @@ def local_assumptions(spec: LoadedSpec, layer: int, ctx: str) -> tuple[Formula, 
     """The assumption conjuncts over the context's own variables (split by locality); on a
     floor (layer 1) read on observed doors (:func:`hrspec.world.observed_assumption`)."""
     local_vars = set(local_game(spec.world, layer, ctx).env_atoms)
-    own = (c for c in spec.assumption_conjuncts if atoms_of(c) <= local_vars)
+    own = (c for c in spec.assumption_conjuncts if _atoms(c) <= local_vars)
     return tuple(observed_assumption(c) if layer == 1 else c for c in own)

@@ -127,12 +127,7 @@ class LoadedSpec:
     @property
     def assumption_conjuncts(self) -> tuple[A.Formula, ...]:
         """Every conjunct of every assumption, in order, without repeats."""
-        out: list[A.Formula] = []
-        for a in self.assumptions:
-            for c in a.conjuncts:
-                if c not in out:
-                    out.append(c)
-        return tuple(out)
+        return tuple(dict.fromkeys(c for a in self.assumptions for c in a.conjuncts))
 
     def summary(self) -> str:
         """One line: ``NAME: 2 floors, 5 rooms, ...``."""
