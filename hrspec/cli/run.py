@@ -26,6 +26,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--replan", action="store_true",
                    help="when a local game is unrealizable for the requested exit, ask the layer "
                         "above for another non-dominated move before declaring STUCK")
+    p.add_argument("--no-share", action="store_true",
+                   help="solve every context itself (by default congruent rooms and floors share "
+                        "one solve)")
     p.add_argument("--trace", metavar="OUT.json", help="write every step as JSON")
     p.add_argument("--svg", metavar="OUT.svg", help="draw the play")
     p.add_argument("--html", metavar="OUT.html", help="picture and trace in one page")
@@ -75,7 +78,8 @@ def run(args: argparse.Namespace) -> int:
     kind, script = _environment(args.env)
     live = sys.stderr.isatty()
     result = run_mission(spec, env=kind, seed=args.seed, steps=args.steps, concept=args.concept,
-                         script=script, replan=args.replan, progress=_progress if live else None)
+                         script=script, replan=args.replan, progress=_progress if live else None,
+                         share=not args.no_share)
     if live:
         sys.stderr.write("\n")
     if args.trace:

@@ -69,14 +69,16 @@ def verdict_line(controller: Controller) -> str:
 
 def run_mission(spec: LoadedSpec, *, env: str = "random", seed: int = 0, steps: int = 500,
                 concept: str = "aa", script: Sequence[ScriptEvent] = (), replan: bool = False,
-                progress: Callable[[StepRecord], None] | None = None) -> RunResult:
+                progress: Callable[[StepRecord], None] | None = None,
+                share: bool = True) -> RunResult:
     """Run Algorithm 1 on the spec's world for at most ``steps`` steps.
 
-    ``env`` is ``random``, ``admissible``, ``spiteful`` or ``script`` (with ``script`` events).
+    ``env`` is ``random``, ``admissible``, ``spiteful`` or ``script`` (with ``script`` events);
+    ``share=False`` solves every context itself (no congruent-context sharing).
     """
     doors = tuple(spec.world.doors)
     environment: Environment = make_environment(env, doors, seed, script)
-    problem = WorldProblem(spec, concept=concept, open_doors=environment.initial())
+    problem = WorldProblem(spec, concept=concept, open_doors=environment.initial(), share=share)
     controller = Controller(problem, replan=replan)
     records = []
     for k in range(steps):
