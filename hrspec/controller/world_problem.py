@@ -40,6 +40,7 @@ from hrspec.world import (
     alpha_s,
     context_of,
     initial_state,
+    local_game,
     open_atom,
     restrict,
 )
@@ -192,16 +193,19 @@ class CongruentStrategy:
     states, atoms : dict
         This context's local states (cells at layer 0, rooms at layer 1) and atoms -> the
         solved context's (:func:`hrspec.hierarchy.congruence.state_map`).
+    env_atoms : frozenset of str
+        This context's env variables: an env state is read restricted to them (a local
+        history's first letter still carries the previous context's doors).
     """
 
-    __slots__ = ("base", "layer", "context", "target", "states", "atoms", "_back", "_src",
-                 "_mapped")
+    __slots__ = ("base", "layer", "context", "target", "states", "atoms", "env_atoms", "_back",
+                 "_src", "_mapped")
 
     def __init__(self, base: WorldStrategy, layer: int, context: str, target: str | None,
-                 states: dict, atoms: dict) -> None:
+                 states: dict, atoms: dict, env_atoms: frozenset[str]) -> None:
         self.base = dataclasses.replace(base, _memory=None, _seen=())
         self.layer, self.context, self.target = layer, context, target
-        self.states, self.atoms = states, atoms
+        self.states, self.atoms, self.env_atoms = states, atoms, env_atoms
         self._back = {v: k for k, v in states.items()}
         self._src: Sequence | None = None
         self._mapped: list = []
@@ -223,7 +227,7 @@ class CongruentStrategy:
 
     def _letter(self, letter: tuple) -> tuple:
         x, y = letter
-        return frozenset(self.atoms.get(a, a) for a in x), self._y(y, self.states)
+        return frozenset(self.atoms.get(a, a) for a in x & self.env_atoms), self._y(y, self.states)
 
     def _history(self, history: Sequence[tuple]) -> list:
         """The mapped history; the same list while ``history`` grows (strategy memory)."""
@@ -313,7 +317,8 @@ class WorldProblem:
             if base is not None:
                 self.reused += 1
                 states, atoms = state_map(cong, base[1])
-                cached = CongruentStrategy(base[0], layer, ctx, tgt, states, atoms)
+                cached = CongruentStrategy(base[0], layer, ctx, tgt, states, atoms,
+                                           frozenset(local_game(self.world, layer, ctx).env_atoms))
             else:
                 cached = self._solve(layer, ctx, tgt, held)
                 if klass is not None and cached.solution.realizable:

@@ -579,9 +579,11 @@ def _regions(arena: Arena, objective, p: int) -> tuple[bytes, bytearray]:
         win = bytearray(n)
         for v in ws.attract(p, targets, None, None):
             win[v] = 1
-        return win, _backreach(arena, targets, n)
+        return win, (bytearray(win) if all(win) else _backreach(arena, targets, n))
     sol = _buchi(arena, mask, p, "buchi")
     win = bytes([w == p for w in sol.winner])
+    if all(win):  # who wins alone wins with help
+        return win, bytearray(win)
     # Some play visits the targets infinitely often iff it reaches a target with a path
     # back into the set: Z = nu Z. backreach(T & EX Z), iterated from Z = V.
     soff, stgt = arena.succ_offsets, arena.succ_targets

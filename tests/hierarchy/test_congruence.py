@@ -416,14 +416,6 @@ def test_sharing_does_not_change_the_play(params, env):
     assert reused > 0, "no solve was shared: the comparison would be vacuous"
 
 
-_FOREIGN_ATOMS = ("CongruentStrategy renames a letter's atoms without first restricting it to its "
-                  "context's env atoms: atoms of another context (the first letter of a local "
-                  "history carries the previous context's doors) that are the solved context's "
-                  "own atoms reach the solved strategy as its doors, where the context's own "
-                  "WorldStrategy ignores them")
-
-
-@pytest.mark.xfail(strict=True, reason=_FOREIGN_ATOMS)
 @pytest.mark.parametrize("params", [BuildingParams(2, 4, 3, 2, 1, "patrol", "adjacent"),
                                     BuildingParams(3, 4, 2, 2, 0, "patrol", "adjacent"),
                                     BuildingParams(3, 4, 3, 2, 0, "patrol", "adjacent")],
@@ -436,9 +428,9 @@ def test_sharing_does_not_change_the_play_two_doors_per_wall(params):
     assert c1.play == c0.play
 
 
-@pytest.mark.xfail(strict=True, reason=_FOREIGN_ATOMS)
 def test_congruent_strategy_ignores_atoms_outside_its_context():
-    """Found by the play comparison above (building_2_4_3_patrol_k2, seed 1, random env seed 0,
+    """A letter is read restricted to the context's env atoms before renaming. Found by the
+    play comparison above (building_2_4_3_patrol_k2, seed 1, random env seed 0,
     step 23): f1.r4 with target f1.r3 is read from the solve of f2.r4 -> f2.r3; the robot
     came up the stair from f2.r4, so its local history starts with f2.r4's doors."""
     spec = building_spec(BuildingParams(2, 4, 3, 2, 1, "patrol", "adjacent"))
@@ -505,7 +497,8 @@ def test_congruent_strategy_outside_its_context_gives_no_move():
     assert s.move([(doors, here), (doors, bogus)], doors, -1) is None
     # and afterwards the strategy answers inside as a fresh copy does, with a state of the
     # local game
-    fresh = CongruentStrategy(s.base, s.layer, s.context, s.target, s.states, s.atoms)
+    fresh = CongruentStrategy(s.base, s.layer, s.context, s.target, s.states, s.atoms,
+                              s.env_atoms)
     answer = s.move([(doors, here)], doors, -1)
     assert answer == fresh.move([(doors, here)], doors, -1)
     cells = set(w.rooms[room].cells) | set(local_game(w, 0, room).exits.cells)
