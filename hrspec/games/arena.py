@@ -351,6 +351,7 @@ def arena_from_game_graph(initial: Iterable[tuple[Hashable, Hashable]],
                           *, max_vertices: int = 1_000_000,
                           dead_ends: str = "error",
                           name: Callable[[str, Hashable, Hashable], str] | None = None,
+                          distinct: bool = False,
                           ) -> tuple[Arena, dict[tuple[str, Hashable, Hashable], int]]:
     """Turn-based arena of a game graph ``G = (X, Y, δe, δs)``, reachable part only.
 
@@ -379,6 +380,8 @@ def arena_from_game_graph(initial: Iterable[tuple[Hashable, Hashable]],
     name : callable, optional
         ``name(kind, x, y) -> str`` display names (default ``"env(x,y)"``/``"sys(x,y)"``
         with ``repr`` of the states).
+    distinct : bool
+        The move functions never repeat a state in one call (skips removing repeats).
 
     Returns
     -------
@@ -395,8 +398,11 @@ def arena_from_game_graph(initial: Iterable[tuple[Hashable, Hashable]],
     index: dict[tuple[str, Hashable, Hashable], int] = {}
     keys: list[tuple[str, Hashable, Hashable]] = []
 
+    get = index.get
+    unique = (lambda moves: moves) if distinct else _unique
+
     def add(key: tuple[str, Hashable, Hashable]) -> int:
-        v = index.get(key)
+        v = get(key)
         if v is None:
             if len(keys) >= max_vertices:
                 raise LimitExceededError(f"game graph: more than {max_vertices} vertices reachable")
@@ -414,9 +420,9 @@ def arena_from_game_graph(initial: Iterable[tuple[Hashable, Hashable]],
     while head < len(keys):
         kind, a, b = keys[head]
         if kind == "env":
-            nxt = [add(("sys", x2, b)) for x2 in _unique(env_moves(a, b))]
+            nxt = [add(("sys", x2, b)) for x2 in unique(env_moves(a, b))]
         else:
-            nxt = [add(("env", a, y2)) for y2 in _unique(sys_moves(a, b))]
+            nxt = [add(("env", a, y2)) for y2 in unique(sys_moves(a, b))]
         if not nxt:
             if dead_ends == "error":
                 who = "environment" if kind == "env" else "system"

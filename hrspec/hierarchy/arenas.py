@@ -110,7 +110,7 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
                if held is None or layer == 0 or held_atoms(layer, x, y) == held]
     arena, ids = arena_from_game_graph(
         initial, env_moves, sys_moves, label, dead_ends="loop", max_vertices=max_vertices,
-        name=name)
+        name=name, distinct=True)
     return arena, ids, g
 
 
