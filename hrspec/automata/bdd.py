@@ -29,8 +29,9 @@ Guard = Any  # a dd Function of the manager
 @functools.cache
 def manager() -> Any:
     """The shared BDD manager (created on first use)."""
-    bdd = _backend.BDD()
-    return bdd
+    if BACKEND == "cudd":  # a small first cache (CUDD grows it): half the start-up time
+        return _backend.BDD(initial_cache_size=2**14)
+    return _backend.BDD()
 
 
 def declare(names: Iterable[str]) -> None:

@@ -355,7 +355,7 @@ class WorldProblem:
         spec_dfa = task if target is None else task_then_exit(task, ctx, target)
         dba = self._assumption(layer, ctx)
         solution = solve(arena, spec_dfa, dba, concept=self.concept if dba else "winning",
-                         initial=starts, exits=exits)
+                         initial=starts, exits=exits, prune_done=True)
         return WorldStrategy(layer, ctx, target, solution, ids, states, g, task,
                              solution.realizable, solution.reason, frozenset(g.env_atoms))
 

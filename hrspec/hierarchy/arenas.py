@@ -147,6 +147,7 @@ def held_atoms(layer: int, x: frozenset[str], y) -> frozenset[str]:
     return frozenset(a for a in x if a.startswith("holding_"))
 
 
+@functools.lru_cache(maxsize=4096)
 def local_assumptions(spec: LoadedSpec, layer: int, ctx: str) -> tuple[Formula, ...]:
     """The assumption conjuncts over the context's own variables (split by locality); on a
     floor (layer 1) read on observed doors (:func:`hrspec.world.observed_assumption`)."""

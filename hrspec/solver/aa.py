@@ -40,6 +40,7 @@ from collections import OrderedDict
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
+from hrspec.automata.bdd import evaluate, manager
 from hrspec.automata.dfa import DBA
 from hrspec.errors import GameError, LimitExceededError
 from hrspec.games.arena import ENVIRONMENT, SYSTEM, Arena, csr_from_lists
@@ -60,6 +61,7 @@ __all__ = [
     "system_admissibility",
     "environment_admissibility",
     "aa_parity_game",
+    "environment_always_wins",
     "naive_parity_game",
     "AA_PRIORITIES",
 ]
@@ -139,6 +141,9 @@ class ProductGame:
         infinitely often); None stands for ``done`` and is only allowed for a finite task.
     infinite : bool
         Whether the task is an infinite-word task (a DBA).
+    stopped : bytes
+        Mask of the vertices where the product stops (``stop_when_done``: the task is done;
+        a self-loop, and a strategy's memory stays there); empty when nothing stops.
     """
 
     arena: Arena
@@ -158,6 +163,7 @@ class ProductGame:
     read: bytes = b""
     accept: bytes | None = None
     infinite: bool = False
+    stopped: bytes = b""
 
     def __post_init__(self) -> None:
         n = self.arena.num_vertices
@@ -174,6 +180,8 @@ class ProductGame:
                 raise GameError(f"product game: {name} needs one entry per product vertex")
         if any(len(s) != n for s in self.assumption_states):
             raise GameError("product game: assumption_states need one entry per product vertex")
+        if self.stopped and len(self.stopped) != n:
+            raise GameError("product game: stopped needs one entry per product vertex")
 
     @property
     def num_vertices(self) -> int:
@@ -203,7 +211,7 @@ def _as_dbas(assumption) -> tuple:
 
 def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable[int],
                        exits: Iterable[int] = (), read: str | Iterable[int] = "env",
-                       max_vertices: int = 5_000_000) -> ProductGame:
+                       max_vertices: int = 5_000_000, stop_when_done: bool = False) -> ProductGame:
     """Build the product game of an arena, a task automaton and assumption DBAs.
 
     Parameters
@@ -227,6 +235,12 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
         automaton where it is and is in no Büchi set.
     max_vertices : int
         Size limit of the product.
+    stop_when_done : bool
+        For a finite-word task: a vertex where the task is done (outside the exits) gets a
+        self-loop instead of its successors and counts as meeting the assumption, like a
+        tail (``ProductGame.stopped``).  The AA solution is the same wherever the task is not done yet when the
+        environment meets its assumption alone from every vertex
+        (:func:`environment_always_wins`); the strategy has no move once the task is done.
 
     Returns
     -------
@@ -306,9 +320,22 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
     head = 0
     tget = trans.get
     iget = index.get
+    stop = stop_when_done and not infinite
+    stopped = bytearray()
+    inside = bytearray(naug)  # vertices whose successors a done vertex may skip
+    inside[:n0] = bytes([1]) * n0
+    for x in ex:
+        inside[x] = 0
+    tacc0 = auts[0].accepting
     while head < len(kv):
         v = kv[head]
         q = kq[head]
+        if stop and inside[v] and qtuples[q][0] in tacc0:
+            psucc.append([head])
+            stopped.append(1)
+            head += 1
+            continue
+        stopped.append(0)
         out = []
         qb = q * ncls
         for w in asucc[v]:
@@ -360,8 +387,8 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
         acc = dba.accepting
         acc_q = [1 if x in acc else 0 for x in comps[i + 1]]
         # Büchi set of DBA i: reads a letter into an accepting state, or is a tail.
-        insets.append(bytes([1 if (acc_q[q] and aread[v]) or v >= n0 else 0
-                             for v, q in zip(kv, kq)]))
+        insets.append(bytes([1 if (acc_q[q] and aread[v]) or v >= n0 or st else 0
+                             for v, q, st in zip(kv, kq, stopped)]))
     k = len(dbas)
     init_map = dict(zip(inits, init_p))
     if k <= 1:
@@ -372,6 +399,7 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
         counter = array("i", [0]) * n
         gtail = is_tail
         gsucc = psucc
+        gstopped = stopped
     else:
         m = n * k
         gsucc = []
@@ -410,11 +438,71 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
         accept = bytes(gaccept) if infinite else done
         gtail = bytes(gtail_)
         init_map = {v: p * k for v, p in init_map.items()}
+        gstopped = bytes(b for b in stopped for _ in range(k))
     bget = gbase.__getitem__
-    moves = tuple([dict(zip(map(bget, ss), ss)) if not t else {} for ss, t in zip(gsucc, gtail)])
+    moves = tuple([{} if t or st else dict(zip(map(bget, ss), ss))
+                   for ss, t, st in zip(gsucc, gtail, gstopped)])
     return ProductGame(garena, arena, gbase, gstates[0], tuple(gstates[1:]), counter, done, goal,
                        gtail, frozenset(ex), init_map, moves, task, dbas, bytes(rmask), accept,
-                       infinite)
+                       infinite, bytes(gstopped) if stop else b"")
+
+
+def environment_always_wins(arena: Arena, assumption, *, initial: Iterable[int],
+                            exits: Iterable[int] = (), read: str | Iterable[int] = "env") -> bool:
+    """A sufficient condition for the environment to meet its assumption alone from every
+    vertex of every product with ``arena`` played from ``initial``: it can force, from every
+    vertex that such plays reach, a read vertex whose label takes every assumption DBA into
+    an accepting state from any state (or an exit, where the play ends and the assumption
+    counts as met).  Door liveness ``G F open(d)`` with the doors the environment's to set
+    is the typical case."""
+    dbas = _as_dbas(assumption)
+    if not dbas:
+        return True
+    good = [_accepting_letters(d) for d in dbas]
+    rmask = read_mask(arena, read)
+    seeds = set(exits)
+    verdict: dict[frozenset[str], bool] = {}
+    for v in range(arena.num_vertices):
+        if not rmask[v] or v in seeds:
+            continue
+        lab = arena.labels[v]
+        ok = verdict.get(lab)
+        if ok is None:
+            ok = verdict[lab] = all(evaluate(g, lab, d.atoms) for g, d in zip(good, dbas))
+        if ok:
+            seeds.add(v)
+    if not seeds:
+        return False
+    won = _mask(arena.num_vertices, AttractorWorkspace(arena).attract(ENVIRONMENT, sorted(seeds),
+                                                                     None, None))
+    ends = set(exits)
+    seen = set(initial)
+    todo = list(seen)
+    for v in todo:  # the vertices plays reach (exits end them)
+        if not won[v]:
+            return False
+        if v not in ends:
+            for w in arena.successors(v):
+                if w not in seen:
+                    seen.add(w)
+                    todo.append(w)
+    return True
+
+
+def _accepting_letters(dba) -> object:
+    """The letters on which every state of ``dba`` moves into an accepting state (a BDD)."""
+    good = dba._cache.get("accepting letters")
+    if good is None:
+        bdd = manager()
+        good = bdd.true
+        for q in range(dba.num_states):
+            into = bdd.false
+            for t, g in dba.edges[q]:
+                if t in dba.accepting:
+                    into |= g
+            good &= into
+        dba._cache["accepting letters"] = good
+    return good
 
 
 def _projection(classes: list[frozenset[str]], aut) -> object:

@@ -56,11 +56,12 @@ import time
 from collections.abc import Hashable, Iterable, Sequence
 from dataclasses import dataclass, field
 
+from hrspec.automata.dfa import DBA
 from hrspec.errors import GameError
 from hrspec.games.arena import ENVIRONMENT, SYSTEM, Arena
 from hrspec.solver.aa import (Admissibility, ProductGame, aa_parity_game, build_product_game,
-                              environment_admissibility, naive_parity_game, system_admissibility,
-                              system_objective)
+                              environment_admissibility, environment_always_wins,
+                              naive_parity_game, system_admissibility, system_objective)
 from hrspec.solver.attractor import solve_reachability
 from hrspec.solver.buchi import solve_buchi
 from hrspec.solver.objectives import solve_cooperative
@@ -158,6 +159,8 @@ class Strategy:
         """The memory after the play moves from ``memory``'s vertex to ``vertex``."""
         w = self._vertex(vertex)
         p = memory.vertex
+        if self.game.stopped and self.game.stopped[p]:
+            return memory  # the task is done: the product stopped here
         nxt = self.game.moves[p].get(w)
         if nxt is None:
             src = self.game.source
@@ -190,7 +193,7 @@ class Strategy:
         g = self.game
         p = memory.vertex
         w = self.table.get((p, memory.copy))
-        if w is None:
+        if w is None or (g.stopped and g.stopped[p]):
             return None
         if self.blocking:
             if g.done[p] or g.tail[p]:
@@ -385,7 +388,7 @@ def _to_dbas(assumption):
 def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, initial=None,
           exits: Iterable[Hashable] = (), read: str | Iterable[int] = "env",
           parity_algorithm: str = "zielonka", blocking: bool = True,
-          max_vertices: int = 5_000_000) -> Solution:
+          max_vertices: int = 5_000_000, prune_done: bool = False) -> Solution:
     """``Sol(G, I, φ, ζ)``: solve one game for a solution concept.
 
     Parameters
@@ -414,6 +417,13 @@ def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, in
         Apply ``def:SolAA``'s blocking and the "done" convention (default True).
     max_vertices : int
         Product size limit.
+    prune_done : bool
+        For a finite-word task, leave the play after the task is done out of the product
+        (:func:`hrspec.solver.aa.build_product_game`'s ``stop_when_done``) where that keeps
+        the solution: always for ``winning``, ``cooperative`` and ``naive``, for ``aa`` when
+        the environment meets its assumption alone from every vertex
+        (:func:`hrspec.solver.aa.environment_always_wins`).  Strategies and realizability
+        are the same; the product is smaller (its vertex numbering differs).
 
     Returns
     -------
@@ -433,8 +443,11 @@ def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, in
         for i, v in enumerate(h[:-1]):
             if v in exit_ids:
                 raise GameError(f"initial history continues after exit {arena.names[v]!r}")
+    stop = (prune_done and not isinstance(task_aut, DBA)
+            and (concept != "aa" or environment_always_wins(arena, dbas, initial=[h[0] for h in hists],
+                                                            exits=exit_ids, read=read)))
     game = build_product_game(arena, task_aut, dbas, initial=[h[0] for h in hists], exits=exit_ids,
-                              read=read, max_vertices=max_vertices)
+                              read=read, max_vertices=max_vertices, stop_when_done=stop)
     t1 = time.perf_counter()
     sys_adm = system_admissibility(game)
     env_adm = environment_admissibility(game) if dbas else None

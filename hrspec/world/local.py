@@ -141,6 +141,7 @@ def _observations(doors: tuple[str, ...]) -> tuple[frozenset[str], ...]:
                  for opened in _subsets(doors))
 
 
+@functools.lru_cache(maxsize=65536)
 def observed_assumption(formula: Formula) -> Formula:
     """A floor-layer reading of an assumption over ``open_*`` atoms: in negation normal form,
     each ``open_d`` becomes ``!closed_d``, so a door the robot does not see counts as open
