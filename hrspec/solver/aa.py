@@ -236,9 +236,10 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
     max_vertices : int
         Size limit of the product.
     stop_when_done : bool
-        For a finite-word task: a vertex where the task is done (outside the exits) gets a
-        self-loop instead of its successors and counts as meeting the assumption, like a
-        tail (``ProductGame.stopped``).  The AA solution is the same wherever the task is not done yet when the
+        For a finite-word task: a vertex where the task is done (outside the exits) loops on
+        itself instead of reaching its successors (through its counter copies when there are
+        several assumption DBAs) and counts as meeting the assumption, like a tail
+        (``ProductGame.stopped``; a strategy's memory stays there, whatever the play does).  The AA solution is the same wherever the task is not done yet when the
         environment meets its assumption alone from every vertex
         (:func:`environment_always_wins`); the strategy has no move once the task is done.
 
