@@ -271,20 +271,33 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
     auts = (task if infinite else _FrozenTask(task), *dbas)
     na = len(auts)
     naug = aug.num_vertices
-    asucc, acls, classes = aug.succs, aug.cls, aug.classes
-    ncls = len(classes)
+    asucc, classes = aug.succs, aug.classes
+    # Each automaton reads its own atoms only: its steps are memoised per (state, label
+    # class restricted to those atoms), and label classes that every automaton reads alike
+    # are merged (``rep`` holds one label class of each merged class).
+    projections = [_projection(classes, a) for a in auts]
+    reads = [read for _, read in projections]
+    merged: dict[tuple[int, ...], int] = {}
+    rep: list[int] = []
+    to_merged = []
+    for c, key in enumerate(zip(*(pid for pid, _ in projections))):
+        j = merged.get(key)
+        if j is None:
+            j = merged[key] = len(rep)
+            rep.append(c)
+        to_merged.append(j)
+    acls = [to_merged[c] if c >= 0 else -1 for c in aug.cls]
+    ncls = len(rep)
     # Combined automaton states are interned as ids; trans[q * ncls + c] is the id after
-    # reading label class c in state q.
+    # reading (merged) label class c in state q.
     qtuples: list[tuple[int, ...]] = []
     qids: dict[tuple[int, ...], int] = {}
     trans: dict[int, int] = {}
-    # Each automaton reads its own atoms only: its steps are memoised per (state, label
-    # class restricted to those atoms).
-    reads = [_projection(classes, a) for a in auts]
 
     def step(q: int, c: int) -> int:
         qs = qtuples[q]
-        nxt = tuple(r(qs[i], c) for i, r in enumerate(reads))
+        lab = rep[c]
+        nxt = tuple(r(qs[i], lab) for i, r in enumerate(reads))
         r = qids.get(nxt)
         if r is None:
             r = qids[nxt] = len(qtuples)
@@ -506,9 +519,10 @@ def _accepting_letters(dba) -> object:
     return good
 
 
-def _projection(classes: list[frozenset[str]], aut) -> object:
-    """``read(q, c)``: the automaton's successor of ``q`` on label class ``c``, memoised per
-    state and class restricted to the automaton's atoms."""
+def _projection(classes: list[frozenset[str]], aut) -> tuple[list[int], object]:
+    """``(pid, read)``: ``pid[c]`` numbers label class ``c`` restricted to the automaton's
+    atoms; ``read(q, c)`` is the automaton's successor of ``q`` on class ``c``, memoised per
+    state and restricted class."""
     keep = frozenset(aut.atoms)
     ids: dict[frozenset[str], int] = {}
     letters: list[frozenset[str]] = []
@@ -533,7 +547,7 @@ def _projection(classes: list[frozenset[str]], aut) -> object:
             r = memo[k] = autstep(q, letters[p])
         return r
 
-    return read
+    return pid, read
 
 
 class _Augmented:
