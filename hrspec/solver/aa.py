@@ -475,11 +475,12 @@ def environment_always_wins(arena: Arena, assumption, *, initial: Iterable[int],
     good = [_accepting_letters(d) for d in dbas]
     rmask = read_mask(arena, read)
     seeds = set(exits)
+    seen = frozenset(a for d in dbas for a in d.atoms)
     verdict: dict[frozenset[str], bool] = {}
     for v in range(arena.num_vertices):
         if not rmask[v] or v in seeds:
             continue
-        lab = arena.labels[v]
+        lab = arena.labels[v] & seen
         ok = verdict.get(lab)
         if ok is None:
             ok = verdict[lab] = all(evaluate(g, lab, d.atoms) for g, d in zip(good, dbas))

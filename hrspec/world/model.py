@@ -51,10 +51,18 @@ class Cell:
     floor: str
     row: int
     col: int
+    _hash: int = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not self.floor or self.row < 0 or self.col < 0:
             raise ValueError(f"bad cell {self.floor!r} {self.row},{self.col}")
+        object.__setattr__(self, "_hash", hash((self.floor, self.row, self.col)))
+
+    def __hash__(self) -> int:  # cells key every local game's vertex map: hash once
+        return self._hash
+
+    def __reduce__(self):
+        return (Cell, (self.floor, self.row, self.col))
 
     def __str__(self) -> str:
         return f"{self.floor}:{self.row},{self.col}"
@@ -66,12 +74,20 @@ class Pose:
 
     cell: Cell
     held: frozenset[str] = frozenset()
+    _hash: int = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.cell, Cell):
             raise TypeError("Pose.cell must be a Cell")
         if not isinstance(self.held, frozenset):
             raise TypeError("Pose.held must be a frozenset")
+        object.__setattr__(self, "_hash", hash((self.cell, self.held)))
+
+    def __hash__(self) -> int:
+        return self._hash
+
+    def __reduce__(self):
+        return (Pose, (self.cell, self.held))
 
     def __lt__(self, other: "Pose") -> bool:  # frozensets do not order; compare sorted
         return (self.cell, sorted(self.held)) < (other.cell, sorted(other.held))
