@@ -47,8 +47,12 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
     from hrspec.games.arena import arena_from_game_graph
 
     g = local_game(world, layer, ctx)
-    some_x = next(iter(g.env_states()))  # holds nothing: the most env moves
-    counts = [(sum(1 for _ in g.env_states_at(y)), len(g.env_moves(some_x, y))) for y in g.inside]
+    if layer == 0:  # every env state at every pose, each with every env move
+        counts = [(2 ** len(g.env_atoms), 2 ** len(g.env_atoms))] * len(g.inside)
+    else:
+        some_x = next(iter(g.env_states()))  # holds nothing: the most env moves
+        counts = [(sum(1 for _ in g.env_states_at(y)), len(g.env_moves(some_x, y)))
+                  for y in g.inside]
     bound = sum(a * b for a, b in counts)
     if bound > max_env_moves:
         raise LimitExceededError(
