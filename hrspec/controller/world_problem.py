@@ -354,8 +354,12 @@ class WorldProblem:
         task = _task_dfa(self.spec.task(ctx))
         spec_dfa = task if target is None else task_then_exit(task, ctx, target)
         dba = self._assumption(layer, ctx)
-        solution = solve(arena, spec_dfa, dba, concept=self.concept if dba else "winning",
-                         initial=starts, exits=exits, prune_done=True)
+        concept = self.concept if dba else "winning"
+        solution = solve(arena, spec_dfa, dba, concept=concept, initial=starts, exits=exits,
+                         prune_done=True, merge=True)
+        if not solution.realizable:  # the reason names the vertices as they are
+            solution = solve(arena, spec_dfa, dba, concept=concept, initial=starts, exits=exits,
+                             prune_done=True)
         return WorldStrategy(layer, ctx, target, solution, ids, states, g, task,
                              solution.realizable, solution.reason, frozenset(g.env_atoms))
 

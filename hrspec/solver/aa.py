@@ -144,6 +144,9 @@ class ProductGame:
     stopped : bytes
         Mask of the vertices where the product stops (``stop_when_done``: the task is done;
         a self-loop, and a strategy's memory stays there); empty when nothing stops.
+    merged : bool
+        Whether equivalent vertices were merged (``merge``): then ``base[p]`` is one of the
+        source vertices product vertex ``p`` stands for.
     """
 
     arena: Arena
@@ -164,6 +167,7 @@ class ProductGame:
     accept: bytes | None = None
     infinite: bool = False
     stopped: bytes = b""
+    merged: bool = False
 
     def __post_init__(self) -> None:
         n = self.arena.num_vertices
@@ -188,6 +192,15 @@ class ProductGame:
         """Number of product vertices."""
         return self.arena.num_vertices
 
+    def entered(self, p: int, q: int) -> int:
+        """The source vertex the move from product vertex ``p`` to its successor ``q``
+        enters (``base[q]`` unless vertices were merged)."""
+        if self.merged:
+            for w, t in self.moves[p].items():
+                if t == q:
+                    return w
+        return self.base[q]  # also a tail's or a stopped vertex's loop
+
     def describe(self, p: int) -> str:
         """The automaton part of product vertex ``p``, readably (``task=1 assume=0``)."""
         parts = [f"task={self.task_state[p]}"]
@@ -211,7 +224,8 @@ def _as_dbas(assumption) -> tuple:
 
 def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable[int],
                        exits: Iterable[int] = (), read: str | Iterable[int] = "env",
-                       max_vertices: int = 5_000_000, stop_when_done: bool = False) -> ProductGame:
+                       max_vertices: int = 5_000_000, stop_when_done: bool = False,
+                       merge: bool = False) -> ProductGame:
     """Build the product game of an arena, a task automaton and assumption DBAs.
 
     Parameters
@@ -239,9 +253,16 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
         For a finite-word task: a vertex where the task is done (outside the exits) loops on
         itself instead of reaching its successors (through its counter copies when there are
         several assumption DBAs) and counts as meeting the assumption, like a tail
-        (``ProductGame.stopped``; a strategy's memory stays there, whatever the play does).  The AA solution is the same wherever the task is not done yet when the
+        (``ProductGame.stopped``; a strategy's memory stays there, whatever the play
+        does).  The AA solution is the same wherever the task is not done yet when the
         environment meets its assumption alone from every vertex
         (:func:`environment_always_wins`); the strategy has no move once the task is done.
+    merge : bool
+        Vertices of the arena with the same owner, the same successors and the same read
+        flag whose letters leave every automaton in the same states are one product vertex
+        (an environment vertex's door state, once read, changes nothing else).  Values,
+        dominated moves, help states and the AA game are the same up to this quotient;
+        ``base`` holds one vertex of each merged set, ``moves`` every arena vertex.
 
     Returns
     -------
@@ -288,6 +309,14 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
         to_merged.append(j)
     acls = [to_merged[c] if c >= 0 else -1 for c in aug.cls]
     ncls = len(rep)
+    # with merge, vertices are keyed by (owner, read flag, successors) instead of identity
+    if merge:
+        same: dict[tuple, int] = {}
+        vkey: Sequence[int] = [same.setdefault((aug.owner[v], aug.read[v], tuple(asucc[v])),
+                                               len(same)) for v in range(naug)]
+        nkeys = len(same)
+    else:
+        vkey, nkeys = range(naug), naug
     # Combined automaton states are interned as ids; trans[q * ncls + c] is the id after
     # reading (merged) label class c in state q.
     qtuples: list[tuple[int, ...]] = []
@@ -319,7 +348,7 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
         q = 0 if c < 0 else trans.get(c, -1)
         if q < 0:
             q = step(0, c)
-        key = q * naug + v
+        key = q * nkeys + vkey[v]
         p = index.get(key)
         if p is None:
             if len(kv) >= max_vertices:
@@ -331,6 +360,7 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
     if not init_p:
         raise GameError("product: no initial vertex")
     psucc: list[list[int]] = []
+    pfull: list[list[int]] = []  # aligned with the arena successors (repeats with merge)
     head = 0
     tget = trans.get
     iget = index.get
@@ -346,6 +376,7 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
         q = kq[head]
         if stop and inside[v] and qtuples[q][0] in tacc0:
             psucc.append([head])
+            pfull.append([head])
             stopped.append(1)
             head += 1
             continue
@@ -360,7 +391,7 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
                 q2 = tget(qb + c)
                 if q2 is None:
                     q2 = step(q, c)
-            key = q2 * naug + w
+            key = q2 * nkeys + vkey[w]
             p = iget(key)
             if p is None:
                 if len(kv) >= max_vertices:
@@ -369,7 +400,8 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
                 kv.append(w)
                 kq.append(q2)
             out.append(p)
-        psucc.append(out)
+        pfull.append(out)
+        psucc.append(list(dict.fromkeys(out)) if merge else out)
         head += 1
     n = len(kv)
     qstr = [",".join(map(str, t)) for t in qtuples]
@@ -413,15 +445,19 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
         counter = array("i", [0]) * n
         gtail = is_tail
         gsucc = psucc
+        gfull = pfull
         gstopped = stopped
     else:
         m = n * k
         gsucc = []
+        gfull = []
         for p in range(n):
             sk = [w * k for w in psucc[p]]
+            fk = [w * k for w in pfull[p]] if merge else sk
             for j in range(k):
                 j2 = (j + 1) % k if insets[j][p] else j
                 gsucc.append([x + j2 for x in sk])
+                gfull.append([x + j2 for x in fk] if merge else gsucc[-1])
         off, tgt = csr_from_lists(gsucc)
         gnames = [f"{nm}|{j}" for nm in pnames for j in range(k)]
         # interleave k copies (vertex p*k+j is (p, j)) with extended-slice assignment
@@ -453,12 +489,14 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
         gtail = bytes(gtail_)
         init_map = {v: p * k for v, p in init_map.items()}
         gstopped = bytes(b for b in stopped for _ in range(k))
-    bget = gbase.__getitem__
-    moves = tuple([{} if t or st else dict(zip(map(bget, ss), ss))
-                   for ss, t, st in zip(gsucc, gtail, gstopped)])
+    # moves[p]: source vertex entered -> product successor, from the arena successors of
+    # p's vertex (with merge, the vertex base[p] stands for every merged vertex)
+    abase, kk = aug.base, max(k, 1)
+    moves = tuple([{} if t or st else dict(zip(map(abase.__getitem__, asucc[kv[p // kk]]), ss))
+                   for p, (ss, t, st) in enumerate(zip(gfull, gtail, gstopped))])
     return ProductGame(garena, arena, gbase, gstates[0], tuple(gstates[1:]), counter, done, goal,
                        gtail, frozenset(ex), init_map, moves, task, dbas, bytes(rmask), accept,
-                       infinite, bytes(gstopped) if stop else b"")
+                       infinite, bytes(gstopped) if stop else b"", merge)
 
 
 def environment_always_wins(arena: Arena, assumption, *, initial: Iterable[int],

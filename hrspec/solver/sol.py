@@ -388,7 +388,8 @@ def _to_dbas(assumption):
 def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, initial=None,
           exits: Iterable[Hashable] = (), read: str | Iterable[int] = "env",
           parity_algorithm: str = "zielonka", blocking: bool = True,
-          max_vertices: int = 5_000_000, prune_done: bool = False) -> Solution:
+          max_vertices: int = 5_000_000, prune_done: bool = False, merge: bool = False
+          ) -> Solution:
     """``Sol(G, I, φ, ζ)``: solve one game for a solution concept.
 
     Parameters
@@ -424,6 +425,10 @@ def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, in
         the environment meets its assumption alone from every vertex
         (:func:`hrspec.solver.aa.environment_always_wins`).  Strategies and realizability
         are the same; the product is smaller (its vertex numbering differs).
+    merge : bool
+        Merge product vertices that differ only in an already-read letter
+        (:func:`hrspec.solver.aa.build_product_game`'s ``merge``): the same solution on a
+        smaller product; explanations then name one vertex of each merged set.
 
     Returns
     -------
@@ -447,7 +452,8 @@ def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, in
             and (concept != "aa" or environment_always_wins(arena, dbas, initial=[h[0] for h in hists],
                                                             exits=exit_ids, read=read)))
     game = build_product_game(arena, task_aut, dbas, initial=[h[0] for h in hists], exits=exit_ids,
-                              read=read, max_vertices=max_vertices, stop_when_done=stop)
+                              read=read, max_vertices=max_vertices, stop_when_done=stop,
+                              merge=merge)
     t1 = time.perf_counter()
     sys_adm = system_admissibility(game)
     env_adm = environment_admissibility(game) if dbas else None
@@ -472,11 +478,11 @@ def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, in
             p, c = k % n, k // n
             if sol.winner[k] == 0:
                 if owner[p] == SYSTEM and sol.choice[k] >= 0:
-                    table[(p, c)] = base[sol.choice[k] % n]
+                    table[(p, c)] = game.entered(p, sol.choice[k] % n)
             else:
                 env_region.add(Memory(p, c))
                 if owner[p] == ENVIRONMENT and sol.choice[k] >= 0:
-                    env_strategy[Memory(p, c)] = base[sol.choice[k] % n]
+                    env_strategy[Memory(p, c)] = game.entered(p, sol.choice[k] % n)
         witness = _witness_aa(game, sys_adm, env_adm, sol, n)
     elif concept in ("winning", "naive"):
         if concept == "winning":
@@ -489,18 +495,18 @@ def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, in
         for p in range(n):
             if sol.winner[p] == 0:
                 if owner[p] == SYSTEM and sol.choice[p] >= 0:
-                    table[(p, 0)] = base[sol.choice[p]]
+                    table[(p, 0)] = game.entered(p, sol.choice[p])
             else:
                 env_region.add(Memory(p, 0))
                 if owner[p] == ENVIRONMENT and sol.choice[p] >= 0:
-                    env_strategy[Memory(p, 0)] = base[sol.choice[p]]
+                    env_strategy[Memory(p, 0)] = game.entered(p, sol.choice[p])
         witness = _witness_plain(game, sol)
     else:  # cooperative
         sol = solve_cooperative(game.arena, system_objective(game))
         for p in range(n):
             if sol.winner[p] == 0:
                 if owner[p] == SYSTEM and sol.choice[p] >= 0:
-                    table[(p, 0)] = base[sol.choice[p]]
+                    table[(p, 0)] = game.entered(p, sol.choice[p])
             else:
                 env_region.add(Memory(p, 0))
         witness = None
