@@ -262,7 +262,9 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
         flag whose letters leave every automaton in the same states are one product vertex
         (an environment vertex's door state, once read, changes nothing else).  Values,
         dominated moves, help states and the AA game are the same up to this quotient;
-        ``base`` holds one vertex of each merged set, ``moves`` every arena vertex.
+        ``base`` holds one vertex of each merged set, ``moves`` every arena vertex.  When
+        two successors of one vertex would merge (help states count successors), the
+        product is built unmerged.
 
     Returns
     -------
@@ -401,7 +403,16 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
                 kq.append(q2)
             out.append(p)
         pfull.append(out)
-        psucc.append(list(dict.fromkeys(out)) if merge else out)
+        if merge:
+            uniq = list(dict.fromkeys(out))
+            if len(uniq) < len(out):
+                # two successors of one vertex became one: help states count successors,
+                # so the quotient could change them; build the product unmerged instead
+                return build_product_game(arena, task, assumption, initial=initial,
+                                          exits=exits, read=read, max_vertices=max_vertices,
+                                          stop_when_done=stop_when_done)
+            out = uniq
+        psucc.append(out)
         head += 1
     n = len(kv)
     qstr = [",".join(map(str, t)) for t in qtuples]
