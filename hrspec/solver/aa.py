@@ -312,10 +312,12 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
     acls = [to_merged[c] if c >= 0 else -1 for c in aug.cls]
     ncls = len(rep)
     # with merge, vertices are keyed by (owner, read flag, successors) instead of identity
-    if merge:
+    if merge:  # (an exit and its tail have the same successors: keep them apart)
+        exits_at = set(ex)
         same: dict[tuple, int] = {}
-        vkey: Sequence[int] = [same.setdefault((aug.owner[v], aug.read[v], tuple(asucc[v])),
-                                               len(same)) for v in range(naug)]
+        vkey: Sequence[int] = [
+            same.setdefault((aug.owner[v], aug.read[v], 2 if v >= n0 else v in exits_at,
+                             tuple(asucc[v])), len(same)) for v in range(naug)]
         nkeys = len(same)
     else:
         vkey, nkeys = range(naug), naug

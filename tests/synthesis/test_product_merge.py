@@ -202,13 +202,9 @@ def _read_flags(arena, read):
 
 
 def _read_exits(arena, exits, read, in_hypothesis=True):
-    """The exits whose labels are read.  An unread exit merges with its own tail (a known
-    bug, :func:`test_unread_exit_keeps_its_tail`), so the random tests keep read exits."""
-    flags = _read_flags(arena, read)
-    kept = frozenset(x for x in exits if flags[x])
-    if kept != exits and in_hypothesis:
-        event("unread exits dropped")
-    return kept
+    """The exits, read or not (an unread exit once merged with its own tail:
+    :func:`test_unread_exit_keeps_its_tail`)."""
+    return frozenset(exits)
 
 
 def _equivalent(arena, exits, flags, v, w):
@@ -484,14 +480,6 @@ def test_siblings_with_the_same_successors_keep_the_help_state():
                 assert rep.ok, (concept, rep.reason)
 
 
-BUG_UNREAD_EXIT = (
-    "merge keys vertices by (owner, read flag, successors): an exit whose label is not read "
-    "has the key of its own tail (the tail has the exit's owner, is unread, and both have the "
-    "successor list [tail]), so exit and tail become one product vertex: no tail is left, the "
-    "exit is an ordinary unread self-loop (not in the assumption's Buchi set, not accepting)")
-
-
-@pytest.mark.xfail(strict=True, reason=BUG_UNREAD_EXIT)
 def test_unread_exit_keeps_its_tail():
     """``v0`` (environment) ends the play at exit ``x`` (system, so not read with
     ``read="env"``) or moves on to ``v2 -> v3``, where ``g`` and ``e`` hold forever.
