@@ -199,7 +199,7 @@ class CongruentStrategy:
     """
 
     __slots__ = ("base", "layer", "context", "target", "states", "atoms", "env_atoms", "_back",
-                 "_src", "_mapped")
+                 "_src", "_mapped", "_xs", "_ys", "_yb")
 
     def __init__(self, base: WorldStrategy, layer: int, context: str, target: str | None,
                  states: dict, atoms: dict, env_atoms: frozenset[str]) -> None:
@@ -209,6 +209,9 @@ class CongruentStrategy:
         self._back = {v: k for k, v in states.items()}
         self._src: Sequence | None = None
         self._mapped: list = []
+        self._xs: dict = {}  # memoised maps of env states and local states, both ways
+        self._ys: dict = {}
+        self._yb: dict = {}
 
     @property
     def realizable(self) -> bool:
@@ -222,12 +225,18 @@ class CongruentStrategy:
     def solution(self):
         return self.base.solution
 
-    def _y(self, y, table: dict):
-        return Pose(table[y.cell], y.held) if isinstance(y, Pose) else table[y]
+    def _y(self, y, table: dict, memo: dict):
+        out = memo.get(y)
+        if out is None:
+            out = memo[y] = Pose(table[y.cell], y.held) if isinstance(y, Pose) else table[y]
+        return out
 
     def _letter(self, letter: tuple) -> tuple:
         x, y = letter
-        return frozenset(self.atoms.get(a, a) for a in x & self.env_atoms), self._y(y, self.states)
+        mx = self._xs.get(x)
+        if mx is None:
+            mx = self._xs[x] = frozenset(self.atoms.get(a, a) for a in x & self.env_atoms)
+        return mx, self._y(y, self.states, self._ys)
 
     def _history(self, history: Sequence[tuple]) -> list:
         """The mapped history; the same list while ``history`` grows (strategy memory)."""
@@ -248,7 +257,7 @@ class CongruentStrategy:
                                step)
         except KeyError:
             return None
-        return None if v is None else self._y(v, self._back)
+        return None if v is None else self._y(v, self._back, self._yb)
 
     def alternatives(self, history: Sequence[tuple], x_new: frozenset[str], step: int = -1
                      ) -> tuple[Hashable, ...]:
@@ -257,7 +266,7 @@ class CongruentStrategy:
                                          self._letter((x_new, history[-1][1]))[0], step)
         except KeyError:
             return ()
-        return tuple(sorted((self._y(v, self._back) for v in out), key=str))
+        return tuple(sorted((self._y(v, self._back, self._yb) for v in out), key=str))
 
 
 class WorldProblem:
