@@ -89,6 +89,7 @@ class WorldStrategy:
     _env_atoms: frozenset = field(default_factory=frozenset)
     _memory: object = None
     _seen: tuple = ()
+    _read: tuple = ()  # (history, letters read, task state): won() reads new letters only
 
     def _x(self, x: frozenset[str]) -> frozenset[str]:
         return frozenset(x) & self._env_atoms
@@ -111,9 +112,15 @@ class WorldStrategy:
         return out
 
     def won(self, history: Sequence[tuple]) -> bool:
-        g = self.graph
-        word = [g.label(self._x(x), y) | {context_atom(self._context_of(y))} for x, y in history]
-        return self.task.accepts(word)
+        g, task, read = self.graph, self.task, self._read
+        if read and read[0] is history and read[1] <= len(history):
+            start, q = read[1], read[2]
+        else:
+            start, q = 0, task.initial
+        for x, y in history[start:]:
+            q = task.step(q, g.label(self._x(x), y) | {context_atom(self._context_of(y))})
+        self._read = (history, len(history), q)
+        return q in task.accepting
 
     def _context_of(self, y: Hashable) -> str:
         return self.context if self.layer >= TOP else context_of(self.graph.world, self.layer, y)
@@ -203,7 +210,7 @@ class CongruentStrategy:
 
     def __init__(self, base: WorldStrategy, layer: int, context: str, target: str | None,
                  states: dict, atoms: dict, env_atoms: frozenset[str]) -> None:
-        self.base = dataclasses.replace(base, _memory=None, _seen=())
+        self.base = dataclasses.replace(base, _memory=None, _seen=(), _read=())
         self.layer, self.context, self.target = layer, context, target
         self.states, self.atoms, self.env_atoms = states, atoms, env_atoms
         self._back = {v: k for k, v in states.items()}

@@ -162,7 +162,12 @@ def observed_assumption(formula: Formula) -> Formula:
 
 def restrict(world: World, layer: int, context: str, x: frozenset[str]) -> frozenset[str]:
     """r^layer_context(x): keep the context's own doors and the observed holding atoms."""
-    return frozenset(x) & frozenset(_env_atoms(world, layer, context))
+    return frozenset(x) & _env_atom_set(world, layer, context)
+
+
+@functools.lru_cache(maxsize=65536)
+def _env_atom_set(world: World, layer: int, context: str) -> frozenset[str]:
+    return frozenset(_env_atoms(world, layer, context))
 
 
 def contexts(world: World, layer: int) -> tuple[str, ...]:
@@ -230,6 +235,7 @@ def initial_state(world: World) -> Pose:
     return Pose(world.start, frozenset())
 
 
+@functools.lru_cache(maxsize=65536)
 def _env_atoms(world: World, layer: int, context: str) -> tuple[str, ...]:
     holding = [holding_atom(i) for i in world.items]
     if layer == 0:
