@@ -47,7 +47,7 @@ from tests.synthesis import automata as AU
 from tests.synthesis import checker as CK
 from tests.synthesis.test_aa_buchi import buchi_tasks
 from tests.synthesis.test_aa_random import arenas, assumptions, tasks
-from tests.synthesis.test_prune_done import LIVE_ASSUMPTIONS, _door_game, door_games
+from tests.synthesis.test_prune_done import LIVE_ASSUMPTIONS, _door_game, door_games, histories
 
 SYS, ENV = 0, 1
 DOOR_ATOMS = ("e", "e1", "e2")
@@ -173,23 +173,6 @@ games = st.one_of(world_games(), world_games(), world_games(), door_games(), are
 any_tasks = st.one_of(tasks(), tasks(), buchi_tasks())
 any_assumptions = st.one_of(assumptions(), st.sampled_from(LIVE_ASSUMPTIONS),
                             st.sampled_from(MORE_ASSUMPTIONS))
-
-
-@st.composite
-def histories(draw, arena, exits):
-    """1-2 histories from vertex 0 or the last vertex: random walks that stop at exits."""
-    out = set()
-    for _ in range(draw(st.integers(1, 2))):
-        v = draw(st.sampled_from([0, arena.num_vertices - 1]))
-        h = [v]
-        for _ in range(draw(st.integers(0, 5))):
-            if v in exits:
-                break
-            succ = list(arena.successors(v))
-            v = succ[draw(st.integers(0, len(succ) - 1))]
-            h.append(v)
-        out.add(tuple(h))
-    return out
 
 
 # --------------------------------------------------------------------------- comparisons
