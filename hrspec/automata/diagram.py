@@ -484,6 +484,29 @@ def _fresh_by_guards(atoms: tuple[str, ...], qnodes: list[Node], root: int,
     return sorted(leaves, key=lambda b: guard_key(gl[~b], key_atoms))
 
 
+def split_blocks(members: dict[int, list[int]], block: list[int], sig: Sequence,
+                 touched: Iterable[int], fresh: int) -> tuple[list[int], int]:
+    """Split each touched block of ``members`` by the states' signatures ``sig``: the
+    largest part keeps the block's number, the others get ``fresh``, ``fresh + 1``, ...
+    (``block`` updated).  Returns the states that moved and the next fresh number."""
+    moved: list[int] = []
+    for b in sorted(touched):
+        groups: dict = {}
+        for q in members[b]:
+            groups.setdefault(sig[q], []).append(q)
+        if len(groups) == 1:
+            continue
+        parts = sorted(groups.values(), key=len, reverse=True)
+        members[b] = parts[0]
+        for part in parts[1:]:
+            members[fresh] = part
+            for q in part:
+                block[q] = fresh
+            moved.extend(part)
+            fresh += 1
+    return moved, fresh
+
+
 def _refine(nodes: Sequence[Node], roots: Sequence[int], block: list[int], keys: list[int],
             table: dict[Node, int]) -> None:
     """Refine ``block`` in place to the coarsest partition in which states of a block have
@@ -502,21 +525,7 @@ def _refine(nodes: Sequence[Node], roots: Sequence[int], block: list[int], keys:
     fresh = max(block) + 1
     touched = set(members)
     while touched:
-        moved: list[int] = []
-        for b in sorted(touched):
-            groups: dict[int, list[int]] = {}
-            for q in members[b]:
-                groups.setdefault(sig[q], []).append(q)
-            if len(groups) == 1:
-                continue
-            parts = sorted(groups.values(), key=len, reverse=True)
-            members[b] = parts[0]
-            for part in parts[1:]:
-                members[fresh] = part
-                for q in part:
-                    block[q] = fresh
-                moved.extend(part)
-                fresh += 1
+        moved, fresh = split_blocks(members, block, sig, touched, fresh)
         if n < 256 or 8 * len(moved) > n:  # small, or many moved: one pass over all
             _relabel(nodes, block, keys, table)
             touched = set()

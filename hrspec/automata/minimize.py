@@ -17,7 +17,7 @@ from typing import TypeVar
 
 from hrspec.automata.bdd import Guard, guard_key, manager
 from hrspec.automata.dfa import DBA, DFA, SymbolicAutomaton
-from hrspec.automata.diagram import DiagramEdges, minimize_diagram
+from hrspec.automata.diagram import DiagramEdges, minimize_diagram, split_blocks
 
 __all__ = ["minimize", "reachable", "canonical", "partition_refinement", "build_unchecked"]
 
@@ -62,31 +62,18 @@ def partition_refinement(n: int, initial: Sequence[Hashable], predecessors: Sequ
     """
     labels: dict[Hashable, int] = {}
     block_of = [labels.setdefault(initial[q], len(labels)) for q in range(n)]
-    members: list[list[int]] = [[] for _ in labels]
+    members: dict[int, list[int]] = {b: [] for b in labels.values()}
     for q in range(n):
         members[block_of[q]].append(q)
     sig: list[Hashable] = [None] * n
     dirty: set[int] | range = range(n)
+    fresh = len(members)
     while dirty:
         touched: set[int] = set()
         for q in dirty:
             sig[q] = signature(q, block_of)
             touched.add(block_of[q])
-        moved: list[int] = []
-        for b in touched:
-            groups: dict[Hashable, list[int]] = {}
-            for q in members[b]:
-                groups.setdefault(sig[q], []).append(q)
-            if len(groups) == 1:
-                continue
-            parts = sorted(groups.values(), key=len, reverse=True)
-            members[b] = parts[0]
-            for part in parts[1:]:
-                nb = len(members)
-                members.append(part)
-                for q in part:
-                    block_of[q] = nb
-                moved.extend(part)
+        moved, fresh = split_blocks(members, block_of, sig, touched, fresh)
         dirty = {p for q in moved for p in predecessors[q]}
     return block_of
 

@@ -20,6 +20,7 @@ from __future__ import annotations
 from collections.abc import Hashable, Mapping
 from dataclasses import dataclass
 
+from hrspec.hierarchy.arenas import local_assumptions
 from hrspec.hierarchy.specs import context_atom
 from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula, Op
@@ -80,8 +81,6 @@ def _renamed(formula: Formula, names: Mapping[str, str]) -> Formula:
 
 
 def _specs(spec: LoadedSpec, layer: int, ctx: str, atoms: Mapping[str, str]) -> tuple:
-    from hrspec.hierarchy.arenas import local_assumptions
-
     return (_renamed(spec.task(ctx), atoms),
             tuple(_renamed(f, atoms) for f in local_assumptions(spec, layer, ctx)))
 

@@ -448,10 +448,11 @@ def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, in
         for i, v in enumerate(h[:-1]):
             if v in exit_ids:
                 raise GameError(f"initial history continues after exit {arena.names[v]!r}")
+    starts = [h[0] for h in hists]
     stop = (prune_done and not isinstance(task_aut, DBA)
-            and (concept != "aa" or environment_always_wins(arena, dbas, initial=[h[0] for h in hists],
+            and (concept != "aa" or environment_always_wins(arena, dbas, initial=starts,
                                                             exits=exit_ids, read=read)))
-    game = build_product_game(arena, task_aut, dbas, initial=[h[0] for h in hists], exits=exit_ids,
+    game = build_product_game(arena, task_aut, dbas, initial=starts, exits=exit_ids,
                               read=read, max_vertices=max_vertices, stop_when_done=stop,
                               merge=merge)
     t1 = time.perf_counter()
@@ -460,7 +461,6 @@ def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, in
     t2 = time.perf_counter()
     n = game.num_vertices
     owner = game.arena.owner
-    base = game.base
     table: dict = {}
     env_region: set[Memory] = set()
     env_strategy: dict = {}

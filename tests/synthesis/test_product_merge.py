@@ -35,7 +35,6 @@ import random
 import warnings
 from collections import Counter
 
-import pytest
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
