@@ -137,8 +137,8 @@ def _floor(spec: LoadedSpec, floor: str, target: str | None) -> Congruence:
     g = local_game(w, 1, floor)
     inside = list(g.inside)
     rank = {r: i for i, r in enumerate(inside)}
-    stairs = sorted(((rank[r], s.name) for s in w.stairs.values() for r in s.rooms if r in rank),
-                    key=lambda e: e[0])
+    stairs = sorted(((rank[r], s) for s in w.floor_stairs(floor) for r in w.stairs[s].rooms
+                     if r in rank), key=lambda e: e[0])
     exit_order = [o for i, name in stairs for o in w.stairs[name].rooms if o not in rank]
     exits = _first_seen(exit_order, "X")
     floors = _first_seen([floor] + [w.floor_of_room(x) for x in exit_order], "F")
@@ -155,7 +155,7 @@ def _floor(spec: LoadedSpec, floor: str, target: str | None) -> Congruence:
         through = sorted((atoms[open_atom(d)], keys[w.doors[d].rooms[1] if w.doors[d].rooms[0] == r
                                                    else w.doors[d].rooms[0]])
                          for d in w.room_doors(r))
-        up = sorted(keys[o] for s in w.stairs.values() if r in s.rooms for o in s.rooms if o != r)
+        up = sorted(keys[o] for s in w.room_stairs(r) for o in w.stairs[s].rooms if o != r)
         seen = sorted(tuple(sorted(atoms[a] for a in o)) for o in _observations_at(w, r))
         desc.append((keys[r], tuple(through), tuple(up), tuple(sorted(w.room_items(r))),
                      tuple(seen)))

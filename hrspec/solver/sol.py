@@ -53,6 +53,7 @@ Solution concepts
 from __future__ import annotations
 
 import time
+from array import array
 from collections.abc import Hashable, Iterable, Sequence
 from dataclasses import dataclass, field
 
@@ -423,8 +424,9 @@ def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, in
         (:func:`hrspec.solver.aa.build_product_game`'s ``stop_when_done``) where that keeps
         the solution: always for ``winning``, ``cooperative`` and ``naive``, for ``aa`` when
         the environment meets its assumption alone from every vertex
-        (:func:`hrspec.solver.aa.environment_always_wins`).  Strategies and realizability
-        are the same; the product is smaller (its vertex numbering differs).
+        (:func:`hrspec.solver.aa.environment_always_wins`; the environment's values are then
+        1 everywhere and are not computed).  Strategies and realizability are the same; the
+        product is smaller (its vertex numbering differs).
     merge : bool
         Merge product vertices that differ only in an already-read letter
         (:func:`hrspec.solver.aa.build_product_game`'s ``merge``): the same solution on a
@@ -449,15 +451,17 @@ def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, in
             if v in exit_ids:
                 raise GameError(f"initial history continues after exit {arena.names[v]!r}")
     starts = [h[0] for h in hists]
-    stop = (prune_done and not isinstance(task_aut, DBA)
-            and (concept != "aa" or environment_always_wins(arena, dbas, initial=starts,
-                                                            exits=exit_ids, read=read)))
+    # the environment meets its assumption alone from every vertex: Val_2 = 1 everywhere
+    alone = prune_done and concept == "aa" and environment_always_wins(
+        arena, dbas, initial=starts, exits=exit_ids, read=read)
+    stop = prune_done and not isinstance(task_aut, DBA) and (concept != "aa" or alone)
     game = build_product_game(arena, task_aut, dbas, initial=starts, exits=exit_ids,
                               read=read, max_vertices=max_vertices, stop_when_done=stop,
                               merge=merge)
     t1 = time.perf_counter()
     sys_adm = system_admissibility(game)
-    env_adm = environment_admissibility(game) if dbas else None
+    env_adm = (_winning_everywhere(game, ENVIRONMENT) if alone
+               else environment_admissibility(game) if dbas else None)
     t2 = time.perf_counter()
     n = game.num_vertices
     owner = game.arena.owner
@@ -520,6 +524,12 @@ def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, in
     stats["seconds"] = time.perf_counter() - t0
     return Solution(concept, realizable, reason, strategy, inits, frozenset(env_region),
                     env_strategy, game, sys_adm, env_adm, stats)
+
+
+def _winning_everywhere(game: ProductGame, player: int) -> Admissibility:
+    """The admissibility data of a player whose value is 1 at every vertex (no dominated
+    move, no help state)."""
+    return Admissibility(player, array("b", [1]) * game.num_vertices, frozenset(), frozenset())
 
 
 # --------------------------------------------------------------------------- explanations

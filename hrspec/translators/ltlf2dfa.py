@@ -28,6 +28,7 @@ from typing import Any
 from dd import cudd as _cudd
 
 from hrspec.automata import bdd as _shared
+from hrspec.automata import ops
 from hrspec.automata.dfa import DFA
 from hrspec.automata.diagram import Diagram, DiagramEdges, NodeTable, minimize_diagram
 from hrspec.automata.minimize import build_unchecked
@@ -395,8 +396,6 @@ def _atom_order(root: Formula) -> list[str]:
 
 
 def _compositional(formula: Formula, max_states: int) -> DFA:
-    from hrspec.automata import ops
-
     order = _atom_order(formula)
     temporal: dict[Formula, bool] = {}
     size: dict[Formula, int] = {}

@@ -199,20 +199,20 @@ def _check_context(world: World, layer: int, context: str) -> None:
 
 
 def _room_neighbours(world: World, room: str) -> tuple[str, ...]:
-    out = set()
-    for d in world.doors.values():
-        if room in d.rooms:
-            out.add(d.rooms[1] if d.rooms[0] == room else d.rooms[0])
-    for s in world.stairs.values():
-        if room in s.rooms:
-            out.add(s.rooms[1] if s.rooms[0] == room else s.rooms[0])
+    out = {_other(world.doors[d].rooms, room) for d in world.room_doors(room)}
+    out.update(_other(world.stairs[s].rooms, room) for s in world.room_stairs(room))
     out.discard(room)
     return tuple(sorted(out))
 
 
+def _other(pair: tuple[str, str], room: str) -> str:
+    return pair[1] if pair[0] == room else pair[0]
+
+
 def _floor_neighbours(world: World, floor: str) -> tuple[str, ...]:
     out = set()
-    for s in world.stairs.values():
+    for name in world.floor_stairs(floor):
+        s = world.stairs[name]
         fl = (s.cells[0].floor, s.cells[1].floor)
         if floor in fl:
             out.add(fl[1] if fl[0] == floor else fl[0])
@@ -308,8 +308,8 @@ def _observations_at(w: World, room: str) -> tuple[frozenset[str], ...]:
         if w.floor_of_room(r) != floor:
             out.add(frozenset())
             continue
-        joins = [open_atom(d.name) for d in w.doors.values() if set(d.rooms) == {r, room}]
-        stair = any(set(st.rooms) == {r, room} for st in w.stairs.values())
+        joins = [open_atom(d) for d in w.room_doors(room) if r in w.doors[d].rooms]
+        stair = any(r in w.stairs[st].rooms for st in w.room_stairs(room))
         out.update(o for o in _observations(_room_doors(w, r))
                    if stair or any(a in o for a in joins))
     return tuple(sorted(out, key=_set_key))
@@ -440,13 +440,9 @@ class LocalGameGraph:
             return pose_moves(w, x_new, y)
         if self.layer == 1:
             room = str(y)
-            out = set()
-            for d in w.doors.values():
-                if room in d.rooms and open_atom(d.name) in x_new:
-                    out.add(d.rooms[1] if d.rooms[0] == room else d.rooms[0])
-            for s in w.stairs.values():
-                if room in s.rooms:
-                    out.add(s.rooms[1] if s.rooms[0] == room else s.rooms[0])
+            out = {_other(w.doors[d].rooms, room) for d in w.room_doors(room)
+                   if open_atom(d) in x_new}
+            out.update(_other(w.stairs[s].rooms, room) for s in w.room_stairs(room))
             out.discard(room)
             return tuple(sorted(out))
         return _floor_neighbours(w, str(y))
@@ -497,7 +493,8 @@ def local_game(world: World, layer: int, context: str) -> LocalGameGraph:
             for side, r in zip(door.sides, door.rooms):
                 if r != context:
                     exit_cells.add(side)
-        for s in world.stairs.values():
+        for name in world.room_stairs(context):
+            s = world.stairs[name]
             for c, r in zip(s.cells, s.rooms):
                 if r == context:
                     exit_cells.add(s.other(c))
@@ -506,7 +503,8 @@ def local_game(world: World, layer: int, context: str) -> LocalGameGraph:
         rooms = world.floor(context).rooms
         inside = tuple(sorted(rooms))
         ex = set()
-        for s in world.stairs.values():
+        for name in world.floor_stairs(context):
+            s = world.stairs[name]
             for c, r in zip(s.cells, s.rooms):
                 if c.floor == context:
                     ex.add(s.rooms[1] if s.rooms[0] == r else s.rooms[0])

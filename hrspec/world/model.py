@@ -185,6 +185,9 @@ class Floor:
             raise ValueError(f"bad floor name {self.name!r}")
 
 
+_NONE: tuple[tuple[str, ...], ...] = ((), (), ())
+
+
 def _freeze(mapping: Mapping) -> Mapping:
     return MappingProxyType(dict(mapping))
 
@@ -219,6 +222,9 @@ class World:
     _door_at: Mapping[Cell, tuple[str, ...]] = field(repr=False, default=None)  # type: ignore[assignment]
     _stair_at: Mapping[Cell, str] = field(repr=False, default=None)  # type: ignore[assignment]
     _item_at: Mapping[Cell, tuple[str, ...]] = field(repr=False, default=None)  # type: ignore[assignment]
+    _by_room: Mapping[str, tuple[tuple[str, ...], tuple[str, ...], tuple[str, ...]]] = field(
+        repr=False, default=None)  # type: ignore[assignment]
+    _by_floor: Mapping[str, tuple[Floor, tuple[str, ...]]] = field(repr=False, default=None)  # type: ignore[assignment]
 
     def __post_init__(self) -> None:
         floors = {f.name for f in self.floors}
@@ -244,14 +250,28 @@ class World:
         object.__setattr__(self, "_door_at", _freeze({c: tuple(sorted(v)) for c, v in door_at.items()}))
         object.__setattr__(self, "_stair_at", _freeze(stair_at))
         object.__setattr__(self, "_item_at", _freeze({c: tuple(sorted(v)) for c, v in item_at.items()}))
+        # per room: its doors, items and stairs; per floor: the floor and its stairs (sorted)
+        by_room: dict[str, tuple[list[str], list[str], list[str]]] = {r: ([], [], []) for r in self.rooms}
+        for d in self.doors.values():
+            for r in set(d.rooms):
+                by_room.setdefault(r, ([], [], []))[0].append(d.name)
+        for it in self.items.values():
+            by_room.setdefault(it.room, ([], [], []))[1].append(it.name)
+        by_floor: dict[str, list[str]] = {f.name: [] for f in self.floors}
+        for s in self.stairs.values():
+            for r in set(s.rooms):
+                by_room.setdefault(r, ([], [], []))[2].append(s.name)
+            for f in {c.floor for c in s.cells}:
+                by_floor.setdefault(f, []).append(s.name)
+        object.__setattr__(self, "_by_room", _freeze(
+            {r: tuple(tuple(sorted(x)) for x in v) for r, v in by_room.items()}))
+        object.__setattr__(self, "_by_floor", _freeze(
+            {f.name: (f, tuple(sorted(by_floor[f.name]))) for f in self.floors}))
 
     # -- lookups ------------------------------------------------------------------------
     def floor(self, name: str) -> Floor:
         """The floor called ``name``."""
-        for f in self.floors:
-            if f.name == name:
-                return f
-        raise KeyError(name)
+        return self._by_floor[name][0]
 
     def room_of(self, cell: Cell) -> str:
         """Qualified room of a room cell."""
@@ -275,11 +295,19 @@ class World:
 
     def room_doors(self, room: str) -> tuple[str, ...]:
         """Doors with a side in ``room``, sorted."""
-        return tuple(sorted(d.name for d in self.doors.values() if room in d.rooms))
+        return self._by_room.get(room, _NONE)[0]
 
     def room_items(self, room: str) -> tuple[str, ...]:
         """Items lying in ``room``, sorted."""
-        return tuple(sorted(i.name for i in self.items.values() if i.room == room))
+        return self._by_room.get(room, _NONE)[1]
+
+    def room_stairs(self, room: str) -> tuple[str, ...]:
+        """Stairs with an end in ``room``, sorted."""
+        return self._by_room.get(room, _NONE)[2]
+
+    def floor_stairs(self, floor: str) -> tuple[str, ...]:
+        """Stairs with an end on ``floor``, sorted."""
+        return self._by_floor[floor][1]
 
     @property
     def item_names(self) -> tuple[str, ...]:
