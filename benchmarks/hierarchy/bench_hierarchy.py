@@ -4,8 +4,8 @@ For every building ``F floors × R rooms × C×C cells`` and mission (reach, pat
 
 * **hier** — ``run_mission(env="random", seed=0)`` on the generated spec, in a child process
   with the same timeout as the baselines: local solves, total solve seconds, steps, verdict,
-  per-step latency p50/p99 after warm-up (steps 5… that solved nothing; the solving steps are
-  the cold cache), and a second, scripted run (controller driven directly) where every door of
+  per-step latency p50/p99 after warm-up (steps 5… that solved nothing, pooled over the runs
+  with env seeds 0…4; the solving steps are the cold cache), and a second, scripted run (controller driven directly) where every door of
   the start room closes at step 1 and reopens at step 9: the local solves and solve seconds
   that closing triggered (``close`` columns);
 * **aa** — the flat layer-0 game solved with hrspec's explicit AA solver (``flat.py``);
@@ -47,6 +47,7 @@ QUICK = [(f, r, c) for f in (1, 2, 4) for r in (2, 4) for c in (2, 3)]
 TARGETS = ([(f, 2, c) for c in (2, 5) for f in FLOORS] + [(f, 4, 3) for f in (1, 4, 12)]
            + [(1, 8, 2), (6, 8, 2), (6, 8, 5)])
 STEPS = 3000
+LATENCY_SEEDS = 5  # environment seeds whose warm steps make the p50/p99 sample
 DOCS = ROOT / "docs"
 TIMEOUTS: dict[str, float] = {}
 SECTION = "## Hierarchy vs flat"
@@ -62,6 +63,11 @@ def pct(values, q):
 # --------------------------------------------------------------------------- hierarchical child
 
 
+def _warm_steps(r) -> list[float]:
+    """Milliseconds of the steps from the 6th on that solved nothing."""
+    return [s.seconds * 1000 for s in r.records[5:] if s.solve_seconds < 1e-4]
+
+
 def hier_measure(p: BuildingParams, steps: int = STEPS) -> dict:
     from hrspec.controller.algorithm import Controller
     from hrspec.controller.run import run_mission
@@ -72,7 +78,9 @@ def hier_measure(p: BuildingParams, steps: int = STEPS) -> dict:
     t0 = time.perf_counter()
     r = run_mission(spec, env="random", seed=0, steps=steps)
     wall = time.perf_counter() - t0
-    warm = [s.seconds * 1000 for s in r.records[5:] if s.solve_seconds < 1e-4]
+    warm = _warm_steps(r)
+    for seed in range(1, LATENCY_SEEDS):  # more samples of the step time (a 1-floor mission is short)
+        warm += _warm_steps(run_mission(spec, env="random", seed=seed, steps=steps))
     out = {"status": "ok", "verdict": r.controller.finished or "RUNNING", "steps": r.steps,
            "solves": r.problem.solves, "shared": r.problem.reused,
            "solve_s": r.controller.solve_seconds, "run_s": wall,
@@ -233,6 +241,9 @@ def main(argv=None) -> int:
                     help="the issue's target sizes and a floor sweep only (bounded run)")
     ap.add_argument("--aa-timeout", type=float, default=TIMEOUT,
                     help=f"timeout of the flat explicit AA baseline (default {TIMEOUT:.0f} s)")
+    ap.add_argument("--repeat", type=int, default=1, metavar="N",
+                    help="run the hierarchical controller and GR(1) N times per row and report "
+                    "the fastest run of each (default 1)")
     ap.add_argument("--child", help=argparse.SUPPRESS)
     ap.add_argument("--no-docs", action="store_true", help="do not write docs/benchmarks.md")
     ap.add_argument("--json", metavar="OUT", help="also write raw results as JSON")
@@ -271,7 +282,7 @@ def main(argv=None) -> int:
                          for f0, r0, c0 in failed.get((key, mission), ())):
                     res[key] = {"status": "skip"}
                 else:
-                    res[key] = fn()
+                    res[key] = best_of(fn, args.repeat, "solve_s" if key == "hier" else "seconds")
                     if key == "aa" and res[key].get("status") == "timeout":
                         res[key]["timeout"] = args.aa_timeout
                     if res[key].get("status") in ("timeout", "limit"):
@@ -288,6 +299,7 @@ def main(argv=None) -> int:
     TIMEOUTS["aa"] = args.aa_timeout
     png = plot(results, DOCS / "hierarchy_vs_flat.png")
     lines = [SECTION, "", TABLE_INTRO.format(cmd=(" --targets" if args.targets else "") + (
+        f" --repeat {args.repeat}" if args.repeat > 1 else "") + (
         f" --aa-timeout {args.aa_timeout:.0f}" if args.aa_timeout != TIMEOUT else ""), timeout=TIMEOUT, aa_timeout=args.aa_timeout, total=total, gr1="omega " + _version(
         "omega") + " + dd.cudd " + _version("dd") if have_gr1 else "not installed"), "", HEADER,
              "|" + "|".join("---" for _ in HEADER.split("|")[1:-1]) + "|"]
@@ -300,6 +312,20 @@ def main(argv=None) -> int:
     write_docs("\n".join(lines) + "\n" + (DOCS_NOTES.read_text(encoding="utf-8")
                                            if DOCS_NOTES.exists() else ""))
     return 0
+
+
+def best_of(fn, n: int, key: str) -> dict:
+    """The run of ``fn`` with the least ``key`` of ``n`` (each a fresh child process); the
+    others' values are kept in ``runs``. This machine's speed drifts by up to 2x within
+    minutes; the minimum is each method's time in its fastest phase."""
+    runs = [fn() for _ in range(max(1, n))]
+    ok = [r for r in runs if r.get("status") == "ok" and r.get(key) is not None]
+    if not ok:
+        return runs[0]
+    best = dict(min(ok, key=lambda r: r[key]))
+    if n > 1:
+        best["runs"] = [r.get(key) for r in ok]
+    return best
 
 
 def _version(dist: str) -> str:
@@ -318,7 +344,8 @@ TABLE_INTRO = (
     "grid-adjacent rooms, seed 0). hier: `run_mission(env=random, seed=0, steps=3000)`; solves: "
     "local solves made + strategies shared from a congruent context's solve; unshared: solve "
     "seconds (solves) of the same run with `share=False`; p50/p99 "
-    "over steps 5… that solved nothing; close: local solves / solve seconds triggered while every "
+    f"over steps 5… that solved nothing of the runs with env seeds 0…{LATENCY_SEEDS - 1}; with "
+    "`--repeat N`, hier and GR(1) seconds are the fastest of N runs; close: local solves / solve seconds triggered while every "
     "door of the start room is shut (steps 1–8, scripted). Flat AA: hrspec's explicit AA solver "
     "on `flat_game` (|X|·|Y| ≤ 2·10⁶, product ≤ 10⁶ vertices, else `limit`; the hierarchy's local games use the solver's default 5·10⁶). GR(1): {gr1}. "
     "Timeout {timeout:.0f} s per method and size (child process; flat AA: {aa_timeout:.0f} s); `skip` = a smaller building of "

@@ -117,16 +117,50 @@ class SymbolicAutomaton:
             return self.edges.diagram.step(state, letter)
         seen = letter if isinstance(letter, frozenset) else frozenset(letter)
         key = (state, seen & self._atom_set())
-        cached = self._cache.get(key)
+        cache = self._cache
+        cached = cache.get(key)
         if cached is not None:
             return cached
+        true = key[1]
+        for target, pos, neg, guard in self._row(state):
+            if guard is None:
+                if pos <= true and not neg & true:
+                    break
+            elif self._holds(guard, true):
+                break
+        else:  # pragma: no cover
+            raise AssertionError("complete automaton has no successor")
+        cache[key] = target
+        return target
+
+    def _row(self, state: int) -> list[tuple]:
+        """``edges[state]`` as ``(target, pos, neg, guard)``: a guard that is a conjunction of
+        literals as its positive and negative atoms (``guard`` None), else the guard itself."""
+        rows = self._cache.get("rows")
+        if rows is None:
+            rows = self._cache["rows"] = {}
+        row = rows.get(state)
+        if row is None:
+            bdd = manager()
+            row = rows[state] = []
+            false = bdd.false
+            for target, guard in self.edges[state]:
+                pos, neg = [], []
+                for a in sorted(bdd.support(guard)):  # a cube forces every atom it reads
+                    if bdd.let({a: False}, guard) == false:
+                        pos.append(a)
+                    elif bdd.let({a: True}, guard) == false:
+                        neg.append(a)
+                    else:
+                        row.append((target, None, None, guard))
+                        break
+                else:
+                    row.append((target, frozenset(pos), frozenset(neg), None))
+        return row
+
+    def _holds(self, guard: Guard, true: frozenset[str]) -> bool:
         bdd = manager()
-        assignment = {a: (a in key[1]) for a in self.atoms}
-        for target, guard in self.edges[state]:
-            if bdd.let(assignment, guard) == bdd.true if assignment else guard == bdd.true:
-                self._cache[key] = target
-                return target
-        raise AssertionError("complete automaton has no successor")  # pragma: no cover
+        return bdd.let({a: (a in true) for a in self.atoms}, guard) == bdd.true
 
     def _atom_set(self) -> frozenset[str]:
         s = self._cache.get("atoms")

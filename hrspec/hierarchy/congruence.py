@@ -71,18 +71,21 @@ def state_map(a: Congruence, b: Congruence) -> tuple[dict, dict]:
             {x: by_atom[c] for x, c in a.atoms.items()})
 
 
-def _renamed(formula: Formula, names: Mapping[str, str]) -> Formula:
-    def step(node: Formula, kids: tuple[Formula, ...]) -> Formula:
-        if node.op is Op.ATOM:
-            return A.atom(names.get(node.name, node.name))  # type: ignore[arg-type]
-        return A.make(node.op, kids, node.name) if node.args else node
-
-    return A.fold(formula, step)
+def _shape(formula: Formula, names: Mapping[str, str]) -> tuple:
+    """The formula DAG with atoms renamed, as a flat tuple: ``(op, name, child positions)``
+    per distinct node, children first."""
+    at: dict[int, int] = {}
+    out = []
+    for node in A.postorder(formula):
+        name = names.get(node.name, node.name) if node.op is Op.ATOM else node.name
+        at[id(node)] = len(out)
+        out.append((node.op, name, tuple(at[id(c)] for c in node.args)))
+    return tuple(out)
 
 
 def _specs(spec: LoadedSpec, layer: int, ctx: str, atoms: Mapping[str, str]) -> tuple:
-    return (_renamed(spec.task(ctx), atoms),
-            tuple(_renamed(f, atoms) for f in local_assumptions(spec, layer, ctx)))
+    return (_shape(spec.task(ctx), atoms),
+            tuple(_shape(f, atoms) for f in local_assumptions(spec, layer, ctx)))
 
 
 def _first_seen(names: list[str], prefix: str) -> dict[str, str]:
