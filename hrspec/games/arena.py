@@ -430,11 +430,18 @@ def arena_from_game_graph(initial: Iterable[tuple[Hashable, Hashable]],
             nxt = [head]
         succs.append(nxt)
         head += 1
-    owners = [1 if k[0] == "env" else 0 for k in keys]
+    owners = bytes([1 if k[0] == "env" else 0 for k in keys])
     names = [name(k[0], k[1], k[2]) for k in keys]
-    labels = [frozenset(label(k[1], k[2])) if label is not None else frozenset() for k in keys]
+    empty: frozenset[str] = frozenset()
+    labels = [frozenset(label(k[1], k[2])) if label is not None else empty for k in keys]
     off, tgt = csr_from_lists(succs)
-    return Arena.from_csr(owners, off, tgt, names, labels), index
+    # serial and in range by construction; only the names come from the caller
+    arena = Arena.trusted(owners, off, tgt, names, labels)
+    if len(arena._index) != len(keys):
+        seen: set[str] = set()
+        dup = next(nm for nm in names if nm in seen or seen.add(nm))  # type: ignore[func-returns-value]
+        raise GameError(f"arena: duplicate vertex name {dup!r}")
+    return arena, index
 
 
 def _unique(items: Iterable[Hashable]) -> list[Hashable]:

@@ -64,57 +64,84 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
 
     reads = _move_reads(world, layer, g)
     held_env = frozenset(a for a in g.env_atoms if a.startswith("holding_"))
+    # States are numbered as they appear, and the arena is built over the numbers: the
+    # vertex keys then hash and compare as ints (a pose's hash and == are Python calls).
+    xs: list = []
+    ys: list = []
+    xcode: dict = {}
+    ycode: dict = {}
+
+    def code(table: dict, objs: list, obj) -> int:
+        c = table.get(obj)
+        if c is None:
+            c = table[obj] = len(objs)
+            objs.append(obj)
+        return c
+
+    exit_at: list[bool] = []
     env_memo: dict = {}
     sys_memo: dict = {}
+
+    def y_of(y) -> int:
+        c = ycode.get(y)
+        if c is None:
+            c = code(ycode, ys, y)
+            exit_at.append(g.is_exit(y))
+        return c
+
+    def env_moves(xi: int, yi: int):
+        if exit_at[yi]:
+            return (xi,)
+        x, y = xs[xi], ys[yi]
+        key = (x & held_env, yi)  # env moves read the held items only
+        out = env_memo.get(key)
+        if out is None:
+            out = env_memo[key] = tuple(code(xcode, xs, x2) for x2 in g.env_moves(x, y))
+        return out
+
+    def sys_moves(xi: int, yi: int):
+        y = ys[yi]
+        key = (xs[xi] & reads(y), yi)  # the doors the system may pass from y
+        out = sys_memo.get(key)
+        if out is None:
+            if exit_at[yi]:
+                out = ()
+            else:
+                out = tuple(y_of(y2) for y2 in g.sys_moves(key[0], y))
+                if layer > 0 and yi not in out:
+                    out += (yi,)
+            sys_memo[key] = out
+        return out
+
     base_memo: dict = {}
     x_names: dict = {}
     y_names: dict = {}
 
-    def env_moves(x, y):
-        if g.is_exit(y):
-            return (x,)
-        key = (x & held_env, y)  # env moves read the held items only
-        out = env_memo.get(key)
-        if out is None:
-            out = env_memo[key] = g.env_moves(x, y)
-        return out
-
-    def sys_moves(x, y):
-        key = (x & reads(y), y)  # the doors the system may pass from y
-        out = sys_memo.get(key)
-        if out is None:
-            if g.is_exit(y):
-                out = ()
-            else:
-                out = tuple(g.sys_moves(key[0], y))
-                if layer > 0 and y not in out:
-                    out += (y,)
-            sys_memo[key] = out
-        return out
-
-    def label(x, y):
-        base = base_memo.get(y)
+    def label(xi: int, yi: int):
+        base = base_memo.get(yi)
         if base is None:
+            y = ys[yi]
             ctx_y = ctx if layer >= TOP else context_of(world, layer, y)
-            base = base_memo[y] = g.label(frozenset(), y) | {context_atom(ctx_y)}
-        return x | base
+            base = base_memo[yi] = g.label(frozenset(), y) | {context_atom(ctx_y)}
+        return xs[xi] | base
 
-    def name(kind, x, y):
-        xs = x_names.get(x)
-        if xs is None:
-            xs = x_names[x] = ",".join(sorted(x))
-        ys = y_names.get(y)
-        if ys is None:
-            ys = y_names[y] = g.name(y)
-        return f"{kind}({xs}|{ys})"
+    def name(kind: str, xi: int, yi: int) -> str:
+        xn = x_names.get(xi)
+        if xn is None:
+            xn = x_names[xi] = ",".join(sorted(xs[xi]))
+        yn = y_names.get(yi)
+        if yn is None:
+            yn = y_names[yi] = g.name(ys[yi])
+        return f"{kind}({xn}|{yn})"
 
     starts = [y for y in g.inside
               if held is None or layer > 0 or held_atoms(0, frozenset(), y) == held]
-    initial = [(x, y) for y in starts for x in g.env_states_at(y)
+    initial = [(code(xcode, xs, x), y_of(y)) for y in starts for x in g.env_states_at(y)
                if held is None or layer == 0 or held_atoms(layer, x, y) == held]
-    arena, ids = arena_from_game_graph(
+    arena, coded = arena_from_game_graph(
         initial, env_moves, sys_moves, label, dead_ends="loop", max_vertices=max_vertices,
         name=name, distinct=True)
+    ids = {(kind, xs[xi], ys[yi]): v for (kind, xi, yi), v in coded.items()}
     return arena, ids, g
 
 

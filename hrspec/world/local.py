@@ -65,6 +65,7 @@ class PoseSpace(Sequence):
     cells: tuple[Cell, ...]
     items: tuple[str, ...]
     _cellset: frozenset[Cell] = field(init=False, repr=False, compare=False)
+    _itemset: frozenset[str] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if list(self.cells) != sorted(set(self.cells)):
@@ -72,6 +73,7 @@ class PoseSpace(Sequence):
         if list(self.items) != sorted(set(self.items)):
             raise ValueError("PoseSpace.items must be sorted and distinct")
         object.__setattr__(self, "_cellset", frozenset(self.cells))
+        object.__setattr__(self, "_itemset", frozenset(self.items))
 
     def __len__(self) -> int:
         return len(self.cells) << len(self.items)
@@ -94,7 +96,7 @@ class PoseSpace(Sequence):
 
     def __contains__(self, y: object) -> bool:
         return (isinstance(y, Pose) and y.cell in self._cellset
-                and y.held <= frozenset(self.items))
+                and y.held <= self._itemset)
 
 
 # --------------------------------------------------------------------------- layering
@@ -269,7 +271,13 @@ def pose_moves(world: World, x_new: frozenset[str], y: Pose) -> tuple[Pose, ...]
     for item in world.items_at(c):
         if item not in y.held:
             out.add(Pose(c, y.held | {item}))
-    return tuple(sorted(out))
+    return tuple(sorted(out, key=_pose_key))
+
+
+def _pose_key(y: Pose) -> tuple:
+    """The order of ``Pose.__lt__`` as a key."""
+    c = y.cell
+    return (c.floor, c.row, c.col, sorted(y.held))
 
 
 def _floor_parts(world: World, floor: str) -> tuple[frozenset[str], ...]:
@@ -345,12 +353,14 @@ class LocalGameGraph:
     inside: Sequence[State]
     exits: Sequence[State]
     world: World = field(repr=False)
+    _env_set: frozenset[str] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if self.layer not in LAYERS:
             raise ValueError(f"layer must be 0, 1 or 2, not {self.layer}")
         if list(self.env_atoms) != sorted(set(self.env_atoms)):
             raise ValueError("env_atoms must be sorted and distinct")
+        object.__setattr__(self, "_env_set", frozenset(self.env_atoms))
 
     # -- membership ------------------------------------------------------------------
     def is_inside(self, y: State) -> bool:
@@ -387,9 +397,9 @@ class LocalGameGraph:
         return (o | h for o in seen for h in _subsets(held))
 
     def _check_x(self, x: frozenset[str]) -> frozenset[str]:
-        x = frozenset(x)
-        extra = x - frozenset(self.env_atoms)
-        if extra:
+        x = x if type(x) is frozenset else frozenset(x)
+        if not x <= self._env_set:
+            extra = x - self._env_set
             raise ValueError(f"not local env atoms of {self.context}: {sorted(extra)}")
         return x
 
