@@ -29,8 +29,13 @@ Guard = Any  # a dd Function of the manager
 @functools.cache
 def manager() -> Any:
     """The shared BDD manager (created on first use)."""
-    if BACKEND == "cudd":  # a small first cache (CUDD grows it): half the start-up time
-        return _backend.BDD(initial_cache_size=2**14)
+    if BACKEND == "cudd":
+        # dd's default (a 1 GiB memory estimate, CUDD's default first cache) takes ~8 ms to
+        # start; a small estimate and first cache start in under 1 ms, and the unique table's
+        # fast-growth limit is set back to what 1 GiB gives (memory stays unlimited)
+        bdd = _backend.BDD(memory_estimate=2**26, initial_cache_size=2**14)
+        bdd.configure(loose_up_to=2**30 // 160)
+        return bdd
     return _backend.BDD()
 
 
