@@ -12,7 +12,7 @@ from collections.abc import Iterable
 from typing import Any
 
 __all__ = ["manager", "var", "declare", "Guard", "BACKEND", "guard_key", "pick_letter",
-           "letter_to_guard", "evaluate"]
+           "letter_to_guard", "evaluate", "cube_literals"]
 
 try:  # pragma: no cover - depends on the wheel
     from dd import cudd as _backend
@@ -105,3 +105,42 @@ def guard_key(guard: Guard, atoms: tuple[str, ...]) -> tuple[bool, ...]:
     if key is None:
         raise ValueError("unsatisfiable guard has no key")
     return key
+
+
+def cube_literals(guard: Guard) -> tuple[frozenset[str], frozenset[str]] | None:
+    """``(positive, negative)`` atoms of a guard that is a conjunction of literals (``true``
+    is the empty one), else None."""
+    bdd = manager()
+    if BACKEND != "cudd":
+        return _cube_literals_by_let(guard)
+    true, false = bdd.true, bdd.false
+    if guard == false:
+        return None
+    pos: list[str] = []
+    neg: list[str] = []
+    u, flip = guard, False
+    while u != true and u != false:
+        flip ^= u.negated  # CUDD's children are those of the regular node
+        lo, hi = u.low, u.high
+        lo_false = lo == (true if flip else false)
+        hi_false = hi == (true if flip else false)
+        if lo_false == hi_false:
+            return None
+        (pos if lo_false else neg).append(u.var)
+        u = hi if lo_false else lo
+    return (frozenset(pos), frozenset(neg)) if (u == true) != flip else None
+
+
+def _cube_literals_by_let(guard: Guard) -> tuple[frozenset[str], frozenset[str]] | None:
+    bdd = manager()
+    if guard == bdd.false:
+        return None
+    pos, neg = [], []
+    for a in bdd.support(guard):  # a cube forces every atom it reads
+        if bdd.let({a: False}, guard) == bdd.false:
+            pos.append(a)
+        elif bdd.let({a: True}, guard) == bdd.false:
+            neg.append(a)
+        else:
+            return None
+    return frozenset(pos), frozenset(neg)

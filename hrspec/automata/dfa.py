@@ -14,7 +14,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import ClassVar
 
-from hrspec.automata.bdd import Guard, declare, manager, var
+from hrspec.automata.bdd import Guard, cube_literals, declare, manager, var
 from hrspec.automata.diagram import Diagram, DiagramEdges, from_rows
 
 __all__ = ["SymbolicAutomaton", "DFA", "DBA", "Letter"]
@@ -143,19 +143,12 @@ class SymbolicAutomaton:
         if row is None:
             bdd = manager()
             row = rows[state] = []
-            false = bdd.false
             for target, guard in self.edges[state]:
-                pos, neg = [], []
-                for a in sorted(bdd.support(guard)):  # a cube forces every atom it reads
-                    if bdd.let({a: False}, guard) == false:
-                        pos.append(a)
-                    elif bdd.let({a: True}, guard) == false:
-                        neg.append(a)
-                    else:
-                        row.append((target, None, None, guard))
-                        break
+                lits = cube_literals(guard)
+                if lits is None:
+                    row.append((target, None, None, guard))
                 else:
-                    row.append((target, frozenset(pos), frozenset(neg), None))
+                    row.append((target, *lits, None))
         return row
 
     def _holds(self, guard: Guard, true: frozenset[str]) -> bool:
