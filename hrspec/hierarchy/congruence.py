@@ -5,8 +5,10 @@ A generated building repeats the same room on every floor, and a real one repeat
 along a corridor. :func:`congruence` describes the local game ``G^l_ν`` of a room
 (layer 0) or a floor (layer 1), with the spec for a target ``ν'``, in *canonical* terms:
 states by their geometry relative to the context (cells by their offset from the room's
-corner, rooms by their rank on the floor), doors by their rank in the context, neighbouring
-contexts by first appearance, and the task and assumption formulas with every local atom
+corner; rooms in an order found by colour refinement of the floor's door graph, so that a
+mirrored floor is described like the original), doors by their rank in the context (at layer
+1 by the ranks of the rooms they join), neighbouring contexts by first appearance, the
+assumptions as a set, and the task and assumption formulas with every local atom
 renamed accordingly (``holding_*`` and atoms no letter of the game carries keep their
 names). The description lists every inside state with all that its moves and labels depend
 on, so two contexts with equal :attr:`Congruence.signature` have isomorphic local games —
@@ -79,13 +81,14 @@ def _shape(formula: Formula, names: Mapping[str, str]) -> tuple:
     for node in A.postorder(formula):
         name = names.get(node.name, node.name) if node.op is Op.ATOM else node.name
         at[id(node)] = len(out)
-        out.append((node.op, name, tuple(at[id(c)] for c in node.args)))
+        out.append((node.op.name, "" if name is None else name, tuple(at[id(c)] for c in node.args)))
     return tuple(out)
 
 
 def _specs(spec: LoadedSpec, layer: int, ctx: str, atoms: Mapping[str, str]) -> tuple:
+    # the assumptions are a conjunction: their order does not change what they say
     return (_shape(spec.task(ctx), atoms),
-            tuple(_shape(f, atoms) for f in local_assumptions(spec, layer, ctx)))
+            tuple(sorted(_shape(f, atoms) for f in local_assumptions(spec, layer, ctx))))
 
 
 def _first_seen(names: list[str], prefix: str) -> dict[str, str]:
@@ -138,7 +141,7 @@ def _grid_neighbours(c: Cell) -> list[Cell]:
 def _floor(spec: LoadedSpec, floor: str, target: str | None) -> Congruence:
     w = spec.world
     g = local_game(w, 1, floor)
-    inside = list(g.inside)
+    inside = _room_order(spec, floor, target, list(g.inside))
     rank = {r: i for i, r in enumerate(inside)}
     stairs = sorted(((rank[r], s) for s in w.floor_stairs(floor) for r in w.stairs[s].rooms
                      if r in rank), key=lambda e: e[0])
@@ -147,7 +150,8 @@ def _floor(spec: LoadedSpec, floor: str, target: str | None) -> Congruence:
     floors = _first_seen([floor] + [w.floor_of_room(x) for x in exit_order], "F")
     keys: dict = {r: f"R{i}" for r, i in rank.items()}
     keys.update(exits)
-    doors = sorted(w.floor(floor).doors)
+    doors = sorted(w.floor(floor).doors,
+                   key=lambda d: (sorted(rank.get(r, -1) for r in w.doors[d].rooms), d))
     atoms = {open_atom(d): f"@open{i}" for i, d in enumerate(doors)}
     atoms.update({closed_atom(d): f"@closed{i}" for i, d in enumerate(doors)})
     atoms.update({at_atom(f): f"@at_{k}" for f, k in floors.items()})
@@ -166,3 +170,40 @@ def _floor(spec: LoadedSpec, floor: str, target: str | None) -> Congruence:
     aim = None if target is None else floors.get(target, ("?", target))
     signature = (1, tuple(desc), outside, len(doors), aim, _specs(spec, 1, floor, atoms))
     return Congruence(signature, keys, atoms)
+
+
+def _room_order(spec: LoadedSpec, floor: str, target: str | None, rooms: list[str]) -> list[str]:
+    """The floor's rooms ordered by what the floor game can tell apart (colour refinement
+    from their stairs, items, door counts and the task's mention of them, over the door
+    graph), ties by name: floors that are the same game up to a renaming of rooms (a
+    mirrored floor) get the same order. Any order gives a complete description; this one
+    makes congruent floors' descriptions equal more often."""
+    w = spec.world
+    mentioned = A.atoms_of(spec.task(floor))
+    here = set(rooms)
+
+    def stair_kind(r: str) -> tuple:
+        ends = []
+        for s in w.room_stairs(r):
+            o = next(x for x in w.stairs[s].rooms if x != r)
+            f = w.floor_of_room(o)
+            ends.append((f == floor, f == target, o in here))
+        return tuple(sorted(ends))
+
+    colour = {r: (len(w.room_doors(r)), stair_kind(r), w.room_items(r), at_atom(r) in mentioned)
+              for r in rooms}
+    near = {r: [next(x for x in w.doors[d].rooms if x != r) for d in w.room_doors(r)]
+            for r in rooms}
+    ranks = _ranks(colour)
+    for _ in range(len(rooms)):
+        colour = {r: (ranks[r], tuple(sorted(ranks.get(o, -1) for o in near[r]))) for r in rooms}
+        refined = _ranks(colour)
+        if len(set(refined.values())) == len(set(ranks.values())):
+            break
+        ranks = refined
+    return sorted(rooms, key=lambda r: (ranks[r], r))
+
+
+def _ranks(colour: dict) -> dict:
+    order = {c: i for i, c in enumerate(sorted(set(colour.values())))}
+    return {r: order[c] for r, c in colour.items()}

@@ -275,6 +275,21 @@ def test_identical_floors_are_congruent():
         assert check_isomorphic(spec, layer, a, b) > 0
 
 
+def test_mirrored_floors_are_congruent():
+    """A generated floor is entered at one end and left at the other, alternating: floor 3
+    is floor 2 with its rows of rooms swapped (r1 <-> r8, doors with them). The floor game
+    does not see cells, so the two are the same game up to renaming the rooms."""
+    spec = building_spec(BuildingParams(4, 8, 2, 1, 0, "reach", "adjacent"))
+    assert _sig(spec, 1, "f2", "f3") == _sig(spec, 1, "f3", "f4")
+    assert check_isomorphic(spec, 1, ("f2", "f3"), ("f3", "f4")) > 0
+    states, _ = state_map(congruence(spec, 1, "f2", "f3"), congruence(spec, 1, "f3", "f4"))
+    assert states["f2.r1"] == "f3.r8" and states["f2.r8"] == "f3.r1"  # the rows swapped
+    # up or down is not seen, only which end is left by: floor 2 down to 1 is floor 2 up
+    # to 3 mirrored; floor 1 has one stair, so it is not floor 2
+    assert _sig(spec, 1, "f2", "f3") == _sig(spec, 1, "f3", "f2") == _sig(spec, 1, "f2", "f1")
+    assert _sig(spec, 1, "f1", "f2") != _sig(spec, 1, "f2", "f3")
+
+
 def test_different_targets_or_shapes_are_not_congruent():
     spec = _two_floors(F2_SAME)
     assert _sig(spec, 0, "f1.r1", None) != _sig(spec, 0, "f2.r1", "f2.r2")
@@ -388,6 +403,7 @@ def _drive(spec, seed: int, share: bool, env: str = "random", steps: int = 400):
 
 
 SHARING = [BuildingParams(4, 2, 3, 1, 1, "patrol", "serpentine"),
+           BuildingParams(5, 8, 2, 1, 0, "reach", "adjacent"),  # mirrored floors shared
            BuildingParams(2, 4, 3, 1, 2, "patrol", "adjacent"),
            BuildingParams(3, 4, 3, 1, 5, "patrol", "serpentine")]
 
