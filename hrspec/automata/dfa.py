@@ -141,7 +141,6 @@ class SymbolicAutomaton:
             rows = self._cache["rows"] = {}
         row = rows.get(state)
         if row is None:
-            bdd = manager()
             row = rows[state] = []
             for target, guard in self.edges[state]:
                 lits = cube_literals(guard)
