@@ -626,8 +626,8 @@ def _augmented(arena: Arena, ex: list[int], rmask: bytes) -> _Augmented:
         return hit[1]
     n0 = arena.num_vertices
     tail_of = {x: n0 + i for i, x in enumerate(ex)}
-    off, tgt = arena.succ_offsets, arena.succ_targets
-    succs = [tgt[off[v]:off[v + 1]].tolist() for v in range(n0)]
+    off, tgt = arena.succ_offsets.tolist(), arena.succ_targets.tolist()
+    succs = [tgt[off[v]:off[v + 1]] for v in range(n0)]
     for x, t in tail_of.items():
         succs[x] = [t]
     succs += [[n0 + i] for i in range(len(ex))]
