@@ -4,8 +4,9 @@ For every building ``F floors × R rooms × C×C cells`` and mission (reach, pat
 
 * **hier** — ``run_mission(env="random", seed=0)`` on the generated spec, in a child process
   with the same timeout as the baselines: local solves, total solve seconds, steps, verdict,
-  per-step latency p50/p99 after warm-up (steps 5… that solved nothing, pooled over the runs
-  with env seeds 0…4; the solving steps are the cold cache), and a second, scripted run (controller driven directly) where every door of
+  per-step latency p50/p99 after warm-up (every step of replays of the missions with env seeds
+  0…4, each after a first run solved the strategies it needs: a 1-floor mission has a few
+  steps only, most of which solve), and a second, scripted run (controller driven directly) where every door of
   the start room closes at step 1 and reopens at step 9: the local solves and solve seconds
   that closing triggered (``close`` columns);
 * **aa** — the flat layer-0 game solved with hrspec's explicit AA solver (``flat.py``);
@@ -63,9 +64,27 @@ def pct(values, q):
 # --------------------------------------------------------------------------- hierarchical child
 
 
-def _warm_steps(r) -> list[float]:
-    """Milliseconds of the steps from the 6th on that solved nothing."""
-    return [s.seconds * 1000 for s in r.records[5:] if s.solve_seconds < 1e-4]
+def _warm_steps(spec, seed: int, steps: int = STEPS) -> list[float]:
+    """Milliseconds of every step of a replay of the mission with env seed ``seed``, after
+    a first run solved every strategy it needs (the replay plays the same play)."""
+    from hrspec.controller.algorithm import Controller
+    from hrspec.controller.environments import make_environment
+    from hrspec.controller.world_problem import WorldProblem
+    from hrspec.world import open_atom
+
+    doors = tuple(spec.world.doors)
+    problem = WorldProblem(spec, open_doors=make_environment("random", doors, seed, ()).initial())
+    times: list[float] = []
+    for replay in (False, True):
+        env = make_environment("random", doors, seed, ())
+        ctl = Controller(problem)
+        for k in range(steps):
+            if ctl.finished:
+                break
+            rec = ctl.step(frozenset(open_atom(d) for d in env.next(k)))
+            if replay and rec.solve_seconds == 0:
+                times.append(rec.seconds * 1000)
+    return times
 
 
 def hier_measure(p: BuildingParams, steps: int = STEPS) -> dict:
@@ -78,9 +97,7 @@ def hier_measure(p: BuildingParams, steps: int = STEPS) -> dict:
     t0 = time.perf_counter()
     r = run_mission(spec, env="random", seed=0, steps=steps)
     wall = time.perf_counter() - t0
-    warm = _warm_steps(r)
-    for seed in range(1, LATENCY_SEEDS):  # more samples of the step time (a 1-floor mission is short)
-        warm += _warm_steps(run_mission(spec, env="random", seed=seed, steps=steps))
+    warm = [t for seed in range(LATENCY_SEEDS) for t in _warm_steps(spec, seed, steps)]
     out = {"status": "ok", "verdict": r.controller.finished or "RUNNING", "steps": r.steps,
            "solves": r.problem.solves, "shared": r.problem.reused,
            "solve_s": r.controller.solve_seconds, "run_s": wall,
@@ -344,7 +361,8 @@ TABLE_INTRO = (
     "grid-adjacent rooms, seed 0). hier: `run_mission(env=random, seed=0, steps=3000)`; solves: "
     "local solves made + strategies shared from a congruent context's solve; unshared: solve "
     "seconds (solves) of the same run with `share=False`; p50/p99 "
-    f"over steps 5… that solved nothing of the runs with env seeds 0…{LATENCY_SEEDS - 1}; with "
+    f"over every step of warm replays (strategies solved) of the missions with env seeds "
+    f"0…{LATENCY_SEEDS - 1}; with "
     "`--repeat N`, hier and GR(1) seconds are the fastest of N runs; close: local solves / solve seconds triggered while every "
     "door of the start room is shut (steps 1–8, scripted). Flat AA: hrspec's explicit AA solver "
     "on `flat_game` (|X|·|Y| ≤ 2·10⁶, product ≤ 10⁶ vertices, else `limit`; the hierarchy's local games use the solver's default 5·10⁶). GR(1): {gr1}. "
