@@ -238,12 +238,15 @@ class CongruentStrategy:
             out = memo[y] = Pose(table[y.cell], y.held) if isinstance(y, Pose) else table[y]
         return out
 
-    def _letter(self, letter: tuple) -> tuple:
-        x, y = letter
+    def _x(self, x: frozenset[str]) -> frozenset[str]:
         mx = self._xs.get(x)
         if mx is None:
             mx = self._xs[x] = frozenset(self.atoms.get(a, a) for a in x & self.env_atoms)
-        return mx, self._y(y, self.states, self._ys)
+        return mx
+
+    def _letter(self, letter: tuple) -> tuple:
+        x, y = letter
+        return self._x(x), self._y(y, self.states, self._ys)
 
     def _history(self, history: Sequence[tuple]) -> list:
         """The mapped history; the same list while ``history`` grows (strategy memory)."""
@@ -260,8 +263,7 @@ class CongruentStrategy:
 
     def move(self, history: Sequence[tuple], x_new: frozenset[str], step: int = -1):
         try:
-            v = self.base.move(self._history(history), self._letter((x_new, history[-1][1]))[0],
-                               step)
+            v = self.base.move(self._history(history), self._x(x_new), step)
         except KeyError:
             return None
         return None if v is None else self._y(v, self._back, self._yb)
@@ -269,8 +271,7 @@ class CongruentStrategy:
     def alternatives(self, history: Sequence[tuple], x_new: frozenset[str], step: int = -1
                      ) -> tuple[Hashable, ...]:
         try:
-            out = self.base.alternatives(self._history(history),
-                                         self._letter((x_new, history[-1][1]))[0], step)
+            out = self.base.alternatives(self._history(history), self._x(x_new), step)
         except KeyError:
             return ()
         return tuple(sorted((self._y(v, self._back, self._yb) for v in out), key=str))

@@ -123,14 +123,27 @@ class Strategy:
     def __post_init__(self) -> None:
         if not isinstance(self.game, ProductGame):
             raise GameError("strategy: game must be a ProductGame")
+        self._cache["n"] = self.game.source.num_vertices
+        self._cache["memories"] = {}
 
     # -------------------------------------------------------------- memory
     def _vertex(self, v) -> int:
+        if type(v) is int and 0 <= v < self._cache["n"]:
+            return v
         if isinstance(v, str):
             return self.game.source.index(v)
-        if not isinstance(v, int) or not 0 <= v < self.game.source.num_vertices:
+        if not isinstance(v, int) or not 0 <= v < self._cache["n"]:
             raise GameError(f"{v!r} is not a vertex of the game")
         return v
+
+    def _at(self, vertex: int, copy: int) -> Memory:
+        """The memory ``(vertex, copy)``, one object each (a play revisits them)."""
+        memories = self._cache["memories"]
+        key = 2 * vertex + copy
+        mem = memories.get(key)
+        if mem is None:
+            mem = memories[key] = Memory(vertex, copy)
+        return mem
 
     def start(self, history: Sequence[Hashable]) -> Memory:
         """The memory after a history (a non-empty sequence of vertex ids or names).
@@ -151,7 +164,7 @@ class Strategy:
             names = ", ".join(repr(self.game.source.names[v]) for v in sorted(self.game.initial))
             raise GameError(f"history starts at {self.game.source.names[v0]!r}, which is not an "
                             f"initial vertex of this solution ({names})")
-        mem = Memory(p, 0)
+        mem = self._at(p, 0)
         for v in history[1:]:
             mem = self.advance(mem, v)
         return mem
@@ -170,7 +183,7 @@ class Strategy:
                             + (" (the play ended at an exit)" if self.game.tail[p] or
                                self.game.base[p] in self.game.exits else ""))
         copy = memory.copy or (1 if (p, nxt) in self.switch else 0)
-        return Memory(nxt, copy)
+        return self._at(nxt, copy)
 
     def _memory(self, state) -> Memory:
         if isinstance(state, Memory):
