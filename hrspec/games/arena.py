@@ -437,10 +437,8 @@ def arena_from_game_graph(initial: Iterable[tuple[Hashable, Hashable]],
     off, tgt = csr_from_lists(succs)
     # serial and in range by construction; only the names come from the caller
     arena = Arena.trusted(owners, off, tgt, names, labels)
-    if len(arena._index) != len(keys):
-        seen: set[str] = set()
-        dup = next(nm for nm in names if nm in seen or seen.add(nm))  # type: ignore[func-returns-value]
-        raise GameError(f"arena: duplicate vertex name {dup!r}")
+    if len(arena._index) != len(keys):  # two equal names: the checked constructor says which
+        Arena.from_csr(owners, off, tgt, names, labels)
     return arena, index
 
 

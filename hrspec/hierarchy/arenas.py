@@ -85,7 +85,8 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
     def y_of(y) -> int:
         c = ycode.get(y)
         if c is None:
-            c = code(ycode, ys, y)
+            c = ycode[y] = len(ys)
+            ys.append(y)
             exit_at.append(g.is_exit(y))
         return c
 

@@ -27,7 +27,7 @@ from hrspec.hierarchy.specs import context_atom
 from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula, Op
 from hrspec.world import LoadedSpec, at_atom, closed_atom, local_game, open_atom
-from hrspec.world.local import _observations_at
+from hrspec.world.local import _observations_at, _other
 from hrspec.world.model import Cell
 
 __all__ = ["Congruence", "congruence", "state_map"]
@@ -159,8 +159,7 @@ def _floor(spec: LoadedSpec, floor: str, target: str | None) -> Congruence:
     atoms.update({at_atom(r): f"@at_{k}" for r, k in keys.items()})
     desc = []
     for r in inside:
-        through = sorted((atoms[open_atom(d)], keys[w.doors[d].rooms[1] if w.doors[d].rooms[0] == r
-                                                   else w.doors[d].rooms[0]])
+        through = sorted((atoms[open_atom(d)], keys[_other(w.doors[d].rooms, r)])
                          for d in w.room_doors(r))
         up = sorted(keys[o] for s in w.room_stairs(r) for o in w.stairs[s].rooms if o != r)
         seen = sorted(tuple(sorted(atoms[a] for a in o)) for o in _observations_at(w, r))
@@ -185,15 +184,14 @@ def _room_order(spec: LoadedSpec, floor: str, target: str | None, rooms: list[st
     def stair_kind(r: str) -> tuple:
         ends = []
         for s in w.room_stairs(r):
-            o = next(x for x in w.stairs[s].rooms if x != r)
+            o = _other(w.stairs[s].rooms, r)
             f = w.floor_of_room(o)
             ends.append((f == floor, f == target, o in here))
         return tuple(sorted(ends))
 
     colour = {r: (len(w.room_doors(r)), stair_kind(r), w.room_items(r), at_atom(r) in mentioned)
               for r in rooms}
-    near = {r: [next(x for x in w.doors[d].rooms if x != r) for d in w.room_doors(r)]
-            for r in rooms}
+    near = {r: [_other(w.doors[d].rooms, r) for d in w.room_doors(r)] for r in rooms}
     ranks = _ranks(colour)
     for _ in range(len(rooms)):
         colour = {r: (ranks[r], tuple(sorted(ranks.get(o, -1) for o in near[r]))) for r in rooms}

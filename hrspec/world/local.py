@@ -217,7 +217,7 @@ def _floor_neighbours(world: World, floor: str) -> tuple[str, ...]:
         s = world.stairs[name]
         fl = (s.cells[0].floor, s.cells[1].floor)
         if floor in fl:
-            out.add(fl[1] if fl[0] == floor else fl[0])
+            out.add(_other(fl, floor))
     out.discard(floor)
     return tuple(sorted(out))
 
@@ -271,13 +271,7 @@ def pose_moves(world: World, x_new: frozenset[str], y: Pose) -> tuple[Pose, ...]
     for item in world.items_at(c):
         if item not in y.held:
             out.add(Pose(c, y.held | {item}))
-    return tuple(sorted(out, key=_pose_key))
-
-
-def _pose_key(y: Pose) -> tuple:
-    """The order of ``Pose.__lt__`` as a key."""
-    c = y.cell
-    return (c.floor, c.row, c.col, sorted(y.held))
+    return tuple(sorted(out, key=Pose.order_key))
 
 
 def _floor_parts(world: World, floor: str) -> tuple[frozenset[str], ...]:
@@ -517,7 +511,7 @@ def local_game(world: World, layer: int, context: str) -> LocalGameGraph:
             s = world.stairs[name]
             for c, r in zip(s.cells, s.rooms):
                 if c.floor == context:
-                    ex.add(s.rooms[1] if s.rooms[0] == r else s.rooms[0])
+                    ex.add(_other(s.rooms, r))
         exits = tuple(sorted(ex))
     else:
         inside = tuple(sorted(world.floor_names))

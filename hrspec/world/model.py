@@ -89,8 +89,14 @@ class Pose:
     def __reduce__(self):
         return (Pose, (self.cell, self.held))
 
-    def __lt__(self, other: "Pose") -> bool:  # frozensets do not order; compare sorted
-        return (self.cell, sorted(self.held)) < (other.cell, sorted(other.held))
+    def __lt__(self, other: "Pose") -> bool:
+        return self.order_key() < other.order_key()
+
+    def order_key(self) -> tuple:
+        """The poses' order as a key: by cell, then by the sorted held items (frozensets do
+        not order)."""
+        c = self.cell
+        return (c.floor, c.row, c.col, sorted(self.held))
 
     def __str__(self) -> str:
         held = "+" + "+".join(sorted(self.held)) if self.held else ""
