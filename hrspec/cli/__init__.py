@@ -17,7 +17,16 @@ from collections.abc import Sequence
 
 from hrspec.errors import HrspecError
 
-__all__ = ["main", "build_parser"]
+__all__ = ["main", "build_parser", "add_semantics_option"]
+
+
+def add_semantics_option(parser: argparse.ArgumentParser) -> None:
+    """Add ``--semantics whole|prefix`` (``args.semantics``, None when not given)."""
+    parser.add_argument(
+        "--semantics", choices=("whole", "prefix"), default=None,
+        help="how a task judges the local plays of its context: whole (the whole part of each "
+             "local play inside the context must satisfy it) or prefix (the paper's reading: "
+             "some non-empty prefix must). Default: the spec's `semantics` line, else whole")
 
 
 def build_parser() -> argparse.ArgumentParser:

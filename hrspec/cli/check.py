@@ -1,9 +1,12 @@
-"""``hrspec check FILE.hrs``: parse and check a spec, print a one-line summary and warnings."""
+"""``hrspec check FILE.hrs``: parse and check a spec, print a one-line summary and warnings
+(under ``--semantics prefix`` also about tasks their first letter already meets)."""
 
 from __future__ import annotations
 
 import argparse
 import sys
+
+from hrspec.cli import add_semantics_option
 
 __all__ = ["register", "run"]
 
@@ -15,6 +18,7 @@ def register(subparsers) -> None:
                               "summary (exit 0) and warnings on stderr, or every error (exit 2).")
     p.add_argument("file", help="the .hrs file")
     p.add_argument("-q", "--quiet", action="store_true", help="do not print warnings")
+    add_semantics_option(p)
     p.add_argument("--solve", action="store_true",
                    help="also solve the local game of every task above the cell layer and warn "
                         "about tasks no strategy can enforce (e.g. demanding an observed "
@@ -24,12 +28,15 @@ def register(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``hrspec check``; returns the exit status."""
-    from hrspec.world import load_spec_file
+    from hrspec.world import load_spec_file, prefix_warnings
 
-    loaded = load_spec_file(args.file)
+    loaded = load_spec_file(args.file).with_semantics(args.semantics)
     print(loaded.summary())
     if not args.quiet:
-        for w in loaded.warnings:
+        warnings = list(loaded.warnings)
+        if loaded.semantics == "prefix":
+            warnings += prefix_warnings(loaded)
+        for w in sorted(warnings, key=lambda w: (w.line, w.column)):
             print(w.format(), file=sys.stderr)
     if args.solve:
         from hrspec.controller.world_problem import task_realizability

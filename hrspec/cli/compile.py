@@ -6,6 +6,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from hrspec.cli import add_semantics_option
+
 __all__ = ["register", "run"]
 
 
@@ -19,6 +21,7 @@ def register(subparsers) -> None:
     p.add_argument("file", nargs="?", default=None,
                    help="the .hrs file (default: the bundled robot_building.hrs)")
     p.add_argument("-O", "--output", required=True, metavar="DIR", help="output directory")
+    add_semantics_option(p)
     p.set_defaults(func=run)
 
 
@@ -30,6 +33,7 @@ def run(args: argparse.Namespace) -> int:
     from hrspec.world import load_reference_spec, load_spec_file
 
     loaded = load_reference_spec() if args.file is None else load_spec_file(args.file)
+    loaded = loaded.with_semantics(args.semantics)
     paths = compile_spec(loaded, Path(args.output))
     parts = {k: sum(1 for p in paths if p.parent.name == k and p.suffix == ".json")
              for k in ("tasks", "assumptions", "games", "concat")}

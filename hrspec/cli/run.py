@@ -6,6 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from hrspec.cli import add_semantics_option
 from hrspec.errors import HrspecError
 
 __all__ = ["register", "run", "load"]
@@ -29,6 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-share", action="store_true",
                    help="solve every context itself (by default congruent rooms and floors share "
                         "one solve)")
+    add_semantics_option(p)
     p.add_argument("--trace", metavar="OUT.json", help="write every step as JSON")
     p.add_argument("--svg", metavar="OUT.svg", help="draw the play")
     p.add_argument("--html", metavar="OUT.html", help="picture and trace in one page")
@@ -74,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.steps < 0:
         raise HrspecError("--steps must be non-negative")
-    spec = load(args.file)
+    spec = load(args.file).with_semantics(args.semantics)
     kind, script = _environment(args.env)
     live = sys.stderr.isatty()
     result = run_mission(spec, env=kind, seed=args.seed, steps=args.steps, concept=args.concept,

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from hrspec.cli import add_semantics_option
+
 __all__ = ["register", "run"]
 
 
@@ -14,6 +16,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("file", nargs="?", metavar="FILE.hrs", help="the spec (default: bundled example)")
     p.add_argument("--steps", type=int, default=500, help="step limit per scenario (default 500)")
     p.add_argument("--seed", type=int, default=0)
+    add_semantics_option(p)
     p.set_defaults(func=run)
 
 
@@ -24,7 +27,8 @@ def run(args: argparse.Namespace) -> int:
     spec = load(args.file)
     failed = 0
     for scenario in spec.scenarios:
-        result = run_scenario(spec, scenario, seed=args.seed, steps=args.steps)
+        result = run_scenario(spec, scenario, seed=args.seed, steps=args.steps,
+                              semantics=args.semantics)
         print(result.line())
         failed += not result.passed
     print(f"{len(spec.scenarios) - failed} passed, {failed} failed")

@@ -53,14 +53,19 @@ def _formula(kind: str, f: A.Formula) -> A.Formula:
 
 
 def run_scenario(spec: LoadedSpec, scenario: ResolvedScenario, *, seed: int = 0,
-                 steps: int = 500) -> ScenarioResult:
-    """Run the controller with the scenario's door script and check its expectations."""
+                 steps: int = 500, semantics: str | None = None) -> ScenarioResult:
+    """Run the controller with the scenario's door script and check its expectations.
+
+    ``semantics`` (``"whole"`` or ``"prefix"``) is the task semantics of the run; None: the
+    spec's own (:attr:`LoadedSpec.semantics`).
+    """
     from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 
     events = [ScriptEvent(a.door, a.action == "open", 0 if a.start is None else a.start,
                           _FOREVER if a.end is None else a.end) for a in scenario.env]
     limit = max(steps, scenario.done_within or 0)
-    result = run_mission(spec, env="script", seed=seed, steps=limit, script=events)
+    result = run_mission(spec.with_semantics(semantics), env="script", seed=seed, steps=limit,
+                         script=events)
     word = play_labels(result)
     for e in scenario.expectations:
         dfa = ltlf_to_dfa(_formula(e.kind, e.formula))

@@ -27,13 +27,18 @@ from hrspec.logic.ast import Formula
 
 __all__ = [
     "Name", "MapBlock", "LegendEntry", "FloorDecl", "WorldDecl", "AssumeDecl", "TaskDecl",
-    "EnvStmt", "ExpectStmt", "DoneStmt", "ScenarioDecl", "Spec", "parse_spec",
-    "parse_spec_collect", "normalize_newlines", "RESERVED_WORDS",
+    "SemanticsDecl", "EnvStmt", "ExpectStmt", "DoneStmt", "ScenarioDecl", "Spec", "parse_spec",
+    "parse_spec_collect", "normalize_newlines", "RESERVED_WORDS", "SEMANTICS_WORDS",
 ]
 
 #: Words that may not be used as names (formula operators and constants).
 RESERVED_WORDS = frozenset({"G", "F", "X", "U", "R", "W", "M", "N", "V", "WX", "last", "true",
                             "false", "tt", "ff"})
+
+#: The words of a ``semantics`` line: how a task judges the local plays of its context.
+#: ``whole`` (the default): the whole part of every local play inside the context is in the
+#: task; ``prefix`` (the paper's reading): some non-empty prefix of it is.
+SEMANTICS_WORDS = ("whole", "prefix")
 
 LegendKind = Literal["room", "door", "stair", "item", "start"]
 
@@ -190,6 +195,29 @@ class TaskDecl:
 
 
 @dataclass(frozen=True, slots=True)
+class SemanticsDecl:
+    """``semantics whole|prefix``: the task semantics of the spec.
+
+    ``word`` is one of :data:`SEMANTICS_WORDS`; (``line``, ``column``) is the keyword's position.
+    """
+
+    word: Name
+    line: int
+    column: int
+
+    def __post_init__(self) -> None:
+        if self.word.text not in SEMANTICS_WORDS:
+            raise ValueError(f"semantics must be one of {', '.join(SEMANTICS_WORDS)}, not "
+                             f"{self.word.text!r}")
+        _check_pos(self.line, self.column)
+
+    @property
+    def semantics(self) -> str:
+        """The chosen semantics, ``"whole"`` or ``"prefix"``."""
+        return self.word.text
+
+
+@dataclass(frozen=True, slots=True)
 class EnvStmt:
     """``env open|close DOOR [during A..B | at K]`` (no range: for the whole run)."""
 
@@ -258,6 +286,7 @@ class Spec:
 
     ``world`` is None only when the file has no world block (a reported error).
     ``text`` is the file text with newlines normalised to ``\\n``.
+    ``semantics`` is the file's ``semantics`` line (None: there is none, or it was wrong).
     """
 
     name: Name
@@ -267,6 +296,7 @@ class Spec:
     scenarios: tuple[ScenarioDecl, ...]
     source: str
     text: str = field(repr=False, compare=False)
+    semantics: SemanticsDecl | None = None
 
 
 def normalize_newlines(text: str) -> str:
@@ -342,6 +372,8 @@ def _structure_error(exc: UnexpectedInput, text: str, source: str) -> SpecSyntax
     if isinstance(exc, (UnexpectedToken, UnexpectedEOF)):
         token = getattr(exc, "token", None)
         expected = set(getattr(exc, "expected", ()) or ())
+        if _after_keyword(exc) == "SEMANTICS":
+            expected = {"SEMANTICS_WORD"}
         if token is None or token.type == "$END":
             lines = text.rstrip().split("\n")
             line, column = len(lines), len(lines[-1]) + 1
@@ -368,10 +400,21 @@ def _structure_error(exc: UnexpectedInput, text: str, source: str) -> SpecSyntax
 _TERMINAL_WORDS = {
     "NAME": "a name", "INT": "a number", "GLYPH": "a legend glyph", "MAPSTR": 'a map """..."""',
     "RAWLINE": "a formula", "LBRACE": "'{'", "RBRACE": "'}'", "COLON": "':'", "EQUAL": "'='",
-    "SEMICOLON": "';'", "ASSUME": "'assume'", "TASK": "'task'", "ENV": "'env'",
+    "SEMICOLON": "';'", "ASSUME": "'assume'", "TASK": "'task'", "SEMANTICS": "'semantics'",
+    "ENV": "'env'",
     "EXPECT": "'expect'", "ACTION": "'open' or 'close'", "EXPECT_KIND": "'eventually', 'always', "
     "'never' or 'done'", "$END": "the end of the file",
+    "SEMANTICS_WORD": " or ".join(repr(w) for w in SEMANTICS_WORDS),
 }
+
+
+def _after_keyword(exc: UnexpectedInput) -> str | None:
+    """The type of the token just before the error (None when unknown)."""
+    parser = getattr(exc, "interactive_parser", None)
+    stack = getattr(getattr(parser, "parser_state", None), "value_stack", None)
+    if stack and isinstance(stack[-1], Token):
+        return stack[-1].type
+    return None
 
 
 def _expected_hint(expected) -> str:
@@ -413,6 +456,8 @@ class _Builder:
         assumptions: list[AssumeDecl] = []
         tasks: list[TaskDecl] = []
         scenarios: list[ScenarioDecl] = []
+        semantics: SemanticsDecl | None = None
+        first_semantics: Token | None = None
         for item in items:
             kind = item.data
             if kind == "world":
@@ -427,13 +472,22 @@ class _Builder:
                 assumptions.append(self.assume(item))
             elif kind == "task":
                 tasks.append(self.task(item))
+            elif kind == "semantics":
+                kw = item.children[0]
+                if first_semantics is not None:
+                    self.error(f"a second semantics line (the first is at {first_semantics.line}:"
+                               f"{first_semantics.column})", kw.line, kw.column,
+                               "a spec has at most one: `semantics whole` or `semantics prefix`")
+                    continue
+                first_semantics = kw
+                semantics = self.semantics(item)
             else:
                 scenarios.append(self.scenario(item))
         if world is None:
             self.error("the spec has no world block", name.line, name.column,
                        "add `world NAME { floor NAME { map \"\"\"...\"\"\" legend { ... } } }`")
         return Spec(name, world, tuple(assumptions), tuple(tasks), tuple(scenarios), self.source,
-                    self.text)
+                    self.text, semantics)
 
     def world(self, tree: Tree) -> WorldDecl:
         tok, *floors = tree.children
@@ -555,6 +609,16 @@ class _Builder:
         kw, ctx, raw = tree.children
         text, f, pos, ln, col = self.formula(raw, "ltlf")
         return TaskDecl(self.name(ctx), text, f, pos, kw.line, kw.column, ln, col)
+
+    def semantics(self, tree: Tree) -> SemanticsDecl | None:
+        kw, word = tree.children
+        if str(word) not in SEMANTICS_WORDS:
+            self.error(f"unknown semantics {str(word)!r}; choose "
+                       + " or ".join(SEMANTICS_WORDS), word.line, word.column,
+                       "`semantics whole`: a task constrains its context's whole local play; "
+                       "`semantics prefix`: some non-empty prefix of it must satisfy the task")
+            return None
+        return SemanticsDecl(self.name(word), kw.line, kw.column)
 
     def scenario(self, tree: Tree) -> ScenarioDecl:
         tok, *stmts = tree.children

@@ -12,7 +12,8 @@ from importlib import resources
 
 from hrspec.world.build import (LAYER_OF_KIND, LoadedSpec, ResolvedAssumption, ResolvedEnvAction,
                                 ResolvedExpectation, ResolvedScenario, ResolvedTask, SpecWarning,
-                                load_spec, load_spec_file, resolve_spec)
+                                entry_states, load_spec, load_spec_file, prefix_warnings,
+                                resolve_spec)
 from hrspec.world.local import (LAYERS, TOP_LAYER, FlatGame, LocalGameGraph, PoseSpace, State,
                                 alpha_e, alpha_s, context_of, contexts, flat_game, initial_state,
                                 local_game, observed_assumption, pose_moves, post, restrict,
@@ -25,7 +26,7 @@ __all__ = [
     "holding_atom", "mangle", "open_atom",
     "LAYER_OF_KIND", "LoadedSpec", "ResolvedAssumption", "ResolvedEnvAction",
     "ResolvedExpectation", "ResolvedScenario", "ResolvedTask", "SpecWarning", "load_spec",
-    "load_spec_file", "resolve_spec",
+    "load_spec_file", "resolve_spec", "prefix_warnings", "entry_states",
     "LAYERS", "TOP_LAYER", "FlatGame", "LocalGameGraph", "PoseSpace", "State", "alpha_e",
     "alpha_s", "context_of", "contexts", "flat_game", "initial_state", "local_game",
     "observed_assumption", "pose_moves", "post", "restrict", "visible_atoms", "reference_spec_text",

@@ -6,6 +6,7 @@ Every semantic error of DSL.md is collected (several per run) and raised as one
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import re
 from collections import deque
@@ -14,8 +15,9 @@ from pathlib import Path
 
 from hrspec.errors import SpecError, SpecSyntaxError
 from hrspec.grammar._load import make_error
-from hrspec.grammar.hrs import (RESERVED_WORDS, AssumeDecl, DoneStmt, EnvStmt, ExpectStmt,
-                                FloorDecl, LegendEntry, Name, Spec, parse_spec_collect)
+from hrspec.grammar.hrs import (RESERVED_WORDS, SEMANTICS_WORDS, AssumeDecl, DoneStmt, EnvStmt,
+                                ExpectStmt, FloorDecl, LegendEntry, Name, Spec,
+                                parse_spec_collect)
 from hrspec.logic import ast as A
 from hrspec.world.model import (Cell, Door, Floor, Item, Room, Stair, World, at_atom,
                                 holding_atom, open_atom)
@@ -23,7 +25,7 @@ from hrspec.world.model import (Cell, Door, Floor, Item, Room, Stair, World, at_
 __all__ = [
     "ResolvedTask", "ResolvedAssumption", "ResolvedEnvAction", "ResolvedExpectation",
     "ResolvedScenario", "SpecWarning", "LoadedSpec", "load_spec", "load_spec_file",
-    "resolve_spec", "LAYER_OF_KIND",
+    "resolve_spec", "prefix_warnings", "entry_states", "LAYER_OF_KIND", "SEMANTICS_WORDS",
 ]
 
 #: Layer whose context is a room / a floor / the building.
@@ -103,7 +105,13 @@ class ResolvedScenario:
 
 @dataclass(frozen=True, slots=True)
 class LoadedSpec:
-    """A checked spec: world, tasks by context, assumptions, scenarios and warnings."""
+    """A checked spec: world, tasks by context, assumptions, scenarios and warnings.
+
+    ``semantics`` is how tasks judge local plays, one of :data:`SEMANTICS_WORDS`: the spec's
+    ``semantics`` line, ``"whole"`` without one (:meth:`with_semantics` overrides it).
+    ``warnings`` are those of the spec itself; the warnings of the ``prefix`` reading are
+    :func:`prefix_warnings`.
+    """
 
     spec: Spec
     world: World
@@ -111,6 +119,24 @@ class LoadedSpec:
     assumptions: tuple[ResolvedAssumption, ...]
     scenarios: tuple[ResolvedScenario, ...]
     warnings: tuple[SpecWarning, ...]
+    semantics: str = "whole"
+
+    def __post_init__(self) -> None:
+        if self.semantics not in SEMANTICS_WORDS:
+            raise ValueError(f"semantics must be one of {', '.join(SEMANTICS_WORDS)}, not "
+                             f"{self.semantics!r}")
+
+    def with_semantics(self, semantics: str | None) -> LoadedSpec:
+        """This spec read under ``semantics`` (None: unchanged).
+
+        Raises
+        ------
+        ValueError
+            If ``semantics`` is not one of :data:`SEMANTICS_WORDS`.
+        """
+        if semantics is None or semantics == self.semantics:
+            return self
+        return dataclasses.replace(self, semantics=semantics)
 
     @property
     def name(self) -> str:
@@ -130,7 +156,8 @@ class LoadedSpec:
         return tuple(dict.fromkeys(c for a in self.assumptions for c in a.conjuncts))
 
     def summary(self) -> str:
-        """One line: ``NAME: 2 floors, 5 rooms, ...``."""
+        """One line: ``NAME: 2 floors, 5 rooms, ...`` (ending ``, semantics prefix`` under
+        the prefix reading)."""
         w = self.world
 
         def n(k: int, word: str) -> str:
@@ -140,7 +167,8 @@ class LoadedSpec:
         return (f"{self.name}: {n(len(w.floors), 'floor')}, {n(len(w.rooms), 'room')}, "
                 f"{n(len(w.doors), 'door')}, {stairs}, {n(len(w.items), 'item')}, "
                 f"{n(len(self.tasks), 'task')}, {n(len(self.assumptions), 'assumption')}, "
-                f"{n(len(self.scenarios), 'scenario')}")
+                f"{n(len(self.scenarios), 'scenario')}"
+                + ("" if self.semantics == "whole" else f", semantics {self.semantics}"))
 
 
 def load_spec(text: str, source: str = "<spec>") -> LoadedSpec:
@@ -174,6 +202,112 @@ def resolve_spec(spec: Spec, errors: list[SpecSyntaxError] | None = None) -> Loa
     """Resolve a parsed spec; ``errors`` are earlier (syntax) errors to report together."""
     r = _Resolver(spec, list(errors or []))
     return r.run()
+
+
+# --------------------------------------------------------------------------- prefix reading
+
+_KIND_OF_LAYER = {0: "room", 1: "floor", 2: "building"}
+
+
+def entry_states(world: World, layer: int, context: str) -> tuple:
+    """The system states where a local play of ``context`` (a context of ``layer``) can start.
+
+    The initial state when it lies in ``context``, and every state of ``context`` one move
+    away from a neighbouring context (at layer 0 as poses holding nothing; the held items of a
+    first letter are the caller's choice).  Layer 2 has one local play, from the start floor.
+
+    Raises
+    ------
+    ValueError
+        If ``context`` is not a context of ``layer``.
+    """
+    from hrspec.world.local import context_of, local_game, post
+    from hrspec.world.model import Pose
+
+    local_game(world, layer, context)  # checks the context
+    start: object = Pose(world.start, frozenset())
+    for lay in range(layer):
+        start = context_of(world, lay, start)  # type: ignore[arg-type]
+    out = [start] if context_of(world, layer, start) == context else []  # type: ignore[arg-type]
+    if layer == 0:
+        cells = {c for n in post(world, 0, context)
+                 for c in local_game(world, 0, n).exits.cells  # type: ignore[attr-defined]
+                 if world.room_of(c) == context}
+        out += [Pose(c, frozenset()) for c in sorted(cells) if c != world.start]
+    elif layer == 1:
+        rooms = {r for n in post(world, 1, context) for r in local_game(world, 1, n).exits
+                 if world.floor_of_room(str(r)) == context}
+        out += sorted(rooms - set(out))
+    return tuple(out)
+
+
+def prefix_warnings(spec: LoadedSpec) -> tuple[SpecWarning, ...]:
+    """Warnings for reading ``spec``'s tasks by the ``prefix`` semantics.
+
+    Under ``prefix`` a local play meets its task as soon as some non-empty prefix of it does.
+    A task that the first letter of a local play of its context already satisfies, while a
+    longer play over the context's letters could violate it, therefore constrains nothing on
+    that play (``G !at(ward)`` on a floor entered in another room: one letter outside the ward
+    suffices).  The candidate first letters are the :func:`entry_states` of the context with
+    every door open or every door closed, holding nothing or everything; the second letters
+    are the context's own states with the same choices.  Tasks without atoms are skipped.
+    Decided by the direct finite-trace evaluator :func:`hrspec.logic.evaluate.holds`.
+
+    Returns
+    -------
+    tuple of SpecWarning
+        One per such task, at the task's position, in file order.
+    """
+    from hrspec.logic.evaluate import holds
+    from hrspec.world.local import local_game
+
+    world = spec.world
+    out = []
+    for task in spec.tasks:
+        if not A.atoms_of(task.formula):
+            continue
+        g = local_game(world, task.layer, task.context)
+        first = _letters(g, entry_states(world, task.layer, task.context))
+        inside = g.inside if task.layer else g.inside[:1]  # a room's cells share their label
+        later = _letters(g, inside)
+        for where, letter in first:
+            if not holds(task.formula, (letter,)):
+                continue
+            if all(holds(task.formula, (letter, nxt)) for _, nxt in later):
+                continue
+            what = _KIND_OF_LAYER[task.layer]
+            place = ("" if task.layer == 0 else
+                     f" starting in {where}" if task.layer == 1 else f" starting on floor {where}")
+            out.append(SpecWarning(
+                f"under `semantics prefix`, task {task.context} (`{task.text}`) is met by the "
+                f"first letter of a local play of {what} {task.context}{place}, so it constrains "
+                f"nothing after that letter; write `semantics whole` to have it constrain the "
+                f"whole local play", spec.spec.source, task.line, task.column))
+            break
+    return tuple(out)
+
+
+def _letters(g, states) -> list[tuple[str, frozenset[str]]]:
+    """(state name, label) of each state with every door open or closed, holding nothing or
+    everything (distinct labels, in order)."""
+    from hrspec.world.model import Pose
+
+    env = g.env_atoms
+    held_atoms = frozenset(a for a in env if a.startswith("holding_"))
+    doors = (frozenset(a for a in env if a.startswith("open_")),
+             frozenset(a for a in env if a.startswith("closed_")))
+    items = frozenset(g.world.item_names)
+    seen: dict[frozenset[str], str] = {}
+    for y in states:
+        for full in (False, True):
+            if isinstance(y, Pose):
+                y = Pose(y.cell, items if full else frozenset())
+                helds: frozenset[str] = frozenset()
+            else:
+                helds = held_atoms if full else frozenset()
+            for x in doors:
+                seen.setdefault(g.label(x | helds, y), g.name(y))
+    return [(name, label) for label, name in seen.items()]
 
 
 # --------------------------------------------------------------------------- helpers
@@ -247,8 +381,9 @@ class _Resolver:
                 self.err("no world", 1, 1)
             self.errors.sort(key=lambda e: (e.line, e.column))
             raise SpecError(self.errors)
+        semantics = "whole" if spec.semantics is None else spec.semantics.semantics
         return LoadedSpec(spec, world, tuple(tasks), tuple(assumptions), tuple(scenarios),
-                          tuple(self.warnings))
+                          tuple(self.warnings), semantics)
 
     # ------------------------------------------------------------------ world
     def build_world(self) -> World | None:
