@@ -10,6 +10,7 @@ and updates the local histories (``equ:F:LH``). Local games are solved through a
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
@@ -32,12 +33,21 @@ class LocalStrategy(Protocol):
 
     realizable: bool
     reason: str
+    cause: str
 
-    def move(self, history: Sequence[Letter], x_new: Hashable, step: int) -> Hashable | None:
+    def move(self, history: Sequence[Letter], x_new: Hashable, step: int,
+             prefer: Hashable | None = None) -> Hashable | None:
         """The next system state after ``history`` when the environment moved to ``x_new``
         at time ``step``; ``None`` where the strategy blocks (no move, or the finite-word task
         is already won). Consecutive calls at consecutive steps with an unchanged history
-        mean the system stayed (no event at this layer) — strategies with memory may use it."""
+        mean the system stayed (no event at this layer) — strategies with memory may use it.
+        ``prefer`` is the context the layer below is heading for: a strategy answers it when
+        that keeps it winning. ``cause`` says why there is no move: ``"unrealizable"``,
+        ``"environment"`` or ``"system"``."""
+
+    def options(self, history: Sequence[Letter], x_new: Hashable, step: int) -> list[Hashable]:
+        """The moves that keep the local play possibly winning, best first (the controller
+        plays another one when the gate refuses the strategy's move)."""
 
     def won(self, history: Sequence[Letter]) -> bool:
         """Whether the local history satisfies the context's own task (``Win``)."""
@@ -61,7 +71,9 @@ class HierarchicalProblem(Protocol):
 
 @dataclass(frozen=True, slots=True)
 class LayerStatus:
-    """One layer's state after deciding its strategy at one step."""
+    """One layer's state after deciding its strategy at one step: ``answer`` is the state
+    its strategy answered (the next state it asks for; its own state for "stay"; None for no
+    move), ``realizable`` whether that strategy wins from the local history."""
 
     layer: int
     context: Hashable
@@ -73,6 +85,8 @@ class LayerStatus:
     done: bool
     stuck: bool
     replanned: bool = False
+    answer: Hashable | None = None
+    realizable: bool = True
 
 
 @dataclass(frozen=True, slots=True)
@@ -124,6 +138,7 @@ class Controller:
         self.solve_seconds = 0.0
         self.solves = 0
         self.replans = 0
+        self.waits = 0  # moves the gate replaced
         self._banned: list[set] = [set() for _ in range(self.top + 1)]
         self._entered = [True] * (self.top + 1)  # context entered since the layer last solved
 
@@ -151,37 +166,34 @@ class Controller:
         started = time.perf_counter()
         solve_before = self.solve_seconds
         k = len(self.play) - 1
-        y_k = self.play[-1][1]
-        xs = [self._local_env(l, x_new, y_k, self.layers[l].context) for l in range(self.top + 1)]
+        xs = [self._local_env(l, x_new, self.play[-1][1], self.layers[l].context)
+              for l in range(self.top + 1)]
         statuses: list[LayerStatus] = []
+        answers: list[Hashable | None] = [None] * (self.top + 1)
         done_above = True
         stuck_above = False
         requested: Hashable | None = None
         upper: LocalStrategy | None = None
+        f: LocalStrategy | None = None
         for l in range(self.top, -1, -1):
             layer = self.layers[l]
             history = layer.history
             resolved = False
+            h: LocalStrategy | None = None
             if l == self.top:
                 if layer.strategy is None:
                     layer.strategy = self._solve(l, None, None)
                     resolved = True
-                f = layer.strategy
+                f = h = layer.strategy
+            elif stuck_above:
+                f = None
+            elif done_above:
+                f, resolved = self._strategy(l, layer, None)
                 h = f
             else:
-                h = None
-                if stuck_above:
-                    f = None
-                elif done_above:
-                    f, resolved = self._strategy(l, layer, None)
-                    h = f
-                else:
-                    if requested in self._banned[l] and layer.target is not None:
-                        requested = layer.target  # keep the target a replan chose instead
-                    f, resolved = self._strategy(l, layer, requested)
-            won = bool(h.won(history)) if h is not None else (
-                bool(f.won(history)) if f is not None else False)
-            move = f.move(history, xs[l], k) if f is not None else None
+                f, resolved = self._strategy(l, layer, self._target(l, layer, requested))
+            won = bool(f.won(history)) if f is not None else False
+            move = f.move(history, xs[l], k, self._heading(l)) if f is not None else None
             replanned = False
             if (move is None and self.replan and f is not None and h is None
                     and not f.realizable and upper is not None):
@@ -189,36 +201,114 @@ class Controller:
                 if found is not None:
                     f, move = found
                     replanned = resolved = True
-            if h is not None and h is not f:
-                h_move = h.move(history, xs[l], k)
-            else:
-                h_move = move
-            done = done_above and won and (h is not None) and h_move is None
+                    self._readopt(l + 1, upper, xs[l + 1], k, answers, statuses)
+            done = done_above and won and h is not None and move is None
             stuck = not done and move is None
             if stuck and not stuck_above and self.stuck_at is None:
-                reason = f.reason if f is not None and not f.realizable else (
-                    "the environment left the strategy's winning region")
-                self.stuck_at = (l, layer.context, reason)
+                self.stuck_at = (l, layer.context, *self._why(f, resolved, k))
+            answers[l] = move
             statuses.append(LayerStatus(l, layer.context, history[-1][1], layer.target,
-                                        len(history), resolved, won, done, stuck, replanned))
-            requested = self._sticky(l, move, history)
+                                        len(history), resolved, won, done, stuck, replanned,
+                                        move, bool(f.realizable) if f is not None else False))
+            requested = move
             done_above, stuck_above = done, stuck
             upper = f
         y_new = None
         if done_above:
             self.finished = "DONE"
-        elif stuck_above:
+        elif not stuck_above:
+            y_new = self._gate(answers, f, xs[0], k)
+            if y_new is None:
+                statuses[-1] = dataclasses.replace(statuses[-1], stuck=True)
+                stuck_above = True
+        if stuck_above:
             self.finished = "STUCK"
-        else:
-            y_new = requested
+        elif y_new is not None:
             self._advance(x_new, y_new)
         return StepRecord(k, x_new, y_new, tuple(statuses), time.perf_counter() - started,
                           self.solve_seconds - solve_before)
 
+    def _why(self, f: LocalStrategy | None, resolved: bool, k: int) -> tuple[str, str]:
+        """``(reason, cause)`` of a layer without a move (``equ:F:GotStuck``)."""
+        if f is None:
+            return "no strategy", "unrealizable"
+        cause = getattr(f, "cause", "") or ("unrealizable" if not f.realizable else "system")
+        if cause == "unrealizable" and not resolved:
+            cause = "system"  # the strategy won from an earlier history: a refused move left it
+        if cause == "unrealizable":
+            return f.reason or "the local specification has no winning strategy from here", cause
+        if cause == "environment":
+            return (f"the environment's move at step {k + 1} left the strategy's winning "
+                    f"region"), cause
+        return ("no move keeps the local specification possible (the layers above did not "
+                "allow the robot's move)"), cause
+
+    def _target(self, l: int, layer: _Layer, requested: Hashable | None) -> Hashable | None:
+        """The target of layer ``l``'s game: the layer above's answer, except that a "stay"
+        answer (the context itself) or a replaced target keeps the target already pursued in
+        this context; the gate still lets the play change context only when the layer above
+        answers that context (:meth:`_gate`)."""
+        kept = (layer.target is not None and layer.target != layer.context
+                and not self._entered[l])
+        if kept and (requested == layer.context or requested in self._banned[l]):
+            return layer.target
+        return requested
+
+    def _heading(self, l: int) -> Hashable | None:
+        """The context the layer below ``l`` is heading for (its target in the context it
+        has not left since it was set), or None."""
+        if l == 0:
+            return None
+        below = self.layers[l - 1]
+        if below.target is None or below.target == below.context or self._entered[l - 1]:
+            return None
+        return below.target
+
+    def _gate(self, answers: Sequence[Hashable | None], f0: LocalStrategy | None,
+              x0: Hashable, k: int) -> Hashable | None:
+        """The layer-0 move to play: the strategy's own move when every layer whose state it
+        changes answered exactly that state at this step (``equ:F:nu``,
+        ``lem:SoundnessRecursivePlay:A``); else the best other move of layer 0 that changes
+        only such layers (waiting is one); None when there is none."""
+        lay = self.problem.layering
+        y_k = self.play[-1][1]
+        ups = [alpha_s_up(lay, j, y_k) for j in range(self.top + 1)]
+
+        def allowed(y: Hashable) -> bool:
+            for j in range(1, self.top + 1):
+                yj = alpha_s_up(lay, j, y)
+                if yj != ups[j] and answers[j] != yj:
+                    return False
+            return True
+
+        if answers[0] is not None and allowed(answers[0]):
+            return answers[0]
+        options = getattr(f0, "options", None)
+        if options is not None:
+            for y in options(self.layers[0].history, x0, k):
+                if allowed(y):
+                    self.waits += 1
+                    return y
+        if self.stuck_at is None:
+            self.stuck_at = (0, self.layers[0].context,
+                             "the layers above do not allow the move of the cell layer now, and "
+                             "no other move keeps its specification possible", "system")
+        return None
+
+    def _readopt(self, l: int, upper: LocalStrategy, x_upper: Hashable, k: int,
+                 answers: list, statuses: list) -> None:
+        """After a replan below, ask layer ``l`` again with the new target as its preferred
+        move: its answer (recorded) is the replanned target when that keeps it winning."""
+        move = upper.move(self.layers[l].history, x_upper, k, self._heading(l))
+        answers[l] = move
+        i = self.top - l
+        statuses[i] = dataclasses.replace(statuses[i], answer=move)
+
     def _replan(self, l: int, layer: _Layer, upper: LocalStrategy, x_upper: Hashable,
                 x_here: Hashable, k: int) -> tuple[LocalStrategy, Hashable] | None:
         """``--replan``: the first other non-dominated move of the layer above whose local
-        game below is realizable and has a move now; None when there is none."""
+        game below is realizable and has a move now; None when there is none. The layer
+        above adopts it (:meth:`_readopt`, :meth:`_heading`)."""
         above = self.layers[l + 1]
         alternatives = getattr(upper, "alternatives", None)
         if alternatives is None:
@@ -232,19 +322,10 @@ class Controller:
             if move is not None and strategy.realizable:
                 self._banned[l].add(layer.target)
                 layer.strategy, layer.target = strategy, target
+                self._entered[l] = False
                 self.replans += 1
                 return strategy, move
         return None
-
-    def _sticky(self, l: int, move: Hashable | None, history: Sequence[Letter]) -> Hashable | None:
-        """The request passed down: above layer 0 a "stay" is no new request, so the layer
-        below keeps heading for the context it was sent to (``G^l`` has no self-loops)."""
-        if l == 0 or move is None or move != history[-1][1]:
-            return move
-        below = self.layers[l - 1]
-        if below.target is not None and below.target != move and not self._entered[l - 1]:
-            return below.target
-        return move
 
     def _strategy(self, l: int, layer: _Layer, target: Hashable | None) -> tuple[LocalStrategy, bool]:
         if layer.strategy is not None and layer.target == target and not self._entered[l]:

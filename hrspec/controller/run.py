@@ -61,7 +61,7 @@ def verdict_line(controller: Controller) -> str:
     if controller.finished == "DONE":
         return "verdict: DONE"
     if controller.finished == "STUCK" and controller.stuck_at is not None:
-        layer, context, reason = controller.stuck_at
+        layer, context, reason, _ = controller.stuck_at
         name = controller.problem.world.name if context is None else context  # type: ignore[attr-defined]
         return f"verdict: STUCK (layer {layer}, context {name}: {reason})"
     return "verdict: RUNNING (step limit)"
@@ -70,15 +70,18 @@ def verdict_line(controller: Controller) -> str:
 def run_mission(spec: LoadedSpec, *, env: str = "random", seed: int = 0, steps: int = 500,
                 concept: str = "aa", script: Sequence[ScriptEvent] = (), replan: bool = False,
                 progress: Callable[[StepRecord], None] | None = None,
-                share: bool = True) -> RunResult:
+                share: bool = True, semantics: str | None = None) -> RunResult:
     """Run Algorithm 1 on the spec's world for at most ``steps`` steps.
 
     ``env`` is ``random``, ``admissible``, ``spiteful`` or ``script`` (with ``script`` events);
-    ``share=False`` solves every context itself (no congruent-context sharing).
+    ``share=False`` solves every context itself (no congruent-context sharing);
+    ``semantics`` (``"whole"`` or ``"prefix"``) is how tasks read local plays, by default the
+    spec's own.
     """
     doors = tuple(spec.world.doors)
     environment: Environment = make_environment(env, doors, seed, script)
-    problem = WorldProblem(spec, concept=concept, open_doors=environment.initial(), share=share)
+    problem = WorldProblem(spec, concept=concept, open_doors=environment.initial(), share=share,
+                           semantics=semantics)
     controller = Controller(problem, replan=replan)
     records = []
     for k in range(steps):
@@ -89,9 +92,15 @@ def run_mission(spec: LoadedSpec, *, env: str = "random", seed: int = 0, steps: 
         if progress is not None:
             progress(record)
     verdict = controller.finished or "RUNNING"
-    stuck = controller.stuck_at[:2] if controller.stuck_at else None
-    report = check_play(spec, problem.layering, controller.play, verdict,
-                        admissible=env in ("random", "admissible"), stuck=stuck)
+    stuck = (controller.stuck_at[0], controller.stuck_at[1], controller.stuck_at[3]) \
+        if controller.stuck_at else None
+    try:  # TEMPORARY until the monitors' rewrite lands
+        report = check_play(spec, problem.layering, controller.play, verdict, records=records,
+                            admissible=env in ("random", "admissible"), stuck=stuck,
+                            semantics=problem.semantics)
+    except TypeError:
+        report = check_play(spec, problem.layering, controller.play, verdict,
+                            admissible=env in ("random", "admissible"), stuck=stuck[:2] if stuck else None)
     return RunResult(spec, env, seed, problem, controller, tuple(records), verdict_line(controller),
                      report)
 

@@ -27,9 +27,9 @@ from hrspec.errors import HrspecError
 from hrspec.hierarchy.arenas import held_atoms, local_arena, local_assumptions
 from hrspec.hierarchy.congruence import congruence, state_map
 from hrspec.hierarchy.plays import Layering
-from hrspec.hierarchy.specs import context_atom, task_then_exit
+from hrspec.hierarchy.specs import check_semantics, context_atom, local_spec
 from hrspec.logic.ast import and_, atoms_of
-from hrspec.solver.sol import solve
+from hrspec.solver.sol import Memory, solve
 from hrspec.translators.ltl2dba import ltl_to_dba
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 from hrspec.world import (
@@ -86,6 +86,8 @@ class WorldStrategy:
     task: object
     realizable: bool
     reason: str
+    semantics: str = "whole"
+    cause: str = ""
     _env_atoms: frozenset = field(default_factory=frozenset)
     _memory: object = None
     _seen: tuple = ()
@@ -111,16 +113,25 @@ class WorldStrategy:
             prev_y = y
         return out
 
-    def won(self, history: Sequence[tuple]) -> bool:
+    def _task_state(self, history: Sequence[tuple]) -> tuple[int, bool]:
+        """The task DFA's state after the local history, and whether some non-empty prefix
+        of it was accepted (new letters read only)."""
         g, task, read = self.graph, self.task, self._read
         if read and read[0] is history and read[1] <= len(history):
-            start, q = read[1], read[2]
+            start, q, met = read[1], read[2], read[3]
         else:
-            start, q = 0, task.initial
+            start, q, met = 0, task.initial, False
         for x, y in history[start:]:
             q = task.step(q, g.label(self._x(x), y) | {context_atom(self._context_of(y))})
-        self._read = (history, len(history), q)
-        return q in task.accepting
+            met = met or q in task.accepting
+        self._read = (history, len(history), q, met)
+        return q, met
+
+    def won(self, history: Sequence[tuple]) -> bool:
+        """Whether the local history meets the task (``Win``, ``equ:F:Win``): it is in the
+        task (whole reading), or a non-empty prefix of it is (prefix reading)."""
+        q, met = self._task_state(history)
+        return met if self.semantics == "prefix" else q in self.task.accepting
 
     def _context_of(self, y: Hashable) -> str:
         return self.context if self.layer >= TOP else context_of(self.graph.world, self.layer, y)
@@ -165,26 +176,105 @@ class WorldStrategy:
                if q is not None and st.sys_value[q] >= st.sys_value[p]]
         return tuple(sorted(out, key=str))
 
-    def move(self, history: Sequence[tuple], x_new: frozenset[str], step: int = -1) -> Hashable | None:
-        """The strategy's answer; also sets ``realizable`` to whether the strategy wins from
-        this history (``Sol`` with the initial set {history})."""
+    def _after_env(self, history: Sequence[tuple], x_new: frozenset[str], step: int):
+        """``(memory after history, memory after the environment's move)``, or None for a
+        history or move outside the solved game; sets ``realizable`` and ``cause``."""
         y = history[-1][1]
         sys_vertex = self.ids.get(("sys", self._x(x_new), y))
         try:
             mem = self._memory_after(history, step)
             if mem is None or sys_vertex is None:
+                self.cause = "unrealizable"
                 return None
             self._memory, self._seen = mem, (history, len(history), step, x_new)
-            self.realizable = mem not in self.solution.env_region
-            v = self.solution.strategy.choose(self.solution.strategy.advance(mem, sys_vertex))
-        except (KeyError, HrspecError):  # a history outside the solved game: no move
+            after = self.solution.strategy.advance(mem, sys_vertex)
+        except (KeyError, HrspecError):  # a history outside the solved game
             self._memory, self._seen = None, ()
+            self.cause = "unrealizable"
             return None
+        region = self.solution.env_region
+        self.realizable = mem not in region
+        self.cause = ("unrealizable" if not self.realizable else
+                      "environment" if after in region else "")
+        return mem, after
+
+    def _successors(self, after: Memory):
+        """``(state, product vertex)`` of every system move from ``after``."""
+        game = self.solution.strategy.game
+        return [(self.states[w][2], q) for w, q in game.moves[after.vertex].items()
+                if q is not None]
+
+    def _keeps(self, after: Memory, q: int) -> bool:
+        """The system move from ``after`` into product vertex ``q`` keeps the strategy's
+        value and its winning region (an AA-winning strategy may take it)."""
+        st = self.solution.strategy
+        return (st.sys_value[q] >= st.sys_value[after.vertex]
+                and Memory(q, after.copy) not in self.solution.env_region)
+
+    def move(self, history: Sequence[tuple], x_new: frozenset[str], step: int = -1,
+             prefer: Hashable | None = None) -> Hashable | None:
+        """The strategy's answer; also sets ``realizable`` to whether the strategy wins from
+        this history (``Sol`` with the initial set {history}) and ``cause`` to why it has no
+        move (``"unrealizable"``, ``"environment"``, ``"system"``; ``""`` when it has one or
+        is done).
+
+        ``prefer`` (above layer 0) is the context the layer below is heading for: the answer
+        is ``prefer`` when that move keeps the strategy AA-winning, else "stay" when staying
+        does, else the strategy's own move (a committed request: the layer below is not sent
+        back and forth between equally good targets)."""
+        y = history[-1][1]
+        found = self._after_env(history, x_new, step)
+        if found is None:
+            return None
+        _, after = found
+        v = self.solution.strategy.choose(after)
         if v is None:
-            if self.target == self.context and self.won(history) and not self.graph.is_exit(y):
-                return y  # φ done; ψ_ν(ν) asks to stay inside
+            if self.cause == "" and self.target == self.context and self.won(history) \
+                    and not self.graph.is_exit(y):
+                return self._wait(history, x_new, after)  # φ done; ψ_ν(ν) asks to stay inside
+            if self.cause == "" and not self.won(history):
+                self.cause = "system"
             return None
+        if prefer is not None and self.layer > 0:
+            moves = dict(self._successors(after))
+            for choice in (prefer, y):
+                if choice in moves and self._keeps(after, moves[choice]):
+                    return choice
         return self.states[v][2]
+
+    def _wait(self, history: Sequence[tuple], x_new: frozenset[str], after: Memory):
+        """The move while the task is met and the layer above asks to stay: at layer 0 under
+        the whole reading a move whose letter keeps the task met (staying first); above
+        layer 0 staying adds no letter to the local play."""
+        y = history[-1][1]
+        if self.layer > 0 or self.semantics == "prefix":
+            return y
+        g, task, q = self.graph, self.task, self._task_state(history)[0]
+        options = [y] + [s for s, _ in self._successors(after) if s != y]
+        for y2 in options:
+            if g.is_exit(y2):
+                continue
+            label = g.label(self._x(x_new), y2) | {context_atom(self.context)}
+            if task.step(q, label) in task.accepting:
+                return y2
+        self.cause = "system"
+        return None
+
+    def options(self, history: Sequence[tuple], x_new: frozenset[str], step: int = -1
+                ) -> list[Hashable]:
+        """Every system move after ``history`` and the environment's ``x_new`` that keeps
+        the local play possibly winning (system value ≥ 0), best first: moves that keep the
+        strategy's winning region and value, then by value; staying first among equals."""
+        found = self._after_env(history, x_new, step)
+        if found is None:
+            return []
+        _, after = found
+        st = self.solution.strategy
+        y = history[-1][1]
+        ranked = sorted(((not self._keeps(after, q), -st.sys_value[q], s != y, i), s)
+                        for i, (s, q) in enumerate(self._successors(after))
+                        if st.sys_value[q] >= 0)
+        return [s for _, s in ranked]
 
 
 class CongruentStrategy:
@@ -229,6 +319,10 @@ class CongruentStrategy:
         return self.base.reason
 
     @property
+    def cause(self) -> str:
+        return self.base.cause
+
+    @property
     def solution(self):
         return self.base.solution
 
@@ -261,12 +355,24 @@ class CongruentStrategy:
         except KeyError:  # a state outside this local game
             return False
 
-    def move(self, history: Sequence[tuple], x_new: frozenset[str], step: int = -1):
+    def move(self, history: Sequence[tuple], x_new: frozenset[str], step: int = -1,
+             prefer: Hashable | None = None):
         try:
-            v = self.base.move(self._history(history), self._x(x_new), step)
+            mapped = None if prefer is None else self._y(prefer, self.states, self._ys)
+        except KeyError:
+            mapped = None
+        try:
+            v = self.base.move(self._history(history), self._x(x_new), step, mapped)
         except KeyError:
             return None
         return None if v is None else self._y(v, self._back, self._yb)
+
+    def options(self, history: Sequence[tuple], x_new: frozenset[str], step: int = -1) -> list:
+        try:
+            out = self.base.options(self._history(history), self._x(x_new), step)
+        except KeyError:
+            return []
+        return [self._y(v, self._back, self._yb) for v in out]
 
     def alternatives(self, history: Sequence[tuple], x_new: frozenset[str], step: int = -1
                      ) -> tuple[Hashable, ...]:
@@ -291,11 +397,15 @@ class WorldProblem:
     share : bool
         Let congruent contexts share one solve (default True; ``solves`` counts the solves
         made, ``reused`` the strategies read from a congruent context's solve).
+    semantics : {"whole", "prefix"}, optional
+        How a task reads a local play (:mod:`hrspec.hierarchy.specs`); default the spec's own
+        (``LoadedSpec.semantics``), else ``"whole"``.
     """
 
     def __init__(self, spec: LoadedSpec, *, concept: str = "aa", open_doors=None,
-                 share: bool = True) -> None:
+                 share: bool = True, semantics: str | None = None) -> None:
         self.spec = spec
+        self.semantics = check_semantics(semantics or getattr(spec, "semantics", "whole"))
         self.world = spec.world
         self.concept = concept
         self.layering: Layering = WorldLayering(self.world)
@@ -369,7 +479,7 @@ class WorldProblem:
         self.solves += 1
         arena, ids, g, states, exits, starts = self._arena(layer, ctx, held)
         task = _task_dfa(self.spec.task(ctx))
-        spec_dfa = task if target is None else task_then_exit(task, ctx, target)
+        spec_dfa = local_spec(task, ctx, target, self.semantics)
         dba = self._assumption(layer, ctx)
         concept = self.concept if dba else "winning"
         solution = solve(arena, spec_dfa, dba, concept=concept, initial=starts, exits=exits,
@@ -378,7 +488,8 @@ class WorldProblem:
             solution = solve(arena, spec_dfa, dba, concept=concept, initial=starts, exits=exits,
                              prune_done=True)
         return WorldStrategy(layer, ctx, target, solution, ids, states, g, task,
-                             solution.realizable, solution.reason, frozenset(g.env_atoms))
+                             solution.realizable, solution.reason, self.semantics, "",
+                             frozenset(g.env_atoms))
 
 
 @functools.lru_cache(maxsize=1024)
@@ -393,7 +504,8 @@ def _dba(formula):
     return ltl_to_dba(formula)
 
 
-def task_realizability(spec: LoadedSpec, *, concept: str = "aa") -> list[tuple[object, str]]:
+def task_realizability(spec: LoadedSpec, *, concept: str = "aa", semantics: str | None = None
+                       ) -> list[tuple[object, str]]:
     """Tasks above layer 0 that no strategy of their context's local game can enforce from
     every state of the context, as ``(ResolvedTask, sentence)`` pairs.
 
@@ -401,7 +513,7 @@ def task_realizability(spec: LoadedSpec, *, concept: str = "aa") -> list[tuple[o
     demands it is unrealizable there; the sentence then says so and where to put it.
     """
 
-    problem = WorldProblem(spec, concept=concept)
+    problem = WorldProblem(spec, concept=concept, semantics=semantics)
     out = []
     for task in spec.tasks:
         if task.layer == 0:

@@ -35,7 +35,7 @@ from hrspec.automata.dfa import SymbolicAutomaton
 from hrspec.automata.export import to_dot, to_json_dict
 from hrspec.errors import HrspecError, LimitExceededError
 from hrspec.hierarchy.arenas import local_arena, local_assumptions
-from hrspec.hierarchy.specs import psi_formula, task_then_exit
+from hrspec.hierarchy.specs import check_semantics, local_spec, psi_formula
 from hrspec.logic.ast import atoms_of
 from hrspec.logic.printer import to_str
 from hrspec.world import LoadedSpec, contexts, local_game, post
@@ -226,10 +226,12 @@ def _write(path: Path, text: str, written: list[Path]) -> None:
 
 
 def compile_spec(spec: LoadedSpec, out_dir: Path | str, *,
-                 max_game_vertices: int = MAX_GAME_VERTICES) -> list[Path]:
+                 max_game_vertices: int = MAX_GAME_VERTICES,
+                 semantics: str | None = None) -> list[Path]:
     """Write every task DFA, assumption DBA, local game and φ·ψ automaton of ``spec`` under
     ``out_dir`` (see the module docstring), plus ``index.html``; return the written paths
-    in a fixed order (``index.html`` last).
+    in a fixed order (``index.html`` last). ``semantics`` is the task reading of the local
+    specifications (:func:`hrspec.hierarchy.specs.local_spec`; default the spec's own).
 
     Stale ``.dot``/``.json`` files in the four output subdirectories are removed, so the
     tree is the same whatever the directory held before.
@@ -242,6 +244,7 @@ def compile_spec(spec: LoadedSpec, out_dir: Path | str, *,
     from hrspec.translators.ltl2dba import ltl_to_dba
     from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 
+    semantics = check_semantics(semantics or getattr(spec, "semantics", "whole"))
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise HrspecError(f"{out}: exists and is not a directory")
@@ -317,7 +320,7 @@ def compile_spec(spec: LoadedSpec, out_dir: Path | str, *,
         concat_items: list[CompiledItem] = []
         if layer < _TOP:
             for target in (*post(world, layer, ctx), ctx):
-                aut = task_then_exit(task, ctx, target)
+                aut = local_spec(task, ctx, target, semantics)
                 cstem = f"concat/l{layer}_{safe_name(ctx)}__{safe_name(target)}"
                 psi = to_str(psi_formula(ctx, target), "ltlf")
                 kind = "stay" if target == ctx else "exit"

@@ -1,13 +1,28 @@
-"""Local specifications as automata: ψ^l_ν(ν') (``equ:psi``) and φ·ψ (``equ:ConcatSpec``).
+"""Local specifications as automata: ψ^l_ν(ν') (``equ:psi``) and the task followed by ψ
+(``equ:ConcatSpec``), under either task semantics.
 
 Letters of a local game carry, besides the world's atoms, one *context atom*
 ``ctx:NAME`` naming the context (state of layer l+1) their system state belongs to; an exit
-of ν into ν' carries ``ctx:ν'``. With it
+of ν into ν' carries ``ctx:ν'``. A local play of ν is w = ℓ_0 … ℓ_n; when it ends at an exit,
+ℓ_n is the *exit letter* (it belongs to the next context) and ℓ_0 … ℓ_{n-1} is its *inside
+part*, a word over ν's own letters as the paper's φ^l_ν (``equ:PhiallR``) requires.
 
-* ψ_ν(ν') for ν ≠ ν' is "the last letter is in ν'": ``F (last & "ctx:ν'")`` (exits are sinks
-  of the local game, so the play ends there);
-* ψ_ν(ν) is "never leave": ``G "ctx:ν"`` (read over the finite prefixes of an infinite play);
-* φ·ψ is the fused concatenation of the task's DFA and ψ's DFA.
+* ψ_ν(ν') for ν ≠ ν' is "the last letter is an exit into ν'": ``F (last & "ctx:ν'")``;
+* ψ_ν(ν) is "never leave": ``G "ctx:ν"`` (read over the finite prefixes of a play);
+* :func:`local_spec` is the specification a local game is solved for: the task on the inside
+  part, then ψ. The exit letter never counts towards the task.
+
+Two readings of the task (:data:`SEMANTICS`):
+
+``"whole"`` (default)
+    The inside part of the local play is in φ: the task constrains every letter the play
+    spends in its context (``G !at(ward)`` keeps the robot out of the ward).
+``"prefix"``
+    The paper's φ·ψ = {ξ·ξ' | ξ ∈ φ, last(ξ)·ξ' ∈ ψ} with ξ a non-empty word of inside
+    letters: some non-empty prefix of the inside part is in φ.
+
+Every play accepted under ``whole`` is accepted under ``prefix`` (take ξ = the inside part),
+so a strategy for the ``whole`` specification is one for the paper's.
 """
 
 from __future__ import annotations
@@ -17,7 +32,17 @@ import functools
 from hrspec.automata.dfa import DFA
 from hrspec.logic import ast as A
 
-__all__ = ["context_atom", "psi_formula", "psi_dfa", "task_then_exit"]
+__all__ = ["SEMANTICS", "check_semantics", "context_atom", "psi_formula", "psi_dfa", "local_spec"]
+
+SEMANTICS = ("whole", "prefix")
+
+
+def check_semantics(semantics: str) -> str:
+    """``semantics`` if it is one of :data:`SEMANTICS`; ValueError otherwise."""
+    if semantics not in SEMANTICS:
+        raise ValueError(f"task semantics must be one of {', '.join(SEMANTICS)}, "
+                         f"not {semantics!r}")
+    return semantics
 
 
 def context_atom(context: str) -> str:
@@ -40,47 +65,83 @@ def psi_dfa(context: str, target: str) -> DFA:
     return ltlf_to_dfa(psi_formula(context, target))
 
 
-@functools.lru_cache(maxsize=4096)
-def task_then_exit(task: DFA, context: str, target: str) -> DFA:
-    """φ·ψ_ν(ν') (``equ:ConcatSpec``) for local games whose exits are sinks.
+_START, _ACCEPT, _DEAD = "start", "accept", "dead"
 
-    ``{ξ·ξ' | ξ ∈ φ, last(ξ)·ξ' ∈ ψ}`` with ξ non-empty is "some non-empty prefix satisfies
-    the task, and the last letter belongs to ν'" for both forms of ψ (for ν' = ν every earlier
-    letter of a local play is inside ν anyway). The automaton runs the task's DFA with a
-    sticky "task done" flag and remembers whether the last letter carried ``ctx:ν'``; the
-    result is minimised and canonically numbered.
+
+@functools.lru_cache(maxsize=4096)
+def local_spec(task: DFA, context: str, target: str | None, semantics: str = "whole") -> DFA:
+    """The specification of the local game of ``context`` towards ``target``.
+
+    Parameters
+    ----------
+    task : DFA
+        The context's task φ (over the world's atoms).
+    context : str
+        ν.
+    target : str or None
+        ν' ≠ ν: the play ends with an exit letter into ν' after an inside part that meets the
+        task. ν' = ν (stay) or None (``h^l``, the layer above is done): every letter is
+        inside and the play meets the task; leaving the context is never accepted.
+    semantics : {"whole", "prefix"}
+        Whether the whole inside part must be in φ, or some non-empty prefix of it.
+
+    Returns
+    -------
+    DFA
+        Minimal, over the task's atoms and the context atoms read.
     """
     from hrspec.automata.bdd import manager, var
     from hrspec.automata.minimize import minimize
 
+    check_semantics(semantics)
+    prefix = semantics == "prefix"
+    exit_to = None if target is None or target == context else target
     bdd = manager()
-    mark = context_atom(target)
-    a = var(mark)
-    index: dict[tuple[int, bool, bool], int] = {}
-    order: list[tuple[int, bool, bool]] = []
+    inside = var(context_atom(context))
+    leave = (~inside & var(context_atom(exit_to))) if exit_to is not None else bdd.false
+    elsewhere = ~inside & ~leave
+    index: dict = {}
+    order: list = []
 
-    def sid(key: tuple[int, bool, bool]) -> int:
+    def sid(key) -> int:
         if key not in index:
             index[key] = len(order)
             order.append(key)
         return index[key]
 
-    sid((task.initial, False, False))
+    def met(key) -> bool:  # the inside part read so far meets the task
+        return key not in (_START, _ACCEPT, _DEAD) and (key[1] if prefix else key[0] in task.accepting)
+
+    sid(_START)
     edges: list[tuple[tuple[int, object], ...]] = []
     i = 0
     while i < len(order):
-        q, done, _ = order[i]
+        key = order[i]
         out: dict[int, object] = {}
-        for q2, g in task.edges[q]:
-            d2 = done or q2 in task.accepting
-            for last, lit in ((True, a), (False, ~a)):
-                guard = g & lit
-                if guard != bdd.false:
-                    t = sid((q2, d2, last))
-                    out[t] = out[t] | guard if t in out else guard
+
+        def add(t: int, guard) -> None:
+            if guard != bdd.false:
+                out[t] = out[t] | guard if t in out else guard
+
+        if key in (_ACCEPT, _DEAD):
+            add(sid(_DEAD), bdd.true)
+        else:
+            q, done = (task.initial, False) if key == _START else key
+            for q2, g in task.edges[q]:
+                add(sid((q2, done or q2 in task.accepting)), g & inside)
+            add(sid(_ACCEPT if met(key) else _DEAD), leave)
+            add(sid(_DEAD), elsewhere)
         edges.append(tuple(sorted(out.items())))
         i += 1
-    accepting = frozenset(n for n, (_, done, last) in enumerate(order) if done and last)
-    atoms = tuple(sorted(set(task.atoms) | {mark}))
-    return minimize(DFA(atoms, 0, accepting, tuple(edges),
-                        f"({task.label}) · {psi_formula(context, target)}"))
+    if exit_to is not None:
+        accepting = frozenset(n for n, key in enumerate(order) if key == _ACCEPT)
+    else:
+        accepting = frozenset(n for n, key in enumerate(order) if met(key))
+    atoms = {context_atom(context)} | ({context_atom(exit_to)} if exit_to else set())
+    psi = psi_formula(context, context if target is None else target)
+    return minimize(DFA(tuple(sorted(set(task.atoms) | atoms)), 0, accepting, tuple(edges),
+                        f"({task.label}) · {psi} [{semantics}]"))
+
+
+def task_then_exit(task: DFA, context: str, target: str) -> DFA:  # TEMPORARY: removed with the monitors' rewrite
+    return local_spec(task, context, target, "prefix")

@@ -26,7 +26,7 @@ class Toward:
     def won(self, history):
         return True  # the cell layer has no task of its own
 
-    def move(self, history, x_new, step):
+    def move(self, history, x_new, step, prefer=None):
         y = history[-1][1]
         if self.target is None or y // 2 != self.context:
             return None  # h^0 has nothing to do; exits are sinks
@@ -46,7 +46,7 @@ class TopReach:
     def won(self, history):
         return history[-1][1] == self.goal
 
-    def move(self, history, x_new, step):
+    def move(self, history, x_new, step, prefer=None):
         r = history[-1][1]
         return None if r == self.goal else r + 1
 
@@ -91,7 +91,7 @@ def test_blocked_cell_makes_lower_layer_stuck_with_layer_and_context():
     blocked = frozenset({3})
     ctl, records = run(problem, [blocked] * 20)
     assert ctl.finished == "STUCK"
-    layer, context, _ = ctl.stuck_at
+    layer, context, *_ = ctl.stuck_at
     assert (layer, context) == (0, 1)
     assert [y for _, y in ctl.play] == [0, 1, 2]
 

@@ -13,7 +13,7 @@ from hrspec.automata.export import from_json
 from hrspec.cli import main
 from hrspec.hierarchy import compile as C
 from hrspec.hierarchy.compile import compile_spec, safe_name
-from hrspec.hierarchy.specs import task_then_exit
+from hrspec.hierarchy.specs import local_spec
 from hrspec.translators.ltl2dba import ltl_to_dba
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 from hrspec.world import contexts, load_reference_spec, local_game, post
@@ -113,16 +113,19 @@ def test_concat_json_round_trip(no_dot_tree):
             for t in [*targets, c]:
                 p = root / "concat" / f"l{layer}_{_m(c)}__{_m(t)}.json"
                 data = json.loads(p.read_text(encoding="utf-8"))
-                aut = task_then_exit(task, c, t)
+                aut = local_spec(task, c, t)
                 back = from_json(data)
                 assert (data["context"], data["target"]) == (c, t)
                 assert back.num_states == aut.num_states
                 assert back.accepting == aut.accepting
                 assert f"ctx:{t}" in back.atoms
-                # a letter inside the target context after the task: accepted iff the
-                # task accepts that single letter (trivially-true tasks: always)
+                # a trivially-true task: one letter inside, then (for an exit) the exit
+                # letter is accepted; the exit letter alone is not (no inside part)
+                word = [{f"ctx:{c}"}] + ([] if t == c else [{f"ctx:{t}"}])
                 if SPEC.task(c).op.name == "TRUE":
-                    assert back.accepts([{f"ctx:{t}"}])
+                    assert back.accepts(word)
+                if t != c:
+                    assert not back.accepts([{f"ctx:{t}"}])
                     assert not back.accepts([set()])
 
 

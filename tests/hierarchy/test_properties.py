@@ -29,7 +29,7 @@ from hrspec.hierarchy.plays import (ExplicitLayering, abstract_play, kappa_betwe
                                     local_projected_plays, projected_play, timescale)
 from hrspec.hierarchy.reference import (ExplicitGameGraph, abstract_game_graphs, is_play,
                                         local_game_graph, post, truly_local)
-from hrspec.hierarchy.specs import context_atom, psi_formula, task_then_exit
+from hrspec.hierarchy.specs import SEMANTICS, context_atom, local_spec, psi_formula
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 from hrspec.world import context_of, flat_game, load_spec, local_game
 from tests.oracles.semantics import ltlf_holds
@@ -282,16 +282,25 @@ def test_cond_reach_on_random_local_plays(case):
 
 @settings(max_examples=40, deadline=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
-@given(local_cases(), formulas(atoms=("a", "b"), max_depth=2))
-def test_task_then_exit_on_random_local_plays(case, task):
-    """(equ:ConcatSpec): a local play is in φ·ψ^l_ν(ν') iff it splits as ξ·ξ' with ξ ∈ φ
-    non-empty and last(ξ)·ξ' ∈ ψ^l_ν(ν') (set definition), checked over all split points."""
+@given(local_cases(), formulas(atoms=("a", "b"), max_depth=2), st.sampled_from(SEMANTICS))
+def test_local_spec_on_random_local_plays(case, task, semantics):
+    """(equ:ConcatSpec) with φ^l_ν a set of words over inside letters (equ:PhiallR): under
+    ``prefix`` a local play is accepted iff it splits as ξ·ξ' with ξ a non-empty word of
+    inside letters in φ and last(ξ)·ξ' ∈ ψ^l_ν(ν') (set definition, over all split points);
+    under ``whole`` iff its inside part (every letter but an exit letter) is in φ and the
+    play is in ψ^l_ν(ν')."""
     layering, layer, context, local, target, piece = case
     word = word_of(layering, layer, piece)
-    expected = any(ltlf_holds(task, word[:i])
-                   and in_psi(local, layering, layer, context, target, piece[i - 1:])
-                   for i in range(1, len(piece) + 1))
-    dfa = task_then_exit(ltlf_to_dfa(task), name(context), name(target))
+    inside = [y in local.inside for _, y in piece]
+    if semantics == "prefix":
+        expected = any(all(inside[:i]) and ltlf_holds(task, word[:i])
+                       and in_psi(local, layering, layer, context, target, piece[i - 1:])
+                       for i in range(1, len(piece) + 1))
+    else:
+        part = len(piece) - 1 if target != context else len(piece)
+        expected = (part >= 1 and all(inside[:part]) and ltlf_holds(task, word[:part])
+                    and in_psi(local, layering, layer, context, target, piece))
+    dfa = local_spec(ltlf_to_dfa(task), name(context), name(target), semantics)
     assert dfa.accepts(word) == expected
 
 
