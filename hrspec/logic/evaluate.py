@@ -35,7 +35,8 @@ from hrspec.errors import LimitExceededError
 from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula, Op
 
-__all__ = ["holds", "holds_lasso"]
+__all__ = ["holds", "prefix_holds", "holds_lasso", "can_extend", "witness",
+           "DEFAULT_MAX_STATES"]
 
 Letter = frozenset[str]
 
@@ -262,3 +263,323 @@ def holds_lasso(formula: Formula, prefix: Sequence[Iterable[str]],
             raise AssertionError(op)
         val[node] = r
     return val[formula][0]
+
+
+# ----------------------------------------------------------------------------- extension
+#
+# LTLf progression.  A formula that must hold "now" (at a position that exists) unfolds into
+# a disjunction of *terms*: literals on the current letter plus obligations for the next
+# position, each strong (X[!] g: the next position must exist and satisfy g) or weak
+# (WX g: if there is a next position, it satisfies g).  A conjunction of obligations is a
+# *node* (strong, gs): "the rest of the trace is non-empty if strong, and if it is non-empty
+# every g in gs holds at its first position".  A node accepts the end of the trace iff it is
+# not strong.  Nodes are canonical (frozensets of interned formulas) and come from a finite
+# set (subformulas, their negations and their X/WX wrappers), so the search is finite.
+
+_Term = tuple[frozenset, frozenset, bool, frozenset]   # (positive, negative, strong, gs)
+_Node = tuple[bool, frozenset]
+_TRUE_TERM: _Term = (frozenset(), frozenset(), False, frozenset())
+
+
+def _neg(f: Formula) -> Formula:
+    return f.args[0] if f.op is Op.NOT else A.not_(f)
+
+
+def _expand(f: Formula) -> tuple:
+    """The meaning of ``f`` at an existing position, one unfolding step deep.
+
+    One of ``("const", b)``, ``("lit", name, positive)``, ``("and", kids)``, ``("or", kids)``,
+    ``("obl", strong, g)``.
+    """
+    while f.op is Op.NOT and f.args[0].op is Op.NOT:
+        f = f.args[0].args[0]
+    op = f.op
+    if op is Op.TRUE:
+        return ("const", True)
+    if op is Op.FALSE:
+        return ("const", False)
+    if op is Op.ATOM:
+        return ("lit", f.name, True)
+    if op is Op.LAST:
+        return ("obl", False, A.FALSE)
+    if op is Op.NEXT:
+        return ("obl", True, f.args[0])
+    if op is Op.WNEXT:
+        return ("obl", False, f.args[0])
+    if op is Op.AND:
+        return ("and", f.args)
+    if op is Op.OR:
+        return ("or", f.args)
+    if op is Op.IMPLIES:
+        return ("or", (_neg(f.args[0]), f.args[1]))
+    if op is Op.IFF:
+        x, y = f.args
+        return ("or", (A.and_(x, y), A.and_(_neg(x), _neg(y))))
+    if op is Op.EVENTUALLY:
+        return ("or", (f.args[0], A.next_(f)))
+    if op is Op.ALWAYS:
+        return ("and", (f.args[0], A.wnext(f)))
+    if op is Op.UNTIL:
+        x, y = f.args
+        return ("or", (y, A.and_(x, A.next_(f))))
+    if op is Op.RELEASE:
+        x, y = f.args
+        return ("and", (y, A.or_(x, A.wnext(f))))
+    if op is Op.WUNTIL:
+        x, y = f.args
+        return ("or", (y, A.and_(x, A.wnext(f))))
+    if op is Op.SRELEASE:
+        x, y = f.args
+        return ("and", (y, A.or_(x, A.next_(f))))
+    if op is not Op.NOT:  # pragma: no cover
+        raise AssertionError(op)
+    g = f.args[0]
+    op = g.op
+    if op is Op.TRUE:
+        return ("const", False)
+    if op is Op.FALSE:
+        return ("const", True)
+    if op is Op.ATOM:
+        return ("lit", g.name, False)
+    if op is Op.LAST:
+        return ("obl", True, A.TRUE)
+    if op is Op.NEXT:
+        return ("obl", False, _neg(g.args[0]))
+    if op is Op.WNEXT:
+        return ("obl", True, _neg(g.args[0]))
+    if op is Op.AND:
+        return ("or", tuple(_neg(x) for x in g.args))
+    if op is Op.OR:
+        return ("and", tuple(_neg(x) for x in g.args))
+    if op is Op.IMPLIES:
+        return ("and", (g.args[0], _neg(g.args[1])))
+    if op is Op.IFF:
+        x, y = g.args
+        return ("or", (A.and_(x, _neg(y)), A.and_(_neg(x), y)))
+    if op is Op.EVENTUALLY:   # !F h = !h & WX !F h
+        return ("and", (_neg(g.args[0]), A.wnext(f)))
+    if op is Op.ALWAYS:       # !G h = !h | X[!] !G h
+        return ("or", (_neg(g.args[0]), A.next_(f)))
+    x, y = g.args
+    if op is Op.UNTIL:        # !(x U y) = !y & (!x | WX !(x U y))
+        return ("and", (_neg(y), A.or_(_neg(x), A.wnext(f))))
+    if op is Op.RELEASE:      # !(x R y) = !y | (!x & X[!] !(x R y))
+        return ("or", (_neg(y), A.and_(_neg(x), A.next_(f))))
+    if op is Op.WUNTIL:       # !(x W y) = !y & (!x | X[!] !(x W y))
+        return ("and", (_neg(y), A.or_(_neg(x), A.next_(f))))
+    if op is Op.SRELEASE:     # !(x M y) = !y | (!x & WX !(x M y))
+        return ("or", (_neg(y), A.and_(_neg(x), A.wnext(f))))
+    raise AssertionError(op)  # pragma: no cover
+
+
+def _conj(s: _Term, t: _Term) -> _Term | None:
+    pos, neg = s[0] | t[0], s[1] | t[1]
+    if pos & neg:
+        return None
+    strong, gs = s[2] or t[2], s[3] | t[3]
+    if A.FALSE in gs:
+        if strong:
+            return None
+        gs = frozenset({A.FALSE})
+    return (pos, neg, strong, gs)
+
+
+class _Search:
+    """Terms of formulas and successors of nodes, cached, with a size budget."""
+
+    def __init__(self, max_states: int) -> None:
+        if not isinstance(max_states, int) or isinstance(max_states, bool) or max_states < 1:
+            raise ValueError(f"max_states must be a positive integer, got {max_states!r}")
+        self.max_states = max_states
+        self._terms: dict[Formula, tuple[_Term, ...]] = {}
+        self._succ: dict[_Node, tuple[tuple[frozenset, frozenset, _Node], ...]] = {}
+
+    def _limit(self, what: str, count: int) -> None:
+        if count > self.max_states:
+            raise LimitExceededError(
+                f"deciding whether the trace can be extended needs more than {self.max_states} "
+                f"{what} (max_states); raise max_states or simplify the formula")
+
+    def _product(self, parts: Iterable[tuple[_Term, ...]]) -> tuple[_Term, ...]:
+        acc: set[_Term] = {_TRUE_TERM}
+        for part in parts:
+            nxt: set[_Term] = set()
+            for s in acc:
+                for t in part:
+                    u = _conj(s, t)
+                    if u is not None:
+                        nxt.add(u)
+            self._limit("terms in one unfolding", len(nxt))
+            acc = nxt
+            if not acc:
+                break
+        return tuple(acc)
+
+    def terms(self, root: Formula) -> tuple[_Term, ...]:
+        """The disjunction of terms equivalent to ``root`` at an existing position."""
+        memo = self._terms
+        stack: list[tuple[Formula, bool]] = [(root, False)]
+        while stack:
+            f, ready = stack.pop()
+            if f in memo:
+                continue
+            e = _expand(f)
+            kind = e[0]
+            if kind in ("and", "or"):
+                kids = e[1]
+                if not ready:
+                    stack.append((f, True))
+                    stack.extend((k, False) for k in kids if k not in memo)
+                    continue
+                if kind == "and":
+                    memo[f] = self._product(memo[k] for k in kids)
+                else:
+                    union = {t for k in kids for t in memo[k]}
+                    self._limit("terms in one unfolding", len(union))
+                    memo[f] = tuple(union)
+            elif kind == "const":
+                memo[f] = (_TRUE_TERM,) if e[1] else ()
+            elif kind == "lit":
+                name = frozenset({e[1]})
+                memo[f] = ((name, frozenset(), False, frozenset()) if e[2] else
+                           (frozenset(), name, False, frozenset()),)
+            else:
+                _, strong, g = e
+                if g is A.TRUE:
+                    memo[f] = ((frozenset(), frozenset(), strong, frozenset()),)
+                elif g is A.FALSE and strong:
+                    memo[f] = ()
+                else:
+                    memo[f] = ((frozenset(), frozenset(), strong, frozenset({g})),)
+        return memo[root]
+
+    def successors(self, node: _Node) -> tuple[tuple[frozenset, frozenset, _Node], ...]:
+        """``(positive, negative, next node)`` for the letters the node's first position can have."""
+        out = self._succ.get(node)
+        if out is None:
+            _, gs = node
+            terms = self._product(self.terms(g) for g in gs) if gs else (_TRUE_TERM,)
+            out = tuple((pos, neg, (strong, nxt)) for pos, neg, strong, nxt in terms)
+            self._succ[node] = out
+        return out
+
+    def run(self, formula: Formula, letters: Sequence[Letter]) -> list[set[_Node]]:
+        """The node sets after each prefix of ``letters`` (index i: after i letters)."""
+        current: set[_Node] = {(True, frozenset({formula}))}
+        out = [current]
+        for letter in letters:
+            nxt: set[_Node] = set()
+            for node in current:
+                for pos, neg, succ in self.successors(node):
+                    if pos <= letter and not (neg & letter):
+                        nxt.add(succ)
+            self._limit("states while reading the trace", len(nxt))
+            current = nxt
+            out.append(current)
+        return out
+
+
+def prefix_holds(formula: Formula, trace: Sequence[Iterable[str]], *,
+                 max_states: int = DEFAULT_MAX_STATES) -> list[bool]:
+    """Whether each prefix of ``trace`` satisfies ``formula`` (LTLf).
+
+    Parameters
+    ----------
+    formula : Formula
+    trace : sequence of sets of str
+    max_states : int
+        Bound on the number of progression states kept while reading the trace.
+
+    Returns
+    -------
+    list of bool
+        ``out[i]`` is whether ``trace[:i]`` satisfies ``formula``, for ``i = 0 .. len(trace)``.
+
+    Raises
+    ------
+    LimitExceededError
+        If more than ``max_states`` states are needed.
+    """
+    _check_formula(formula)
+    letters = _letters(trace)
+    search = _Search(max_states)
+    sets = search.run(formula, letters)
+    return [_empty_value(formula)] + [any(not strong for strong, _ in s) for s in sets[1:]]
+
+
+def witness(formula: Formula, trace: Sequence[Iterable[str]], *,
+            max_states: int = DEFAULT_MAX_STATES) -> list[Letter] | None:
+    """A shortest finite continuation ``v`` with ``trace · v`` satisfying ``formula``, or None.
+
+    Letters of the continuation are subsets of the formula's atoms; ``[]`` means the trace
+    itself satisfies the formula.
+
+    Parameters
+    ----------
+    formula : Formula
+        An LTLf formula.
+    trace : sequence of sets of str
+        The prefix read so far (may be empty).
+    max_states : int
+        Bound on the number of states the search may visit.
+
+    Returns
+    -------
+    list of frozenset of str, or None
+        None iff no finite continuation satisfies the formula.
+
+    Raises
+    ------
+    LimitExceededError
+        If the search needs more than ``max_states`` states.
+    """
+    _check_formula(formula)
+    letters = _letters(trace)
+    if not letters and _empty_value(formula):
+        return []
+    search = _Search(max_states)
+    start = search.run(formula, letters)[-1]
+    parent: dict[_Node, tuple[_Node, Letter] | None] = {node: None for node in start}
+    queue = deque(start)
+    while queue:
+        node = queue.popleft()
+        if not node[0]:
+            path: list[Letter] = []
+            step = parent[node]
+            while step is not None:
+                node, letter = step
+                path.append(letter)
+                step = parent[node]
+            return path[::-1]
+        for pos, _neg_, succ in search.successors(node):
+            if succ not in parent:
+                parent[succ] = (node, pos)
+                search._limit("states in the search", len(parent))
+                queue.append(succ)
+    return None
+
+
+def can_extend(formula: Formula, trace: Sequence[Iterable[str]], *,
+               max_states: int = DEFAULT_MAX_STATES) -> bool:
+    """Whether some finite continuation ``v`` (possibly empty) gives ``trace · v ⊨ formula``.
+
+    That is, whether ``trace`` is in the prefix closure of the formula's finite-trace language.
+
+    Parameters
+    ----------
+    formula : Formula
+        An LTLf formula.
+    trace : sequence of sets of str
+    max_states : int
+        Bound on the number of states the search may visit.
+
+    Returns
+    -------
+    bool
+
+    Raises
+    ------
+    LimitExceededError
+        If the search needs more than ``max_states`` states.
+    """
+    return witness(formula, trace, max_states=max_states) is not None

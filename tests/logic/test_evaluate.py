@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import itertools
 import time
 
 import pytest
 from hypothesis import given, settings
 
 from hrspec.logic import ast as A
-from hrspec.logic.evaluate import holds, holds_lasso
+from hrspec.errors import LimitExceededError
+from hrspec.logic.evaluate import can_extend, holds, holds_lasso, prefix_holds, witness
 from tests.oracles import ltl_holds_lasso, ltlf_holds
 from tests.oracles.strategies import formulas, lassos, traces
 
@@ -79,6 +81,81 @@ def test_holds_lasso_examples():
         holds_lasso(a, [SA], [])
 
 
+# ---------------------------------------------------------------- prefix_holds
+
+@given(formulas(max_depth=4), traces(max_len=6))
+@settings(max_examples=600, deadline=None)
+def test_prefix_holds_matches_oracle(f, w):
+    assert prefix_holds(f, w) == [ltlf_holds(f, w[:i]) for i in range(len(w) + 1)]
+
+
+# ---------------------------------------------------------------- can_extend / witness
+
+ALPHABET = [frozenset(s) for r in range(3) for s in itertools.combinations("ab", r)]
+
+
+def _extendable_by_brute_force(f, w, up_to):
+    """Whether some continuation over atoms {a, b} of length <= up_to satisfies f."""
+    return any(ltlf_holds(f, tuple(w) + v)
+               for n in range(up_to + 1) for v in itertools.product(ALPHABET, repeat=n))
+
+
+@given(formulas(atoms=("a", "b"), max_depth=3), traces(atoms=("a", "b"), max_len=3))
+@settings(max_examples=400, deadline=None)
+def test_witness_against_brute_force(f, w):
+    v = witness(f, w)
+    assert can_extend(f, w) == (v is not None)
+    if v is not None:
+        # A "yes" comes with a continuation the reference semantics accepts ...
+        assert all(letter <= {"a", "b"} for letter in v)
+        assert ltlf_holds(f, tuple(w) + tuple(v))
+        # ... and it is a shortest one: nothing shorter works.
+        assert not _extendable_by_brute_force(f, w, len(v) - 1) if v else True
+    else:
+        # A "no": no continuation up to length 4 satisfies the formula.
+        assert not _extendable_by_brute_force(f, w, 4)
+
+
+@given(formulas(atoms=("a", "b"), max_depth=3), traces(atoms=("a", "b"), max_len=3))
+@settings(max_examples=300, deadline=None)
+def test_can_extend_finds_every_short_extension(f, w):
+    if _extendable_by_brute_force(f, w, 3):
+        assert can_extend(f, w)
+
+
+def test_can_extend_examples():
+    ward, exit_ = A.atom("at.ward"), A.atom("at.exit")
+    task = A.and_(A.always(A.not_(ward)), A.eventually(exit_))
+    W, X_ = frozenset({"at.ward"}), frozenset({"at.exit"})
+    assert can_extend(task, []) and can_extend(task, [E, E])
+    assert not can_extend(task, [E, W])
+    assert witness(task, [E]) == [X_]
+    assert witness(task, [X_]) == []
+    # Needs at least three more letters.
+    assert witness(A.next_(A.next_(A.next_(a))), [E]) == [E, E, SA]
+    # Unsatisfiable on finite traces but no contradiction in any single letter.
+    assert not can_extend(A.always(A.eventually(A.and_(a, A.not_(A.LAST)))), [E])
+    assert can_extend(A.always(A.eventually(A.and_(a, A.not_(A.LAST)))), [])  # G holds on ε
+    assert not can_extend(A.and_(A.eventually(a), A.always(A.not_(a))), [E])
+    # The empty trace: G false holds only there.
+    assert witness(A.always(A.FALSE), []) == []
+    assert not can_extend(A.always(A.FALSE), [E])
+    # WX at the end of the trace is true, X[!] needs one more letter.
+    assert witness(A.wnext(a), [E]) == [] and witness(A.next_(a), [E]) == [SA]
+    # last: only the end of the trace.
+    assert witness(A.and_(A.eventually(A.and_(a, A.LAST)), A.always(A.not_(b))), [SB]) is None
+    assert witness(A.eventually(A.and_(a, A.LAST)), [SA, E]) == [SA]
+
+
+def test_can_extend_limit():
+    many = A.and_(*(A.eventually(A.and_(A.atom(f"p{i}"), A.next_(A.always(A.not_(A.atom(f"p{i}"))))))
+                    for i in range(12)))
+    with pytest.raises(LimitExceededError, match="max_states"):
+        can_extend(many, [], max_states=50)
+    with pytest.raises(ValueError):
+        can_extend(a, [], max_states=0)
+
+
 # ---------------------------------------------------------------- deep formulas
 
 DEPTH = 10_000
@@ -108,4 +185,23 @@ def test_deep_formulas_are_fast():
     assert not holds_lasso(xs, [], [E])
     assert holds_lasso(xs, [E] * 3, [E, SA])     # position 10000 is in the loop, at SA
     assert holds_lasso(alt, [SB], [SA, E]) == ltl_holds_lasso(alt, [SB], [SA, E])
+    assert time.perf_counter() - t0 < 10
+
+
+def test_deep_formulas_extension_is_fast():
+    t0 = time.perf_counter()
+    xs = _deep(A.next_)
+    assert can_extend(xs, [E] * 10) and len(witness(xs, [E] * 10)) == DEPTH - 9
+    assert not can_extend(A.and_(xs, A.always(A.not_(a))), [E])
+    nots = _deep(A.not_, leaf=A.eventually(a), depth=DEPTH + 1)   # = G !a
+    assert not can_extend(nots, [SA]) and witness(nots, [E]) == []
+    w = [SA, SB, E, SA, E]
+    assert prefix_holds(_deep(A.wnext), w) == [True] * 6
+    chain = a
+    for i in range(DEPTH):
+        chain = A.and_(b, A.next_(chain)) if i % 2 else A.or_(c, A.wnext(chain))
+    assert prefix_holds(chain, w) == [ltlf_holds(chain, w[:i]) for i in range(6)]
+    assert not can_extend(chain, w)      # the first letter has no b
+    v = witness(chain, [])
+    assert len(v) == 2 and ltlf_holds(chain, v)
     assert time.perf_counter() - t0 < 10
