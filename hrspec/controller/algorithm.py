@@ -6,6 +6,15 @@ local environment state bottom-up (``equ:F:plxd``), decides each layer's strateg
 ``equ:F:GotStuck``) and ``UnReal`` (``equ:F:UnReal``), plays the layer-0 move (``equ:F:yk``)
 and updates the local histories (``equ:F:LH``). Local games are solved through a
 :class:`HierarchicalProblem`, which also caches solutions by (layer, context, target).
+
+Two rules keep every play sound where layers run at different speeds (see ``docs``):
+
+* the *gate*: a layer-0 move that changes the state of a layer l ≥ 1 is played only when
+  layer l's strategy answers that state at this step (``equ:F:nu``,
+  ``lem:SoundnessRecursivePlay:A``); otherwise another move of layer 0 that keeps its play
+  possibly winning (waiting first);
+* *committed requests*: a layer keeps its target while the layer above answers "stay", and the
+  layer above answers the target the layer below is heading for when that keeps it winning.
 """
 
 from __future__ import annotations

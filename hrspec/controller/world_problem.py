@@ -9,8 +9,12 @@ held at the local history's start).
 
 Modelling choices (documented in ``docs/semantics.md``):
 
-* above layer 0 the arena lets the system *stay* (no context change this step); a "stay"
-  answer requests ν' = ν from the layer below, whose spec is then φ followed by staying inside;
+* above layer 0 the arena lets the system *stay* (no context change this step); a layer
+  below that has no target yet in its context is then asked to stay inside;
+* an upper strategy answers the context the layer below is heading for when that keeps it
+  winning (``WorldStrategy.move(prefer=)``: committed requests);
+* each local game is solved for :func:`hrspec.hierarchy.specs.local_spec` under the problem's
+  task reading (``whole`` or ``prefix``);
 * a local history's first letter is shared with the previous context and its environment
   part was restricted to that context (``exp:plPdm``); in the new arena its door atoms are
   read as the intersection with the new context's variables.
