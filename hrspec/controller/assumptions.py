@@ -1,0 +1,310 @@
+"""The assumption monitor: did the environment of a run break the spec's assumptions?
+
+A run's environment letters x(0..n) are only a prefix of an infinite word; an assumption
+such as ``G F open(d)`` is decided by the whole word. The monitor completes the play with the
+environment's own known future (:meth:`~hrspec.controller.environments.Environment.continuation`:
+``spiteful`` and ``script`` always have one, ``admissible`` commits to one) and evaluates each
+``assume`` line on the resulting lasso word straight from the LTL semantics
+(:func:`hrspec.logic.evaluate.holds_lasso`, no automaton). A broken assumption is reported as
+the user wrote it, with its file and line, the doors at fault and the step from which the
+environment's behaviour broke it:
+
+* when only the environment's behaviour from some step on is to blame (changing what some
+  doors do forever after makes the assumption hold), the step from which those doors kept
+  that behaviour: ``d2 stayed closed from step 4``;
+* otherwise (a safety-like violation) the first step after which no continuation the monitor
+  tries satisfies the assumption, with the doors whose state at that step is to blame:
+  ``d1 closed at step 4``.
+
+Only conjuncts over door atoms are judged: conjuncts that also read the robot's atoms
+(``at_*``, ``holding_*``) depend on the robot's future too, and are left undecided (counted in
+:attr:`AssumptionReport.unchecked`). Against ``random``, whose future is not committed, the
+report is ``ok`` with ``decided=False``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from itertools import combinations
+
+from hrspec.logic import ast as A
+from hrspec.logic.ast import Formula
+from hrspec.world import LoadedSpec, open_atom
+
+__all__ = ["AssumptionReport", "check_assumptions", "assumption_text", "MAX_BLAME_SUBSETS"]
+
+#: At most this many sets of doors are tried when looking for the doors to blame.
+MAX_BLAME_SUBSETS = 64
+
+Letter = frozenset[str]
+
+
+@dataclass(frozen=True, slots=True)
+class AssumptionReport:
+    """Whether the environment kept the spec's assumptions, and if not, the first it broke.
+
+    Parameters
+    ----------
+    ok : bool
+        False when an assumption is broken.
+    decided : bool
+        Whether ``ok`` is a verdict on the environment's whole behaviour (False: its future
+        is not known, or some conjuncts read the robot's atoms; ``ok`` then means "not broken
+        so far").
+    text : str
+        The broken ``assume`` line as the user wrote it (after ``assume``).
+    source : str
+        The spec's file name.
+    lineno, column : int
+        Position of the ``assume`` keyword (1-based).
+    step : int
+        The step from which the environment broke it.
+    doors : tuple of str
+        The doors at fault (sorted).
+    detail : str
+        In words, e.g. ``d2 stayed closed from step 4``.
+    unchecked : int
+        Number of conjuncts over the robot's atoms, not judged.
+    """
+
+    ok: bool
+    decided: bool = True
+    text: str = ""
+    source: str = ""
+    lineno: int = 0
+    column: int = 0
+    step: int = -1
+    doors: tuple[str, ...] = ()
+    detail: str = ""
+    unchecked: int = 0
+
+    def __post_init__(self) -> None:
+        if not self.ok:
+            if not self.decided:
+                raise ValueError("a broken assumption is a decided verdict")
+            if not self.text or self.step < 0 or self.lineno < 1:
+                raise ValueError("a broken assumption needs its text, line and step")
+        if self.unchecked < 0:
+            raise ValueError("unchecked must be at least 0")
+        if list(self.doors) != sorted(set(self.doors)):
+            raise ValueError("doors must be sorted and distinct")
+
+    @property
+    def where(self) -> str:
+        """``file.hrs:12`` (``line 12`` when the spec has no file name)."""
+        if self.source and not self.source.startswith("<"):
+            return f"{self.source}:{self.lineno}"
+        return f"line {self.lineno}"
+
+    def line(self) -> str:
+        """``assumptions: ok`` | ``assumptions: ok so far (...)`` |
+        ``assume G F open(d) (spec.hrs:12): d2 stayed closed from step 4``."""
+        if not self.ok:
+            return f"assume {self.text} ({self.where}): {self.detail}"
+        if self.decided:
+            return "assumptions: ok"
+        reasons = [self.detail] if self.detail else []
+        if self.unchecked:
+            reasons.append(f"{self.unchecked} conjunct{'s' if self.unchecked != 1 else ''} "
+                           "over the robot's atoms not judged")
+        if not reasons:
+            reasons.append("the environment's future is not known")
+        return f"assumptions: ok so far ({'; '.join(reasons)})"
+
+
+def assumption_text(spec: LoadedSpec, line: int, column: int, text: str) -> str:
+    """The ``assume`` line at ``line:column`` as written: ``forall d in doors: G F open(d)``
+    for a quantified one, else ``text``."""
+    for decl in spec.spec.assumptions:
+        if decl.line == line and decl.column == column and decl.variable is not None \
+                and decl.domain is not None:
+            return f"forall {decl.variable.text} in {decl.domain.text}: {text}"
+    return text
+
+
+# ====================================================================== the check
+
+
+def check_assumptions(spec: LoadedSpec, play_env: Sequence[Iterable[str]],
+                      environment) -> AssumptionReport:
+    """Judge the environment of a play against the spec's ``assume`` lines.
+
+    Parameters
+    ----------
+    spec : LoadedSpec
+        The spec (its assumptions, doors and file name).
+    play_env : sequence of sets of str
+        The environment letters x(0..n) of the play: the ``open_*`` atoms of the open doors
+        (other atoms are ignored).
+    environment : Environment
+        The environment that played them, asked for its future after step n.
+
+    Returns
+    -------
+    AssumptionReport
+        The broken assumption with the earliest step (file order among equal steps), or
+        ``ok``.
+    """
+    from hrspec.logic.evaluate import holds_lasso
+
+    door_of = {open_atom(d): d for d in spec.world.doors}
+    n = len(play_env) - 1
+    prefix = [frozenset(a for a in x if a in door_of) for x in play_env]
+    cont = environment.continuation(n)
+    unchecked = 0
+    unknown = False
+    found: list[tuple[int, int, _Violation]] = []
+    for ai, assumption in enumerate(spec.assumptions):
+        broken: list[_Violation] = []
+        for c in assumption.conjuncts:
+            if not A.atoms_of(c) <= door_of.keys():
+                unchecked += 1
+                continue
+            if cont is None:
+                unknown = True
+                continue
+            word = prefix + [frozenset(open_atom(d) for d in x) for x in cont[0]]
+            loop = [frozenset(open_atom(d) for d in x) for x in cont[1]]
+            if holds_lasso(c, word, loop):
+                continue
+            broken.append(_describe(holds_lasso, c, word, loop, door_of))
+        if broken:
+            step = min(v.step for v in broken)
+            found.append((step, ai, _merge([v for v in broken if v.step == step])))
+    if found:
+        step, ai, v = min(found, key=lambda t: (t[0], t[1]))
+        a = spec.assumptions[ai]
+        return AssumptionReport(False, True, assumption_text(spec, a.line, a.column, a.text),
+                                spec.spec.source, a.line, a.column, step, v.doors, v.text(),
+                                unchecked)
+    detail = "the environment's future is not known" if unknown else ""
+    return AssumptionReport(True, not (unknown or unchecked), detail=detail, unchecked=unchecked)
+
+
+# ====================================================================== describing a violation
+
+
+@dataclass(frozen=True, slots=True)
+class _Violation:
+    """``kind`` "stayed" (doors kept a state forever from ``step``), "at" (doors' states at
+    ``step`` leave no model) or "other"; ``states`` maps door -> "open"/"closed"."""
+
+    step: int
+    kind: str
+    states: tuple[tuple[str, str], ...]
+    note: str = ""
+
+    @property
+    def doors(self) -> tuple[str, ...]:
+        return tuple(sorted({d for d, _ in self.states}))
+
+    def text(self) -> str:
+        if self.kind == "other":
+            return self.note
+        groups: dict[str, list[str]] = {}
+        for d, s in sorted(self.states):
+            groups.setdefault(s, []).append(d)
+        if self.kind == "stayed":
+            parts = [f"{', '.join(ds)} {'stayed ' + s if s in ('open', 'closed') else s}"
+                     for s, ds in sorted(groups.items())]
+            return f"{' and '.join(parts)} from step {self.step}"
+        parts = [f"{', '.join(ds)} {s}" for s, ds in sorted(groups.items())]
+        return f"{' and '.join(parts)} at step {self.step}" + (f" ({self.note})" if self.note else "")
+
+
+def _merge(vs: list[_Violation]) -> _Violation:
+    """Violations of one assumption at one step as one (e.g. every door of a ``forall``)."""
+    first = vs[0]
+    same = [v for v in vs if v.kind == first.kind and v.kind != "other"]
+    if len(same) < 2:
+        return first
+    states = tuple(sorted({s for v in same for s in v.states}))
+    return _Violation(first.step, first.kind, states, first.note)
+
+
+def _state(atom: str, letter: Letter) -> str:
+    return "open" if atom in letter else "closed"
+
+
+def _flip(letter: Letter, atoms: Iterable[str]) -> Letter:
+    return letter ^ frozenset(atoms)
+
+
+def _describe(holds_lasso, c: Formula, word: list[Letter], loop: list[Letter],
+              door_of: dict[str, str]) -> _Violation:
+    """Why the lasso ``word · loop^ω`` violates conjunct ``c``."""
+    atoms = sorted(A.atoms_of(c), key=lambda a: door_of[a])
+    if not atoms:
+        return _Violation(0, "other", (), "no door behaviour satisfies it")
+    n = len(word)
+    full = word + loop
+    # 1. the behaviour forever after: flip some doors in the loop
+    tried = 0
+    for size in range(1, len(atoms) + 1):
+        for blame in combinations(atoms, size):
+            tried += 1
+            if tried > MAX_BLAME_SUBSETS:
+                break
+            if holds_lasso(c, word, [_flip(x, blame) for x in loop]):
+                return _stayed(blame, full, n, loop, door_of)
+        if tried > MAX_BLAME_SUBSETS:
+            break
+    # 2. a prefix without a model: the first one the candidate continuations cannot extend
+    last = len(full) - 1
+
+    def extendable(k: int, letters: Sequence[Letter] | None = None) -> bool:
+        pre = list(full[:k + 1]) if letters is None else list(letters)
+        return any(holds_lasso(c, pre + list(cp), list(cl))
+                   for cp, cl in _candidates(pre[-1], atoms))
+
+    if extendable(last):
+        return _Violation(n, "other", (), f"the environment's behaviour from step {n} on "
+                          f"never satisfies it (doors {', '.join(door_of[a] for a in atoms)})")
+    lo, hi = 0, last  # extendable(hi) is False
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if extendable(mid):
+            lo = mid + 1
+        else:
+            hi = mid
+    k = lo
+    culprits = [a for a in atoms
+                if extendable(k, full[:k] + [_flip(full[k], [a])])]
+    if culprits:
+        return _Violation(k, "at", tuple((door_of[a], _state(a, full[k])) for a in culprits))
+    return _Violation(k, "at", tuple((door_of[a], _state(a, full[k])) for a in atoms),
+                      "no continuation satisfies it")
+
+
+def _stayed(blame: Sequence[str], full: list[Letter], n: int, loop: list[Letter],
+            door_of: dict[str, str]) -> _Violation:
+    """The doors ``blame`` kept their behaviour of the loop from the returned step on."""
+    states = []
+    step = 0
+    for a in blame:
+        values = {a in x for x in loop}
+        if len(values) == 1:
+            v = values.pop()
+            s = n
+            while s > 0 and (a in full[s - 1]) == v:
+                s -= 1
+            states.append((door_of[a], "open" if v else "closed"))
+        else:
+            s = n
+            states.append((door_of[a], f"repeated the same {len(loop)}-step pattern"))
+        step = max(step, s)
+    return _Violation(step, "stayed", tuple(states))
+
+
+def _candidates(end: Letter, atoms: Sequence[str]
+                ) -> list[tuple[tuple[Letter, ...], tuple[Letter, ...]]]:
+    """Continuations tried for a prefix ending in ``end``: every door as at the end, all
+    open, all closed, alternating, and the end with one door changed."""
+    every = frozenset(atoms)
+    none: Letter = frozenset()
+    at_end = end & every
+    loops: list[tuple[Letter, ...]] = [(at_end,), (every,), (none,), (every, none), (none, every),
+                                       (at_end, every - at_end)]
+    loops += [(_flip(at_end, [a]),) for a in atoms[:8]]
+    return [((), lp) for lp in dict.fromkeys(loops)]
