@@ -1,17 +1,26 @@
-"""Runtime monitors of the paper's theorems, computed from the raw play alone.
+"""Runtime monitors of the paper's theorems, independent of the code they check.
 
-They do not look inside the controller: the projected and local plays are recomputed with
-:mod:`hrspec.hierarchy.plays` from the layer-0 play, and each local play is checked against
-the automata of its context's specification.
+The monitors never look at the controller's own histories nor at the automata it plays on.
+Every local play is recomputed from the raw layer-0 play (:mod:`hrspec.hierarchy.plays`), each
+letter is labelled with the world's atoms, and membership in a task is decided by the set
+definitions with the direct trace evaluator :mod:`hrspec.logic.evaluate`:
 
-* ``thm:SoundnessRecursivePlay`` — every finished local play π̆↓^l(m-1) is in φ·ψ of its context
-  towards the next one (``equ:localWin:a:D``), the current one is in the prefix closure of φ·ψ
-  towards some neighbour or towards staying (``equ:localWin:b:D``), and the top projected play
-  is possibly winning for φ^L;
-* ``thm:FiniteWinningPlays`` — on a DONE play against an admissible environment without
-  ``UnReal``: every current local play satisfies its task and so does the top play;
-* ``thm:GotStuck`` — a play that ended without DONE ended STUCK, at the layer and context in
-  which the raw play is at that layer.
+* ``thm:SoundnessRecursivePlay`` — every finished local play of a context ν (the next local
+  play is in ν') is correct: its last letter (the *exit letter*) belongs to ν', and its *inside
+  part* (every letter but the exit letter) is in φ_ν under the ``whole`` reading, or has a
+  non-empty prefix in φ_ν under the ``prefix`` reading; the current local play of every layer
+  and the top play are *possibly winning*: a prefix of a word in φ (or, under ``prefix``,
+  already with a non-empty prefix in φ);
+* ``lem:SoundnessRecursivePlay:A`` — every change of the layer-l state (l ≥ 1) at a step k is the
+  answer the layer-l strategy gave at that step (read from the step records);
+* ``thm:FiniteWinningPlays`` — on a DONE play against an admissible environment, every layer's
+  current local play and the top play satisfy their tasks (``whole``: the whole play,
+  ``prefix``: a non-empty prefix of it);
+* ``thm:GotStuck`` — a play that ended without DONE ended STUCK; the reported layer is the
+  topmost layer without a move at the last step, the play is in the reported context there,
+  and the reported cause agrees with the records (``"environment"``: the same layer, context
+  and target were winning at the previous step; ``"unrealizable"``: the strategy was not
+  winning at the last step).
 """
 
 from __future__ import annotations
@@ -19,15 +28,30 @@ from __future__ import annotations
 import functools
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from hrspec.automata.dfa import DFA
-from hrspec.hierarchy.plays import local_projected_plays
-from hrspec.hierarchy.specs import context_atom, task_then_exit
-from hrspec.world import LoadedSpec, context_of, local_game, post
+from hrspec.errors import LimitExceededError
+from hrspec.hierarchy.plays import Layering, abstract_play, alpha_s_up, local_projected_plays, timescale
+from hrspec.logic.ast import Formula
+from hrspec.logic.evaluate import can_extend, holds, prefix_holds
+from hrspec.logic.printer import to_str
+from hrspec.world import LoadedSpec, context_of, local_game
+
+if TYPE_CHECKING:  # the monitors themselves use no automaton
+    from hrspec.automata.dfa import DFA
 
 __all__ = ["MonitorReport", "check_play", "co_reachable"]
 
-TOP = 2
+_SEMANTICS = ("whole", "prefix")
+_CAUSES = ("unrealizable", "environment", "system")
+_VERDICTS = ("DONE", "STUCK", "RUNNING")
+
+_SOUND = "thm:SoundnessRecursivePlay"
+_LEMMA_A = "lem:SoundnessRecursivePlay:A"
+_FINITE = "thm:FiniteWinningPlays"
+_STUCK = "thm:GotStuck"
+_LAYER_NAMES = {0: "cell layer", 1: "room layer", 2: "floor layer"}
+_MISSING = object()
 
 
 @dataclass(frozen=True, slots=True)
@@ -39,6 +63,12 @@ class MonitorReport:
     step: int = -1
     detail: str = ""
 
+    def __post_init__(self) -> None:
+        if self.ok and (self.theorem or self.detail):
+            raise ValueError("a passing report names no theorem and no detail")
+        if not self.ok and not self.theorem:
+            raise ValueError("a failing report names the theorem that failed")
+
     def line(self) -> str:
         """``monitors: ok`` or ``monitors: FAILED (theorem, step k: detail)``."""
         if self.ok:
@@ -47,7 +77,7 @@ class MonitorReport:
 
 
 @functools.lru_cache(maxsize=1024)
-def co_reachable(dfa: DFA) -> frozenset[int]:
+def co_reachable(dfa: "DFA") -> frozenset[int]:
     """States from which an accepting state is reachable (the prefix closure's states)."""
     preds: dict[int, list[int]] = {q: [] for q in range(dfa.num_states)}
     for q, out in enumerate(dfa.edges):
@@ -64,98 +94,279 @@ def co_reachable(dfa: DFA) -> frozenset[int]:
 
 
 class _Spec:
-    def __init__(self, spec: LoadedSpec) -> None:
-        from hrspec.translators.ltlf2dfa import ltlf_to_dfa
+    """The spec's tasks as formulas and the labels of local letters."""
 
+    def __init__(self, spec: LoadedSpec, semantics: str) -> None:
         self.spec = spec
         self.world = spec.world
-        self._dfa = functools.cache(lambda ctx: ltlf_to_dfa(spec.task(ctx)))
+        self.top = 2
+        self.semantics = semantics
 
     def name(self, layer: int, context: Hashable) -> str:
-        return self.world.name if layer >= TOP else str(context)
+        return self.world.name if layer >= self.top else str(context)
 
-    def task(self, layer: int, context: Hashable) -> DFA:
-        return self._dfa(self.name(layer, context))
+    def task(self, layer: int, context: Hashable) -> Formula:
+        return self.spec.task(self.name(layer, context))
+
+    def task_text(self, layer: int, context: Hashable) -> str:
+        """The task as the user wrote it, with its place in the spec (or ``true``)."""
+        name = self.name(layer, context)
+        for t in self.spec.tasks:
+            if t.context == name:
+                source = getattr(self.spec.spec, "source", "")
+                where = f" ({source}:{t.line})" if source else f" (line {t.line})"
+                return f"task {name}: {t.text}{where}"
+        return f"task {name}: {to_str(self.spec.task(name))} (no task line)"
+
+    def context_name(self, layer: int, context: Hashable) -> str:
+        kind = {0: "room", 1: "floor"}.get(layer, "building")
+        return f"{kind} {self.name(layer, context)}"
 
     def word(self, layer: int, context: Hashable, piece: Sequence[tuple]) -> list[frozenset[str]]:
-        ctx = self.name(layer, context)
-        g = local_game(self.world, layer, ctx)
+        """The labels of a local play (the world's atoms of each letter)."""
+        g = local_game(self.world, layer, self.name(layer, context))
         env = frozenset(g.env_atoms)
-        out = []
-        for x, y in piece:
-            owner = ctx if layer >= TOP else context_of(self.world, layer, y)
-            out.append(g.label(frozenset(x) & env, y) | {context_atom(owner)})
-        return out
+        return [g.label(frozenset(x) & env, y) for x, y in piece]
+
+    def met(self, task: Formula, word: Sequence[frozenset[str]]) -> bool:
+        """Whether ``word`` satisfies ``task`` under the semantics (prefix: a non-empty prefix)."""
+        if self.semantics == "prefix":
+            return any(prefix_holds(task, word)[1:])
+        return holds(task, word)
+
+    def possible(self, task: Formula, word: Sequence[frozenset[str]]) -> bool:
+        """Whether ``word`` is possibly winning for ``task``."""
+        if self.semantics == "prefix" and any(prefix_holds(task, word)[1:]):
+            return True
+        return can_extend(task, word)
 
 
-def _end_times(layering, play, layer: int) -> list[int]:
-    """Layer-0 time of the last letter of each local play of ``layer``."""
-    from hrspec.hierarchy.plays import abstract_play, timescale
+class _Failures:
+    """The failures found so far; the report is the earliest one."""
 
-    kappa = timescale(abstract_play(layering, play, layer), layer)
-    upper = timescale(abstract_play(layering, play, layer + 1), layer + 1) if layer < TOP else [0]
-    return [k for k in upper[1:]] + [kappa[-1]]
+    def __init__(self) -> None:
+        self.found: list[tuple[int, int, str, str]] = []
+
+    def add(self, theorem: str, step: int, detail: str) -> None:
+        self.found.append((step, len(self.found), theorem, detail))
+
+    def report(self) -> MonitorReport:
+        if not self.found:
+            return MonitorReport(True)
+        step, _, theorem, detail = min(self.found)
+        return MonitorReport(False, theorem, step, detail)
 
 
-def check_play(spec: LoadedSpec, layering, play: Sequence[tuple], verdict: str, *,
-               admissible: bool = False, stuck: tuple[int, Hashable] | None = None) -> MonitorReport:
+def _check_inputs(layering: Layering, play: Sequence[tuple], verdict: str, records: Sequence,
+                  semantics: str) -> None:
+    if verdict not in _VERDICTS:
+        raise ValueError(f"verdict must be one of {', '.join(_VERDICTS)}, not {verdict!r}")
+    if semantics not in _SEMANTICS:
+        raise ValueError(f"semantics must be one of {', '.join(_SEMANTICS)}, not {semantics!r}")
+    if not play:
+        raise ValueError("the play is empty: it has at least the initial letter")
+    for i, record in enumerate(records):
+        if record.k != i:
+            raise ValueError(f"record {i} is of step {record.k}: records must be steps 0, 1, ...")
+        if len(record.layers) != layering.top + 1:
+            raise ValueError(f"record {i} has {len(record.layers)} layer statuses, not "
+                             f"{layering.top + 1}")
+        if record.y is not None:
+            if i + 1 >= len(play) or play[i + 1][1] != record.y:
+                raise ValueError(f"record {i}'s move is not y({i + 1}) of the play")
+        elif i != len(records) - 1:
+            raise ValueError(f"record {i} ends the play but is not the last record")
+    moved = sum(1 for r in records if r.y is not None)
+    if records and moved != len(play) - 1:
+        raise ValueError(f"the records have {moved} moves but the play has {len(play) - 1}")
+
+
+def _piece_end_times(layering: Layering, play: Sequence[tuple], layer: int, count: int) -> list[int]:
+    """The layer-0 time of the exit letter of each finished local play of ``layer``."""
+    upper = timescale(abstract_play(layering, play, layer + 1), layer + 1)
+    return upper[1:count]
+
+
+def _check_local_plays(s: _Spec, layering: Layering, play: Sequence[tuple],
+                       failures: _Failures, done: bool) -> None:
+    last = len(play) - 1
+    for layer in range(layering.top - 1, -1, -1):
+        pieces = local_projected_plays(layering, play, layer)
+        ends = _piece_end_times(layering, play, layer, len(pieces))
+        for m, (context, piece) in enumerate(pieces[:-1]):
+            target = pieces[m + 1][0]
+            where = (f"{_LAYER_NAMES[layer]}, {s.context_name(layer, context)} -> "
+                     f"{s.name(layer, target)}")
+            owner = context_of(s.world, layer, piece[-1][1])
+            if owner != s.name(layer, target):
+                failures.add(_SOUND, ends[m], f"{where}: the exit letter is in {owner}, not in "
+                             f"{s.name(layer, target)}")
+                continue
+            inside = s.word(layer, context, piece[:-1])
+            if not s.met(s.task(layer, context), inside):
+                reading = ("no non-empty prefix of the local play before the exit letter "
+                           "satisfies" if s.semantics == "prefix" else
+                           "the local play before the exit letter does not satisfy")
+                failures.add(_SOUND, ends[m], f"{where}: {reading} {s.task_text(layer, context)}"
+                             f" (the exit letter does not count)")
+        context, piece = pieces[-1]
+        word = s.word(layer, context, piece)
+        task = s.task(layer, context)
+        where = f"{_LAYER_NAMES[layer]}, {s.context_name(layer, context)}"
+        if not _possible(s, task, word, where, last):
+            failures.add(_SOUND, last, f"{where}: the current local play can no longer satisfy "
+                         f"{s.task_text(layer, context)}")
+        elif done and not s.met(task, word):
+            failures.add(_FINITE, last, f"{where}: DONE but the local play does not satisfy "
+                         f"{s.task_text(layer, context)}")
+    ((_, top_play),) = local_projected_plays(layering, play, layering.top)
+    word = s.word(layering.top, None, top_play)
+    task = s.task(layering.top, None)
+    where = f"top layer, {s.context_name(layering.top, None)}"
+    if not _possible(s, task, word, where, last):
+        failures.add(_SOUND, last, f"{where}: the projected play can no longer satisfy "
+                     f"{s.task_text(layering.top, None)}")
+    elif done and not s.met(task, word):
+        failures.add(_FINITE, last, f"{where}: DONE but the projected play does not satisfy "
+                     f"{s.task_text(layering.top, None)}")
+
+
+def _possible(s: _Spec, task: Formula, word: Sequence[frozenset[str]], where: str,
+              step: int) -> bool:
+    try:
+        return s.possible(task, word)
+    except LimitExceededError as exc:
+        raise LimitExceededError(f"monitor of {where} at step {step}: {exc}") from None
+
+
+def _check_answers(s: _Spec, layering: Layering, play: Sequence[tuple], records: Sequence,
+                   failures: _Failures) -> None:
+    top = layering.top
+    for record in records:
+        if record.y is None:
+            continue
+        k = record.k
+        for layer in range(1, top + 1):
+            before = alpha_s_up(layering, layer, play[k][1])
+            after = alpha_s_up(layering, layer, play[k + 1][1])
+            if before == after:
+                continue
+            answer = getattr(record.layers[top - layer], "answer", _MISSING)
+            if answer is _MISSING:
+                continue
+            if answer != after:
+                said = "no move" if answer is None else ("stay" if answer == before else
+                                                         f"{answer}")
+                failures.add(_LEMMA_A, k, f"the {_LAYER_NAMES[layer]} moved from {before} to "
+                             f"{after} but its strategy answered {said} at that step")
+
+
+def _check_stuck(s: _Spec, layering: Layering, play: Sequence[tuple], verdict: str,
+                 records: Sequence, stuck: tuple | None, failures: _Failures) -> None:
+    top = layering.top
+    last = len(play) - 1
+    ended = bool(records) and records[-1].y is None
+    if verdict == "RUNNING":
+        if ended:
+            failures.add(_STUCK, last, "the play ended but the verdict is RUNNING")
+        return
+    if records and not ended:
+        failures.add(_STUCK, last, f"the verdict is {verdict} but the play did not end")
+    if verdict == "DONE":
+        return
+    if stuck is None:
+        failures.add(_STUCK, last, "STUCK without a layer")
+        return
+    if len(stuck) not in (2, 3):
+        raise ValueError(f"stuck is (layer, context) or (layer, context, cause), not {stuck!r}")
+    layer, context = stuck[0], stuck[1]
+    cause = stuck[2] if len(stuck) == 3 else None
+    if not isinstance(layer, int) or not 0 <= layer <= top:
+        failures.add(_STUCK, last, f"STUCK at layer {layer!r}, which is not a layer")
+        return
+    here = None if layer >= top else alpha_s_up(layering, layer + 1, play[-1][1])
+    if here != context:
+        failures.add(_STUCK, last, f"STUCK in {s.context_name(layer, context)} but the play is "
+                     f"in {s.context_name(layer, here)} at the {_LAYER_NAMES[layer]}")
+    if cause is not None and cause not in _CAUSES:
+        failures.add(_STUCK, last, f"unknown cause {cause!r} (one of {', '.join(_CAUSES)})")
+        return
+    if not records:
+        return
+    statuses = {st.layer: st for st in records[-1].layers}
+    stuck_layers = [l for l in range(top, -1, -1) if statuses[l].stuck]
+    if not stuck_layers:
+        failures.add(_STUCK, last, "STUCK but no layer is without a move at the last step")
+        return
+    topmost = stuck_layers[0]
+    if topmost != layer:
+        failures.add(_STUCK, last, f"STUCK reported at the {_LAYER_NAMES[layer]}, but the "
+                     f"topmost layer without a move is the {_LAYER_NAMES[topmost]}")
+        return
+    if stuck_layers != list(range(layer, -1, -1)):
+        failures.add(_STUCK, last, f"a layer below the {_LAYER_NAMES[layer]} still has a move")
+    status = statuses[layer]
+    if status.context != context:
+        failures.add(_STUCK, last, f"STUCK reported in {s.context_name(layer, context)}, the "
+                     f"record says {s.context_name(layer, status.context)}")
+    realizable = getattr(status, "realizable", _MISSING)
+    if cause == "unrealizable" and realizable is not _MISSING and realizable:
+        failures.add(_STUCK, last, f"cause 'unrealizable', but the {_LAYER_NAMES[layer]}'s "
+                     f"strategy in {s.context_name(layer, context)} wins from its history")
+    elif cause == "environment":
+        prev = {st.layer: st for st in records[-2].layers}.get(layer) if len(records) > 1 else None
+        if prev is None:
+            failures.add(_STUCK, last, "cause 'environment' at the first step: no earlier "
+                         "winning history to leave")
+        elif (prev.context != context or prev.target != status.target
+              or not getattr(prev, "realizable", True)):
+            failures.add(_STUCK, last, f"cause 'environment', but at the previous step the "
+                         f"{_LAYER_NAMES[layer]} did not play a winning strategy for the same "
+                         f"context and target (context {prev.context}, target {prev.target}, "
+                         f"winning {getattr(prev, 'realizable', '?')})")
+
+
+def check_play(spec: LoadedSpec, layering: Layering, play: Sequence[tuple], verdict: str, *,
+               records: Sequence = (), admissible: bool = False,
+               stuck: tuple | None = None, semantics: str = "whole") -> MonitorReport:
     """Check the theorems on a play of the controller.
 
     Parameters
     ----------
     spec : LoadedSpec
     layering : Layering
-        The world's layering (α_s, α_e, r).
+        The world's layering (α_s, α_e, r), with layers 0 (cells), 1 (rooms), 2 (floors).
     play : sequence of (x, y)
-        The layer-0 play.
+        The layer-0 play, initial letter first.
     verdict : {"DONE", "STUCK", "RUNNING"}
+    records : sequence of StepRecord
+        The controller's step records (step 0 first); needed by ``lem:SoundnessRecursivePlay:A``
+        and by the layer and cause checks of ``thm:GotStuck``.
     admissible : bool
         Whether the environment played inside the assumption (enables ``thm:FiniteWinningPlays``).
-    stuck : (layer, context), optional
-        What the controller reported for a STUCK play.
+    stuck : (layer, context, cause) or (layer, context), optional
+        What the controller reported for a STUCK play; ``cause`` is ``"unrealizable"``, ``"environment"`` or ``"system"``.
+    semantics : {"whole", "prefix"}
+        How a task reads a local play.
+
+    Returns
+    -------
+    MonitorReport
+        ``ok``, or the failure at the earliest step.
+
+    Raises
+    ------
+    ValueError
+        For inconsistent inputs (records that do not match the play, an unknown verdict or
+        semantics).
+    LimitExceededError
+        If deciding whether a play can still satisfy its task exceeds the evaluator's bound.
     """
-    s = _Spec(spec)
-    last_time = len(play) - 1
-    for layer in range(TOP - 1, -1, -1):
-        pieces = local_projected_plays(layering, play, layer)
-        ends = _end_times(layering, play, layer)
-        for m, (context, piece) in enumerate(pieces[:-1]):
-            target = pieces[m + 1][0]
-            dfa = task_then_exit(s.task(layer, context), s.name(layer, context), str(target))
-            if not dfa.accepts(s.word(layer, context, piece)):
-                return MonitorReport(False, "thm:SoundnessRecursivePlay", ends[m],
-                                     f"layer {layer}, context {context}: the local play does not "
-                                     f"satisfy its task before entering {target}")
-        context, piece = pieces[-1]
-        ctx = s.name(layer, context)
-        word = s.word(layer, context, piece)
-        targets = tuple(post(s.world, layer, ctx)) + (ctx,)
-        if not any(task_then_exit(s.task(layer, context), ctx, t).run(word)
-                   in co_reachable(task_then_exit(s.task(layer, context), ctx, t))
-                   for t in targets):
-            return MonitorReport(False, "thm:SoundnessRecursivePlay", last_time,
-                                 f"layer {layer}, context {context}: the current local play can no "
-                                 f"longer satisfy its specification")
-        if verdict == "DONE" and admissible and not s.task(layer, context).accepts(word):
-            return MonitorReport(False, "thm:FiniteWinningPlays", last_time,
-                                 f"layer {layer}, context {context}: DONE but the task is not met")
-    (_, top_play), = local_projected_plays(layering, play, TOP)
-    top_dfa = s.task(TOP, None)
-    top_word = s.word(TOP, None, top_play)
-    if top_dfa.run(top_word) not in co_reachable(top_dfa):
-        return MonitorReport(False, "thm:SoundnessRecursivePlay", last_time,
-                             "top layer: the projected play can no longer satisfy the task")
-    if verdict == "DONE" and admissible and not top_dfa.accepts(top_word):
-        return MonitorReport(False, "thm:FiniteWinningPlays", last_time,
-                             "top layer: DONE but the task is not met")
-    if verdict == "STUCK":
-        if stuck is None:
-            return MonitorReport(False, "thm:GotStuck", last_time, "STUCK without a layer")
-        layer, context = stuck
-        y = play[-1][1]
-        here = None if layer >= TOP else context_of(s.world, 0, y) if layer == 0 else \
-            context_of(s.world, 1, layering.alpha_s(1, y))
-        if layer < TOP and here != context:
-            return MonitorReport(False, "thm:GotStuck", last_time,
-                                 f"stuck in context {context} but the play is in {here}")
-    return MonitorReport(True)
+    records = tuple(records)
+    _check_inputs(layering, play, verdict, records, semantics)
+    s = _Spec(spec, semantics)
+    failures = _Failures()
+    _check_local_plays(s, layering, play, failures, done=verdict == "DONE" and admissible)
+    _check_answers(s, layering, play, records, failures)
+    _check_stuck(s, layering, play, verdict, records, stuck, failures)
+    return failures.report()
