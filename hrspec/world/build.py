@@ -12,6 +12,7 @@ import re
 from collections import deque
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from hrspec.errors import SpecError, SpecSyntaxError
 from hrspec.grammar._load import make_error
@@ -19,8 +20,11 @@ from hrspec.grammar.hrs import (RESERVED_WORDS, SEMANTICS_WORDS, AssumeDecl, Don
                                 ExpectStmt, FloorDecl, LegendEntry, Name, Spec,
                                 parse_spec_collect)
 from hrspec.logic import ast as A
-from hrspec.world.model import (Cell, Door, Floor, Item, Room, Stair, World, at_atom,
+from hrspec.world.model import (Cell, Door, Floor, Item, Pose, Room, Stair, World, at_atom,
                                 holding_atom, open_atom)
+
+if TYPE_CHECKING:
+    from hrspec.world.local import LocalGameGraph, State
 
 __all__ = [
     "ResolvedTask", "ResolvedAssumption", "ResolvedEnvAction", "ResolvedExpectation",
@@ -209,7 +213,7 @@ def resolve_spec(spec: Spec, errors: list[SpecSyntaxError] | None = None) -> Loa
 _KIND_OF_LAYER = {0: "room", 1: "floor", 2: "building"}
 
 
-def entry_states(world: World, layer: int, context: str) -> tuple:
+def entry_states(world: World, layer: int, context: str) -> tuple[State, ...]:
     """The system states where a local play of ``context`` (a context of ``layer``) can start.
 
     The initial state when it lies in ``context``, and every state of ``context`` one move
@@ -222,13 +226,11 @@ def entry_states(world: World, layer: int, context: str) -> tuple:
         If ``context`` is not a context of ``layer``.
     """
     from hrspec.world.local import context_of, local_game, post
-    from hrspec.world.model import Pose
 
     local_game(world, layer, context)  # checks the context
-    start: object = Pose(world.start, frozenset())
-    for lay in range(layer):
-        start = context_of(world, lay, start)  # type: ignore[arg-type]
-    out = [start] if context_of(world, layer, start) == context else []  # type: ignore[arg-type]
+    pose = Pose(world.start, frozenset())
+    start: State = (pose, world.room_of(pose.cell), pose.cell.floor)[layer]
+    out: list[State] = [start] if context_of(world, layer, start) == context else []
     if layer == 0:
         cells = {c for n in post(world, 0, context)
                  for c in local_game(world, 0, n).exits.cells  # type: ignore[attr-defined]
@@ -287,24 +289,20 @@ def prefix_warnings(spec: LoadedSpec) -> tuple[SpecWarning, ...]:
     return tuple(out)
 
 
-def _letters(g, states) -> list[tuple[str, frozenset[str]]]:
+def _letters(g: LocalGameGraph, states) -> list[tuple[str, frozenset[str]]]:
     """(state name, label) of each state with every door open or closed, holding nothing or
     everything (distinct labels, in order)."""
-    from hrspec.world.model import Pose
-
     env = g.env_atoms
     held_atoms = frozenset(a for a in env if a.startswith("holding_"))
     doors = (frozenset(a for a in env if a.startswith("open_")),
              frozenset(a for a in env if a.startswith("closed_")))
     items = frozenset(g.world.item_names)
     seen: dict[frozenset[str], str] = {}
-    for y in states:
+    for state in states:
         for full in (False, True):
-            if isinstance(y, Pose):
-                y = Pose(y.cell, items if full else frozenset())
-                helds: frozenset[str] = frozenset()
-            else:
-                helds = held_atoms if full else frozenset()
+            y, helds = state, held_atoms if full else frozenset()
+            if isinstance(state, Pose):  # at layer 0 the robot's items are its own
+                y, helds = Pose(state.cell, items if full else frozenset()), frozenset()
             for x in doors:
                 seen.setdefault(g.label(x | helds, y), g.name(y))
     return [(name, label) for label, name in seen.items()]

@@ -177,6 +177,7 @@ def test_errors_come_with_other_errors():
     (["semantics ;"], (17, 11), "unexpected ';'"),
     (["semantics }"], (17, 11), "unexpected '}'"),
     (["semantics whole prefix"], (17, 17), "unexpected 'prefix'"),
+    (['semantics "whole"'], (17, 11), "unexpected '\"'"),
 ])
 def test_missing_or_extra_word_is_a_syntax_error(tail, pos, unexpected):
     spec, errs = parse_spec_collect(text(*tail), "t.hrs")
