@@ -1,0 +1,528 @@
+"""Random small worlds, adversarial scripted environments and an independent play checker.
+
+Three parts, none of which reads the controller's bookkeeping, :mod:`hrspec.hierarchy.plays` or
+the monitors:
+
+* :func:`random_world` — a plain generator (a ``random.Random`` in, a :class:`WorldPlan` out):
+  1-2 floors, 2-4 rectangular rooms per floor drawn as an ASCII map, one door per wall between
+  adjacent rooms (a spanning tree plus maybe one more), a stair between the floors, maybe one
+  item; a task at every layer (reach, avoid ``G !at(r)``, ordered visits, ``G (at(r) ->
+  open(d))``, item- and door-conditioned tasks) and assumptions per door (``G F open(d)`` or
+  ``G (!open(d) -> X open(d))``) plus maybe a joint ``G F (open(d1) & open(d2))``. The plan
+  knows the room of every cell, so the checker needs nothing from :mod:`hrspec.world` but the
+  parsed task formulas. :func:`worlds` wraps it as a hypothesis strategy.
+* :func:`run_adversary` — an environment that satisfies the plan's assumptions and closes a
+  door exactly when the robot stands next to it: the run is repeated with one more scripted
+  closing each time (the controller is deterministic, so the play up to the closing is the
+  same), through the public ``run_mission(env="script", script=...)``.
+* :func:`check_tasks` — recomputes every context's local plays from the raw layer-0 play and
+  judges each task by the direct finite-trace semantics of ``tests/oracles/semantics.py``:
+  finished local plays by their inside part (the exit letter left out), and at DONE every
+  current local play as a whole; ``whole`` or ``prefix`` reading.
+
+Letters (as ``docs/semantics.md`` and the local game labels have them): at layer 0 the open doors
+of the room (for a play's first letter only those also of the room being left), ``at`` of the
+robot's room and floor, ``holding`` of what it holds; at layer 1 (one letter per room change and
+at time 0) what the robot saw of the doors of the room it was in one step before (``open_d`` or
+``closed_d``), what it held then, ``at`` of the new room and its floor; at layer 2 (one letter
+per floor change and at time 0) what it held one step before and ``at`` of the floor.
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+
+from hypothesis import strategies as st
+
+from tests.oracles.semantics import ltlf_holds
+
+__all__ = ["WorldPlan", "random_world", "worlds", "Geometry", "geometry_of_plan",
+           "geometry_of_world", "local_plays", "check_tasks", "TaskViolation",
+           "assumption_broken", "run_adversary", "ENV_KINDS"]
+
+ENV_KINDS = ("random", "admissible", "adversary")
+
+Cell = tuple[str, int, int]  # (floor, row, col) in map coordinates
+
+
+# --------------------------------------------------------------------------- world plans
+
+
+@dataclass(frozen=True)
+class WorldPlan:
+    """A generated world: its ``.hrs`` text and the geometry the checker needs.
+
+    ``rooms[cell]`` is the qualified room (``f1.ra``) of every room cell; ``doors[name]`` the
+    pair of qualified rooms and the two side cells; ``recover`` the doors assumed
+    ``G (!open(d) -> X open(d))`` (the others ``G F open(d)``); ``joint`` a pair of doors
+    assumed ``G F (open(d1) & open(d2))`` or None.
+    """
+
+    text: str
+    floors: tuple[str, ...]
+    rooms: dict[Cell, str] = field(hash=False)
+    doors: dict[str, tuple[tuple[str, str], tuple[Cell, Cell]]] = field(hash=False)
+    start_room: str
+    recover: frozenset[str]
+    joint: tuple[str, str] | None
+    tasks: dict[str, str] = field(hash=False)
+
+    @property
+    def room_names(self) -> tuple[str, ...]:
+        return tuple(sorted(set(self.rooms.values())))
+
+
+def _layout(rng: random.Random, n: int) -> tuple[int, int]:
+    """Rows × columns of room blocks for ``n`` rooms."""
+    if n == 4 and rng.random() < 0.5:
+        return 2, 2
+    if n == 3 and rng.random() < 0.3:
+        return 3, 1
+    return 1, n
+
+
+def _floor(rng: random.Random, fi: int, door_names: Iterable[str]):
+    """One floor: map rows, legend entries, rooms by cell, doors, room names."""
+    n = rng.randint(2, 4)
+    nr, nc = _layout(rng, n)
+    w, h = rng.randint(2, 3), rng.randint(1, 2)
+    floor = f"f{fi}"
+    width, height = nc * (w + 1) + 1, nr * (h + 1) + 1
+    grid = [["#"] * width for _ in range(height)]
+    glyph = {}
+    names = {}
+    cells: dict[Cell, str] = {}
+    for i in range(nr):
+        for j in range(nc):
+            b = i * nc + j
+            g = "abcd"[b]
+            glyph[(i, j)] = g
+            names[(i, j)] = f"r{fi}{g}"
+            for r in range(h):
+                for c in range(w):
+                    row, col = 1 + i * (h + 1) + r, 1 + j * (w + 1) + c
+                    grid[row][col] = g
+                    cells[(floor, row, col)] = f"{floor}.r{fi}{g}"
+    # edges between adjacent blocks; a random spanning tree plus maybe one more
+    edges = [((i, j), (i, j + 1)) for i in range(nr) for j in range(nc - 1)]
+    edges += [((i, j), (i + 1, j)) for i in range(nr - 1) for j in range(nc)]
+    rng.shuffle(edges)
+    parent = {b: b for b in glyph}
+
+    def find(b):
+        while parent[b] != b:
+            b = parent[b]
+        return b
+
+    chosen, spare = [], []
+    for a, b in edges:
+        if find(a) != find(b):
+            parent[find(a)] = find(b)
+            chosen.append((a, b))
+        else:
+            spare.append((a, b))
+    if spare and rng.random() < 0.5:
+        chosen.append(spare[0])
+    legend = [f"      {glyph[b]} = room {names[b]}" for b in sorted(glyph)]
+    doors = {}
+    names_iter = iter(door_names)
+    for a, b in chosen:
+        d = next(names_iter)
+        digit = d[1:]
+        (i, j), (i2, j2) = a, b
+        if i == i2:  # side by side: the wall column between them
+            col = (j + 1) * (w + 1)
+            row = 1 + i * (h + 1) + rng.randrange(h)
+            sides = ((floor, row, col - 1), (floor, row, col + 1))
+        else:  # one above the other: the wall row between them
+            row = (i + 1) * (h + 1)
+            col = 1 + j * (w + 1) + rng.randrange(w)
+            sides = ((floor, row - 1, col), (floor, row + 1, col))
+        grid[row][col] = digit
+        legend.append(f"      {digit} = door {d}")
+        doors[d] = ((f"{floor}.{names[a]}", f"{floor}.{names[b]}"), sides)
+    return grid, legend, cells, doors, [f"{floor}.{names[b]}" for b in sorted(glyph)]
+
+
+def _free_cell(rng: random.Random, grid, cells: dict[Cell, str], room: str,
+               floor: str) -> tuple[int, int] | None:
+    """A plain cell of ``room`` such that, once it is marked (stair, start or item), every
+    marked cell of the room still has a plain 4-neighbour in the room; None if there is none."""
+    own = [(r, c) for (f, r, c), q in cells.items() if q == room and f == floor]
+
+    def plain(rc, extra):
+        return rc != extra and grid[rc[0]][rc[1]].islower()
+
+    candidates = [rc for rc in own if plain(rc, None)]
+    rng.shuffle(candidates)
+    for pick in candidates:
+        marked = [rc for rc in own if not plain(rc, pick)]
+        if all(any(abs(r - r2) + abs(c - c2) == 1 and plain((r2, c2), pick) for r2, c2 in own)
+               for r, c in marked):
+            return pick
+    return None
+
+
+def _tasks(rng: random.Random, floors: list[str], rooms_of: dict[str, list[str]],
+           doors: dict, item_room: str | None, start_room: str,
+           stair_rooms: dict[str, str]) -> dict[str, str]:
+    """A task for every context (``task NAME: FORMULA``), some of them ``true``."""
+    tasks: dict[str, str] = {}
+    room_doors: dict[str, list[str]] = {}
+    for d, ((a, b), _) in doors.items():
+        room_doors.setdefault(a, []).append(d)
+        room_doors.setdefault(b, []).append(d)
+
+    def short(q: str) -> str:
+        return q.split(".", 1)[1]
+
+    # building (layer 2)
+    options = ["true"]
+    if len(floors) == 2:
+        options += ["F at(f2)", "F at(f2)", "F (at(f2) & F at(f1))", "G !at(f2)"]
+        if item_room is not None:
+            options += ["F at(f2) & (holding(box) -> F at(f1))"]
+    else:
+        options += ["F at(f1)"]
+    tasks["w"] = rng.choice(options)
+    # floors (layer 1)
+    for f in floors:
+        rooms = rooms_of[f]
+        others = [q for q in rooms if q != start_room]
+        a, b = rng.sample(rooms, 2)
+        options = ["true", f"F at({short(b)})", f"F (at({short(a)}) & F at({short(b)}))"]
+        if others:
+            avoid = rng.choice(others)
+            reach = [q for q in rooms if q != avoid]
+            options += [f"G !at({short(avoid)})",
+                        f"F at({short(rng.choice(reach))}) & G !at({short(avoid)})"]
+        # enter r only while another door d of the room before r is seen open
+        cond = []
+        for d, ((p, q), _) in doors.items():
+            if not p.startswith(f + "."):
+                continue
+            for src, dst in ((p, q), (q, p)):
+                extra = [e for e in room_doors.get(src, []) if e != d]
+                if extra:
+                    cond.append((dst, rng.choice(extra)))
+        if cond:
+            dst, e = rng.choice(cond)
+            options += [f"F at({short(dst)}) & G (at({short(dst)}) -> open({e}))",
+                        f"G (at({short(dst)}) -> open({e}))"]
+        if item_room is not None:
+            target = rng.choice(rooms)
+            options += [f"holding(box) -> F at({short(target)})",
+                        f"G (at({short(target)}) -> holding(box))"]
+        tasks[f] = rng.choice(options)
+    # rooms (layer 0)
+    for f in floors:
+        for q in rooms_of[f]:
+            options = ["true", "true"]
+            own = room_doors.get(q, [])
+            if own:
+                d = rng.choice(own)
+                options.append(f"F open({d})")
+                if item_room == q:
+                    options.append(f"G (open({d}) -> F holding(box))")
+            if item_room == q:
+                options += ["F holding(box)", "F holding(box)"]
+            nbrs = sorted({p if p != q else r for d in own for p, r in [doors[d][0]]})
+            if nbrs:
+                options.append(f"G !at({short(rng.choice(nbrs))})")
+            tasks[q] = rng.choice(options)
+    return tasks
+
+
+def random_world(rng: random.Random, floors: int | None = None) -> WorldPlan:
+    """A random small world with tasks at every layer and assumptions (see the module)."""
+    nf = floors if floors is not None else rng.randint(1, 2)
+    door_numbers = iter(range(1, 10))
+    door_names = (f"d{k}" for k in door_numbers)
+    plans = []
+    all_cells: dict[Cell, str] = {}
+    all_doors: dict = {}
+    rooms_of: dict[str, list[str]] = {}
+    for fi in range(1, nf + 1):
+        grid, legend, cells, doors, names = _floor(rng, fi, door_names)
+        plans.append([grid, legend, cells])
+        all_cells.update(cells)
+        all_doors.update(doors)
+        rooms_of[f"f{fi}"] = names
+    floors_t = [f"f{fi}" for fi in range(1, nf + 1)]
+    stair_rooms: dict[str, str] = {}
+    if nf == 2:
+        for fi, (grid, legend, cells) in enumerate(plans, 1):
+            f = f"f{fi}"
+            for room in rng.sample(rooms_of[f], len(rooms_of[f])):
+                rc = _free_cell(rng, grid, cells, room, f)
+                if rc is not None:
+                    grid[rc[0]][rc[1]] = "^"
+                    legend.append(f"      ^ = stair st in {room.split('.')[1]}")
+                    stair_rooms[f] = room
+                    break
+            else:  # pragma: no cover - every room has >= 2 cells
+                raise AssertionError("no cell for the stair")
+    grid, legend, cells = plans[0]
+    for room in rng.sample(rooms_of["f1"], len(rooms_of["f1"])):
+        rc = _free_cell(rng, grid, cells, room, "f1")
+        if rc is not None:
+            grid[rc[0]][rc[1]] = "@"
+            legend.append(f"      @ = start in {room.split('.')[1]}")
+            start_room = room
+            break
+    else:  # pragma: no cover
+        raise AssertionError("no cell for the start")
+    item_room = None
+    if rng.random() < 0.5:
+        fi = rng.randrange(nf)
+        grid, legend, cells = plans[fi]
+        f = f"f{fi + 1}"
+        for room in rng.sample(rooms_of[f], len(rooms_of[f])):
+            rc = _free_cell(rng, grid, cells, room, f)
+            if rc is not None:
+                grid[rc[0]][rc[1]] = "B"
+                legend.append(f"      B = item box in {room.split('.')[1]}")
+                item_room = room
+                break
+    lines = ["spec random_world", "world w {"]
+    for fi, (grid, legend, _) in enumerate(plans, 1):
+        lines += [f"  floor f{fi} {{", '    map """']
+        lines += ["      " + "".join(row) for row in grid]
+        lines += ['    """', "    legend {"] + legend + ["    }", "  }"]
+    lines.append("}")
+    doors = sorted(all_doors, key=lambda d: int(d[1:]))
+    recover = frozenset(d for d in doors if rng.random() < 0.3)
+    for d in doors:
+        lines.append(f"assume G (!open({d}) -> X open({d}))" if d in recover
+                     else f"assume G F open({d})")
+    joint = None
+    if len(doors) >= 2 and rng.random() < 0.4:
+        joint = tuple(sorted(rng.sample(doors, 2), key=lambda d: int(d[1:])))
+        lines.append(f"assume G F (open({joint[0]}) & open({joint[1]}))")
+    tasks = _tasks(rng, floors_t, rooms_of, all_doors, item_room, start_room, stair_rooms)
+    for ctx, formula in tasks.items():
+        name = ctx.split(".", 1)[1] if "." in ctx else ctx
+        lines.append(f"task {name}: {formula}")
+    return WorldPlan("\n".join(lines) + "\n", tuple(floors_t), all_cells, all_doors, start_room,
+                     recover, joint, tasks)
+
+
+@st.composite
+def worlds(draw, floors: int | None = None) -> WorldPlan:
+    """Hypothesis strategy of :func:`random_world` (drawn from a seed: examples are printed as
+    the seed and replay exactly)."""
+    return random_world(random.Random(draw(st.integers(0, 2 ** 32 - 1))), floors)
+
+
+# --------------------------------------------------------------------------- geometry
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """What the checker needs to read a play: the room of a cell, the floor of a room, the
+    doors of a room, the qualified room names."""
+
+    room_of_cell: dict[Cell, str] = field(hash=False)
+    doors_of_room: dict[str, frozenset[str]] = field(hash=False)
+
+    def room(self, pose) -> str:
+        c = pose.cell
+        return self.room_of_cell[(c.floor, c.row, c.col)]
+
+    @staticmethod
+    def floor(room: str) -> str:
+        return room.split(".", 1)[0]
+
+
+def geometry_of_plan(plan: WorldPlan) -> Geometry:
+    """The geometry as the generator drew it."""
+    doors: dict[str, set[str]] = {q: set() for q in plan.rooms.values()}
+    for d, ((a, b), _) in plan.doors.items():
+        doors[a].add(d)
+        doors[b].add(d)
+    return Geometry(dict(plan.rooms), {q: frozenset(s) for q, s in doors.items()})
+
+
+def geometry_of_world(world) -> Geometry:
+    """The geometry of a loaded world (for specs not drawn by :func:`random_world`)."""
+    cells = {(c.floor, c.row, c.col): q for c, q in world.cell_room.items()}
+    doors = {q: frozenset(world.room_doors(q)) for q in set(world.cell_room.values())}
+    return Geometry(cells, doors)
+
+
+def _mangle(name: str) -> str:
+    return name.lower().replace(".", "_")
+
+
+# --------------------------------------------------------------------------- local plays
+
+
+def _letters(geo: Geometry, play: Sequence[tuple]) -> tuple[list[str], list[frozenset[str]]]:
+    rooms = [geo.room(y) for _, y in play]
+    return rooms, [frozenset(x) for x, _ in play]
+
+
+def local_plays(geo: Geometry, play: Sequence[tuple]) -> list[tuple[int, str, list[frozenset[str]], bool]]:
+    """Every local play of the layer-0 play: ``(layer, context, letters, finished)``.
+
+    A finished play's last letter is its exit letter (the first letter of the next play of
+    the same layer); the current play of each context layer is the last of its layer.
+    """
+    rooms, xs = _letters(geo, play)
+    held = [frozenset(y.held) for _, y in play]
+    n = len(play)
+    out: list[tuple[int, str, list[frozenset[str]], bool]] = []
+
+    def prev(k: int) -> int:
+        return k - 1 if k > 0 else 0
+
+    # layer 0: maximal segments of one room
+    starts = [0] + [k for k in range(1, n) if rooms[k] != rooms[k - 1]]
+    for i, s in enumerate(starts):
+        end = starts[i + 1] if i + 1 < len(starts) else n - 1
+        room = rooms[s]
+        letters = []
+        for k in range(s, end + 1):
+            seen = geo.doors_of_room[rooms[prev(k)]] & geo.doors_of_room[room]
+            env = {f"open_{_mangle(d)}" for d in seen if f"open_{_mangle(d)}" in xs[k]}
+            letters.append(frozenset(env | {f"at_{_mangle(rooms[k])}",
+                                            f"at_{_mangle(geo.floor(rooms[k]))}"}
+                                     | {f"holding_{_mangle(i)}" for i in held[k]}))
+        out.append((0, room, letters, i + 1 < len(starts)))
+    # layer 1: one letter at time 0 and at every room change
+    kappa1 = starts
+    fl = [geo.floor(rooms[k]) for k in kappa1]
+    fstarts = [0] + [m for m in range(1, len(kappa1)) if fl[m] != fl[m - 1]]
+    for i, s in enumerate(fstarts):
+        end = fstarts[i + 1] if i + 1 < len(fstarts) else len(kappa1) - 1
+        floor = fl[s]
+        letters = []
+        for m in range(s, end + 1):
+            k = kappa1[m]
+            before = rooms[prev(k)]
+            env = set()
+            if geo.floor(before) == floor:
+                for d in geo.doors_of_room[before]:
+                    a = _mangle(d)
+                    env.add(f"open_{a}" if f"open_{a}" in xs[k] else f"closed_{a}")
+            env |= {f"holding_{_mangle(i)}" for i in held[prev(k)]}
+            letters.append(frozenset(env | {f"at_{_mangle(rooms[k])}",
+                                            f"at_{_mangle(geo.floor(rooms[k]))}"}))
+        out.append((1, floor, letters, i + 1 < len(fstarts)))
+    # layer 2: one letter at time 0 and at every floor change
+    letters = [frozenset({f"holding_{_mangle(i)}" for i in held[prev(kappa1[m])]}
+                         | {f"at_{_mangle(fl[m])}"}) for m in fstarts]
+    out.append((2, "", letters, False))
+    return out
+
+
+# --------------------------------------------------------------------------- the checker
+
+
+@dataclass(frozen=True)
+class TaskViolation:
+    """A task that does not hold on a local play as the user reads it."""
+
+    layer: int
+    context: str
+    task: str
+    letters: tuple[frozenset[str], ...]
+    finished: bool
+
+    def __str__(self) -> str:
+        kind = "finished" if self.finished else "current"
+        word = " ".join("{" + ",".join(sorted(a)) + "}" for a in self.letters)
+        return (f"layer {self.layer}, context {self.context or 'top'} ({kind} play): task "
+                f"{self.task} fails on {word}")
+
+
+def _holds(formula, word: Sequence[frozenset[str]], semantics: str) -> bool:
+    if semantics == "whole":
+        return ltlf_holds(formula, word)
+    return any(ltlf_holds(formula, word[:n]) for n in range(1, len(word) + 1))
+
+
+def check_tasks(spec, play: Sequence[tuple], verdict: str, *, semantics: str = "whole",
+                geometry: Geometry | None = None) -> list[TaskViolation]:
+    """Tasks that fail on the play: every finished local play's inside part (any verdict) and,
+    when ``verdict`` is DONE, every current local play as a whole.
+
+    ``spec`` is a :class:`hrspec.world.LoadedSpec` (only ``task(name)`` and ``world.name`` are
+    read); ``verdict`` is ``"DONE"``, ``"STUCK"`` or ``"RUNNING"`` (or a ``verdict: ...`` line).
+    """
+    if semantics not in ("whole", "prefix"):
+        raise ValueError(f"semantics must be whole or prefix, not {semantics!r}")
+    done = verdict.removeprefix("verdict: ").startswith("DONE")
+    geo = geometry if geometry is not None else geometry_of_world(spec.world)
+    out = []
+    for layer, context, letters, finished in local_plays(geo, play):
+        name = spec.world.name if layer == 2 else context
+        formula = spec.task(name)
+        if finished:
+            word = letters[:-1]
+        elif done:
+            word = letters
+        else:
+            continue
+        if not _holds(formula, word, semantics):
+            out.append(TaskViolation(layer, context, str(formula), tuple(word), finished))
+    return out
+
+
+def assumption_broken(plan: WorldPlan, play: Sequence[tuple]) -> str | None:
+    """The first violation of a safety assumption ``G (!open(d) -> X open(d))`` of the plan
+    on the play (liveness assumptions cannot fail on a finite play), or None."""
+    xs = [frozenset(x) for x, _ in play]
+    for k in range(len(xs) - 1):
+        for d in sorted(plan.recover):
+            a = f"open_{_mangle(d)}"
+            if a not in xs[k] and a not in xs[k + 1]:
+                return f"G (!open({d}) -> X open({d})) broken at step {k + 1}"
+    return None
+
+
+# --------------------------------------------------------------------------- adversary
+
+
+def run_adversary(spec, plan: WorldPlan, *, seed: int = 0, steps: int = 200,
+                  closings: int = 4, **kwargs):
+    """Run with a scripted environment that closes a door for a while whenever the robot
+    stands on a cell next to it, within what the plan's assumptions allow: a door assumed
+    ``G (!open(d) -> X open(d))`` closes for one step and not on two consecutive steps; any other
+    closes for 2-5 steps (every door is open outside the closings, so ``G F`` assumptions
+    hold). Returns the last run's result and the script.
+    """
+    from hrspec.controller.environments import ScriptEvent
+    from hrspec.controller.run import run_mission
+
+    rng = random.Random(seed)
+    side = {}
+    for d, (_, cells) in plan.doors.items():
+        for c in cells:
+            side.setdefault(c, []).append(d)
+    events: list = []
+    last_closed: dict[str, int] = {}
+    after = -1
+    result = run_mission(spec, env="script", script=events, steps=steps, **kwargs)
+    for _ in range(closings):
+        play = result.controller.play
+        found = None
+        for k in range(after + 1, len(play) - 1):
+            c = play[k][1].cell
+            for d in side.get((c.floor, c.row, c.col), ()):
+                if k + 1 > last_closed.get(d, -10) + 1:
+                    found = (k, d)
+                    break
+            if found:
+                break
+        if found is None:
+            break
+        k, d = found
+        length = 1 if d in plan.recover else rng.randint(2, 5)
+        events.append(ScriptEvent(d, False, k + 1, k + length))
+        last_closed[d] = k + length
+        after = k
+        result = run_mission(spec, env="script", script=list(events), steps=steps, **kwargs)
+    return result, tuple(events)
