@@ -181,54 +181,81 @@ def _check_inputs(layering: Layering, play: Sequence[tuple], verdict: str, recor
         raise ValueError(f"the records have {moved} moves but the play has {len(play) - 1}")
 
 
-def _piece_end_times(layering: Layering, play: Sequence[tuple], layer: int, count: int) -> list[int]:
-    """The layer-0 time of the exit letter of each finished local play of ``layer``."""
-    upper = timescale(abstract_play(layering, play, layer + 1), layer + 1)
-    return upper[1:count]
+def _piece_times(layering: Layering, play: Sequence[tuple], layer: int) -> list[list[int]]:
+    """The layer-0 time of every letter of every local play of ``layer`` (aligned with
+    :func:`local_projected_plays`)."""
+    kappa = timescale(abstract_play(layering, play, layer), layer)
+    if layer >= layering.top:
+        return [kappa]
+    kappa_up = timescale(abstract_play(layering, play, layer + 1), layer + 1)
+    index = {k: m for m, k in enumerate(kappa)}
+    marks = [index[k] for k in kappa_up]
+    out = []
+    for i, start in enumerate(marks):
+        end = marks[i + 1] if i + 1 < len(marks) else len(kappa) - 1
+        out.append(kappa[start:end + 1])
+    return out
+
+
+def _first_hopeless(s: _Spec, task: Formula, word: Sequence[frozenset[str]], where: str,
+                    times: Sequence[int]) -> int | None:
+    """The layer-0 time of the first letter after which ``word`` is no longer possibly
+    winning, or None when it still is (being possibly winning only gets lost, never regained,
+    as a word grows, so a bisection finds it)."""
+    if _possible(s, task, word, where, times[len(word) - 1]):
+        return None
+    lo, hi = 1, len(word)  # word[:hi] is hopeless; find the shortest hopeless prefix
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if _possible(s, task, word[:mid], where, times[mid - 1]):
+            lo = mid + 1
+        else:
+            hi = mid
+    return times[hi - 1]
 
 
 def _check_local_plays(s: _Spec, layering: Layering, play: Sequence[tuple],
                        failures: _Failures, done: bool) -> None:
-    last = len(play) - 1
-    for layer in range(layering.top - 1, -1, -1):
+    for layer in range(layering.top, -1, -1):
         pieces = local_projected_plays(layering, play, layer)
-        ends = _piece_end_times(layering, play, layer, len(pieces))
-        for m, (context, piece) in enumerate(pieces[:-1]):
-            target = pieces[m + 1][0]
-            where = (f"{_LAYER_NAMES[layer]}, {s.context_name(layer, context)} -> "
-                     f"{s.name(layer, target)}")
-            owner = context_of(s.world, layer, piece[-1][1])
-            if owner != s.name(layer, target):
-                failures.add(_SOUND, ends[m], f"{where}: the exit letter is in {owner}, not in "
-                             f"{s.name(layer, target)}")
-                continue
-            inside = s.word(layer, context, piece[:-1])
-            if not s.met(s.task(layer, context), inside):
+        times = _piece_times(layering, play, layer)
+        for m, (context, piece) in enumerate(pieces):
+            task = s.task(layer, context)
+            here = s.context_name(layer, context)
+            finished = m + 1 < len(pieces)
+            if finished:
+                target = s.name(layer, pieces[m + 1][0])
+                where = f"{_LAYER_NAMES[layer]}, {here} -> {target}"
+                owner = context_of(s.world, layer, piece[-1][1])
+                if owner != target:
+                    failures.add(_SOUND, times[m][-1], f"{where}: the exit letter is in {owner},"
+                                 f" not in {target}")
+                    continue
+                inside = s.word(layer, context, piece[:-1])
+                if s.met(task, inside):
+                    continue
+                hopeless = _first_hopeless(s, task, inside, where, times[m])
+                if hopeless is not None:
+                    failures.add(_SOUND, hopeless, f"{where}: the local play can no longer "
+                                 f"satisfy {s.task_text(layer, context)}")
+                    continue
                 reading = ("no non-empty prefix of the local play before the exit letter "
                            "satisfies" if s.semantics == "prefix" else
                            "the local play before the exit letter does not satisfy")
-                failures.add(_SOUND, ends[m], f"{where}: {reading} {s.task_text(layer, context)}"
-                             f" (the exit letter does not count)")
-        context, piece = pieces[-1]
-        word = s.word(layer, context, piece)
-        task = s.task(layer, context)
-        where = f"{_LAYER_NAMES[layer]}, {s.context_name(layer, context)}"
-        if not _possible(s, task, word, where, last):
-            failures.add(_SOUND, last, f"{where}: the current local play can no longer satisfy "
-                         f"{s.task_text(layer, context)}")
-        elif done and not s.met(task, word):
-            failures.add(_FINITE, last, f"{where}: DONE but the local play does not satisfy "
-                         f"{s.task_text(layer, context)}")
-    ((_, top_play),) = local_projected_plays(layering, play, layering.top)
-    word = s.word(layering.top, None, top_play)
-    task = s.task(layering.top, None)
-    where = f"top layer, {s.context_name(layering.top, None)}"
-    if not _possible(s, task, word, where, last):
-        failures.add(_SOUND, last, f"{where}: the projected play can no longer satisfy "
-                     f"{s.task_text(layering.top, None)}")
-    elif done and not s.met(task, word):
-        failures.add(_FINITE, last, f"{where}: DONE but the projected play does not satisfy "
-                     f"{s.task_text(layering.top, None)}")
+                failures.add(_SOUND, times[m][-1], f"{where}: {reading} "
+                             f"{s.task_text(layer, context)} (the exit letter does not count)")
+                continue
+            word = s.word(layer, context, piece)
+            where = (f"{_LAYER_NAMES[layer]}, {here}" if layer < layering.top
+                     else f"top layer, {here}")
+            play_name = "local play" if layer < layering.top else "projected play"
+            hopeless = _first_hopeless(s, task, word, where, times[m])
+            if hopeless is not None:
+                failures.add(_SOUND, hopeless, f"{where}: the {play_name} can no longer satisfy "
+                             f"{s.task_text(layer, context)}")
+            elif done and not s.met(task, word):
+                failures.add(_FINITE, len(play) - 1, f"{where}: DONE but the {play_name} does "
+                             f"not satisfy {s.task_text(layer, context)}")
 
 
 def _possible(s: _Spec, task: Formula, word: Sequence[frozenset[str]], where: str,
