@@ -79,7 +79,7 @@ def run_mission(spec: LoadedSpec, *, env: str = "random", seed: int = 0, steps: 
     spec's own.
     """
     doors = tuple(spec.world.doors)
-    environment: Environment = make_environment(env, doors, seed, script)
+    environment: Environment = make_environment(env, doors, seed, script, spec.assumptions)
     problem = WorldProblem(spec, concept=concept, open_doors=environment.initial(), share=share,
                            semantics=semantics)
     controller = Controller(problem, replan=replan)
