@@ -409,7 +409,7 @@ class WorldProblem:
     def __init__(self, spec: LoadedSpec, *, concept: str = "aa", open_doors=None,
                  share: bool = True, semantics: str | None = None) -> None:
         self.spec = spec
-        self.semantics = check_semantics(semantics or getattr(spec, "semantics", "whole"))
+        self.semantics = check_semantics(semantics or spec.semantics)
         self.world = spec.world
         self.concept = concept
         self.layering: Layering = WorldLayering(self.world)

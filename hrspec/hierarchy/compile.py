@@ -244,7 +244,7 @@ def compile_spec(spec: LoadedSpec, out_dir: Path | str, *,
     from hrspec.translators.ltl2dba import ltl_to_dba
     from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 
-    semantics = check_semantics(semantics or getattr(spec, "semantics", "whole"))
+    semantics = check_semantics(semantics or spec.semantics)
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise HrspecError(f"{out}: exists and is not a directory")

@@ -30,11 +30,12 @@ from __future__ import annotations
 import functools
 
 from hrspec.automata.dfa import DFA
+from hrspec.grammar.hrs import SEMANTICS_WORDS
 from hrspec.logic import ast as A
 
 __all__ = ["SEMANTICS", "check_semantics", "context_atom", "psi_formula", "psi_dfa", "local_spec"]
 
-SEMANTICS = ("whole", "prefix")
+SEMANTICS = SEMANTICS_WORDS
 
 
 def check_semantics(semantics: str) -> str:
