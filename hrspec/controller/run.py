@@ -94,13 +94,9 @@ def run_mission(spec: LoadedSpec, *, env: str = "random", seed: int = 0, steps: 
     verdict = controller.finished or "RUNNING"
     stuck = (controller.stuck_at[0], controller.stuck_at[1], controller.stuck_at[3]) \
         if controller.stuck_at else None
-    try:  # TEMPORARY until the monitors' rewrite lands
-        report = check_play(spec, problem.layering, controller.play, verdict, records=records,
-                            admissible=env in ("random", "admissible"), stuck=stuck,
-                            semantics=problem.semantics)
-    except TypeError:
-        report = check_play(spec, problem.layering, controller.play, verdict,
-                            admissible=env in ("random", "admissible"), stuck=stuck[:2] if stuck else None)
+    report = check_play(spec, problem.layering, controller.play, verdict, records=records,
+                        admissible=env in ("random", "admissible"), stuck=stuck,
+                        semantics=problem.semantics)
     return RunResult(spec, env, seed, problem, controller, tuple(records), verdict_line(controller),
                      report)
 

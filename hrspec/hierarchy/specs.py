@@ -143,6 +143,3 @@ def local_spec(task: DFA, context: str, target: str | None, semantics: str = "wh
     return minimize(DFA(tuple(sorted(set(task.atoms) | atoms)), 0, accepting, tuple(edges),
                         f"({task.label}) · {psi} [{semantics}]"))
 
-
-def task_then_exit(task: DFA, context: str, target: str) -> DFA:  # TEMPORARY: removed with the monitors' rewrite
-    return local_spec(task, context, target, "prefix")
