@@ -318,3 +318,74 @@ def test_the_admissible_environment_meets_a_joint_liveness_assumption(seed):
     assert result.verdict == "verdict: DONE"
     for k in entries(result, "f1.alpha", "f1.beta"):
         assert door_open(result, k, "d2")
+
+
+# --------------------------------------------------------------------------- entering a context
+
+# The only way up lands in up.ward, which the task of floor up forbids: the mission cannot be
+# met under the whole reading (the first letter of floor up's local play is in the ward).
+STAIR_INTO_WARD = load_spec('''spec stair_into_ward
+world w {
+  floor ground {
+    map """
+      ########
+      #h@1ss^#
+      ########
+    """
+    legend {
+      h = room hall
+      s = room stairs
+      1 = door d1
+      ^ = stair st in stairs
+      @ = start in hall
+    }
+  }
+  floor up {
+    map """
+      ########
+      #^ww2tt#
+      ########
+    """
+    legend {
+      w = room ward
+      t = room top
+      2 = door d2
+      ^ = stair st in ward
+    }
+  }
+}
+assume forall d in doors: G F open(d)
+task w: F at(up)
+task up: G !at(ward)
+''', "stair_into_ward.hrs")
+
+
+@pytest.mark.parametrize("env,seed", [("random", s) for s in range(3)]
+                         + [("admissible", s) for s in range(3)])
+def test_the_robot_does_not_take_a_stair_into_a_room_the_next_floor_forbids(env, seed):
+    """Part 3, found by the random worlds: the gate lets the robot change floors whenever the
+    building layer answers ``up``, although floor up's own task is violated by the first letter
+    of its local play (at(ward)). At 6fb897e..3a587fb the robot takes the stair into the ward,
+    the run ends ``STUCK (layer 1, context up: ... unrealizable)`` and ``monitors: FAILED
+    (thm:SoundnessRecursivePlay, ...)``. Expected: the robot never stands in the ward and the
+    run ends STUCK with a reason (the mission is unrealizable), monitors ok."""
+    result = run_mission(STAIR_INTO_WARD, env=env, seed=seed, steps=120)
+    assert "up.ward" not in rooms_of_play(result), room_sequence(result)
+    assert result.verdict.startswith("verdict: STUCK ("), result.verdict
+    assert result.monitors.ok, result.monitors.line()
+
+
+START_VIOLATES = load_spec(EXIT_LETTER.replace("task alpha: F at(beta)\n", "")
+                           .replace("FLOOR_TASK", "F at(beta) & G !at(alpha)"), "start.hrs")
+
+
+def test_a_task_the_start_letter_violates_is_reported_unrealizable_not_unsound():
+    """Found by the random worlds: floor f1's task ``G !at(alpha)`` is false at time 0 (the
+    robot starts in alpha), so nothing the controller does can meet it; the honest result is
+    STUCK (layer 1, unrealizable) at step 0, and no theorem is violated by the controller. At
+    3a587fb the verdict is right but ``monitors: FAILED (thm:SoundnessRecursivePlay, step 0 ...)``."""
+    result = run_mission(START_VIOLATES, env="random", seed=0, steps=40)
+    assert result.steps == 0
+    assert result.verdict.startswith("verdict: STUCK (layer 1, context f1"), result.verdict
+    assert stuck_cause(result) == "unrealizable"
+    assert result.monitors.ok, result.monitors.line()
