@@ -198,10 +198,11 @@ def _piece_times(layering: Layering, play: Sequence[tuple], layer: int) -> list[
 
 
 def _first_hopeless(s: _Spec, task: Formula, word: Sequence[frozenset[str]], where: str,
-                    times: Sequence[int]) -> int | None:
-    """The layer-0 time of the first letter after which ``word`` is no longer possibly
-    winning, or None when it still is (being possibly winning only gets lost, never regained,
-    as a word grows, so a bisection finds it)."""
+                    times: Sequence[int]) -> tuple[int, str] | None:
+    """``(time, note)``: the layer-0 time of the first letter after which ``word`` is no longer
+    possibly winning, and a note when that is already its first letter; None when it still is
+    possibly winning (that only gets lost, never regained, as a word grows, so a bisection
+    finds it)."""
     if _possible(s, task, word, where, times[len(word) - 1]):
         return None
     lo, hi = 1, len(word)  # word[:hi] is hopeless; find the shortest hopeless prefix
@@ -211,11 +212,19 @@ def _first_hopeless(s: _Spec, task: Formula, word: Sequence[frozenset[str]], whe
             lo = mid + 1
         else:
             hi = mid
-    return times[hi - 1]
+    note = ""
+    if hi == 1:
+        note = (" from the initial letter on" if times[0] == 0 else
+                f" from its first letter on (the context was entered at step {times[0]})")
+    return times[hi - 1], note
 
 
 def _check_local_plays(s: _Spec, layering: Layering, play: Sequence[tuple],
-                       failures: _Failures, done: bool) -> None:
+                       failures: _Failures, verdict: str, admissible: bool) -> None:
+    done = verdict == "DONE" and admissible
+    # A task that its context's play cannot meet from the initial letter on is a property of
+    # the problem, not of the controller: Algorithm 1 has UnReal at step 0 and stops there.
+    stopped_at_start = verdict == "STUCK" and len(play) == 1
     for layer in range(layering.top, -1, -1):
         pieces = local_projected_plays(layering, play, layer)
         times = _piece_times(layering, play, layer)
@@ -236,8 +245,8 @@ def _check_local_plays(s: _Spec, layering: Layering, play: Sequence[tuple],
                     continue
                 hopeless = _first_hopeless(s, task, inside, where, times[m])
                 if hopeless is not None:
-                    failures.add(_SOUND, hopeless, f"{where}: the local play can no longer "
-                                 f"satisfy {s.task_text(layer, context)}")
+                    failures.add(_SOUND, hopeless[0], f"{where}: the local play can no longer "
+                                 f"satisfy {s.task_text(layer, context)}{hopeless[1]}")
                     continue
                 reading = ("no non-empty prefix of the local play before the exit letter "
                            "satisfies" if s.semantics == "prefix" else
@@ -250,9 +259,9 @@ def _check_local_plays(s: _Spec, layering: Layering, play: Sequence[tuple],
                      else f"top layer, {here}")
             play_name = "local play" if layer < layering.top else "projected play"
             hopeless = _first_hopeless(s, task, word, where, times[m])
-            if hopeless is not None:
-                failures.add(_SOUND, hopeless, f"{where}: the {play_name} can no longer satisfy "
-                             f"{s.task_text(layer, context)}")
+            if hopeless is not None and not (stopped_at_start and hopeless[0] == 0):
+                failures.add(_SOUND, hopeless[0], f"{where}: the {play_name} can no longer "
+                             f"satisfy {s.task_text(layer, context)}{hopeless[1]}")
             elif done and not s.met(task, word):
                 failures.add(_FINITE, len(play) - 1, f"{where}: DONE but the {play_name} does "
                              f"not satisfy {s.task_text(layer, context)}")
@@ -393,7 +402,7 @@ def check_play(spec: LoadedSpec, layering: Layering, play: Sequence[tuple], verd
     _check_inputs(layering, play, verdict, records, semantics)
     s = _Spec(spec, semantics)
     failures = _Failures()
-    _check_local_plays(s, layering, play, failures, done=verdict == "DONE" and admissible)
+    _check_local_plays(s, layering, play, failures, verdict, admissible)
     _check_answers(s, layering, play, records, failures)
     _check_stuck(s, layering, play, verdict, records, stuck, failures)
     return failures.report()

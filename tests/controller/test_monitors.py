@@ -158,6 +158,23 @@ def test_room_safety_task_is_checked_on_the_whole_inside_part():
     assert check(s, out_by_d1).ok
 
 
+def test_a_task_hopeless_from_the_initial_letter_needs_stuck_at_step_0():
+    # alpha: G open(d1), and d1 is shut in the initial letter: no controller can help that,
+    # so stopping at once (UnReal at step 0) is correct; moving on is not.
+    s = spec("task alpha: G open(d1)")
+    start = [(X(), START)]
+    records = records_for(s, start, end={0: True}, realizable={(0, 0): False})
+    assert check(s, start, "STUCK", records=records, stuck=(0, "f1.alpha", "unrealizable")).ok
+    fails(check(s, start + [(X("d1"), A_EAST)]), SOUND, 0, "initial letter")
+
+
+def test_entering_a_context_whose_task_is_already_lost_fails():
+    # gamma: G !open(d2), but the robot can only enter gamma through d2, seen open on entry.
+    s = spec("task gamma: G !open(d2)")
+    play = [(X("d2"), START), (X("d2"), A_WEST), (X("d2"), G_EAST)]
+    fails(check(s, play), SOUND, 2, "f1.gamma", "first letter", "entered at step 2")
+
+
 # ---------------------------------------------------------------- lem:SoundnessRecursivePlay:A
 
 def test_a_room_change_must_be_the_room_layers_own_answer():
