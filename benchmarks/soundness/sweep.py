@@ -181,17 +181,22 @@ def _commit() -> str:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description="soundness sweep over random worlds (issue 14)")
-    ap.add_argument("--quick", action="store_true", help="20 worlds x 1 seed (240 runs)")
-    ap.add_argument("--worlds", type=int, default=420, help="number of worlds (default 420)")
+    ap.add_argument("--quick", action="store_true", help="20 worlds x 1 seed (240 runs) unless "
+                    "--worlds/--seeds say otherwise; output sweep_quick.json")
+    ap.add_argument("--worlds", type=int, default=None, help="number of worlds (default 420; "
+                    "quick: 20)")
     ap.add_argument("--first-world", type=int, default=0, help="first world seed (default 0)")
-    ap.add_argument("--seeds", type=int, default=2, help="env seeds per world and kind (default 2)")
+    ap.add_argument("--seeds", type=int, default=None,
+                    help="env seeds per world and kind (default 2; quick: 1)")
     ap.add_argument("--steps", type=int, default=300, help="step limit per run (default 300)")
     ap.add_argument("--json", metavar="OUT", default=None,
                     help="write summary and every run with a problem as JSON "
                          "(default benchmarks/soundness/sweep.json; quick: sweep_quick.json)")
     args = ap.parse_args(argv)
-    if args.quick:
-        args.worlds, args.seeds = 20, 1
+    if args.worlds is None:
+        args.worlds = 20 if args.quick else 420
+    if args.seeds is None:
+        args.seeds = 1 if args.quick else 2
     out = Path(args.json) if args.json else HERE / ("sweep_quick.json" if args.quick
                                                     else "sweep.json")
     commit = _commit()

@@ -6,9 +6,10 @@ the monitors:
 * :func:`random_world` — a plain generator (a ``random.Random`` in, a :class:`WorldPlan` out):
   1-2 floors, 2-4 rectangular rooms per floor drawn as an ASCII map, one door per wall between
   adjacent rooms (a spanning tree plus maybe one more), a stair between the floors, maybe one
-  item; a task at every layer (reach, avoid ``G !at(r)``, ordered visits, ``G (at(r) ->
-  open(d))``, item- and door-conditioned tasks) and assumptions per door (``G F open(d)`` or
-  ``G (!open(d) -> X open(d))``) plus maybe a joint ``G F (open(d1) & open(d2))``. The plan
+  item; a task at every layer (reach, avoid ``G !at(r)``, ordered visits ``F (at(a) & F
+  at(b))``, ``!at(b) W at(a)``, ``F (at(a) & X[!] at(b))``, ``G (at(r) -> open(d))``, item- and
+  door-conditioned tasks) and assumptions per door (``G F open(d)``, ``G (!open(d) -> X
+  open(d))`` or, rarely, none) plus maybe a joint ``G F (open(d1) & open(d2))``. The plan
   knows the room of every cell, so the checker needs nothing from :mod:`hrspec.world` but the
   parsed task formulas. :func:`worlds` wraps it as a hypothesis strategy.
 * :func:`run_adversary` — an environment that satisfies the plan's assumptions and closes a
@@ -56,7 +57,8 @@ class WorldPlan:
 
     ``rooms[cell]`` is the qualified room (``f1.ra``) of every room cell; ``doors[name]`` the
     pair of qualified rooms and the two side cells; ``recover`` the doors assumed
-    ``G (!open(d) -> X open(d))`` (the others ``G F open(d)``); ``joint`` a pair of doors
+    ``G (!open(d) -> X open(d))``, ``free`` the doors without an assumption of their own (the
+    others are assumed ``G F open(d)``); ``joint`` a pair of doors
     assumed ``G F (open(d1) & open(d2))`` or None.
     """
 
@@ -66,6 +68,7 @@ class WorldPlan:
     doors: dict[str, tuple[tuple[str, str], tuple[Cell, Cell]]] = field(hash=False)
     start_room: str
     recover: frozenset[str]
+    free: frozenset[str]
     joint: tuple[str, str] | None
     tasks: dict[str, str] = field(hash=False)
 
@@ -184,6 +187,8 @@ def _tasks(rng: random.Random, floors: list[str], rooms_of: dict[str, list[str]]
         options += ["F at(f2)", "F at(f2)", "F (at(f2) & F at(f1))", "G !at(f2)"]
         if item_room is not None:
             options += ["F at(f2) & (holding(box) -> F at(f1))"]
+            if item_room.startswith("f1."):
+                options += ["(!at(f2) U holding(box)) & F at(f2)"]
     else:
         options += ["F at(f1)"]
     tasks["w"] = rng.choice(options)
@@ -192,7 +197,10 @@ def _tasks(rng: random.Random, floors: list[str], rooms_of: dict[str, list[str]]
         rooms = rooms_of[f]
         others = [q for q in rooms if q != start_room]
         a, b = rng.sample(rooms, 2)
-        options = ["true", f"F at({short(b)})", f"F (at({short(a)}) & F at({short(b)}))"]
+        options = ["true", f"F at({short(b)})", f"F (at({short(a)}) & F at({short(b)}))",
+                   f"F (at({short(a)}) & X[!] at({short(b)}))"]
+        if b != start_room:
+            options.append(f"!at({short(b)}) W at({short(a)})")
         if others:
             avoid = rng.choice(others)
             reach = [q for q in rooms if q != avoid]
@@ -207,14 +215,16 @@ def _tasks(rng: random.Random, floors: list[str], rooms_of: dict[str, list[str]]
                 extra = [e for e in room_doors.get(src, []) if e != d]
                 if extra:
                     cond.append((dst, rng.choice(extra)))
+        cond = [(dst, e) for dst, e in cond if dst != start_room]  # false at time 0 otherwise
         if cond:
             dst, e = rng.choice(cond)
             options += [f"F at({short(dst)}) & G (at({short(dst)}) -> open({e}))",
                         f"G (at({short(dst)}) -> open({e}))"]
         if item_room is not None:
             target = rng.choice(rooms)
-            options += [f"holding(box) -> F at({short(target)})",
-                        f"G (at({short(target)}) -> holding(box))"]
+            options.append(f"holding(box) -> F at({short(target)})")
+            if others:
+                options.append(f"G (at({short(rng.choice(others))}) -> holding(box))")
         tasks[f] = rng.choice(options)
     # rooms (layer 0)
     for f in floors:
@@ -294,9 +304,12 @@ def random_world(rng: random.Random, floors: int | None = None) -> WorldPlan:
     lines.append("}")
     doors = sorted(all_doors, key=lambda d: int(d[1:]))
     recover = frozenset(d for d in doors if rng.random() < 0.3)
+    free = frozenset(d for d in doors if d not in recover and rng.random() < 0.05)
     for d in doors:
-        lines.append(f"assume G (!open({d}) -> X open({d}))" if d in recover
-                     else f"assume G F open({d})")
+        if d in recover:
+            lines.append(f"assume G (!open({d}) -> X open({d}))")
+        elif d not in free:
+            lines.append(f"assume G F open({d})")
     joint = None
     if len(doors) >= 2 and rng.random() < 0.4:
         joint = tuple(sorted(rng.sample(doors, 2), key=lambda d: int(d[1:])))
@@ -306,7 +319,7 @@ def random_world(rng: random.Random, floors: int | None = None) -> WorldPlan:
         name = ctx.split(".", 1)[1] if "." in ctx else ctx
         lines.append(f"task {name}: {formula}")
     return WorldPlan("\n".join(lines) + "\n", tuple(floors_t), all_cells, all_doors, start_room,
-                     recover, joint, tasks)
+                     recover, free, joint, tasks)
 
 
 @st.composite

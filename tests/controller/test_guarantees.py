@@ -389,3 +389,51 @@ def test_a_task_the_start_letter_violates_is_reported_unrealizable_not_unsound()
     assert result.verdict.startswith("verdict: STUCK (layer 1, context f1"), result.verdict
     assert stuck_cause(result) == "unrealizable"
     assert result.monitors.ok, result.monitors.line()
+
+
+# --------------------------------------------------------------------------- livelocks
+
+# alpha | beta | gamma in a row; d2 (beta|gamma) is assumed to reopen at the next step.
+RECOVER_EXIT = load_spec('''spec recover_exit
+world w {
+  floor f1 {
+    map """
+      ############
+      #a@a1bb2ccc#
+      ############
+    """
+    legend {
+      a = room alpha
+      b = room beta
+      c = room gamma
+      1 = door d1
+      2 = door d2
+      @ = start in alpha
+    }
+  }
+}
+assume G F open(d1)
+assume G (!open(d2) -> X open(d2))
+task f1: F at(gamma)
+task w: true
+''', "recover_exit.hrs")
+
+
+@pytest.mark.parametrize("env,seed", [("random", s) for s in range(6)]
+                         + [("admissible", s) for s in range(6)])
+def test_a_door_that_always_reopens_is_passed(env, seed):
+    """Found by the random worlds (issue 14, part 6: no run of an assumption-satisfying
+    environment against a realizable mission may end neither DONE nor STUCK). At 0a016a5 the
+    robot enters beta next to d1 and waits there for good on admissible seeds 0, 2, 5 and random
+    seeds 1, 4 (``RUNNING (step limit)``, every layer realizable): the first letter of beta's
+    local play has its doors restricted to alpha's, so beta's room game reads d2 as closed
+    there (in every failing run d2 was open at the entry step and is closed at the next one);
+    then, with d2 closed at the next step too, the assumption automaton of
+    ``G (!open(d2) -> X open(d2))`` sees it broken, and from then on any move of the room
+    strategy wins (the environment has lost), so it waits. With ``G F open(d2)`` every seed
+    ends DONE."""
+    result = run_mission(RECOVER_EXIT, env=env, seed=seed, steps=300)
+    assert result.verdict == "verdict: DONE", (result.verdict, room_sequence(result))
+    assert result.monitors.ok, result.monitors.line()
+    xs = [x for x, _ in result.controller.play]
+    assert all("open_d2" in a or "open_d2" in b for a, b in zip(xs, xs[1:]))
