@@ -16,17 +16,20 @@ from __future__ import annotations
 import ast
 import dataclasses
 import functools
+import itertools
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, given, settings, strategies as st
 
 from hrspec.controller.algorithm import LayerStatus, StepRecord
 from hrspec.controller.monitors import MonitorReport, check_play
 from hrspec.controller.run import run_mission
 from hrspec.controller.world_problem import WorldLayering
 from hrspec.hierarchy.plays import alpha_s_up
-from hrspec.world import load_reference_spec, load_spec
+from hrspec.world import load_reference_spec, load_spec, pose_moves
 from hrspec.world.model import Cell, Pose
+from tests.oracles.semantics import ltlf_holds
 
 MAP = '''spec mon
 world w {
@@ -326,6 +329,104 @@ def test_the_controller_passes_its_monitors_on_the_bundled_building(env, semanti
                             stuck=(stuck[0], stuck[1], stuck[3]) if stuck else None)
         assert report.ok, report.line()
         assert result.monitors.ok, result.monitors.line()
+
+
+# ---------------------------------------------------------------- random plays against an oracle
+#
+# The oracle cuts the play into rooms itself (no hrspec.hierarchy.plays) and reads each task
+# with the reference semantics of tests/oracles; "can still be met" is decided by trying every
+# continuation of up to three letters, enough for the tasks below.
+
+ROOM_TASKS = ["F open(d2)", "G !open(d1)", "!open(d1) U open(d2)", "G (open(d1) -> WX open(d2))"]
+FLOOR_TASKS = ["G !at(gamma)", "F at(beta)", "!at(beta) U at(gamma)", "true"]
+ROOM_OF = {(r, c): room for room, cells in
+           {"f1.gamma": [(1, 1), (1, 2), (2, 1), (2, 2)],
+            "f1.alpha": [(1, 4), (1, 5), (1, 6), (2, 4), (2, 5), (2, 6)],
+            "f1.beta": [(1, 8), (1, 9), (2, 8), (2, 9)]}.items() for r, c in cells}
+DOORS_OF = {"f1.gamma": {"d2"}, "f1.alpha": {"d1", "d2"}, "f1.beta": {"d1"}}
+
+
+def _room(y: Pose) -> str:
+    return ROOM_OF[(y.cell.row, y.cell.col)]
+
+
+def _oracle_pieces(play):
+    """(layer, context, letters, finished) of every local play, by hand for this world."""
+    rooms = [_room(y) for _, y in play]
+    out = []
+    start = 0
+    for t in range(1, len(play) + 1):
+        if t == len(play) or rooms[t] != rooms[start]:
+            room = rooms[start]
+            letters = []
+            for k in range(start, min(t + 1, len(play))):
+                seen = DOORS_OF[rooms[k - 1] if k > 0 else rooms[0]] & DOORS_OF[room]
+                opened = {f"open_{d}" for d in seen if f"open_{d}" in play[k][0]}
+                letters.append(frozenset(opened | {"at_" + rooms[k].replace(".", "_"),
+                                                   "at_f1"}))
+            out.append((0, room, letters, t < len(play)))
+            start = t
+    floor = []
+    for k in range(len(play)):
+        if k == 0 or rooms[k] != rooms[k - 1]:
+            before = rooms[k - 1] if k > 0 else rooms[0]
+            obs = {f"open_{d}" if f"open_{d}" in play[k][0] else f"closed_{d}"
+                   for d in DOORS_OF[before]}
+            floor.append(frozenset(obs | {"at_" + rooms[k].replace(".", "_"), "at_f1"}))
+    out.append((1, "f1", floor, False))
+    return out
+
+
+def _met(f, word, semantics):
+    if semantics == "prefix":
+        return any(ltlf_holds(f, word[:n]) for n in range(1, len(word) + 1))
+    return ltlf_holds(f, word)
+
+
+def _extendable(f, word, semantics):
+    if semantics == "prefix" and _met(f, word, semantics):
+        return True
+    from hrspec.logic.ast import atoms_of
+    names = sorted(atoms_of(f))
+    alphabet = [frozenset(c) for r in range(len(names) + 1) for c in itertools.combinations(names, r)]
+    return any(ltlf_holds(f, tuple(word) + v) for n in range(4)
+               for v in itertools.product(alphabet, repeat=n))
+
+
+@st.composite
+def random_plays(draw):
+    y = START
+    play = [(frozenset(), y)]
+    for _ in range(draw(st.integers(0, 16))):
+        x = frozenset(f"open_{d}" for d in draw(st.sets(st.sampled_from(["d1", "d2"]))))
+        moves = pose_moves(spec().world, x, y)
+        crossing = [m for m in moves if _room(m) != _room(y)]
+        if crossing and draw(st.booleans()):  # through a door half the time it is possible
+            y = draw(st.sampled_from(crossing))
+        else:
+            y = moves[draw(st.integers(0, len(moves) - 1))]
+        play.append((x, y))
+    return play
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(random_plays(), st.sampled_from(ROOM_TASKS), st.sampled_from(FLOOR_TASKS),
+       st.sampled_from(["whole", "prefix"]), st.booleans())
+def test_random_plays_are_judged_like_the_oracle(play, room_task, floor_task, semantics, done):
+    s = spec(f"task alpha: {room_task}", f"task f1: {floor_task}")
+    wrong = False
+    for layer, context, letters, finished in _oracle_pieces(play):
+        f = s.task(context)
+        if finished:
+            wrong |= not _met(f, letters[:-1], semantics)
+        elif not _extendable(f, letters, semantics):
+            wrong = True
+        elif done:
+            wrong |= not _met(f, letters, semantics)
+    report = check(s, play, "DONE" if done else "RUNNING", admissible=True, semantics=semantics)
+    assert report.ok == (not wrong), report.line()
+    if not report.ok:
+        assert report.theorem in (SOUND, FINITE)
 
 
 # ---------------------------------------------------------------- inputs and independence
