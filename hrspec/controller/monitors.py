@@ -96,10 +96,10 @@ def co_reachable(dfa: "DFA") -> frozenset[int]:
 class _Spec:
     """The spec's tasks as formulas and the labels of local letters."""
 
-    def __init__(self, spec: LoadedSpec, semantics: str) -> None:
+    def __init__(self, spec: LoadedSpec, semantics: str, top: int) -> None:
         self.spec = spec
         self.world = spec.world
-        self.top = 2
+        self.top = top
         self.semantics = semantics
 
     def name(self, layer: int, context: Hashable) -> str:
@@ -159,6 +159,8 @@ class _Failures:
 
 def _check_inputs(layering: Layering, play: Sequence[tuple], verdict: str, records: Sequence,
                   semantics: str) -> None:
+    if layering.top != 2:
+        raise ValueError(f"a world has layers 0 (cells), 1 (rooms) and 2 (floors), not 0..{layering.top}")
     if verdict not in _VERDICTS:
         raise ValueError(f"verdict must be one of {', '.join(_VERDICTS)}, not {verdict!r}")
     if semantics not in _SEMANTICS:
@@ -400,7 +402,7 @@ def check_play(spec: LoadedSpec, layering: Layering, play: Sequence[tuple], verd
     """
     records = tuple(records)
     _check_inputs(layering, play, verdict, records, semantics)
-    s = _Spec(spec, semantics)
+    s = _Spec(spec, semantics, layering.top)
     failures = _Failures()
     _check_local_plays(s, layering, play, failures, verdict, admissible)
     _check_answers(s, layering, play, records, failures)
