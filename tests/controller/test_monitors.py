@@ -197,7 +197,7 @@ def test_a_room_change_must_be_the_room_layers_own_answer():
 
 def test_a_floor_change_must_be_the_floor_layers_own_answer():
     s = load_reference_spec()
-    result = run_mission(s, env="random", seed=1)
+    result = run_mission(s, env="script", script=())   # every door open all the time
     play, records = result.controller.play, list(result.records)
     lay = WorldLayering(s.world)
     verdict = result.controller.finished or "RUNNING"
@@ -232,7 +232,8 @@ def test_done_with_a_task_not_met_fails_against_an_admissible_environment():
 
 def test_a_truncated_real_play_is_not_done():
     s = load_reference_spec()
-    result = run_mission(s, env="admissible", seed=0)
+    result = run_mission(s, env="script", script=())   # every door open all the time
+    assert result.controller.finished == "DONE", result.verdict
     play = result.controller.play
     lay = WorldLayering(s.world)
     # Cut the play when the robot is on f2 for the first time: the building task
