@@ -205,3 +205,12 @@ def test_deep_formulas_extension_is_fast():
     v = witness(chain, [])
     assert len(v) == 2 and ltlf_holds(chain, v)
     assert time.perf_counter() - t0 < 10
+
+
+def test_module_examples():
+    import doctest
+
+    import hrspec.logic.evaluate as module
+
+    result = doctest.testmod(module)
+    assert result.attempted > 0 and result.failed == 0
