@@ -5,8 +5,9 @@ generator, seeded by ``random.Random``): 1-2 floors, 2-4 rooms each, tasks at ev
 (reach, avoid, ordered visits, door- and item-conditioned), per-door liveness or recovery
 assumptions and sometimes a joint ``G F (open(d1) & open(d2))``. Each world is run against
 every environment kind (``random``, ``admissible``, and the scripted ``adversary`` that closes
-a door whenever the robot stands next to it, within the assumption) × env seeds × ``--replan``
-off/on × semantics ``whole``/``prefix``. A run is classified by its verdict (DONE, STUCK with
+a door whenever the robot stands next to it, within the assumption) × env seeds, and once
+against ``spiteful`` (every door shut: it breaks the assumptions), × ``--replan`` off/on ×
+semantics ``whole``/``prefix``. A run is classified by its verdict (DONE, STUCK with
 its cause, RUNNING at the step limit), its monitors line, the independent checker of
 ``random_worlds.check_tasks`` (finished local plays' inside parts and, at DONE, every current
 play against the tasks by the direct LTLf semantics) and whether the environment broke a
@@ -14,13 +15,15 @@ recovery assumption ``G (!open(d) -> X open(d))`` on the play.
 
 The issue's target: 0 monitor failures, and 0 runs in which an assumption-satisfying
 environment meets a realizable mission and the play neither ends DONE nor STUCK with a reason
-(here: RUNNING at the step limit; every env kind here satisfies the assumptions).
+(here: RUNNING at the step limit against ``random``, ``admissible`` or ``adversary``; a RUNNING
+run never met an unrealizable local game, which would have made it STUCK).
 
     python benchmarks/soundness/sweep.py [--quick] [--worlds N] [--seeds S] [--steps K]
                                          [--json OUT]
 
 CPU time is ``time.process_time`` per run (the adversary's time includes its reruns). Run it on
-one core; the default (420 worlds x 2 seeds x 12 = 10,080 runs) takes a few minutes.
+one core; the default (360 worlds x (3 kinds x 2 seeds + 1) x 4 = 10,080 runs) takes a few
+minutes.
 """
 
 from __future__ import annotations
@@ -45,6 +48,10 @@ from tests.controller.random_worlds import (  # noqa: E402
     ENV_KINDS, assumption_broken, check_tasks, geometry_of_plan, random_world, run_adversary)
 
 SEMANTICS = ("whole", "prefix")
+#: The kinds that satisfy the assumptions, and ``spiteful`` (every door shut for good), which
+#: breaks them: soundness (monitors, finished local plays) must hold against it too, but it may
+#: leave a run RUNNING, and breaking a recovery assumption is what it is for.
+KINDS = ENV_KINDS + ("spiteful",)
 
 
 def run_one(plan, spec, env: str, seed: int, replan: bool, semantics: str, steps: int) -> dict:
@@ -92,9 +99,9 @@ def problems(row: dict) -> list[str]:
         out.append("monitor")
     if row["checker"]:
         out.append("checker")
-    if row["env_broke"]:
+    if row["env_broke"] and row["env"] in ENV_KINDS:
         out.append("env-broke-assumption")
-    if row["verdict"] in ("RUNNING", "STUCK-without-reason"):
+    if row["verdict"] not in ("DONE", "STUCK", "ERROR") and row["env"] in ENV_KINDS:
         out.append("neither-done-nor-stuck")
     return out
 
@@ -106,8 +113,8 @@ def sweep(worlds: int, seeds: int, steps: int, first_world: int = 0,
     for w in range(first_world, first_world + worlds):
         plan = random_world(random.Random(w))
         spec = load_spec(plan.text, f"world{w}.hrs")
-        for env in ENV_KINDS:
-            for seed in range(seeds):
+        for env in KINDS:
+            for seed in range(seeds if env != "spiteful" else 1):
                 for replan in (False, True):
                     for semantics in SEMANTICS:
                         row = run_one(plan, spec, env, seed, replan, semantics, steps)
@@ -124,17 +131,17 @@ def table(rows: list[dict]) -> str:
     """Markdown tables: verdicts by env kind and semantics; problems; CPU time."""
     lines = []
     groups = collections.OrderedDict()
-    for env in ENV_KINDS:
+    for env in KINDS:
         for sem in SEMANTICS:
             groups[(env, sem)] = [r for r in rows if r["env"] == env and r["semantics"] == sem]
     verdicts = ["DONE", "STUCK unrealizable", "STUCK environment", "STUCK system",
-                "STUCK (other)", "RUNNING", "ERROR"]
+                "STUCK (other)", "RUNNING", "other verdict", "ERROR"]
 
     def vkey(r):
         if r["verdict"] == "STUCK":
             return f"STUCK {r['cause']}" if r["cause"] in ("unrealizable", "environment",
                                                             "system") else "STUCK (other)"
-        return r["verdict"] if r["verdict"] in verdicts else "STUCK (other)"
+        return r["verdict"] if r["verdict"] in verdicts else "other verdict"
 
     lines.append("| env | semantics | runs | " + " | ".join(verdicts) + " | monitors ok | "
                  "monitors FAILED | checker disagrees | env broke assumption |")
@@ -155,6 +162,10 @@ def table(rows: list[dict]) -> str:
         lines.append("")
         lines.append("Monitor failures by theorem: " + ", ".join(
             f"{t} {n}" for t, n in theorems.most_common()))
+    others = collections.Counter(r["detail"][:80] for r in rows if vkey(r) == "other verdict")
+    if others:
+        lines.append("")
+        lines.append("Other verdicts: " + "; ".join(f"{n} × `{v}`" for v, n in others.most_common(5)))
     kinds = collections.Counter(p for r in rows for p in problems(r))
     lines.append("")
     lines.append(f"Runs with a problem: {sum(1 for r in rows if problems(r))} of {len(rows)}"
@@ -181,9 +192,9 @@ def _commit() -> str:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description="soundness sweep over random worlds (issue 14)")
-    ap.add_argument("--quick", action="store_true", help="20 worlds x 1 seed (240 runs) unless "
+    ap.add_argument("--quick", action="store_true", help="20 worlds x 1 seed (320 runs) unless "
                     "--worlds/--seeds say otherwise; output sweep_quick.json")
-    ap.add_argument("--worlds", type=int, default=None, help="number of worlds (default 420; "
+    ap.add_argument("--worlds", type=int, default=None, help="number of worlds (default 360; "
                     "quick: 20)")
     ap.add_argument("--first-world", type=int, default=0, help="first world seed (default 0)")
     ap.add_argument("--seeds", type=int, default=None,
@@ -194,7 +205,7 @@ def main(argv=None) -> int:
                          "(default benchmarks/soundness/sweep.json; quick: sweep_quick.json)")
     args = ap.parse_args(argv)
     if args.worlds is None:
-        args.worlds = 20 if args.quick else 420
+        args.worlds = 20 if args.quick else 360
     if args.seeds is None:
         args.seeds = 1 if args.quick else 2
     out = Path(args.json) if args.json else HERE / ("sweep_quick.json" if args.quick
@@ -204,8 +215,8 @@ def main(argv=None) -> int:
     rows = sweep(args.worlds, args.seeds, args.steps, args.first_world)
     text = table(rows)
     print(f"soundness sweep at {commit}: {args.worlds} worlds (from {args.first_world}) x "
-          f"{len(ENV_KINDS)} env kinds x {args.seeds} seeds x replan off/on x whole/prefix = "
-          f"{len(rows)} runs, {args.steps} steps each")
+          f"({len(ENV_KINDS)} env kinds x {args.seeds} seeds + spiteful x 1 seed) x replan "
+          f"off/on x whole/prefix = {len(rows)} runs, {args.steps} steps each")
     print(text)
     summary = {
         "commit": commit, "worlds": args.worlds, "first_world": args.first_world,
