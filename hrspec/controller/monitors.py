@@ -1,4 +1,4 @@
-"""Runtime monitors of the paper's theorems, independent of the code they check.
+"""Runtime monitors of the paper's theorems, computed from the raw play alone.
 
 The monitors never look at the controller's own histories nor at the automata it plays on.
 Every local play is recomputed from the raw layer-0 play (:mod:`hrspec.hierarchy.plays`), each
@@ -10,7 +10,9 @@ definitions with the direct trace evaluator :mod:`hrspec.logic.evaluate`:
   part* (every letter but the exit letter) is in φ_ν under the ``whole`` reading, or has a
   non-empty prefix in φ_ν under the ``prefix`` reading; the current local play of every layer
   and the top play are *possibly winning*: a prefix of a word in φ (or, under ``prefix``,
-  already with a non-empty prefix in φ);
+  already with a non-empty prefix in φ). A task that cannot be met from the play's initial
+  letter on is a property of the problem, not of the controller: it only requires the play to
+  stop there (STUCK at step 0);
 * ``lem:SoundnessRecursivePlay:A`` — every change of the layer-l state (l ≥ 1) at a step k is the
   answer the layer-l strategy gave at that step (read from the step records);
 * ``thm:FiniteWinningPlays`` — on a DONE play against an admissible environment, every layer's
@@ -21,6 +23,9 @@ definitions with the direct trace evaluator :mod:`hrspec.logic.evaluate`:
   and the reported cause agrees with the records (``"environment"``: the same layer, context
   and target were winning at the previous step; ``"unrealizable"``: the strategy was not
   winning at the last step).
+
+A failure is reported at the earliest layer-0 step at which it shows (for a local play that is
+no longer possibly winning, the step of the letter that made it so).
 """
 
 from __future__ import annotations
