@@ -484,15 +484,35 @@ def check_tasks(spec, play: Sequence[tuple], verdict: str, *, semantics: str = "
     return out
 
 
-def assumption_broken(plan: WorldPlan, play: Sequence[tuple]) -> str | None:
-    """The first violation of a safety assumption ``G (!open(d) -> X open(d))`` of the plan
-    on the play (liveness assumptions cannot fail on a finite play), or None."""
+def assumption_broken(plan: WorldPlan, play: Sequence[tuple], window: int | None = 40) -> str | None:
+    """The first violation of the plan's assumptions on the play, or None.
+
+    A recovery assumption ``G (!open(d) -> X open(d))`` fails at the second of two steps with d
+    closed. A liveness assumption ``G F open(d)`` or ``G F (open(d1) & open(d2))`` cannot fail
+    on a finite play; with ``window`` it is read as a bounded response: a stretch of more than
+    ``window`` letters without it counts as broken (the environments here promise much less:
+    ``random`` and ``admissible`` meet each conjunct within ``bound + 1`` = 7 steps plus a short
+    path, the adversary closes a door for at most 5 steps). ``window=None`` skips liveness.
+    """
     xs = [frozenset(x) for x, _ in play]
     for k in range(len(xs) - 1):
         for d in sorted(plan.recover):
             a = f"open_{_mangle(d)}"
             if a not in xs[k] and a not in xs[k + 1]:
                 return f"G (!open({d}) -> X open({d})) broken at step {k + 1}"
+    if window is None:
+        return None
+    live = [(d,) for d in sorted(plan.doors) if d not in plan.recover and d not in plan.free]
+    if plan.joint:
+        live.append(plan.joint)
+    for group in live:
+        atoms = {f"open_{_mangle(d)}" for d in group}
+        gap = 0
+        for k, x in enumerate(xs):
+            gap = 0 if atoms <= x else gap + 1
+            if gap > window:
+                text = " & ".join(f"open({d})" for d in group)
+                return f"G F ({text}): not met in the {window} letters up to step {k}"
     return None
 
 
