@@ -4,8 +4,9 @@ Worlds, tasks and assumptions come from ``tests/controller/random_worlds.py`` (i
 generator, seeded by ``random.Random``): 1-2 floors, 2-4 rooms each, tasks at every layer
 (reach, avoid, ordered visits, door- and item-conditioned), per-door liveness or recovery
 assumptions and sometimes a joint ``G F (open(d1) & open(d2))``. Each world is run against
-every environment kind (``random``, ``admissible``, and the scripted ``adversary`` that closes
-a door whenever the robot stands next to it, within the assumption) × env seeds, and once
+every environment kind (``random``, ``admissible``, the scripted ``adversary`` that closes a
+door whenever the robot stands next to it, within the assumption, and the scripted ``stingy``
+that opens each door as rarely as its assumption allows) × env seeds, and once
 against ``spiteful`` (every door shut: it breaks the assumptions), × ``--replan`` off/on ×
 semantics ``whole``/``prefix``. A run is classified by its verdict (DONE, STUCK with
 its cause, RUNNING at the step limit), its monitors line, the independent checker of
@@ -15,14 +16,14 @@ recovery assumption ``G (!open(d) -> X open(d))`` on the play.
 
 The issue's target: 0 monitor failures, and 0 runs in which an assumption-satisfying
 environment meets a realizable mission and the play neither ends DONE nor STUCK with a reason
-(here: RUNNING at the step limit against ``random``, ``admissible`` or ``adversary``; a RUNNING
+(here: RUNNING at the step limit against any kind but ``spiteful``; a RUNNING
 run never met an unrealizable local game, which would have made it STUCK).
 
     python benchmarks/soundness/sweep.py [--quick] [--worlds N] [--seeds S] [--steps K]
                                          [--json OUT]
 
 CPU time is ``time.process_time`` per run (the adversary's time includes its reruns). Run it on
-one core; the default (360 worlds x (3 kinds x 2 seeds + 1) x 4 = 10,080 runs) takes a few
+one core; the default (280 worlds x (4 kinds x 2 seeds + 1) x 4 = 10,080 runs) takes a few
 minutes.
 """
 
@@ -42,10 +43,9 @@ ROOT = HERE.parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from hrspec.controller.run import run_mission  # noqa: E402
 from hrspec.world import load_spec  # noqa: E402
 from tests.controller.random_worlds import (  # noqa: E402
-    ENV_KINDS, assumption_broken, check_tasks, geometry_of_plan, random_world, run_adversary)
+    ENV_KINDS, assumption_broken, check_tasks, geometry_of_plan, random_world, run_env)
 
 SEMANTICS = ("whole", "prefix")
 #: The kinds that satisfy the assumptions, and ``spiteful`` (every door shut for good), which
@@ -59,12 +59,8 @@ def run_one(plan, spec, env: str, seed: int, replan: bool, semantics: str, steps
     started = time.process_time()
     error = None
     try:
-        if env == "adversary":
-            result, _ = run_adversary(spec, plan, seed=seed, steps=steps, replan=replan,
-                                      semantics=semantics)
-        else:
-            result = run_mission(spec, env=env, seed=seed, steps=steps, replan=replan,
-                                 semantics=semantics)
+        result = run_env(spec, plan, env, seed=seed, steps=steps, replan=replan,
+                         semantics=semantics)
     except Exception as exc:  # a crash is a result of the sweep, not the end of it
         error = f"{type(exc).__name__}: {exc}"
         result = None
@@ -192,9 +188,9 @@ def _commit() -> str:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description="soundness sweep over random worlds (issue 14)")
-    ap.add_argument("--quick", action="store_true", help="20 worlds x 1 seed (320 runs) unless "
+    ap.add_argument("--quick", action="store_true", help="20 worlds x 1 seed (400 runs) unless "
                     "--worlds/--seeds say otherwise; output sweep_quick.json")
-    ap.add_argument("--worlds", type=int, default=None, help="number of worlds (default 360; "
+    ap.add_argument("--worlds", type=int, default=None, help="number of worlds (default 280; "
                     "quick: 20)")
     ap.add_argument("--first-world", type=int, default=0, help="first world seed (default 0)")
     ap.add_argument("--seeds", type=int, default=None,
@@ -205,7 +201,7 @@ def main(argv=None) -> int:
                          "(default benchmarks/soundness/sweep.json; quick: sweep_quick.json)")
     args = ap.parse_args(argv)
     if args.worlds is None:
-        args.worlds = 20 if args.quick else 360
+        args.worlds = 20 if args.quick else 280
     if args.seeds is None:
         args.seeds = 1 if args.quick else 2
     out = Path(args.json) if args.json else HERE / ("sweep_quick.json" if args.quick

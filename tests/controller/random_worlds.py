@@ -15,7 +15,8 @@ the monitors:
 * :func:`run_adversary` — an environment that satisfies the plan's assumptions and closes a
   door exactly when the robot stands next to it: the run is repeated with one more scripted
   closing each time (the controller is deterministic, so the play up to the closing is the
-  same), through the public ``run_mission(env="script", script=...)``.
+  same), through the public ``run_mission(env="script", script=...)``; :func:`stingy_script`
+  opens every door as rarely as its assumption allows, whatever the robot does.
 * :func:`check_tasks` — recomputes every context's local plays from the raw layer-0 play and
   judges each task by the direct finite-trace semantics of ``tests/oracles/semantics.py``:
   finished local plays by their inside part (the exit letter left out), and at DONE every
@@ -41,9 +42,9 @@ from tests.oracles.semantics import ltlf_holds
 
 __all__ = ["WorldPlan", "random_world", "worlds", "Geometry", "geometry_of_plan",
            "geometry_of_world", "local_plays", "check_tasks", "TaskViolation",
-           "assumption_broken", "run_adversary", "ENV_KINDS"]
+           "assumption_broken", "run_adversary", "stingy_script", "run_env", "ENV_KINDS"]
 
-ENV_KINDS = ("random", "admissible", "adversary")
+ENV_KINDS = ("random", "admissible", "adversary", "stingy")
 
 Cell = tuple[str, int, int]  # (floor, row, col) in map coordinates
 
@@ -559,3 +560,47 @@ def run_adversary(spec, plan: WorldPlan, *, seed: int = 0, steps: int = 200,
         after = k
         result = run_mission(spec, env="script", script=list(events), steps=steps, **kwargs)
     return result, tuple(events)
+
+
+def stingy_script(plan: WorldPlan, seed: int, steps: int) -> tuple:
+    """A script that opens doors as rarely as the plan's assumptions allow, whatever the robot
+    does: a door assumed ``G F open(d)`` is open one step in every P (P = 3..8, phase by the
+    seed), a recovery door every other step, a door without an assumption never; the doors of
+    the joint assumption open together on the first door's steps. After ``steps`` every door is
+    open (so every liveness assumption holds on the infinite continuation)."""
+    from hrspec.controller.environments import ScriptEvent
+
+    rng = random.Random(seed)
+    opened: dict[str, set[int]] = {}
+    for d in sorted(plan.doors, key=lambda d: int(d[1:])):
+        if d in plan.recover:
+            phase = rng.randrange(2)
+            opened[d] = {t for t in range(steps + 1) if t % 2 == phase}
+        elif d in plan.free:
+            opened[d] = set()
+        else:
+            period = rng.randint(3, 8)
+            phase = rng.randrange(period)
+            opened[d] = {t for t in range(steps + 1) if t % period == phase}
+    if plan.joint:
+        a, b = plan.joint
+        if not opened[a]:
+            opened[a] = set(range(0, steps + 1, 5))
+        opened[a] = opened[b] = opened[a] | opened[b]
+    events = []
+    for d, times in opened.items():
+        events.append(ScriptEvent(d, False, 0, steps))
+        events += [ScriptEvent(d, True, t, t) for t in sorted(times)]
+    return tuple(events)
+
+
+def run_env(spec, plan: WorldPlan, env: str, *, seed: int = 0, steps: int = 300, **kwargs):
+    """One run against ``env``: a kind of :data:`ENV_KINDS` (or any ``run_mission`` kind)."""
+    from hrspec.controller.run import run_mission
+
+    if env == "adversary":
+        return run_adversary(spec, plan, seed=seed, steps=steps, **kwargs)[0]
+    if env == "stingy":
+        return run_mission(spec, env="script", script=stingy_script(plan, seed, steps),
+                           steps=steps, **kwargs)
+    return run_mission(spec, env=env, seed=seed, steps=steps, **kwargs)

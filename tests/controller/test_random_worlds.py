@@ -1,6 +1,8 @@
 """Random worlds against the guarantees of issue 14, judged by an independent checker.
 
-The worlds, tasks, assumptions and the adversarial environment come from
+The worlds, tasks, assumptions and the two scripted environments (``adversary``: a door closes
+when the robot stands next to it; ``stingy``: doors open as rarely as the assumptions allow) come
+from
 ``tests/controller/random_worlds.py``; task truth is decided there from the raw layer-0 play by the
 direct LTLf semantics of ``tests/oracles/semantics.py``, without the controller's histories,
 :mod:`hrspec.hierarchy.plays` or the monitors. The checker itself is tested first on plays whose
@@ -20,7 +22,7 @@ from hrspec.world import Pose, load_spec
 from hrspec.world.model import Cell
 from tests.controller.random_worlds import (
     ENV_KINDS, assumption_broken, check_tasks, geometry_of_plan, geometry_of_world, local_plays,
-    random_world, run_adversary, worlds)
+    random_world, run_adversary, run_env, stingy_script, worlds)
 
 # --------------------------------------------------------------------------- the generator
 
@@ -132,6 +134,17 @@ def test_the_adversary_closes_a_door_when_the_robot_stands_next_to_it():
     assert assumption_broken(plan, play) is None
 
 
+def test_the_stingy_script_opens_doors_only_as_the_assumptions_demand():
+    plan = random_world(random.Random(11), floors=2)
+    events = stingy_script(plan, seed=1, steps=60)
+    spec = load_spec(plan.text, "random.hrs")
+    result = run_mission(spec, env="script", script=events, steps=60)
+    xs = [x for x, _ in result.controller.play]
+    opened = sum(len(x) for x in xs) / (len(xs) * len(plan.doors))
+    assert opened <= 0.6, opened
+    assert assumption_broken(plan, result.controller.play, window=10) is None
+
+
 # --------------------------------------------------------------------------- random missions
 
 STEPS = 300
@@ -139,13 +152,8 @@ STEPS = 300
 
 def _run(plan, env, seed, replan, semantics):
     spec = load_spec(plan.text, "random.hrs")
-    if env == "adversary":
-        result, _ = run_adversary(spec, plan, seed=seed, steps=STEPS, replan=replan,
-                                  semantics=semantics)
-    else:
-        result = run_mission(spec, env=env, seed=seed, steps=STEPS, replan=replan,
-                             semantics=semantics)
-    return spec, result
+    return spec, run_env(spec, plan, env, seed=seed, steps=STEPS, replan=replan,
+                         semantics=semantics)
 
 
 def check_run(plan, env, seed, replan, semantics) -> list[str]:
@@ -177,11 +185,12 @@ def test_random_missions_keep_every_guarantee(plan, env, seed, replan, semantics
     assert not problems, "\n".join(problems) + "\n" + plan.text
 
 
+@pytest.mark.parametrize("env", ["adversary", "stingy"])
 @pytest.mark.parametrize("world_seed", range(6))
-def test_adversarial_doors_on_fixed_worlds(world_seed):
-    """A fixed set of worlds (a quick, reproducible slice of the random test) against the
-    adversary, with and without ``--replan``."""
+def test_scripted_doors_on_fixed_worlds(world_seed, env):
+    """A fixed set of worlds (a quick, reproducible slice of the random test) against the two
+    scripted environments, with and without ``--replan``."""
     plan = random_world(random.Random(1000 + world_seed))
     for replan in (False, True):
-        problems = check_run(plan, "adversary", world_seed, replan, "whole")
+        problems = check_run(plan, env, world_seed, replan, "whole")
         assert not problems, "\n".join(problems) + "\n" + plan.text
