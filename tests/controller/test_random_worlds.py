@@ -156,6 +156,27 @@ def _run(plan, env, seed, replan, semantics):
                          semantics=semantics)
 
 
+def gate_violations(plan, result) -> list[str]:
+    """Room and floor changes of the play that the layer above did not answer at that step
+    (lem:SoundnessRecursivePlay:A): at step k the robot moves from y(k) to y(k+1); if the room
+    changes, layer 1's answer recorded at step k must be the new room, and if the floor
+    changes, layer 2's answer must be the new floor."""
+    geo = geometry_of_plan(plan)
+    play, out = result.controller.play, []
+    for record in result.records:
+        k = record.k
+        if record.y is None or k + 1 >= len(play):
+            continue
+        before, after = geo.room(play[k][1]), geo.room(play[k + 1][1])
+        answers = {s.layer: s.answer for s in record.layers}
+        if before != after and answers.get(1) != after:
+            out.append(f"step {k}: entered {after}, layer 1 answered {answers.get(1)}")
+        if geo.floor(before) != geo.floor(after) and answers.get(2) != geo.floor(after):
+            out.append(f"step {k}: entered floor {geo.floor(after)}, layer 2 answered "
+                       f"{answers.get(2)}")
+    return out
+
+
 def check_run(plan, env, seed, replan, semantics) -> list[str]:
     """Every guarantee of issue 14 that the run breaks (empty when it keeps them all)."""
     spec, result = _run(plan, env, seed, replan, semantics)
@@ -166,6 +187,7 @@ def check_run(plan, env, seed, replan, semantics) -> list[str]:
     for v in check_tasks(spec, play, result.verdict, semantics=semantics,
                          geometry=geometry_of_plan(plan)):
         problems.append(f"{result.verdict}, but {v}")
+    problems += gate_violations(plan, result)
     broken = assumption_broken(plan, play)
     if broken:
         problems.append(f"the {env} environment broke its assumption: {broken}")
