@@ -7,6 +7,7 @@ operands' atoms.  Words are sequences of letters; a letter is the set of true at
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Hashable, Iterable, Sequence
 from typing import Literal
 
@@ -18,7 +19,7 @@ from hrspec.automata.minimize import build_unchecked, minimize
 from hrspec.errors import LimitExceededError
 
 __all__ = ["product", "complement", "is_empty", "equivalent", "minimize", "concatenate",
-           "accepts", "Word"]
+           "accepts", "co_reachable", "Word"]
 
 Word = tuple[frozenset[str], ...]
 BoolOp = Literal["and", "or", "xor", "diff"]
@@ -209,3 +210,21 @@ def concatenate(a: DFA, b: DFA) -> DFA:
 
     return _build(_union_atoms(a, b), (a.initial, frozenset()), succ,
                   lambda s: bool(s[1] & b.accepting), label)
+
+
+@functools.lru_cache(maxsize=1024)
+def co_reachable(dfa: DFA) -> frozenset[int]:
+    """States from which an accepting state is reachable: a word leads into one iff it is a
+    prefix of an accepted word."""
+    preds: dict[int, list[int]] = {q: [] for q in range(dfa.num_states)}
+    for q, out in enumerate(dfa.edges):
+        for t, _ in out:
+            preds[t].append(q)
+    seen = set(dfa.accepting)
+    stack = list(seen)
+    while stack:
+        for p in preds[stack.pop()]:
+            if p not in seen:
+                seen.add(p)
+                stack.append(p)
+    return frozenset(seen)

@@ -68,6 +68,10 @@ class HierarchicalProblem(Protocol):
     layering: Layering
     initial: Letter
 
+    def admits(self, layer: int, context: Hashable, letter: Letter) -> bool:
+        """Whether a local play of ``context`` starting with ``letter`` can still meet the
+        context's task (optional: a problem without it admits every letter)."""
+
     def strategy(self, layer: int, context: Hashable, target: Hashable | None,
                  start: Letter | None = None) -> LocalStrategy:
         """``h^l`` (``target`` None) or ``f^l_{νν'}`` for ν = ``context`` and ν' = ``target``.
@@ -226,9 +230,13 @@ class Controller:
         if done_above:
             self.finished = "DONE"
         elif not stuck_above:
-            y_new = self._gate(answers, f, xs[0], k)
-            if y_new is None:
-                statuses[-1] = dataclasses.replace(statuses[-1], stuck=True)
+            y_new, stuck_layer = self._gate(answers, f, x_new, xs[0], k)
+            if stuck_layer is not None:
+                for l in range(stuck_layer + 1):
+                    i = self.top - l
+                    statuses[i] = dataclasses.replace(
+                        statuses[i], stuck=True,
+                        realizable=statuses[i].realizable and l != stuck_layer)
                 stuck_above = True
         if stuck_above:
             self.finished = "STUCK"
@@ -274,35 +282,53 @@ class Controller:
         return below.target
 
     def _gate(self, answers: Sequence[Hashable | None], f0: LocalStrategy | None,
-              x0: Hashable, k: int) -> Hashable | None:
-        """The layer-0 move to play: the strategy's own move when every layer whose state it
-        changes answered exactly that state at this step (``equ:F:nu``,
-        ``lem:SoundnessRecursivePlay:A``); else the best other move of layer 0 that changes
-        only such layers (waiting is one); None when there is none."""
+              x_new: Hashable, x0: Hashable, k: int) -> tuple[Hashable | None, int | None]:
+        """``(move, None)``: the layer-0 move to play — the strategy's own move when every
+        layer whose state it changes answered exactly that state at this step (``equ:F:nu``,
+        ``lem:SoundnessRecursivePlay:A``) and every context it enters admits its first letter,
+        else the best other move of layer 0 that passes (waiting is one). ``(None, l)`` when
+        there is none: layer ``l`` is stuck (a context its target needs can be entered by no
+        first letter at all, or, with ``l`` = 0, no move passes)."""
         lay = self.problem.layering
         y_k = self.play[-1][1]
         ups = [alpha_s_up(lay, j, y_k) for j in range(self.top + 1)]
+        admits = getattr(self.problem, "admits", None)
+        barred: list[tuple[int, Hashable, Hashable]] = []
 
         def allowed(y: Hashable) -> bool:
             for j in range(1, self.top + 1):
                 yj = alpha_s_up(lay, j, y)
-                if yj != ups[j] and answers[j] != yj:
+                if yj == ups[j]:
+                    continue
+                if answers[j] != yj:
+                    return False
+                old, new = self.layers[j - 1].context, self._context(j - 1, y)
+                letter = (self._local_env(j - 1, x_new, y_k, old), alpha_s_up(lay, j - 1, y))
+                if admits is not None and not admits(j - 1, new, letter):
+                    if not admits(j - 1, new, letter, any_env=True):
+                        barred.append((j - 1, new, letter[1]))
                     return False
             return True
 
         if answers[0] is not None and allowed(answers[0]):
-            return answers[0]
+            return answers[0], None
+        if barred:
+            l, new, at = barred[0]
+            self.stuck_at = (l, self.layers[l].context,
+                             f"its target {new} cannot be entered: the first letter of a local "
+                             f"play entering at {at} violates the task of {new}, whatever the "
+                             f"environment does", "unrealizable")
+            return None, l
         options = getattr(f0, "options", None)
         if options is not None:
             for y in options(self.layers[0].history, x0, k):
                 if allowed(y):
                     self.waits += 1
-                    return y
-        if self.stuck_at is None:
-            self.stuck_at = (0, self.layers[0].context,
-                             "the layers above do not allow the move of the cell layer now, and "
-                             "no other move keeps its specification possible", "system")
-        return None
+                    return y, None
+        self.stuck_at = (0, self.layers[0].context,
+                         "the layers above do not allow the move of the cell layer now, and "
+                         "no other move keeps its specification possible", "system")
+        return None, 0
 
     def _readopt(self, l: int, upper: LocalStrategy, x_upper: Hashable, k: int,
                  answers: list, statuses: list) -> None:

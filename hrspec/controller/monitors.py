@@ -30,10 +30,8 @@ no longer possibly winning, the step of the letter that made it so).
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 from hrspec.errors import LimitExceededError
 from hrspec.hierarchy.plays import Layering, abstract_play, alpha_s_up, local_projected_plays, timescale
@@ -42,10 +40,8 @@ from hrspec.logic.evaluate import can_extend, holds, prefix_holds
 from hrspec.logic.printer import to_str
 from hrspec.world import LoadedSpec, context_of, local_game
 
-if TYPE_CHECKING:  # the monitors themselves use no automaton
-    from hrspec.automata.dfa import DFA
 
-__all__ = ["MonitorReport", "check_play", "co_reachable"]
+__all__ = ["MonitorReport", "check_play"]
 
 _SEMANTICS = ("whole", "prefix")
 _CAUSES = ("unrealizable", "environment", "system")
@@ -79,23 +75,6 @@ class MonitorReport:
         if self.ok:
             return "monitors: ok"
         return f"monitors: FAILED ({self.theorem}, step {self.step}: {self.detail})"
-
-
-@functools.lru_cache(maxsize=1024)
-def co_reachable(dfa: "DFA") -> frozenset[int]:
-    """States from which an accepting state is reachable (the prefix closure's states)."""
-    preds: dict[int, list[int]] = {q: [] for q in range(dfa.num_states)}
-    for q, out in enumerate(dfa.edges):
-        for t, _ in out:
-            preds[t].append(q)
-    seen = set(dfa.accepting)
-    stack = list(seen)
-    while stack:
-        for p in preds[stack.pop()]:
-            if p not in seen:
-                seen.add(p)
-                stack.append(p)
-    return frozenset(seen)
 
 
 class _Spec:

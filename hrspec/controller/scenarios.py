@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from hrspec.controller.environments import ScriptEvent
-from hrspec.controller.monitors import co_reachable
+from hrspec.automata.ops import co_reachable
 from hrspec.controller.run import RunResult, run_mission
 from hrspec.logic import ast as A
 from hrspec.logic.printer import to_str

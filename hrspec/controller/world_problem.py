@@ -24,9 +24,11 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import itertools
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
 
+from hrspec.automata.ops import co_reachable
 from hrspec.errors import HrspecError
 from hrspec.hierarchy.arenas import held_atoms, local_arena, local_assumptions
 from hrspec.hierarchy.congruence import congruence, state_map
@@ -456,6 +458,28 @@ class WorldProblem:
                     self._classes[klass] = (cached, cong)
             self.cache[key] = cached
         return cached
+
+    def admits(self, layer: int, context: Hashable, letter: tuple, *, any_env: bool = False
+               ) -> bool:
+        """Whether a local play of ``context`` at ``layer`` that starts with ``letter`` can
+        still meet the context's task (the letter leads its DFA into a state from which an
+        accepting one is reachable); the letter's env part is read with the context's own
+        variables. With ``any_env``, whether some env part the task reads would do (up to
+        2^10 of them; beyond that, True)."""
+        ctx = self._context_name(layer, context)
+        task = _task_dfa(self.spec.task(ctx))
+        g = local_game(self.world, layer, ctx)
+        env = frozenset(g.env_atoms)
+        x, y = letter
+        base = g.label(frozenset(), y) | {context_atom(ctx)}
+        live = co_reachable(task)
+        if not any_env:
+            return task.step(task.initial, base | (frozenset(x) & env)) in live
+        read = sorted(env & frozenset(task.atoms))
+        if len(read) > 10:
+            return True
+        return any(task.step(task.initial, base | set(c)) in live
+                   for n in range(len(read) + 1) for c in itertools.combinations(read, n))
 
     def _arena(self, layer: int, ctx: str, held: frozenset[str] | None = None) -> tuple:
         """``(arena, ids, g, states, exits, starts)`` of G^layer_ctx (the part reached from

@@ -462,10 +462,6 @@ def test_monitors_do_not_import_the_code_they_check(module):
             imported.add(node.module)
         elif isinstance(node, ast.Import):
             imported.update(a.name for a in node.names)
-    forbidden = ("hrspec.translators", "hrspec.hierarchy.specs", "dd")
-    if module.endswith("evaluate.py"):
-        forbidden += ("hrspec.automata",)
+    forbidden = ("hrspec.translators", "hrspec.hierarchy.specs", "hrspec.automata", "dd")
     for name in imported:
-        if name.startswith("hrspec.automata") and not module.endswith("evaluate.py"):
-            continue  # only the type of co_reachable's argument, under TYPE_CHECKING
         assert not any(name == f or name.startswith(f + ".") for f in forbidden), name
