@@ -3,7 +3,9 @@
 Worlds, tasks and assumptions come from ``tests/controller/random_worlds.py`` (its plain
 generator, seeded by ``random.Random``): 1-2 floors, 2-4 rooms each, tasks at every layer
 (reach, avoid, ordered visits, door- and item-conditioned), per-door liveness or recovery
-assumptions and sometimes a joint ``G F (open(d1) & open(d2))``. Each world is run against
+assumptions and sometimes a joint ``G F (open(d1) & open(d2))``; then a fixed sample of
+``hrspec generate building`` buildings (1-3 floors, 2-4 rooms of 2-3 cells, reach and patrol
+missions, ``G F open(d)`` for every door: the family of issue 14's livelock). Each is run against
 every environment kind (``random``, ``admissible``, the scripted ``adversary`` that closes a
 door whenever the robot stands next to it, within the assumption, and the scripted ``stingy``
 that opens each door as rarely as its assumption allows) × env seeds, and once
@@ -19,12 +21,12 @@ environment meets a realizable mission and the play neither ends DONE nor STUCK 
 (here: RUNNING at the step limit against any kind but ``spiteful``; a RUNNING
 run never met an unrealizable local game, which would have made it STUCK).
 
-    python benchmarks/soundness/sweep.py [--quick] [--worlds N] [--seeds S] [--steps K]
-                                         [--json OUT]
+    python benchmarks/soundness/sweep.py [--quick] [--worlds N] [--buildings B] [--seeds S]
+                                         [--steps K] [--json OUT]
 
 CPU time is ``time.process_time`` per run (the adversary's time includes its reruns). Run it on
-one core; the default (280 worlds x (4 kinds x 2 seeds + 1) x 4 = 10,080 runs) takes a few
-minutes.
+one core; the default ((280 worlds + 40 buildings) x (4 kinds x 2 seeds + 1) x 4 = 11,520
+runs) takes a few minutes.
 """
 
 from __future__ import annotations
@@ -44,8 +46,10 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from hrspec.world import load_spec  # noqa: E402
+from hrspec.world.generate import BuildingParams, building_spec  # noqa: E402
 from tests.controller.random_worlds import (  # noqa: E402
-    ENV_KINDS, assumption_broken, check_tasks, geometry_of_plan, random_world, run_env)
+    ENV_KINDS, assumption_broken, check_tasks, geometry_of_plan, plan_of_spec, random_world,
+    run_env)
 
 SEMANTICS = ("whole", "prefix")
 #: The kinds that satisfy the assumptions, and ``spiteful`` (every door shut for good), which
@@ -102,24 +106,50 @@ def problems(row: dict) -> list[str]:
     return out
 
 
-def sweep(worlds: int, seeds: int, steps: int, first_world: int = 0,
+def buildings(n: int) -> list[BuildingParams]:
+    """``n`` generated buildings (``hrspec generate building``), the same ones every time:
+    1-3 floors, 2-4 rooms of 2-3 cells a side, both door layouts, reach and patrol missions,
+    door seeds 0-2 (the family of issue 14's livelock)."""
+    grid = [BuildingParams(f, r, c, seed=s, mission=m, doors=d)
+            for f in (1, 2, 3) for r in (2, 3, 4) for c in (2, 3) for d in ("adjacent", "serpentine")
+            for m in ("reach", "patrol") for s in (0, 1, 2)]
+    return random.Random(14).sample(grid, min(n, len(grid)))
+
+
+def _runs(plan, spec, seeds: int, steps: int, tag: dict) -> list[dict]:
+    rows = []
+    for env in KINDS:
+        for seed in range(seeds if env != "spiteful" else 1):
+            for replan in (False, True):
+                for semantics in SEMANTICS:
+                    row = run_one(plan, spec, env, seed, replan, semantics, steps)
+                    row.update(tag)
+                    rows.append(row)
+    return rows
+
+
+def sweep(worlds: int, seeds: int, steps: int, first_world: int = 0, n_buildings: int = 0,
           progress: bool = True) -> list[dict]:
+    """The rows of every run: ``worlds`` random worlds from ``first_world`` on, then
+    ``n_buildings`` generated buildings (with ``2 * steps`` steps: they are larger)."""
     rows = []
     t0 = time.process_time()
-    for w in range(first_world, first_world + worlds):
+
+    def report(done: int, total: int, what: str) -> None:
+        if progress and (done % 20 == 0 or done == total):
+            bad = sum(1 for r in rows if problems(r))
+            print(f"  {done}/{total} {what}, {len(rows)} runs, {bad} with a problem, "
+                  f"{time.process_time() - t0:.0f} s CPU", file=sys.stderr, flush=True)
+
+    for i, w in enumerate(range(first_world, first_world + worlds), 1):
         plan = random_world(random.Random(w))
         spec = load_spec(plan.text, f"world{w}.hrs")
-        for env in KINDS:
-            for seed in range(seeds if env != "spiteful" else 1):
-                for replan in (False, True):
-                    for semantics in SEMANTICS:
-                        row = run_one(plan, spec, env, seed, replan, semantics, steps)
-                        row["world"] = w
-                        rows.append(row)
-        if progress and (w + 1 - first_world) % 20 == 0:
-            bad = sum(1 for r in rows if problems(r))
-            print(f"  {w + 1 - first_world}/{worlds} worlds, {len(rows)} runs, {bad} with a "
-                  f"problem, {time.process_time() - t0:.0f} s CPU", file=sys.stderr, flush=True)
+        rows += _runs(plan, spec, seeds, steps, {"world": w})
+        report(i, worlds, "worlds")
+    for i, params in enumerate(buildings(n_buildings), 1):
+        spec = building_spec(params)
+        rows += _runs(plan_of_spec(spec), spec, seeds, 2 * steps, {"building": params.name})
+        report(i, n_buildings, "buildings")
     return rows
 
 
@@ -195,7 +225,10 @@ def main(argv=None) -> int:
     ap.add_argument("--first-world", type=int, default=0, help="first world seed (default 0)")
     ap.add_argument("--seeds", type=int, default=None,
                     help="env seeds per world and kind (default 2; quick: 1)")
-    ap.add_argument("--steps", type=int, default=300, help="step limit per run (default 300)")
+    ap.add_argument("--buildings", type=int, default=None,
+                    help="generated buildings after the worlds (default 40; quick: 4)")
+    ap.add_argument("--steps", type=int, default=300,
+                    help="step limit per run (default 300; buildings: twice as many)")
     ap.add_argument("--json", metavar="OUT", default=None,
                     help="write summary and every run with a problem as JSON "
                          "(default benchmarks/soundness/sweep.json; quick: sweep_quick.json)")
@@ -204,21 +237,31 @@ def main(argv=None) -> int:
         args.worlds = 20 if args.quick else 280
     if args.seeds is None:
         args.seeds = 1 if args.quick else 2
+    if args.buildings is None:
+        args.buildings = 4 if args.quick else 40
     out = Path(args.json) if args.json else HERE / ("sweep_quick.json" if args.quick
                                                     else "sweep.json")
     commit = _commit()
     started = time.process_time()
-    rows = sweep(args.worlds, args.seeds, args.steps, args.first_world)
+    rows = sweep(args.worlds, args.seeds, args.steps, args.first_world, args.buildings)
+    print(f"soundness sweep at {commit}: ({args.worlds} random worlds from {args.first_world} "
+          f"+ {args.buildings} generated buildings) x ({len(ENV_KINDS)} env kinds x "
+          f"{args.seeds} seeds + spiteful x 1 seed) x replan off/on x whole/prefix = "
+          f"{len(rows)} runs, {args.steps} steps each ({2 * args.steps} in buildings)")
+    worlds_rows = [r for r in rows if "world" in r]
+    building_rows = [r for r in rows if "building" in r]
     text = table(rows)
-    print(f"soundness sweep at {commit}: {args.worlds} worlds (from {args.first_world}) x "
-          f"({len(ENV_KINDS)} env kinds x {args.seeds} seeds + spiteful x 1 seed) x replan "
-          f"off/on x whole/prefix = {len(rows)} runs, {args.steps} steps each")
     print(text)
+    if worlds_rows and building_rows:
+        print("\nRandom worlds only:\n" + table(worlds_rows))
+        print("\nGenerated buildings only:\n" + table(building_rows))
     summary = {
         "commit": commit, "worlds": args.worlds, "first_world": args.first_world,
-        "seeds": args.seeds, "steps": args.steps, "runs": len(rows),
+        "seeds": args.seeds, "steps": args.steps, "buildings": args.buildings, "runs": len(rows),
         "cpu_seconds": time.process_time() - started, "table": text,
-        "counts": collections.Counter(f"{r['env']}/{r['semantics']}/{r['verdict']}"
+        "table_worlds": table(worlds_rows), "table_buildings": table(building_rows),
+        "counts": collections.Counter(("building/" if "building" in r else "world/")
+                                      + f"{r['env']}/{r['semantics']}/{r['verdict']}"
                                       + (f"/{r['cause']}" if r.get("cause") else "")
                                       for r in rows),
         "problems": [dict(r, problems=problems(r)) for r in rows if problems(r)],

@@ -42,7 +42,8 @@ from tests.oracles.semantics import ltlf_holds
 
 __all__ = ["WorldPlan", "random_world", "worlds", "Geometry", "geometry_of_plan",
            "geometry_of_world", "local_plays", "check_tasks", "TaskViolation",
-           "assumption_broken", "run_adversary", "stingy_script", "run_env", "ENV_KINDS"]
+           "assumption_broken", "run_adversary", "stingy_script", "run_env", "plan_of_spec",
+           "ENV_KINDS"]
 
 ENV_KINDS = ("random", "admissible", "adversary", "stingy")
 
@@ -323,6 +324,19 @@ def random_world(rng: random.Random, floors: int | None = None) -> WorldPlan:
                      recover, free, joint, tasks)
 
 
+def plan_of_spec(spec) -> WorldPlan:
+    """A :class:`WorldPlan` for a loaded spec not drawn here (a generated building), read from
+    its world, with every door assumed ``G F open(d)`` (``hrspec generate building`` assumes
+    exactly that); for the scripted environments and :func:`assumption_broken`."""
+    world = spec.world
+    cells = {(c.floor, c.row, c.col): q for c, q in world.cell_room.items()}
+    doors = {d: (tuple(door.rooms), tuple((c.floor, c.row, c.col) for c in door.sides))
+             for d, door in world.doors.items()}
+    start = world.room_of(world.start)
+    return WorldPlan(spec.spec.text, tuple(world.floor_names), cells, doors, start,
+                     frozenset(), frozenset(), None, {t.context: t.text for t in spec.tasks})
+
+
 @st.composite
 def worlds(draw, floors: int | None = None) -> WorldPlan:
     """Hypothesis strategy of :func:`random_world` (drawn from a seed: examples are printed as
@@ -572,7 +586,7 @@ def stingy_script(plan: WorldPlan, seed: int, steps: int) -> tuple:
 
     rng = random.Random(seed)
     opened: dict[str, set[int]] = {}
-    for d in sorted(plan.doors, key=lambda d: int(d[1:])):
+    for d in sorted(plan.doors):
         if d in plan.recover:
             phase = rng.randrange(2)
             opened[d] = {t for t in range(steps + 1) if t % 2 == phase}
