@@ -32,10 +32,12 @@ from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula
 from hrspec.world import LoadedSpec, open_atom
 
-__all__ = ["AssumptionReport", "check_assumptions", "assumption_text", "MAX_BLAME_SUBSETS"]
+__all__ = ["AssumptionReport", "check_assumptions", "assumption_text", "MAX_BLAME_SUBSETS", "EXHAUSTIVE_ATOMS"]
 
 #: At most this many sets of doors are tried when looking for the doors to blame.
 MAX_BLAME_SUBSETS = 64
+#: Over at most this many doors, every loop of one or two letters is tried as a continuation.
+EXHAUSTIVE_ATOMS = 3
 
 Letter = frozenset[str]
 
@@ -299,12 +301,20 @@ def _stayed(blame: Sequence[str], full: list[Letter], n: int, loop: list[Letter]
 
 def _candidates(end: Letter, atoms: Sequence[str]
                 ) -> list[tuple[tuple[Letter, ...], tuple[Letter, ...]]]:
-    """Continuations tried for a prefix ending in ``end``: every door as at the end, all
+    """Continuations tried for a prefix ending in ``end``: every loop of one or two letters
+    over at most :data:`EXHAUSTIVE_ATOMS` doors; over more, every door as at the end, all
     open, all closed, alternating, and the end with one door changed."""
     every = frozenset(atoms)
-    none: Letter = frozenset()
     at_end = end & every
-    loops: list[tuple[Letter, ...]] = [(at_end,), (every,), (none,), (every, none), (none, every),
-                                       (at_end, every - at_end)]
-    loops += [(_flip(at_end, [a]),) for a in atoms[:8]]
+    if len(atoms) <= EXHAUSTIVE_ATOMS:
+        letters = [frozenset(a for j, a in enumerate(atoms) if i >> j & 1)
+                   for i in range(1 << len(atoms))]
+        letters.sort(key=lambda x: x != at_end)  # "as at the end" first
+        loops: list[tuple[Letter, ...]] = [(x,) for x in letters]
+        loops += [(x, y) for x in letters for y in letters if x != y]
+    else:
+        none: Letter = frozenset()
+        loops = [(at_end,), (every,), (none,), (every, none), (none, every),
+                 (at_end, every - at_end)]
+        loops += [(_flip(at_end, [a]),) for a in atoms]
     return [((), lp) for lp in dict.fromkeys(loops)]

@@ -574,6 +574,16 @@ class AdmissibleEnv(_DrivenEnv):
 
         return min(cands, key=key)
 
+    def _clone(self) -> AdmissibleEnv:
+        """A copy with its own play state (the components are shared)."""
+        sim = copy.copy(self)
+        sim.rng = random.Random()
+        sim.rng.setstate(self.rng.getstate())
+        sim.state = list(self.state)
+        sim.deadline = [list(d) for d in self.deadline]
+        sim.committed = list(self.committed)
+        return sim
+
     def _snapshot(self) -> tuple:
         t = self.time
         return (tuple(self.state), tuple(tuple(d - t for d in ds) for ds in self.deadline),
@@ -583,7 +593,7 @@ class AdmissibleEnv(_DrivenEnv):
         """x(n+1), ... as a lasso: found by playing a copy on until its state repeats."""
         if n != self.time:
             return None
-        sim = copy.deepcopy(self)
+        sim = self._clone()
         seen = {sim._snapshot(): 0}
         letters: list[frozenset[str]] = []
         while len(letters) < MAX_CONTINUATION:
