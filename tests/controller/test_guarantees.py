@@ -437,3 +437,58 @@ def test_a_door_that_always_reopens_is_passed(env, seed):
     assert result.monitors.ok, result.monitors.line()
     xs = [x for x, _ in result.controller.play]
     assert all("open_d2" in a or "open_d2" in b for a, b in zip(xs, xs[1:]))
+
+
+# The box is upstairs, in the room after the landing, but floor up may be entered (at the
+# landing) only with the box in hand: the mission cannot be met, and waiting changes nothing.
+BOX_UPSTAIRS = load_spec('''spec box_upstairs
+world w {
+  floor ground {
+    map """
+      ########
+      #h@1ss^#
+      ########
+    """
+    legend {
+      h = room hall
+      s = room stairs
+      1 = door d1
+      ^ = stair st in stairs
+      @ = start in hall
+    }
+  }
+  floor up {
+    map """
+      ########
+      #^aa2bB#
+      ########
+    """
+    legend {
+      a = room landing
+      b = room store
+      2 = door d2
+      ^ = stair st in landing
+      B = item box in store
+    }
+  }
+}
+assume forall d in doors: G F open(d)
+task w: F at(up)
+task up: G (at(landing) -> holding(box))
+''', "box_upstairs.hrs")
+
+
+@pytest.mark.parametrize("env,seed", [("random", s) for s in range(3)]
+                         + [("admissible", s) for s in range(3)])
+def test_an_entry_refused_for_good_ends_stuck_not_running(env, seed):
+    """Found by the random worlds at f4406af (the gate refuses an entry whose first letter the
+    entered context's task rejects): the first letter of floor up's play would be at(landing)
+    without the box, and ``holding(box)`` is an observed (environment) atom of the floor layer,
+    so the refusal looks temporary; but only the robot picks the box up, and the box is behind
+    the refused entry. The robot waits at the stair for good: ``RUNNING (step limit)`` with
+    every layer realizable. Expected: STUCK with a reason (issue 14, part 6: an
+    assumption-satisfying environment, and the play ends neither DONE nor STUCK)."""
+    result = run_mission(BOX_UPSTAIRS, env=env, seed=seed, steps=200)
+    assert "up.landing" not in rooms_of_play(result), room_sequence(result)
+    assert result.verdict.startswith("verdict: STUCK ("), result.verdict
+    assert result.monitors.ok, result.monitors.line()
