@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from itertools import combinations
 
 from hrspec.logic import ast as A
-from hrspec.logic.ast import Formula
+from hrspec.logic.ast import Formula, Op
 from hrspec.world import LoadedSpec, open_atom
 
 __all__ = ["AssumptionReport", "check_assumptions", "assumption_text", "MAX_BLAME_SUBSETS", "EXHAUSTIVE_ATOMS"]
@@ -240,19 +240,9 @@ def _describe(holds_lasso, c: Formula, word: list[Letter], loop: list[Letter],
     if not atoms:
         return _Violation(0, "other", (), "no door behaviour satisfies it")
     n = len(word)
-    full = word + loop
-    # 1. the behaviour forever after: flip some doors in the loop
-    tried = 0
-    for size in range(1, len(atoms) + 1):
-        for blame in combinations(atoms, size):
-            tried += 1
-            if tried > MAX_BLAME_SUBSETS:
-                break
-            if holds_lasso(c, word, [_flip(x, blame) for x in loop]):
-                return _stayed(blame, full, n, loop, door_of)
-        if tried > MAX_BLAME_SUBSETS:
-            break
-    # 2. a prefix without a model: the first one the candidate continuations cannot extend
+    # enough laps of the loop that a violation inside it shows in a finite prefix
+    laps = 2 + -(-(_next_depth(c) + 1) // len(loop))
+    full = word + loop * laps
     last = len(full) - 1
 
     def extendable(k: int, letters: Sequence[Letter] | None = None) -> bool:
@@ -260,23 +250,40 @@ def _describe(holds_lasso, c: Formula, word: list[Letter], loop: list[Letter],
         return any(holds_lasso(c, pre + list(cp), list(cl))
                    for cp, cl in _candidates(pre[-1], atoms))
 
-    if extendable(last):
-        return _Violation(n, "other", (), f"the environment's behaviour from step {n} on "
-                          f"never satisfies it (doors {', '.join(door_of[a] for a in atoms)})")
-    lo, hi = 0, last  # extendable(hi) is False
-    while lo < hi:
-        mid = (lo + hi) // 2
-        if extendable(mid):
-            lo = mid + 1
-        else:
-            hi = mid
-    k = lo
-    culprits = [a for a in atoms
-                if extendable(k, full[:k] + [_flip(full[k], [a])])]
-    if culprits:
-        return _Violation(k, "at", tuple((door_of[a], _state(a, full[k])) for a in culprits))
-    return _Violation(k, "at", tuple((door_of[a], _state(a, full[k])) for a in atoms),
-                      "no continuation satisfies it")
+    if not extendable(last):
+        # 1. a prefix without a model: the first one no candidate continuation extends
+        lo, hi = 0, last  # extendable(hi) is False
+        while lo < hi:
+            mid = (lo + hi) // 2
+            if extendable(mid):
+                lo = mid + 1
+            else:
+                hi = mid
+        k = lo
+        culprits = [a for a in atoms if extendable(k, full[:k] + [_flip(full[k], [a])])]
+        if culprits:
+            return _Violation(k, "at", tuple((door_of[a], _state(a, full[k])) for a in culprits))
+        return _Violation(k, "at", tuple((door_of[a], _state(a, full[k])) for a in atoms),
+                          "no continuation satisfies it")
+    # 2. the behaviour forever after: the fewest doors whose loop, flipped, satisfies it
+    tried = 0
+    for size in range(1, len(atoms) + 1):
+        for blame in combinations(atoms, size):
+            tried += 1
+            if tried > MAX_BLAME_SUBSETS:
+                break
+            if holds_lasso(c, word, [_flip(x, blame) for x in loop]):
+                return _stayed(blame, word + loop, n, loop, door_of)
+        if tried > MAX_BLAME_SUBSETS:
+            break
+    return _Violation(n, "other", (), f"the environment's behaviour from step {n} on never "
+                      f"satisfies it (doors {', '.join(door_of[a] for a in atoms)})")
+
+
+def _next_depth(f: Formula) -> int:
+    """The deepest nesting of next operators in ``f``."""
+    return A.fold(f, lambda node, kids: max(kids, default=0)
+                  + (node.op in (Op.NEXT, Op.WNEXT)))
 
 
 def _stayed(blame: Sequence[str], full: list[Letter], n: int, loop: list[Letter],
