@@ -10,6 +10,8 @@ At commit 3e924b3 (before the fixes) every test below fails; each docstring says
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from hrspec.controller.environments import ScriptEvent
@@ -492,3 +494,29 @@ def test_an_entry_refused_for_good_ends_stuck_not_running(env, seed):
     assert "up.landing" not in rooms_of_play(result), room_sequence(result)
     assert result.verdict.startswith("verdict: STUCK ("), result.verdict
     assert result.monitors.ok, result.monitors.line()
+
+
+# --------------------------------------------------------------------------- broken assumptions
+
+
+def _said(result) -> str:
+    """Everything ``hrspec run`` prints about the run's outcome: verdict and monitors lines."""
+    return result.verdict + "\n" + result.monitors.line()
+
+
+def test_a_scripted_environment_that_breaks_the_assumption_is_named():
+    """Part 4: d1 closed at steps 0..5 breaks ``G (!open(d1) -> X open(d1))`` (recover.hrs:18)
+    at step 1. At 3e924b3 and still at 6842a04 the run says ``verdict: DONE``, ``monitors: ok``."""
+    result = run_mission(RECOVER, env="script", script=[ScriptEvent("d1", False, 0, 5)], steps=50)
+    said = _said(result)
+    assert "recover.hrs:18" in said, said
+    assert re.search(r"step [01]\b", said), said
+
+
+def test_spiteful_doors_are_named_instead_of_running():
+    """Part 4: spiteful keeps every door shut, which breaks ``G F (open(d1) & open(d2))``
+    (gate.hrs:20); the verdict says so instead of RUNNING. At 3e924b3 and still at 6842a04:
+    ``verdict: RUNNING (step limit)``, ``monitors: ok``."""
+    result = run_mission(GATE, env="spiteful", steps=50)
+    assert not result.verdict.startswith("verdict: RUNNING"), result.verdict
+    assert "gate.hrs:20" in _said(result), _said(result)
