@@ -83,7 +83,7 @@ def run_one(plan, spec, env: str, seed: int, replan: bool, semantics: str, steps
     violations = check_tasks(spec, play, result.verdict, semantics=semantics,
                              geometry=geometry_of_plan(plan))
     row.update(verdict=kind, detail=verdict if kind != "DONE" else "", cause=cause,
-               steps=result.steps,
+               steps=result.steps, replans=getattr(result.controller, "replans", 0),
                monitors="ok" if result.monitors.ok else result.monitors.line(),
                checker=[str(v) for v in violations],
                env_broke=assumption_broken(plan, play))
@@ -197,6 +197,9 @@ def table(rows: list[dict]) -> str:
     lines.append(f"Runs with a problem: {sum(1 for r in rows if problems(r))} of {len(rows)}"
                  + ("" if not kinds else " (" + ", ".join(f"{k} {n}" for k, n in
                                                           kinds.most_common()) + ")"))
+    replanned = [r for r in rows if r.get("replans")]
+    lines.append(f"Runs in which --replan chose another target: {len(replanned)} "
+                 f"({sum(1 for r in replanned if r['verdict'] == 'DONE')} of them DONE)")
     cpu = sorted(r["cpu"] for r in rows)
     if cpu:
         lines.append(f"CPU per run: median {cpu[len(cpu) // 2] * 1000:.0f} ms, "

@@ -9,7 +9,9 @@ the monitors:
   item; a task at every layer (reach, avoid ``G !at(r)``, ordered visits ``F (at(a) & F
   at(b))``, ``!at(b) W at(a)``, ``F (at(a) & X[!] at(b))``, ``G (at(r) -> open(d))``, item- and
   door-conditioned tasks) and assumptions per door (``G F open(d)``, ``G (!open(d) -> X
-  open(d))`` or, rarely, none) plus maybe a joint ``G F (open(d1) & open(d2))``. The plan
+  open(d))`` or, rarely, none) plus maybe a joint ``G F (open(d1) & open(d2))``, sometimes the
+  only assumption on those two doors (a room game then has none for them, unless it has both
+  doors: what ``--replan`` is for). The plan
   knows the room of every cell, so the checker needs nothing from :mod:`hrspec.world` but the
   parsed task formulas. :func:`worlds` wraps it as a hypothesis strategy.
 * :func:`run_adversary` — an environment that satisfies the plan's assumptions and closes a
@@ -23,7 +25,8 @@ the monitors:
   current local play as a whole; ``whole`` or ``prefix`` reading.
 
 Letters (as ``docs/semantics.md`` and the local game labels have them): at layer 0 the open doors
-of the room (for a play's first letter only those also of the room being left), ``at`` of the
+of the room (:data:`FIRST_LETTER`: for a play's first letter too, or only those it shares with
+the room being left), ``at`` of the
 robot's room and floor, ``holding`` of what it holds; at layer 1 (one letter per room change and
 at time 0) what the robot saw of the doors of the room it was in one step before (``open_d`` or
 ``closed_d``), what it held then, ``at`` of the new room and its floor; at layer 2 (one letter
@@ -43,7 +46,7 @@ from tests.oracles.semantics import ltlf_holds
 __all__ = ["WorldPlan", "random_world", "worlds", "Geometry", "geometry_of_plan",
            "geometry_of_world", "local_plays", "check_tasks", "TaskViolation",
            "assumption_broken", "run_adversary", "stingy_script", "run_env", "plan_of_spec",
-           "ENV_KINDS"]
+           "ENV_KINDS", "FIRST_LETTER"]
 
 ENV_KINDS = ("random", "admissible", "adversary", "stingy")
 
@@ -306,15 +309,19 @@ def random_world(rng: random.Random, floors: int | None = None) -> WorldPlan:
     lines.append("}")
     doors = sorted(all_doors, key=lambda d: int(d[1:]))
     recover = frozenset(d for d in doors if rng.random() < 0.3)
-    free = frozenset(d for d in doors if d not in recover and rng.random() < 0.05)
+    free = {d for d in doors if d not in recover and rng.random() < 0.05}
+    joint = None
+    if len(doors) >= 2 and rng.random() < 0.4:
+        joint = tuple(sorted(rng.sample(doors, 2), key=lambda d: int(d[1:])))
+        if rng.random() < 0.5:  # only the joint assumption speaks of them (not local to a room
+            free |= set(joint) - recover  # unless both are its doors: --replan's case)
+    free = frozenset(free)
     for d in doors:
         if d in recover:
             lines.append(f"assume G (!open({d}) -> X open({d}))")
         elif d not in free:
             lines.append(f"assume G F open({d})")
-    joint = None
-    if len(doors) >= 2 and rng.random() < 0.4:
-        joint = tuple(sorted(rng.sample(doors, 2), key=lambda d: int(d[1:])))
+    if joint:
         lines.append(f"assume G F (open({joint[0]}) & open({joint[1]}))")
     tasks = _tasks(rng, floors_t, rooms_of, all_doors, item_room, start_room, stair_rooms)
     for ctx, formula in tasks.items():
@@ -392,12 +399,23 @@ def _letters(geo: Geometry, play: Sequence[tuple]) -> tuple[list[str], list[froz
     return rooms, [frozenset(x) for x, _ in play]
 
 
-def local_plays(geo: Geometry, play: Sequence[tuple]) -> list[tuple[int, str, list[frozenset[str]], bool]]:
+#: How the first letter of a room's local play sees the doors: ``"own"`` — the room's own doors,
+#: as every later letter (hrspec's reading: a context reads its own variables), or ``"left"`` —
+#: only the doors it shares with the room being left (the paper's ``equ:pld`` restriction).
+FIRST_LETTER = "left"
+
+
+def local_plays(geo: Geometry, play: Sequence[tuple], first_letter: str | None = None
+                ) -> list[tuple[int, str, list[frozenset[str]], bool]]:
     """Every local play of the layer-0 play: ``(layer, context, letters, finished)``.
 
     A finished play's last letter is its exit letter (the first letter of the next play of
     the same layer); the current play of each context layer is the last of its layer.
+    ``first_letter`` is ``"own"`` or ``"left"`` (default :data:`FIRST_LETTER`).
     """
+    first_letter = FIRST_LETTER if first_letter is None else first_letter
+    if first_letter not in ("own", "left"):
+        raise ValueError(f"first_letter must be own or left, not {first_letter!r}")
     rooms, xs = _letters(geo, play)
     held = [frozenset(y.held) for _, y in play]
     n = len(play)
@@ -413,7 +431,9 @@ def local_plays(geo: Geometry, play: Sequence[tuple]) -> list[tuple[int, str, li
         room = rooms[s]
         letters = []
         for k in range(s, end + 1):
-            seen = geo.doors_of_room[rooms[prev(k)]] & geo.doors_of_room[room]
+            seen = geo.doors_of_room[room]
+            if first_letter == "left":
+                seen = seen & geo.doors_of_room[rooms[prev(k)]]
             env = {f"open_{_mangle(d)}" for d in seen if f"open_{_mangle(d)}" in xs[k]}
             letters.append(frozenset(env | {f"at_{_mangle(rooms[k])}",
                                             f"at_{_mangle(geo.floor(rooms[k]))}"}
@@ -473,7 +493,8 @@ def _holds(formula, word: Sequence[frozenset[str]], semantics: str) -> bool:
 
 
 def check_tasks(spec, play: Sequence[tuple], verdict: str, *, semantics: str = "whole",
-                geometry: Geometry | None = None) -> list[TaskViolation]:
+                geometry: Geometry | None = None,
+                first_letter: str | None = None) -> list[TaskViolation]:
     """Tasks that fail on the play: every finished local play's inside part (any verdict) and,
     when ``verdict`` is DONE, every current local play as a whole.
 
@@ -485,7 +506,7 @@ def check_tasks(spec, play: Sequence[tuple], verdict: str, *, semantics: str = "
     done = verdict.removeprefix("verdict: ").startswith("DONE")
     geo = geometry if geometry is not None else geometry_of_world(spec.world)
     out = []
-    for layer, context, letters, finished in local_plays(geo, play):
+    for layer, context, letters, finished in local_plays(geo, play, first_letter):
         name = spec.world.name if layer == 2 else context
         formula = spec.task(name)
         if finished:

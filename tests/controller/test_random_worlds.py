@@ -119,6 +119,18 @@ def test_local_plays_overlap_by_one_letter():
     assert top == [frozenset({"at_f1"})]
 
 
+def test_the_first_letter_of_a_room_sees_its_own_doors_or_those_it_shares():
+    play = [(BOTH, A5), (BOTH, A4), (BOTH, G2)]  # gamma's only door is d2, alpha has d1 and d2
+    geo = geometry_of_world(HAND.world)
+    plays = {f: [w for l, c, w, _ in local_plays(geo, play, f) if c == "f1.alpha"][0]
+             for f in ("own", "left")}
+    assert plays["own"][0] == plays["left"][0]  # time 0: nothing was left
+    back = play + [(BOTH, A4)]
+    own = [w for l, c, w, _ in local_plays(geo, back, "own") if c == "f1.alpha"][-1]
+    left = [w for l, c, w, _ in local_plays(geo, back, "left") if c == "f1.alpha"][-1]
+    assert "open_d1" in own[0] and "open_d1" not in left[0] and "open_d2" in left[0]
+
+
 def test_the_adversary_closes_a_door_when_the_robot_stands_next_to_it():
     plan = random_world(random.Random(3), floors=1)
     spec = load_spec(plan.text, "random.hrs")
