@@ -146,14 +146,19 @@ def test_the_adversary_closes_a_door_when_the_robot_stands_next_to_it():
     assert assumption_broken(plan, play) is None
 
 
-def test_the_stingy_script_opens_doors_only_as_the_assumptions_demand():
-    plan = random_world(random.Random(11), floors=2)
+@pytest.mark.parametrize("world_seed", range(8))
+def test_the_stingy_script_opens_doors_only_as_the_assumptions_demand(world_seed):
+    plan = random_world(random.Random(world_seed))
     events = stingy_script(plan, seed=1, steps=60)
     spec = load_spec(plan.text, "random.hrs")
     result = run_mission(spec, env="script", script=events, steps=60)
     xs = [x for x, _ in result.controller.play]
-    opened = sum(len(x) for x in xs) / (len(xs) * len(plan.doors))
-    assert opened <= 0.6, opened
+    for d in plan.doors:
+        if plan.joint and d in plan.joint:
+            continue
+        share = sum(f"open_{d}" in x for x in xs) / len(xs)
+        bound = 0.5 if d in plan.recover else 0.0 if d in plan.free else 1 / 3
+        assert share <= bound + 1 / len(xs) + 1e-9, (d, share)
     assert assumption_broken(plan, result.controller.play, window=10) is None
 
 
