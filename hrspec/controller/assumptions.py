@@ -208,11 +208,18 @@ class _Violation:
         for d, s in sorted(self.states):
             groups.setdefault(s, []).append(d)
         if self.kind == "stayed":
-            parts = [f"{', '.join(ds)} {'stayed ' + s if s in ('open', 'closed') else s}"
+            parts = [f"{_names(ds)} {'stayed ' + s if s in ('open', 'closed') else s}"
                      for s, ds in sorted(groups.items())]
             return f"{' and '.join(parts)} from step {self.step}"
-        parts = [f"{', '.join(ds)} {s}" for s, ds in sorted(groups.items())]
+        parts = [f"{_names(ds)} {s}" for s, ds in sorted(groups.items())]
         return f"{' and '.join(parts)} at step {self.step}" + (f" ({self.note})" if self.note else "")
+
+
+def _names(doors: Sequence[str], most: int = 6) -> str:
+    """``d1, d2`` (at most ``most`` names, then ``and N more``)."""
+    if len(doors) <= most:
+        return ", ".join(doors)
+    return f"{', '.join(doors[:most - 1])} and {len(doors) - most + 1} more"
 
 
 def _merge(vs: list[_Violation]) -> _Violation:
