@@ -302,8 +302,8 @@ class Controller:
                     continue
                 if answers[j] != yj:
                     return False
-                old, new = self.layers[j - 1].context, self._context(j - 1, y)
-                letter = (self._local_env(j - 1, x_new, y_k, old), alpha_s_up(lay, j - 1, y))
+                new = self._context(j - 1, y)
+                letter = (self._local_env(j - 1, x_new, y_k, new), alpha_s_up(lay, j - 1, y))
                 if admits is not None and not admits(j - 1, new, letter):
                     if not admits(j - 1, new, letter, any_env=True):
                         barred.append((j - 1, new, letter[1]))
@@ -380,9 +380,9 @@ class Controller:
             y_l = alpha_s_up(lay, l, y_new)
             if l > 0 and y_l == y_l_prev:
                 continue  # no event at this layer: projected plays record changes only
-            letter = (self._local_env(l, x_new, y_prev, layer.context), y_l)
             new_context = self._context(l, y_new)
-            if new_context != layer.context:
+            letter = (self._local_env(l, x_new, y_prev, new_context), y_l)
+            if new_context != layer.context:  # the new context reads its own variables
                 self._banned[l].clear()
                 layer.history = [letter]
                 layer.context = new_context

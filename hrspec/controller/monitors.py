@@ -212,7 +212,7 @@ def _check_local_plays(s: _Spec, layering: Layering, play: Sequence[tuple],
     # the problem, not of the controller: Algorithm 1 has UnReal at step 0 and stops there.
     stopped_at_start = verdict == "STUCK" and len(play) == 1
     for layer in range(layering.top, -1, -1):
-        pieces = local_projected_plays(layering, play, layer)
+        pieces = local_projected_plays(layering, play, layer, own_first=True)
         times = _piece_times(layering, play, layer)
         for m, (context, piece) in enumerate(pieces):
             task = s.task(layer, context)

@@ -7,6 +7,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from hrspec.controller.algorithm import Controller, StepRecord
+from hrspec.controller.assumptions import AssumptionReport, check_assumptions
 from hrspec.controller.environments import Environment, ScriptEvent, make_environment
 from hrspec.controller.monitors import MonitorReport, check_play
 from hrspec.controller.world_problem import WorldProblem
@@ -27,6 +28,7 @@ class RunResult:
     records: tuple[StepRecord, ...]
     verdict: str
     monitors: MonitorReport
+    assumptions: AssumptionReport = AssumptionReport(True)
 
     @property
     def steps(self) -> int:
@@ -56,10 +58,16 @@ def solves_text(problem: WorldProblem) -> str:
     return f"{problem.solves} local solves{shared}"
 
 
-def verdict_line(controller: Controller) -> str:
-    """``verdict: DONE`` | ``verdict: STUCK (layer L, context C: reason)`` | ``verdict: RUNNING (step limit)``."""
+def verdict_line(controller: Controller, assumptions: AssumptionReport | None = None) -> str:
+    """``verdict: DONE`` | ``verdict: STUCK (layer L, context C: reason)`` |
+    ``verdict: RUNNING (step limit)``; when the environment broke an assumption,
+    ``verdict: ASSUMPTION BROKEN (assume … (file:line): what the environment did)`` instead of
+    STUCK or RUNNING, and appended to DONE."""
+    broken = assumptions is not None and not assumptions.ok
     if controller.finished == "DONE":
-        return "verdict: DONE"
+        return "verdict: DONE" + (f" (but {assumptions.line()})" if broken else "")
+    if broken:
+        return f"verdict: ASSUMPTION BROKEN ({assumptions.line()})"
     if controller.finished == "STUCK" and controller.stuck_at is not None:
         layer, context, reason, _ = controller.stuck_at
         name = controller.problem.world.name if context is None else context  # type: ignore[attr-defined]
@@ -92,13 +100,14 @@ def run_mission(spec: LoadedSpec, *, env: str = "random", seed: int = 0, steps: 
         if progress is not None:
             progress(record)
     verdict = controller.finished or "RUNNING"
+    kept = check_assumptions(spec, [x for x, _ in controller.play], environment)
     stuck = (controller.stuck_at[0], controller.stuck_at[1], controller.stuck_at[3]) \
         if controller.stuck_at else None
+    admissible = kept.ok and (kept.decided or env in ("random", "admissible"))
     report = check_play(spec, problem.layering, controller.play, verdict, records=records,
-                        admissible=env in ("random", "admissible"), stuck=stuck,
-                        semantics=problem.semantics)
-    return RunResult(spec, env, seed, problem, controller, tuple(records), verdict_line(controller),
-                     report)
+                        admissible=admissible, stuck=stuck, semantics=problem.semantics)
+    return RunResult(spec, env, seed, problem, controller, tuple(records),
+                     verdict_line(controller, kept), report, kept)
 
 
 def _cell(y: Pose) -> dict:
@@ -129,6 +138,7 @@ def trace_of(result: RunResult) -> dict:
     return {"spec": result.spec.name, "env": result.env, "seed": result.seed,
             "verdict": result.verdict.removeprefix("verdict: "),
             "monitors": result.monitors.line().removeprefix("monitors: "),
+            "assumptions": result.assumptions.line(),
             "doors": doors, "solves": result.problem.solves, "shared": result.problem.reused,
             "steps": steps}
 

@@ -464,8 +464,9 @@ class WorldProblem:
         """Whether a local play of ``context`` at ``layer`` that starts with ``letter`` can
         still meet the context's task (the letter leads its DFA into a state from which an
         accepting one is reachable); the letter's env part is read with the context's own
-        variables. With ``any_env``, whether some env part the task reads would do (up to
-        2^10 of them; beyond that, True)."""
+        variables. With ``any_env``, whether some state of the doors the task reads would do
+        (up to 2^10 of them; beyond that, True); the observed ``holding_*`` atoms stay as the
+        letter has them (the robot's items, not the environment's choice)."""
         ctx = self._context_name(layer, context)
         task = _task_dfa(self.spec.task(ctx))
         g = local_game(self.world, layer, ctx)
@@ -475,10 +476,11 @@ class WorldProblem:
         live = co_reachable(task)
         if not any_env:
             return task.step(task.initial, base | (frozenset(x) & env)) in live
-        read = sorted(env & frozenset(task.atoms))
+        held = frozenset(a for a in x if a.startswith("holding_"))  # the robot's, not chosen
+        read = sorted(a for a in env & frozenset(task.atoms) if not a.startswith("holding_"))
         if len(read) > 10:
             return True
-        return any(task.step(task.initial, base | set(c)) in live
+        return any(task.step(task.initial, base | held | set(c)) in live
                    for n in range(len(read) + 1) for c in itertools.combinations(read, n))
 
     def _arena(self, layer: int, ctx: str, held: frozenset[str] | None = None) -> tuple:

@@ -138,13 +138,17 @@ def kappa_between(kappa_low: Sequence[int], kappa_high: Sequence[int]) -> list[i
         raise ValueError(f"time {exc.args[0]} of the upper timescale is not an event below") from None
 
 
-def local_projected_plays(layering: Layering, play: Sequence[Letter], layer: int) -> list[tuple[Hashable, list[Letter]]]:
+def local_projected_plays(layering: Layering, play: Sequence[Letter], layer: int, *,
+                          own_first: bool = False) -> list[tuple[Hashable, list[Letter]]]:
     """The sequence π̆↓^l of local projected plays of layer ``layer`` (``def:plPdm``).
 
     Returns ``(context, local play)`` pairs, one per state of π̆^{l+1}; at the top layer the
     whole projected play with context ``None``. The environment part of each letter at time
     ``κ^l(m)`` is restricted to the context ``y^{l+1}(κ^l(m) - 1)`` (``equ:pld``), so the letter
-    shared by two consecutive local plays is restricted to the context being left.
+    shared by two consecutive local plays is restricted to the context being left. With
+    ``own_first`` the first letter of each local play is restricted to that play's own context
+    instead (hrspec's reading: a context reads its own variables, see ``docs/semantics.md``);
+    the previous play keeps its last letter restricted to the context left.
     """
     abstract = abstract_play(layering, play, layer)
     kappa = timescale(abstract, layer)
@@ -161,5 +165,10 @@ def local_projected_plays(layering: Layering, play: Sequence[Letter], layer: int
     out: list[tuple[Hashable, list[Letter]]] = []
     for i, start in enumerate(marks):
         end = marks[i + 1] if i + 1 < len(marks) else len(local) - 1
-        out.append((upper[kappa_up[i]][1], local[start:end + 1]))
+        context = upper[kappa_up[i]][1]
+        piece = local[start:end + 1]
+        if own_first and i > 0:
+            x, y = abstract[kappa[start]]
+            piece[0] = (layering.restrict(layer, context, x), y)
+        out.append((context, piece))
     return out

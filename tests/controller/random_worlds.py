@@ -46,7 +46,7 @@ from tests.oracles.semantics import ltlf_holds
 __all__ = ["WorldPlan", "random_world", "worlds", "Geometry", "geometry_of_plan",
            "geometry_of_world", "local_plays", "check_tasks", "TaskViolation",
            "assumption_broken", "run_adversary", "stingy_script", "run_env", "plan_of_spec",
-           "ENV_KINDS", "FIRST_LETTER"]
+           "ENV_KINDS", "FIRST_LETTER", "replan_world"]
 
 ENV_KINDS = ("random", "admissible", "adversary", "stingy")
 
@@ -91,10 +91,11 @@ def _layout(rng: random.Random, n: int) -> tuple[int, int]:
     return 1, n
 
 
-def _floor(rng: random.Random, fi: int, door_names: Iterable[str]):
-    """One floor: map rows, legend entries, rooms by cell, doors, room names."""
-    n = rng.randint(2, 4)
-    nr, nc = _layout(rng, n)
+def _floor(rng: random.Random, fi: int, door_names: Iterable[str], square: bool = False):
+    """One floor: map rows, legend entries, rooms by cell, doors, room names (``square``: 2×2
+    rooms with all four doors)."""
+    n = 4 if square else rng.randint(2, 4)
+    nr, nc = (2, 2) if square else _layout(rng, n)
     w, h = rng.randint(2, 3), rng.randint(1, 2)
     floor = f"f{fi}"
     width, height = nc * (w + 1) + 1, nr * (h + 1) + 1
@@ -131,7 +132,7 @@ def _floor(rng: random.Random, fi: int, door_names: Iterable[str]):
             chosen.append((a, b))
         else:
             spare.append((a, b))
-    if spare and rng.random() < 0.5:
+    if spare and (square or rng.random() < 0.5):
         chosen.append(spare[0])
     legend = [f"      {glyph[b]} = room {names[b]}" for b in sorted(glyph)]
     doors = {}
@@ -331,6 +332,53 @@ def random_world(rng: random.Random, floors: int | None = None) -> WorldPlan:
                      recover, free, joint, tasks)
 
 
+def replan_world(rng: random.Random) -> WorldPlan:
+    """A world made for ``--replan``: one floor of 2×2 rooms, four doors (two ways from the start
+    room to the opposite one). One door out of the start room is assumed to open only jointly
+    with a door elsewhere (``G F (open(d) & open(e))``: not local to the start room, so the room
+    game for that exit is unrealizable while the floor may prefer it), the other doors ``G F
+    open(d)`` or ``G (!open(d) -> X open(d))``; the floor task is to reach the opposite room,
+    sometimes entering the other way's middle room only while the joint door is seen open
+    (``!at(b) W (at(b) & open(d))``) or avoiding nothing."""
+    door_names = (f"d{k}" for k in range(1, 10))
+    grid, legend, cells, doors, names = _floor(rng, 1, door_names, square=True)
+    grid_names = sorted(names)  # f1.r1a (top left), r1b (top right), r1c, r1d (bottom right)
+    start = rng.choice(grid_names)
+    opposite = {"f1.r1a": "f1.r1d", "f1.r1d": "f1.r1a", "f1.r1b": "f1.r1c",
+                "f1.r1c": "f1.r1b"}[start]
+    rc = _free_cell(rng, grid, cells, start, "f1")
+    grid[rc[0]][rc[1]] = "@"
+    legend.append(f"      @ = start in {start.split('.')[1]}")
+    out = sorted((d for d, ((a, b), _) in doors.items() if start in (a, b)))
+    far = sorted(d for d in doors if d not in out)
+    joint_door = rng.choice(out)
+    other_door = next(d for d in out if d != joint_door)
+    partner = rng.choice(far)
+    recover = frozenset(d for d in far + [other_door] if rng.random() < 0.3)
+    lines = ["spec replan_world", "world w {", "  floor f1 {", '    map """']
+    lines += ["      " + "".join(row) for row in grid]
+    lines += ['    """', "    legend {"] + legend + ["    }", "  }", "}"]
+    for d in sorted(doors):
+        if d == joint_door:
+            continue
+        lines.append(f"assume G (!open({d}) -> X open({d}))" if d in recover
+                     else f"assume G F open({d})")
+    joint = tuple(sorted((joint_door, partner)))
+    lines.append(f"assume G F (open({joint[0]}) & open({joint[1]}))")
+    via_other = next(q for q in doors[other_door][0] if q != start)
+
+    def short(q: str) -> str:
+        return q.split(".", 1)[1]
+
+    floor = rng.choice([f"F at({short(opposite)})",
+                        f"F at({short(opposite)}) & (!at({short(via_other)}) W "
+                        f"(at({short(via_other)}) & open({joint_door})))"])
+    tasks = {"w": "true", "f1": floor}
+    lines += ["task w: true", f"task f1: {floor}"]
+    return WorldPlan("\n".join(lines) + "\n", ("f1",), cells, doors, start, recover,
+                     frozenset({joint_door}), joint, tasks)
+
+
 def plan_of_spec(spec) -> WorldPlan:
     """A :class:`WorldPlan` for a loaded spec not drawn here (a generated building), read from
     its world, with every door assumed ``G F open(d)`` (``hrspec generate building`` assumes
@@ -402,7 +450,7 @@ def _letters(geo: Geometry, play: Sequence[tuple]) -> tuple[list[str], list[froz
 #: How the first letter of a room's local play sees the doors: ``"own"`` — the room's own doors,
 #: as every later letter (hrspec's reading: a context reads its own variables), or ``"left"`` —
 #: only the doors it shares with the room being left (the paper's ``equ:pld`` restriction).
-FIRST_LETTER = "left"
+FIRST_LETTER = "own"
 
 
 def local_plays(geo: Geometry, play: Sequence[tuple], first_letter: str | None = None

@@ -108,7 +108,7 @@ def test_waiting_for_a_cell_to_clear_keeps_going():
 def test_histories_match_recomputed_local_projected_plays():
     problem = Problem()
     ctl, _ = run(problem, [frozenset()] * 3)
-    pieces = local_projected_plays(LAYERING, ctl.play, 0)
+    pieces = local_projected_plays(LAYERING, ctl.play, 0, own_first=True)
     context, last = pieces[-1]
     assert context == ctl.layers[0].context
     assert last == ctl.layers[0].history

@@ -360,7 +360,9 @@ def _oracle_pieces(play):
             room = rooms[start]
             letters = []
             for k in range(start, min(t + 1, len(play))):
-                seen = DOORS_OF[rooms[k - 1] if k > 0 else rooms[0]] & DOORS_OF[room]
+                # each letter read with the room's own doors (the first one too; the exit
+                # letter was decided in this room)
+                seen = DOORS_OF[room]
                 opened = {f"open_{d}" for d in seen if f"open_{d}" in play[k][0]}
                 letters.append(frozenset(opened | {"at_" + rooms[k].replace(".", "_"),
                                                    "at_f1"}))
