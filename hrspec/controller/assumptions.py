@@ -32,7 +32,8 @@ from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula, Op
 from hrspec.world import LoadedSpec, open_atom
 
-__all__ = ["AssumptionReport", "check_assumptions", "assumption_text", "MAX_BLAME_SUBSETS", "EXHAUSTIVE_ATOMS"]
+__all__ = ["AssumptionReport", "check_assumptions", "assumption_text", "MAX_BLAME_SUBSETS",
+           "EXHAUSTIVE_ATOMS"]
 
 #: At most this many sets of doors are tried when looking for the doors to blame.
 MAX_BLAME_SUBSETS = 64
@@ -212,7 +213,8 @@ class _Violation:
                      for s, ds in sorted(groups.items())]
             return f"{' and '.join(parts)} from step {self.step}"
         parts = [f"{_names(ds)} {s}" for s, ds in sorted(groups.items())]
-        return f"{' and '.join(parts)} at step {self.step}" + (f" ({self.note})" if self.note else "")
+        note = f" ({self.note})" if self.note else ""
+        return f"{' and '.join(parts)} at step {self.step}{note}"
 
 
 def _names(doors: Sequence[str], most: int = 6) -> str:

@@ -160,7 +160,9 @@ class DrivenComponent:
 
 
 def _component_name(doors: Sequence[str], conjuncts: Sequence[Formula]) -> str:
-    conj = ", ".join(to_str(c, "ltl") for c in conjuncts[:4]) + (", ..." if len(conjuncts) > 4 else "")
+    conj = ", ".join(to_str(c, "ltl") for c in conjuncts[:4])
+    if len(conjuncts) > 4:
+        conj += ", ..."
     return f"{{{', '.join(doors)}}} ({conj})"
 
 

@@ -149,9 +149,10 @@ def test_a_long_closure_that_ends_after_the_play_is_not_a_violation():
     assert r.ok and r.decided
 
 
-@pytest.mark.parametrize("assume", ["assume forall d in doors: G F open(d)",
-                                    "assume forall d in doors: G (!open(d) -> X open(d))",
-                                    "assume G (!open(d1) | !open(d2)) & G F open(d1) & G F open(d2)"])
+@pytest.mark.parametrize("assume", [
+    "assume forall d in doors: G F open(d)",
+    "assume forall d in doors: G (!open(d) -> X open(d))",
+    "assume G (!open(d1) | !open(d2)) & G F open(d1) & G F open(d2)"])
 def test_driven_environments_are_not_reported(assume):
     s = spec(assume)
     adm = make_environment("admissible", DOORS, 3, assumptions=s.assumptions)

@@ -214,7 +214,7 @@ def test_a_door_read_only_with_robot_atoms_is_kept_recurrently_open():
         assert times[0] <= 4 and all(b - a <= 4 for a, b in zip(times, times[1:]))
 
 
-# --------------------------------------------------------------------------- no assumption: as before
+# ------------------------------------------------------------------- no assumption: as before
 
 class _LegacyRandom:
     """The ``random`` environment before issue 14, written out (G F open(d) per door)."""
