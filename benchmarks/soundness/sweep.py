@@ -5,7 +5,9 @@ generator, seeded by ``random.Random``): 1-2 floors, 2-4 rooms each, tasks at ev
 (reach, avoid, ordered visits, door- and item-conditioned), per-door liveness or recovery
 assumptions and sometimes a joint ``G F (open(d1) & open(d2))``; then a fixed sample of
 ``hrspec generate building`` buildings (1-3 floors, 2-4 rooms of 2-3 cells, reach and patrol
-missions, ``G F open(d)`` for every door: the family of issue 14's livelock). Each is run against
+missions, ``G F open(d)`` for every door: the family of issue 14's livelock); then worlds made
+for ``--replan`` (``random_worlds.replan_world``: two ways out of the start room, one of them
+unrealizable for the room game). Each is run against
 every environment kind (``random``, ``admissible``, the scripted ``adversary`` that closes a
 door whenever the robot stands next to it, within the assumption, and the scripted ``stingy``
 that opens each door as rarely as its assumption allows) × env seeds, and once
@@ -21,12 +23,12 @@ environment meets a realizable mission and the play neither ends DONE nor STUCK 
 (here: RUNNING at the step limit against any kind but ``spiteful``; a RUNNING
 run never met an unrealizable local game, which would have made it STUCK).
 
-    python benchmarks/soundness/sweep.py [--quick] [--worlds N] [--buildings B] [--seeds S]
-                                         [--steps K] [--json OUT]
+    python benchmarks/soundness/sweep.py [--quick] [--worlds N] [--buildings B]
+                                         [--replan-worlds W] [--seeds S] [--steps K] [--json OUT]
 
 CPU time is ``time.process_time`` per run (the adversary's time includes its reruns). Run it on
-one core; the default ((280 worlds + 40 buildings) x (4 kinds x 2 seeds + 1) x 4 = 11,520
-runs) takes a few minutes.
+one core; the default ((280 worlds + 40 buildings + 60 replan worlds) x (4 kinds x 2 seeds +
+1) x 4 = 13,680 runs) takes about ten minutes.
 """
 
 from __future__ import annotations
@@ -49,7 +51,7 @@ from hrspec.world import load_spec  # noqa: E402
 from hrspec.world.generate import BuildingParams, building_spec  # noqa: E402
 from tests.controller.random_worlds import (  # noqa: E402
     ENV_KINDS, assumption_broken, check_tasks, geometry_of_plan, plan_of_spec, random_world,
-    run_env)
+    replan_world, run_env)
 
 SEMANTICS = ("whole", "prefix")
 #: The kinds that satisfy the assumptions, and ``spiteful`` (every door shut for good), which
@@ -129,9 +131,10 @@ def _runs(plan, spec, seeds: int, steps: int, tag: dict) -> list[dict]:
 
 
 def sweep(worlds: int, seeds: int, steps: int, first_world: int = 0, n_buildings: int = 0,
-          progress: bool = True) -> list[dict]:
+          n_replan: int = 0, progress: bool = True) -> list[dict]:
     """The rows of every run: ``worlds`` random worlds from ``first_world`` on, then
-    ``n_buildings`` generated buildings (with ``2 * steps`` steps: they are larger)."""
+    ``n_buildings`` generated buildings (with ``2 * steps`` steps: they are larger), then
+    ``n_replan`` worlds made for ``--replan``."""
     rows = []
     t0 = time.process_time()
 
@@ -150,6 +153,11 @@ def sweep(worlds: int, seeds: int, steps: int, first_world: int = 0, n_buildings
         spec = building_spec(params)
         rows += _runs(plan_of_spec(spec), spec, seeds, 2 * steps, {"building": params.name})
         report(i, n_buildings, "buildings")
+    for i in range(1, n_replan + 1):
+        plan = replan_world(random.Random(i - 1))
+        spec = load_spec(plan.text, f"replan{i - 1}.hrs")
+        rows += _runs(plan, spec, seeds, steps, {"replan_world": i - 1})
+        report(i, n_replan, "replan worlds")
     return rows
 
 
@@ -230,6 +238,8 @@ def main(argv=None) -> int:
                     help="env seeds per world and kind (default 2; quick: 1)")
     ap.add_argument("--buildings", type=int, default=None,
                     help="generated buildings after the worlds (default 40; quick: 4)")
+    ap.add_argument("--replan-worlds", type=int, default=None,
+                    help="worlds made for --replan after the buildings (default 60; quick: 6)")
     ap.add_argument("--steps", type=int, default=300,
                     help="step limit per run (default 300; buildings: twice as many)")
     ap.add_argument("--json", metavar="OUT", default=None,
@@ -242,28 +252,35 @@ def main(argv=None) -> int:
         args.seeds = 1 if args.quick else 2
     if args.buildings is None:
         args.buildings = 4 if args.quick else 40
+    if args.replan_worlds is None:
+        args.replan_worlds = 6 if args.quick else 60
     out = Path(args.json) if args.json else HERE / ("sweep_quick.json" if args.quick
                                                     else "sweep.json")
     commit = _commit()
     started = time.process_time()
-    rows = sweep(args.worlds, args.seeds, args.steps, args.first_world, args.buildings)
+    rows = sweep(args.worlds, args.seeds, args.steps, args.first_world, args.buildings,
+                 args.replan_worlds)
     print(f"soundness sweep at {commit}: ({args.worlds} random worlds from {args.first_world} "
-          f"+ {args.buildings} generated buildings) x ({len(ENV_KINDS)} env kinds x "
-          f"{args.seeds} seeds + spiteful x 1 seed) x replan off/on x whole/prefix = "
-          f"{len(rows)} runs, {args.steps} steps each ({2 * args.steps} in buildings)")
-    worlds_rows = [r for r in rows if "world" in r]
-    building_rows = [r for r in rows if "building" in r]
+          f"+ {args.buildings} generated buildings + {args.replan_worlds} replan worlds) x "
+          f"({len(ENV_KINDS)} env kinds x {args.seeds} seeds + spiteful x 1 seed) x replan "
+          f"off/on x whole/prefix = {len(rows)} runs, {args.steps} steps each "
+          f"({2 * args.steps} in buildings)")
+    families = {"random worlds": [r for r in rows if "world" in r],
+                "generated buildings": [r for r in rows if "building" in r],
+                "replan worlds": [r for r in rows if "replan_world" in r]}
     text = table(rows)
     print(text)
-    if worlds_rows and building_rows:
-        print("\nRandom worlds only:\n" + table(worlds_rows))
-        print("\nGenerated buildings only:\n" + table(building_rows))
+    for name, part in families.items():
+        if part and len(part) < len(rows):
+            print(f"\n{name[0].upper() + name[1:]} only:\n" + table(part))
     summary = {
         "commit": commit, "worlds": args.worlds, "first_world": args.first_world,
         "seeds": args.seeds, "steps": args.steps, "buildings": args.buildings, "runs": len(rows),
         "cpu_seconds": time.process_time() - started, "table": text,
-        "table_worlds": table(worlds_rows), "table_buildings": table(building_rows),
-        "counts": collections.Counter(("building/" if "building" in r else "world/")
+        "replan_worlds": args.replan_worlds,
+        "tables": {name: table(part) for name, part in families.items() if part},
+        "counts": collections.Counter(("building/" if "building" in r else
+                                       "replan/" if "replan_world" in r else "world/")
                                       + f"{r['env']}/{r['semantics']}/{r['verdict']}"
                                       + (f"/{r['cause']}" if r.get("cause") else "")
                                       for r in rows),

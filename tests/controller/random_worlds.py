@@ -46,7 +46,7 @@ from tests.oracles.semantics import ltlf_holds
 __all__ = ["WorldPlan", "random_world", "worlds", "Geometry", "geometry_of_plan",
            "geometry_of_world", "local_plays", "check_tasks", "TaskViolation",
            "assumption_broken", "run_adversary", "stingy_script", "run_env", "plan_of_spec",
-           "ENV_KINDS", "FIRST_LETTER", "replan_world"]
+           "ENV_KINDS", "FIRST_LETTER", "replan_world", "replan_worlds"]
 
 ENV_KINDS = ("random", "admissible", "adversary", "stingy")
 
@@ -397,6 +397,12 @@ def worlds(draw, floors: int | None = None) -> WorldPlan:
     """Hypothesis strategy of :func:`random_world` (drawn from a seed: examples are printed as
     the seed and replay exactly)."""
     return random_world(random.Random(draw(st.integers(0, 2 ** 32 - 1))), floors)
+
+
+@st.composite
+def replan_worlds(draw) -> WorldPlan:
+    """Hypothesis strategy of :func:`replan_world`."""
+    return replan_world(random.Random(draw(st.integers(0, 2 ** 32 - 1))))
 
 
 # --------------------------------------------------------------------------- geometry

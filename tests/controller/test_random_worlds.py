@@ -22,13 +22,13 @@ from hrspec.world import Pose, load_spec
 from hrspec.world.model import Cell
 from tests.controller.random_worlds import (
     ENV_KINDS, assumption_broken, check_tasks, geometry_of_plan, geometry_of_world, local_plays,
-    random_world, run_adversary, run_env, stingy_script, worlds)
+    random_world, replan_worlds, run_adversary, run_env, stingy_script, worlds)
 
 # --------------------------------------------------------------------------- the generator
 
 
 @settings(max_examples=60, deadline=None)
-@given(worlds())
+@given(st.one_of(worlds(), replan_worlds()))
 def test_generated_worlds_load_with_the_geometry_they_were_drawn_with(plan):
     spec = load_spec(plan.text, "random.hrs")
     world = spec.world
@@ -221,6 +221,16 @@ def check_run(plan, env, seed, replan, semantics) -> list[str]:
        st.sampled_from(["whole", "prefix"]))
 def test_random_missions_keep_every_guarantee(plan, env, seed, replan, semantics):
     problems = check_run(plan, env, seed, replan, semantics)
+    assert not problems, "\n".join(problems) + "\n" + plan.text
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(replan_worlds(), st.sampled_from(ENV_KINDS), st.integers(0, 50),
+       st.sampled_from(["whole", "prefix"]))
+def test_replanning_missions_keep_every_guarantee(plan, env, seed, semantics):
+    """Worlds where one exit of the start room is unrealizable for the room game while the
+    floor may prefer it: ``--replan`` switches to the other way (about one run in five)."""
+    problems = check_run(plan, env, seed, True, semantics)
     assert not problems, "\n".join(problems) + "\n" + plan.text
 
 
