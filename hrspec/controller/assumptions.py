@@ -26,19 +26,22 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from itertools import combinations
+from itertools import combinations, product
+from math import gcd
 
 from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula, Op
 from hrspec.world import LoadedSpec, open_atom
 
 __all__ = ["AssumptionReport", "check_assumptions", "assumption_text", "MAX_BLAME_SUBSETS",
-           "EXHAUSTIVE_ATOMS"]
+           "EXHAUSTIVE_ATOMS", "MAX_CANDIDATES"]
 
 #: At most this many sets of doors are tried when looking for the doors to blame.
 MAX_BLAME_SUBSETS = 64
-#: Over at most this many doors, every loop of one or two letters is tried as a continuation.
+#: Over at most this many doors, every short loop is tried as a continuation ...
 EXHAUSTIVE_ATOMS = 3
+#: ... up to this many loops.
+MAX_CANDIDATES = 600
 
 Letter = frozenset[str]
 
@@ -250,14 +253,15 @@ def _describe(holds_lasso, c: Formula, word: list[Letter], loop: list[Letter],
         return _Violation(0, "other", (), "no door behaviour satisfies it")
     n = len(word)
     # enough laps of the loop that a violation inside it shows in a finite prefix
-    laps = 2 + -(-(_next_depth(c) + 1) // len(loop))
+    depth = _next_depth(c)
+    laps = 2 + -(-(depth + 1) // len(loop))
     full = word + loop * laps
     last = len(full) - 1
 
     def extendable(k: int, letters: Sequence[Letter] | None = None) -> bool:
         pre = list(full[:k + 1]) if letters is None else list(letters)
         return any(holds_lasso(c, pre + list(cp), list(cl))
-                   for cp, cl in _candidates(pre[-1], atoms))
+                   for cp, cl in _candidates(pre[-1], atoms, depth + 2))
 
     if not extendable(last):
         # 1. a prefix without a model: the first one no candidate continuation extends
@@ -274,19 +278,40 @@ def _describe(holds_lasso, c: Formula, word: list[Letter], loop: list[Letter],
             return _Violation(k, "at", tuple((door_of[a], _state(a, full[k])) for a in culprits))
         return _Violation(k, "at", tuple((door_of[a], _state(a, full[k])) for a in atoms),
                           "no continuation satisfies it")
-    # 2. the behaviour forever after: the fewest doors whose loop, flipped, satisfies it
+    # 2. the behaviour forever after: the fewest doors that, behaving otherwise in the loop
+    #    (flipped, or a short pattern of their own), satisfy it
     tried = 0
     for size in range(1, len(atoms) + 1):
         for blame in combinations(atoms, size):
             tried += 1
             if tried > MAX_BLAME_SUBSETS:
                 break
-            if holds_lasso(c, word, [_flip(x, blame) for x in loop]):
-                return _stayed(blame, word + loop, n, loop, door_of)
+            for new_loop in _replacements(loop, blame, depth + 2):
+                if holds_lasso(c, word, new_loop):
+                    return _stayed(blame, word + loop, n, loop, door_of)
         if tried > MAX_BLAME_SUBSETS:
             break
     return _Violation(n, "other", (), f"the environment's behaviour from step {n} on never "
                       f"satisfies it (doors {', '.join(door_of[a] for a in atoms)})")
+
+
+def _replacements(loop: list[Letter], blame: Sequence[str], longest: int
+                  ) -> Iterable[list[Letter]]:
+    """The loop with the doors ``blame`` flipped, then with them following every pattern of
+    up to ``longest`` letters (at least two; at most :data:`MAX_CANDIDATES` patterns) and the
+    other doors as in the loop."""
+    yield [_flip(x, blame) for x in loop]
+    own = frozenset(blame)
+    letters = [frozenset(a for j, a in enumerate(blame) if i >> j & 1)
+               for i in range(1 << len(blame))]
+    count = 0
+    for size in range(1, max(2, longest) + 1):
+        if size > 2 and count + len(letters) ** size > MAX_CANDIDATES:
+            return
+        for pattern in product(letters, repeat=size):
+            count += 1
+            period = len(loop) * size // gcd(len(loop), size)
+            yield [(loop[i % len(loop)] - own) | pattern[i % size] for i in range(period)]
 
 
 def _next_depth(f: Formula) -> int:
@@ -315,10 +340,11 @@ def _stayed(blame: Sequence[str], full: list[Letter], n: int, loop: list[Letter]
     return _Violation(step, "stayed", tuple(states))
 
 
-def _candidates(end: Letter, atoms: Sequence[str]
+def _candidates(end: Letter, atoms: Sequence[str], longest: int
                 ) -> list[tuple[tuple[Letter, ...], tuple[Letter, ...]]]:
-    """Continuations tried for a prefix ending in ``end``: every loop of one or two letters
-    over at most :data:`EXHAUSTIVE_ATOMS` doors; over more, every door as at the end, all
+    """Continuations tried for a prefix ending in ``end``: over at most
+    :data:`EXHAUSTIVE_ATOMS` doors, every loop of up to ``longest`` letters (at least two,
+    at most :data:`MAX_CANDIDATES` loops in all); over more, every door as at the end, all
     open, all closed, alternating, and the end with one door changed."""
     every = frozenset(atoms)
     at_end = end & every
@@ -326,8 +352,11 @@ def _candidates(end: Letter, atoms: Sequence[str]
         letters = [frozenset(a for j, a in enumerate(atoms) if i >> j & 1)
                    for i in range(1 << len(atoms))]
         letters.sort(key=lambda x: x != at_end)  # "as at the end" first
-        loops: list[tuple[Letter, ...]] = [(x,) for x in letters]
-        loops += [(x, y) for x in letters for y in letters if x != y]
+        loops: list[tuple[Letter, ...]] = []
+        for size in range(1, max(2, longest) + 1):
+            if size > 2 and len(loops) + len(letters) ** size > MAX_CANDIDATES:
+                break
+            loops += product(letters, repeat=size)
     else:
         none: Letter = frozenset()
         loops = [(at_end,), (every,), (none,), (every, none), (none, every),

@@ -181,7 +181,9 @@ def test_a_report_of_a_broken_assumption_needs_its_position():
 
 FORMULAS = ["G F open(d1)", "G (!open(d1) -> X open(d1))", "G F (open(d1) & open(d2))",
             "G (!open(d1) | !open(d2))", "G F !open(d2)", "G (open(d1) -> X !open(d1))",
-            "G (!open(d1) | !open(d2)) & G F open(d1) & G F open(d2)"]
+            "G (!open(d1) | !open(d2)) & G F open(d1) & G F open(d2)",
+            "G (open(d1) -> X X !open(d1)) & G F open(d1)",
+            "G F (open(d1) & X open(d1)) & G F !open(d1)"]
 
 
 def script_word(events, doors):
@@ -200,7 +202,7 @@ def script_word(events, doors):
 def extendable(f, prefix, doors) -> bool:
     letters = [frozenset("open_" + d for d, on in zip(doors, bits) if on)
                for bits in product((0, 1), repeat=len(doors))]
-    loops = [(x,) for x in letters] + [(x, y) for x in letters for y in letters]
+    loops = [lp for n in (1, 2, 3) for lp in product(letters, repeat=n)]
     return any(ltl_holds_lasso(f, prefix, list(lp)) for lp in loops)
 
 
@@ -227,7 +229,7 @@ def test_script_verdicts_agree_with_the_reference_semantics(formula, events, ste
     assert r.text == formula and set(r.doors) <= set(reads) and r.doors
     at = lambda k: full[min(k, len(full) - 1)]  # noqa: E731  (the loop is one letter)
     if "stayed" in r.detail:
-        # the blamed doors kept one state from the step on, and not from the step before
+        # the blamed doors kept one state from the step on, and not from the step before ...
         for d in r.doors:
             want = "open_" + d in atoms(loop)[0]
             assert f"stayed {'open' if want else 'closed'}" in r.detail
@@ -235,11 +237,17 @@ def test_script_verdicts_agree_with_the_reference_semantics(formula, events, ste
         if r.step > 0:
             assert any(("open_" + d in at(r.step - 1)) != ("open_" + d in at(r.step))
                        for d in r.doors)
-        flipped = [x ^ {"open_" + d for d in r.doors} for x in atoms(loop)]
-        assert ltl_holds_lasso(f, word, flipped)
-    else:
+        # ... and had they followed some short pattern instead, the assumption would hold
+        keep = atoms(loop)[0] - {"open_" + d for d in r.doors}
+        letters = [keep | {"open_" + d for d, on in zip(r.doors, bits) if on}
+                   for bits in product((0, 1), repeat=len(r.doors))]
+        assert any(ltl_holds_lasso(f, word, list(lp))
+                   for n in (1, 2, 3) for lp in product(letters, repeat=n))
+    elif " at step " in r.detail:
         # the first step after which the play has no model
         longer = (full + atoms(loop) * (r.step + 1))[:r.step + 1]
         assert not extendable(f, longer, reads)
         if r.step > 0:
             assert extendable(f, longer[:-1], reads)
+    else:
+        pytest.fail(f"no door named: {r.detail}")

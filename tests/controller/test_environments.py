@@ -62,6 +62,10 @@ ASSUMPTIONS = {
     "G (!open(d1) | !open(d2)) & G F open(d1) & G F open(d2)": ("d1", "d2"),
     "forall d in doors: G (!open(d) -> X open(d))": DOORS,
     "forall d in doors: G F open(d)": DOORS,
+    "G F (open(d1) & X open(d1)) & G F !open(d1)": ("d1",),
+    "G (open(d1) -> X X !open(d1)) & G F open(d1)": ("d1",),
+    "G (open(d1) -> X open(d2)) & G F open(d1) & G (open(d2) -> !open(d1))": ("d1", "d2"),
+    "open(d2) U open(d1) & G F (open(d1) | open(d2))": ("d1", "d2"),
 }
 SPECS = {text: spec("assume " + text) for text in ASSUMPTIONS}
 
@@ -77,7 +81,7 @@ def restrict(word, doors):
     return [x & keep for x in word]
 
 
-def lassos(word, min_loop: int, window: int = 2):
+def lassos(word, min_loop: int, window: int = 3):
     """Lasso words cut from a finite run: loops w[a:b] whose wrap-around w[b-1] -> w[a] is a
     real step of the run (w[a:a+window] == w[b:b+window]); one from the first half, one from
     the second, each as long as possible."""
@@ -134,11 +138,11 @@ def test_admissible_commits_to_a_future_that_keeps_the_assumption(text, seed, bo
 
 
 def extendable(f, prefix, doors) -> bool:
-    """Brute force: some loop of one or two letters over ``doors`` continues ``prefix`` into a
-    model of ``f`` (enough for the assumptions above)."""
+    """Brute force: some loop of one to three letters over ``doors`` continues ``prefix`` into
+    a model of ``f`` (enough for the assumptions above)."""
     letters = [frozenset("open_" + d for d, on in zip(doors, bits) if on)
                for bits in product((0, 1), repeat=len(doors))]
-    loops = [(x,) for x in letters] + [(x, y) for x in letters for y in letters]
+    loops = [lp for n in (1, 2, 3) for lp in product(letters, repeat=n)]
     return any(ltl_holds_lasso(f, prefix, list(lp)) for lp in loops)
 
 
