@@ -34,14 +34,16 @@ from hrspec.logic.ast import Formula, Op
 from hrspec.world import LoadedSpec, open_atom
 
 __all__ = ["AssumptionReport", "check_assumptions", "assumption_text", "MAX_BLAME_SUBSETS",
-           "EXHAUSTIVE_ATOMS", "MAX_CANDIDATES"]
+           "MAX_BLAME_TRIES", "EXHAUSTIVE_ATOMS", "MAX_CANDIDATES"]
 
 #: At most this many sets of doors are tried when looking for the doors to blame.
 MAX_BLAME_SUBSETS = 64
 #: Over at most this many doors, every short loop is tried as a continuation ...
 EXHAUSTIVE_ATOMS = 3
-#: ... up to this many loops.
-MAX_CANDIDATES = 600
+#: ... up to this many loops (and as many patterns per set of blamed doors).
+MAX_CANDIDATES = 100
+#: At most this many evaluations when looking for the doors to blame for a liveness violation.
+MAX_BLAME_TRIES = 400
 
 Letter = frozenset[str]
 
@@ -280,17 +282,18 @@ def _describe(holds_lasso, c: Formula, word: list[Letter], loop: list[Letter],
                           "no continuation satisfies it")
     # 2. the behaviour forever after: the fewest doors that, behaving otherwise in the loop
     #    (flipped, or a short pattern of their own), satisfy it
-    tried = 0
+    subsets = tries = 0
     for size in range(1, len(atoms) + 1):
         for blame in combinations(atoms, size):
-            tried += 1
-            if tried > MAX_BLAME_SUBSETS:
+            subsets += 1
+            if subsets > MAX_BLAME_SUBSETS or tries > MAX_BLAME_TRIES:
                 break
             for new_loop in _replacements(loop, blame, depth + 2):
+                tries += 1
                 if holds_lasso(c, word, new_loop):
                     return _stayed(blame, word + loop, n, loop, door_of)
-        if tried > MAX_BLAME_SUBSETS:
-            break
+                if tries > MAX_BLAME_TRIES:
+                    break
     return _Violation(n, "other", (), f"the environment's behaviour from step {n} on never "
                       f"satisfies it (doors {', '.join(door_of[a] for a in atoms)})")
 
