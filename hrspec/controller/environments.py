@@ -155,7 +155,7 @@ class DrivenComponent:
 
     def index(self, open_doors: Iterable[str]) -> int:
         """The letter of the component's doors in ``open_doors``."""
-        s = set(open_doors)
+        s = open_doors if isinstance(open_doors, (set, frozenset)) else set(open_doors)
         return sum(1 << j for j, d in enumerate(self.doors) if d in s)
 
 
@@ -419,6 +419,14 @@ class _DrivenEnv(Environment):
         covered = {d for c in self.components for d in c.doors}
         #: doors no conjunct constrains
         self.free = tuple(d for d in self.doors if d not in covered)
+        #: per component: the moves inside the winning region of each state, the letters as
+        #: door sets, the conjuncts accepting in each state
+        self._tables = [
+            (tuple(tuple(i for i, t in enumerate(row) if t in c.winning) for row in c.trans),
+             tuple(c.letter(i) for i in range(1 << len(c.doors))),
+             tuple(tuple(k for k, acc in enumerate(c.accepting) if s in acc)
+                   for s in range(len(c.trans))))
+            for c in self.components]
         self.state = [0] * len(self.components)
         self.deadline = [self._first_deadlines(c) for c in self.components]
         self.committed: list[int | None] = [None] * len(self.components)
@@ -436,8 +444,9 @@ class _DrivenEnv(Environment):
     def _proposal(self) -> frozenset[str] | None:
         raise NotImplementedError  # pragma: no cover
 
-    def _pick(self, comp: DrivenComponent, cands: list[int], proposal: frozenset[str] | None,
+    def _pick(self, ci: int, cands: Sequence[int], proposal: frozenset[str] | None,
               state: int) -> int:
+        """The letter component ``ci`` plays in ``state`` among ``cands`` (two or more)."""
         raise NotImplementedError  # pragma: no cover
 
     def _free_letter(self, proposal: frozenset[str] | None) -> set[str]:
@@ -461,30 +470,32 @@ class _DrivenEnv(Environment):
         """Every component's letter of time t (advancing its product state)."""
         out = self._free_letter(proposal)
         for ci, comp in enumerate(self.components):
+            moves, letters, accepted = self._tables[ci]
             s = self.state[ci]
+            row = comp.trans[s]
             deadline = self.deadline[ci]
-            cands = [i for i, nxt in enumerate(comp.trans[s]) if nxt in comp.winning]
+            cands = moves[s]
             if self.committed[ci] is None:
+                slack = [d - t for d in deadline]
                 ok = [i for i in cands
-                      if all(t + comp.dist[c][comp.trans[s][i]] <= deadline[c]
-                             for c in range(len(comp.conjuncts)))]
+                      if all(dist[row[i]] <= sl for dist, sl in zip(comp.dist, slack))]
                 if not ok:
-                    slack = [deadline[c] - t - comp.dist[c][s] for c in range(len(comp.conjuncts))]
-                    self.committed[ci] = slack.index(min(slack))
+                    need = [sl - dist[s] for dist, sl in zip(comp.dist, slack)]
+                    self.committed[ci] = need.index(min(need))
                 else:
                     cands = ok
             c0 = self.committed[ci]
             if c0 is not None:
-                best = min(comp.dist[c0][comp.trans[s][i]] for i in cands)
-                cands = [i for i in cands if comp.dist[c0][comp.trans[s][i]] == best]
-            i = self._pick(comp, cands, proposal, s)
-            s = self.state[ci] = comp.trans[s][i]
-            for c, acc in enumerate(comp.accepting):
-                if s in acc:
-                    deadline[c] = t + self.bound + 1
-                    if self.committed[ci] == c:
-                        self.committed[ci] = None
-            out |= comp.letter(i)
+                dist = comp.dist[c0]
+                best = min(dist[row[i]] for i in cands)
+                cands = [i for i in cands if dist[row[i]] == best]
+            i = cands[0] if len(cands) == 1 else self._pick(ci, cands, proposal, s)
+            s = self.state[ci] = row[i]
+            for c in accepted[s]:
+                deadline[c] = t + self.bound + 1
+                if self.committed[ci] == c:
+                    self.committed[ci] = None
+            out |= letters[i]
         return frozenset(out)
 
 
@@ -527,10 +538,10 @@ class RandomEnv(_DrivenEnv):
         assert proposal is not None
         return {d for d in self.free if d in proposal}
 
-    def _pick(self, comp: DrivenComponent, cands: list[int], proposal: frozenset[str] | None,
+    def _pick(self, ci: int, cands: Sequence[int], proposal: frozenset[str] | None,
               state: int) -> int:
         assert proposal is not None
-        want = comp.index(proposal)
+        want = self.components[ci].index(proposal)
         if want in cands:
             return want
         best = min(_hamming(i, want) for i in cands)
@@ -567,14 +578,11 @@ class AdmissibleEnv(_DrivenEnv):
     def _free_letter(self, proposal: frozenset[str] | None) -> set[str]:
         return set()
 
-    def _pick(self, comp: DrivenComponent, cands: list[int], proposal: frozenset[str] | None,
+    def _pick(self, ci: int, cands: Sequence[int], proposal: frozenset[str] | None,
               state: int) -> int:
-        def key(i: int) -> tuple[int, int, int]:
-            nxt = comp.trans[state][i]
-            early = sum(nxt in acc for acc in comp.accepting)
-            return (i.bit_count(), early, i)
-
-        return min(cands, key=key)
+        row = self.components[ci].trans[state]
+        accepted = self._tables[ci][2]
+        return min(cands, key=lambda i: (i.bit_count(), len(accepted[row[i]]), i))
 
     def _clone(self) -> AdmissibleEnv:
         """A copy with its own play state (the components are shared)."""
