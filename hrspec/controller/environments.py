@@ -433,6 +433,8 @@ class _DrivenEnv(Environment):
         self.time = 0
         self.current: frozenset[str] = self._choose(self._proposal_initial(), 0)
         self._x0 = self.current
+        #: x(0), x(1), ... as given so far
+        self._played = [self.current]
 
     # subclasses
     def _first_deadlines(self, comp: DrivenComponent) -> list[int]:
@@ -464,6 +466,7 @@ class _DrivenEnv(Environment):
                               f"and cannot give x({k + 1}): ask for every step in turn")
         self.current = self._choose(self._proposal(), k + 1)
         self.time = k + 1
+        self._played.append(self.current)
         return self.current
 
     def _choose(self, proposal: frozenset[str] | None, t: int) -> frozenset[str]:
@@ -592,6 +595,7 @@ class AdmissibleEnv(_DrivenEnv):
         sim.state = list(self.state)
         sim.deadline = [list(d) for d in self.deadline]
         sim.committed = list(self.committed)
+        sim._played = []
         return sim
 
     def _snapshot(self) -> tuple:
@@ -600,10 +604,15 @@ class AdmissibleEnv(_DrivenEnv):
                 tuple(self.committed))
 
     def continuation(self, n: int) -> Lasso | None:
-        """x(n+1), ... as a lasso: found by playing a copy on until its state repeats."""
-        if n != self.time:
+        """x(n+1), ... as a lasso: the letters already given after ``n`` (a controller that
+        stops at a step does not record that step's letter), then those of a copy played on
+        until its state repeats."""
+        if n < -1 or n - self.time > MAX_CONTINUATION:
             return None
         sim = self._clone()
+        while sim.time < n:
+            sim.next(sim.time)
+        given = tuple(self._played[n + 1:])
         seen = {sim._snapshot(): 0}
         letters: list[frozenset[str]] = []
         while len(letters) < MAX_CONTINUATION:
@@ -611,7 +620,7 @@ class AdmissibleEnv(_DrivenEnv):
             key = sim._snapshot()
             if key in seen:
                 start = seen[key]
-                return tuple(letters[:start]), tuple(letters[start:])
+                return given + tuple(letters[:start]), tuple(letters[start:])
             seen[key] = len(letters)
         return None
 

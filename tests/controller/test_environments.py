@@ -135,6 +135,14 @@ def test_admissible_commits_to_a_future_that_keeps_the_assumption(text, seed, bo
     assert ahead == (list(prefix) + list(loop) * 3)[:len(ahead)]
     atoms = lambda xs: [frozenset("open_" + d for d in x) for x in xs]  # noqa: E731
     assert ltl_holds_lasso(conjunction(s), atoms(played) + atoms(prefix), atoms(loop))
+    # asked about an earlier or a later step, it gives the same word
+    word = played + ahead
+    for n in (steps - 1, steps + 2):
+        if n < 0:
+            continue
+        pre, lp = env.continuation(n)
+        unrolled = (list(pre) + list(lp) * (len(word) + 3))[:len(word) - n - 1]
+        assert unrolled == word[n + 1:], n
 
 
 def extendable(f, prefix, doors) -> bool:
