@@ -520,3 +520,27 @@ def test_spiteful_doors_are_named_instead_of_running():
     result = run_mission(GATE, env="spiteful", steps=50)
     assert not result.verdict.startswith("verdict: RUNNING"), result.verdict
     assert "gate.hrs:20" in _said(result), _said(result)
+
+
+# Floor up may be entered at the landing only while d2 is seen open, but the robot arrives by
+# the stair from another floor, where it sees none of up's doors: no entry letter can ever show
+# d2 open.
+DOOR_UPSTAIRS = load_spec(BOX_UPSTAIRS.spec.text.replace("spec box_upstairs", "spec door_upstairs")
+                          .replace("#^aa2bB#", "#^aa2bb#").replace("      B = item box in store\n", "")
+                          .replace("task up: G (at(landing) -> holding(box))",
+                                   "task up: G (at(landing) -> open(d2))"), "door_upstairs.hrs")
+
+
+@pytest.mark.parametrize("env,seed", [("random", s) for s in range(3)]
+                         + [("admissible", s) for s in range(3)])
+def test_an_entry_no_letter_can_open_ends_stuck_not_running(env, seed):
+    """Found by the random worlds at 614887d (worlds 5103, 5118, 5202, 5234 of the sweep's
+    generator): 6b4dc4f ends STUCK an entry refused for good when what the task rejects is the
+    robot's own doing (at, holding), but here it is a door atom: the refusal looks temporary,
+    yet the first letter of a floor entered by a stair observes no door of that floor, so
+    ``open(d2)`` never holds there. The robot waits at the stair: ``RUNNING (step limit)``.
+    Expected: STUCK with a reason, the landing never entered."""
+    result = run_mission(DOOR_UPSTAIRS, env=env, seed=seed, steps=200)
+    assert "up.landing" not in rooms_of_play(result), room_sequence(result)
+    assert result.verdict.startswith("verdict: STUCK ("), result.verdict
+    assert result.monitors.ok, result.monitors.line()
