@@ -57,7 +57,7 @@ from hrspec.world.model import open_atom
 __all__ = ["Environment", "RandomEnv", "AdmissibleEnv", "SpitefulEnv", "ScriptEnv", "ScriptEvent",
            "DrivenComponent", "driven_components", "undriven_conjuncts", "parse_script",
            "make_environment", "MAX_COMPONENT_DOORS", "MAX_COMPONENT_TRANSITIONS",
-           "MAX_CONTINUATION"]
+           "MAX_CONTINUATION", "FOREVER"]
 
 #: At most this many doors in one component (its letters are enumerated: 2^doors of them).
 MAX_COMPONENT_DOORS = 12
@@ -65,6 +65,8 @@ MAX_COMPONENT_DOORS = 12
 MAX_COMPONENT_TRANSITIONS = 400_000
 #: A known future longer than this many letters before it repeats is not given.
 MAX_CONTINUATION = 100_000
+#: A script event lasting to this step or beyond lasts forever (a scenario's "whole run").
+FOREVER = 10 ** 9
 
 Lasso = tuple[tuple[frozenset[str], ...], tuple[frozenset[str], ...]]
 
@@ -685,9 +687,10 @@ class ScriptEnv(Environment):
         return self._state(k + 1)
 
     def continuation(self, n: int) -> Lasso | None:
-        """The scripted steps after ``n``, then every door open forever (None if the script
-        runs on for more than :data:`MAX_CONTINUATION` steps)."""
-        last = max((e.last for e in self.events), default=-1)
+        """The scripted steps after ``n``, then the doors as after the last event forever
+        (unscripted doors open; an event lasting to :data:`FOREVER` or beyond never ends).
+        None if the script changes doors for more than :data:`MAX_CONTINUATION` steps."""
+        last = max((e.first if e.last >= FOREVER else e.last for e in self.events), default=-1)
         if last - n > MAX_CONTINUATION:
             return None
         return tuple(self._state(k) for k in range(n + 1, last + 1)), (self._state(last + 1),)

@@ -13,8 +13,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hrspec.controller.environments import (ScriptEnv, ScriptEvent, SpitefulEnv, make_environment,
-                                            parse_script)
+from hrspec.controller.environments import (FOREVER, ScriptEnv, ScriptEvent, SpitefulEnv,
+                                            make_environment, parse_script)
 from hrspec.logic import ast as A
 from hrspec.world import load_spec
 from tests.oracles.semantics import ltl_holds_lasso
@@ -141,6 +141,17 @@ def test_a_script_that_keeps_the_assumption_is_not_reported():
     env = make_environment("script", DOORS, script=parse_script("close d2 during 3..3"))
     r = judge("assume forall d in doors: G (!open(d) -> X open(d))", env, 10)
     assert r.ok and r.decided and r.line() == "assumptions: ok"
+
+
+def test_a_scenario_closing_a_door_for_the_whole_run_breaks_its_recurrence():
+    assume = "assume forall d in doors: G F open(d)"
+    scenario = "scenario shut {\n  env close d3\n  expect eventually at(g)\n}"
+    s = spec(assume + "\n" + scenario)
+    action = s.scenarios[0].env[0]
+    assert (action.start, action.end) == (None, None)  # a scenario's "whole run"
+    env = ScriptEnv(DOORS, [ScriptEvent("d3", False, 0, FOREVER), ScriptEvent("d1", False, 2, 4)])
+    r = check_assumptions(s, play(env, 10), env)
+    assert (r.ok, r.step, r.doors, r.detail) == (False, 0, ("d3",), "d3 stayed closed from step 0")
 
 
 def test_a_long_closure_that_ends_after_the_play_is_not_a_violation():
