@@ -16,8 +16,10 @@ environment's behaviour broke it:
   tries satisfies the assumption, with the doors whose state at that step is to blame:
   ``d1 closed at step 4``.
 
-Only conjuncts over door atoms are judged: conjuncts that also read the robot's atoms
-(``at_*``, ``holding_*``) depend on the robot's future too, and are left undecided (counted in
+Conjuncts that also read the robot's atoms (``at_*``, ``holding_*``) depend on the robot's
+future too. Given the robot's poses, the monitor reads them three-valued (:func:`holds_lasso3`:
+the robot's atoms are unknown after the play) and reports one only when it fails whatever the
+robot does next; otherwise it is left undecided (counted in
 :attr:`AssumptionReport.unchecked`). Against ``random``, whose future is not committed, the
 report is ``ok`` with ``decided=False``.
 """
@@ -31,9 +33,10 @@ from math import gcd
 
 from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula, Op
-from hrspec.world import LoadedSpec, open_atom
+from hrspec.world import LoadedSpec, Pose, at_atom, holding_atom, open_atom
 
-__all__ = ["AssumptionReport", "check_assumptions", "assumption_text", "MAX_BLAME_SUBSETS",
+__all__ = ["AssumptionReport", "check_assumptions", "assumption_text", "holds_lasso3",
+           "MAX_BLAME_SUBSETS",
            "MAX_BLAME_TRIES", "EXHAUSTIVE_ATOMS", "MAX_CANDIDATES"]
 
 #: At most this many sets of doors are tried when looking for the doors to blame.
@@ -73,7 +76,8 @@ class AssumptionReport:
     detail : str
         In words, e.g. ``d2 stayed closed from step 4``.
     unchecked : int
-        Number of conjuncts over the robot's atoms, not judged.
+        Number of conjuncts over the robot's atoms whose value depends on what the robot does
+        next (or that were not judged, without the robot's poses).
     """
 
     ok: bool
@@ -115,7 +119,7 @@ class AssumptionReport:
         reasons = [self.detail] if self.detail else []
         if self.unchecked:
             reasons.append(f"{self.unchecked} conjunct{'s' if self.unchecked != 1 else ''} "
-                           "over the robot's atoms not judged")
+                           "over the robot's atoms undecided")
         if not reasons:
             reasons.append("the environment's future is not known")
         return f"assumptions: ok so far ({'; '.join(reasons)})"
@@ -135,7 +139,7 @@ def assumption_text(spec: LoadedSpec, line: int, column: int, text: str) -> str:
 
 
 def check_assumptions(spec: LoadedSpec, play_env: Sequence[Iterable[str]],
-                      environment) -> AssumptionReport:
+                      environment, poses: Sequence[Pose] | None = None) -> AssumptionReport:
     """Judge the environment of a play against the spec's ``assume`` lines.
 
     Parameters
@@ -147,6 +151,11 @@ def check_assumptions(spec: LoadedSpec, play_env: Sequence[Iterable[str]],
         (other atoms are ignored).
     environment : Environment
         The environment that played them, asked for its future after step n.
+    poses : sequence of Pose, optional
+        The robot's poses y(0..n). With them, a conjunct that also reads the robot's atoms
+        (``at_*``, ``holding_*``) is reported broken when it fails whatever the robot does
+        after the play (a three-valued reading: the robot's atoms are unknown after step n);
+        without them such conjuncts are not judged.
 
     Returns
     -------
@@ -163,11 +172,18 @@ def check_assumptions(spec: LoadedSpec, play_env: Sequence[Iterable[str]],
     unchecked = 0
     unknown = False
     found: list[tuple[int, int, _Violation]] = []
+    robot = _robot_labels(spec, poses, len(play_env)) if poses is not None else None
     for ai, assumption in enumerate(spec.assumptions):
         broken: list[_Violation] = []
         for c in assumption.conjuncts:
             if not A.atoms_of(c) <= door_of.keys():
-                unchecked += 1
+                v = None
+                if robot is not None and cont is not None:
+                    v = _robot_conjunct(c, prefix, cont, robot, door_of)
+                if v is None:
+                    unchecked += 1
+                elif v is not True:
+                    broken.append(v)
                 continue
             if cont is None:
                 unknown = True
@@ -190,6 +206,144 @@ def check_assumptions(spec: LoadedSpec, play_env: Sequence[Iterable[str]],
     return AssumptionReport(True, not (unknown or unchecked), detail=detail, unchecked=unchecked)
 
 
+# ====================================================================== conjuncts over robot atoms
+
+
+def _robot_labels(spec: LoadedSpec, poses: Sequence[Pose], n: int) -> tuple[
+        frozenset[str], list[frozenset[str]]]:
+    """The robot's atoms of the world, and those true at each step of the play."""
+    if len(poses) != n:
+        raise ValueError(f"{len(poses)} poses for {n} environment letters")
+    w = spec.world
+    atoms = frozenset({at_atom(r) for r in w.rooms} | {at_atom(f.name) for f in w.floors}
+                      | {holding_atom(i) for i in w.items})
+    labels = [frozenset({at_atom(w.room_of(y.cell)), at_atom(y.cell.floor)}
+                        | {holding_atom(i) for i in y.held}) for y in poses]
+    return atoms, labels
+
+
+def _robot_conjunct(c: Formula, prefix: list[Letter], cont, robot, door_of: dict[str, str]
+                    ) -> _Violation | bool | None:
+    """A conjunct over door and robot atoms on the play and the environment's future: True
+    when it holds whatever the robot does next, a violation when it fails whatever the robot
+    does next, None when that depends on the robot (or on atoms the monitor does not know)."""
+    atoms, labels = robot
+    if not A.atoms_of(c) <= door_of.keys() | atoms:
+        return None
+    n = len(prefix)
+    env = prefix + [frozenset(open_atom(d) for d in x) for x in cont[0]]
+    loop = [frozenset(open_atom(d) for d in x) for x in cont[1]]
+
+    def value(known: int) -> bool | None:
+        """The conjunct's value with the robot's atoms known at steps 0..known-1 only."""
+        word = [(x | labels[k], frozenset()) if k < known else (x, atoms)
+                for k, x in enumerate(env)]
+        return holds_lasso3(c, word, [(x, atoms) for x in loop])
+
+    v = value(n)
+    if v is not False:
+        return None if v is None else True
+    lo, hi = 0, n  # value(hi) is False
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if value(mid) is False:
+            hi = mid
+        else:
+            lo = mid + 1
+    step = max(lo - 1, 0)
+    doors = sorted(door_of[a] for a in A.atoms_of(c) if a in door_of)
+    names = _names(doors) if doors else "the doors"
+    return _Violation(step, "other", (), f"{names} as the environment plays them break it from "
+                      f"step {step}, whatever the robot does next", tuple(doors))
+
+
+def holds_lasso3(formula: Formula, prefix: Sequence[tuple[frozenset[str], frozenset[str]]],
+                 loop: Sequence[tuple[frozenset[str], frozenset[str]]]) -> bool | None:
+    """The three-valued (Kleene) value of an LTL formula on a lasso word with unknown atoms.
+
+    Each letter is ``(true, unknown)``: the atoms known true and the atoms whose value is not
+    known (any other atom is false). The value is True (False) when every word that fills in
+    the unknown atoms, at every position independently, satisfies (violates) ``formula``, and
+    None when the unknown atoms decide.
+    """
+    letters = list(prefix) + list(loop)
+    if not loop:
+        raise ValueError("the loop of a lasso word must be non-empty")
+    n, start = len(letters), len(prefix)
+    succ = list(range(1, n)) + [start]
+
+    def and3(x, y):
+        if x is False or y is False:
+            return False
+        return None if x is None or y is None else True
+
+    def or3(x, y):
+        if x is True or y is True:
+            return True
+        return None if x is None or y is None else False
+
+    def not3(x):
+        return None if x is None else not x
+
+    def until(a, b):
+        # least fixpoint of r = b | (a & X r) in the order False < None < True
+        r: list = [False] * n
+        changed = True
+        while changed:
+            changed = False
+            for p in range(n - 1, -1, -1):
+                v = or3(b[p], and3(a[p], r[succ[p]]))
+                if v != r[p]:
+                    r[p], changed = v, True
+        return r
+
+    def neg(a):
+        return [not3(x) for x in a]
+
+    true = [True] * n
+    val: dict[Formula, list] = {}
+    for node in A.postorder(formula):
+        op = node.op
+        k = [val[c] for c in node.args]
+        if op is Op.TRUE:
+            r = true
+        elif op in (Op.FALSE, Op.LAST):
+            r = [False] * n
+        elif op is Op.ATOM:
+            r = [None if node.name in unknown else node.name in known
+                 for known, unknown in letters]
+        elif op is Op.NOT:
+            r = neg(k[0])
+        elif op in (Op.AND, Op.OR):
+            f = and3 if op is Op.AND else or3
+            r = list(k[0])
+            for other in k[1:]:
+                r = [f(x, y) for x, y in zip(r, other)]
+        elif op is Op.IMPLIES:
+            r = [or3(not3(x), y) for x, y in zip(k[0], k[1])]
+        elif op is Op.IFF:
+            r = [None if x is None or y is None else x == y for x, y in zip(k[0], k[1])]
+        elif op in (Op.NEXT, Op.WNEXT):
+            r = [k[0][succ[p]] for p in range(n)]
+        elif op is Op.EVENTUALLY:
+            r = until(true, k[0])
+        elif op is Op.ALWAYS:
+            r = neg(until(true, neg(k[0])))
+        elif op is Op.UNTIL:
+            r = until(k[0], k[1])
+        elif op is Op.RELEASE:
+            r = neg(until(neg(k[0]), neg(k[1])))
+        elif op is Op.WUNTIL:
+            g = neg(until(true, neg(k[0])))
+            r = [or3(x, y) for x, y in zip(until(k[0], k[1]), g)]
+        elif op is Op.SRELEASE:
+            r = until(k[1], [and3(x, y) for x, y in zip(k[0], k[1])])
+        else:  # pragma: no cover
+            raise AssertionError(op)
+        val[node] = r
+    return val[formula][0]
+
+
 # ====================================================================== describing a violation
 
 
@@ -202,10 +356,11 @@ class _Violation:
     kind: str
     states: tuple[tuple[str, str], ...]
     note: str = ""
+    named: tuple[str, ...] = ()
 
     @property
     def doors(self) -> tuple[str, ...]:
-        return tuple(sorted({d for d, _ in self.states}))
+        return tuple(sorted({d for d, _ in self.states} | set(self.named)))
 
     def text(self) -> str:
         if self.kind == "other":

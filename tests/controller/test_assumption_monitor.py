@@ -8,6 +8,7 @@ environment's whole word, which the tests rebuild from the script events themsel
 from __future__ import annotations
 
 from itertools import product
+from math import gcd
 
 import pytest
 from hypothesis import given, settings
@@ -18,9 +19,11 @@ from hrspec.controller.environments import (FOREVER, ScriptEnv, ScriptEvent, Spi
 from hrspec.logic import ast as A
 from hrspec.world import load_spec
 from tests.oracles.semantics import ltl_holds_lasso
+from tests.oracles.strategies import formulas, lassos
 
 pytest.importorskip("hrspec.logic.evaluate")
-from hrspec.controller.assumptions import AssumptionReport, check_assumptions  # noqa: E402
+from hrspec.controller.assumptions import (AssumptionReport, check_assumptions,  # noqa: E402
+                                           holds_lasso3)
 
 WORLD = '''spec doors
 world w {
@@ -178,7 +181,76 @@ def test_driven_environments_are_not_reported(assume):
 def test_conjuncts_over_robot_atoms_are_left_undecided():
     r = judge("assume G (at(a) -> F open(d1))", make_environment("spiteful", DOORS), 5)
     assert r.ok and not r.decided and r.unchecked == 1
-    assert "1 conjunct over the robot's atoms not judged" in r.line()
+    assert "1 conjunct over the robot's atoms undecided" in r.line()
+
+
+def robot_run(assume: str, env: str = "spiteful", steps: int = 12):
+    """A real run of the spec and the monitor's report on it with the robot's poses."""
+    from hrspec.controller.run import run_mission
+
+    s = spec(assume)
+    result = run_mission(s, env=env, steps=steps)
+    environment = make_environment(env, DOORS, 0, assumptions=s.assumptions)
+    xs = [x for x, _ in result.controller.play]
+    for k in range(len(xs) - 1):
+        environment.next(k)
+    return result, check_assumptions(s, xs, environment, [y for _, y in result.controller.play])
+
+
+def test_a_request_of_the_robot_the_environment_never_answers_is_named():
+    """The robot starts in a; spiteful keeps d1 shut forever, so ``G (at(a) -> F open(d1))``
+    fails whatever the robot does after step 0."""
+    result, r = robot_run("assume G (at(a) -> F open(d1))")
+    assert result.controller.play[0][1].cell.row == 1
+    assert (r.ok, r.step, r.doors) == (False, 0, ("d1",))
+    assert "whatever the robot does next" in r.detail
+
+
+def test_a_request_the_robot_has_not_made_is_left_undecided():
+    result, r = robot_run("assume G (at(g) -> F open(d1))")
+    assert all(y.cell.row == 1 and y.cell.col <= 2 for _, y in result.controller.play)
+    assert r.ok and not r.decided and r.unchecked == 1
+
+
+def test_a_door_conditioned_on_the_robot_kept_is_not_reported():
+    _, r = robot_run("assume G (at(a) -> !open(d1))")
+    assert r.ok and r.decided and r.unchecked == 0
+
+
+@settings(max_examples=200, deadline=None)
+@given(f=formulas(("p", "r"), max_depth=3, logic="ltl"), word=lassos(("p", "r"), 4, 3),
+       known=st.integers(0, 4), fill=lassos(("r",), 5, 3))
+def test_the_three_valued_reading_is_sound_for_every_completion(f, word, known, fill):
+    """Where ``holds_lasso3`` gives a value, every word that agrees on ``p`` everywhere and on
+    ``r`` before ``known`` has that value (by the reference semantics); with nothing unknown
+    it is the two-valued value."""
+    prefix, loop = word
+    unknown = frozenset({"r"})
+    cut = [(x, frozenset()) if k < known else (x - unknown, unknown)
+           for k, x in enumerate(prefix)]
+    v = holds_lasso3(f, cut, [(x - unknown, unknown) for x in loop])
+    exact = holds_lasso3(f, [(x, frozenset()) for x in prefix],
+                         [(x, frozenset()) for x in loop])
+    assert exact == ltl_holds_lasso(f, prefix, loop)
+    if v is None:
+        return
+    # a completion: p from the word, r from the word before `known`, from `fill` after
+    fpre, floop = fill
+    length = max(len(prefix), known + len(fpre))
+    period = len(loop) * len(floop) // gcd(len(loop), len(floop))
+
+    def p_at(i):
+        return prefix[i] if i < len(prefix) else loop[(i - len(prefix)) % len(loop)]
+
+    def r_at(i):
+        if i < known:
+            return p_at(i) & unknown
+        j = i - known
+        return fpre[j] if j < len(fpre) else floop[(j - len(fpre)) % len(floop)]
+
+    letters = [(p_at(i) - unknown) | r_at(i) for i in range(length + period)]
+    assert ltl_holds_lasso(f, letters[:length], letters[length:]) == v
+
 
 
 def test_a_report_of_a_broken_assumption_needs_its_position():
