@@ -20,8 +20,10 @@ Conjuncts that also read the robot's atoms (``at_*``, ``holding_*``) depend on t
 future too. Given the robot's poses, the monitor reads them three-valued (:func:`holds_lasso3`:
 the robot's atoms are unknown after the play) and reports one only when it fails whatever the
 robot does next; otherwise it is left undecided (counted in
-:attr:`AssumptionReport.unchecked`). Against ``random``, whose future is not committed, the
-report is ``ok`` with ``decided=False``.
+:attr:`AssumptionReport.unchecked`). Against ``random``, whose future is not committed, an
+assumption is reported only when no future can mend the play (the same three-valued reading,
+with the doors unknown after the play too); otherwise the report is ``ok`` with
+``decided=False``.
 """
 
 from __future__ import annotations
@@ -178,7 +180,7 @@ def check_assumptions(spec: LoadedSpec, play_env: Sequence[Iterable[str]],
         for c in assumption.conjuncts:
             if not A.atoms_of(c) <= door_of.keys():
                 v = None
-                if robot is not None and cont is not None:
+                if robot is not None:
                     v = _robot_conjunct(c, prefix, cont, robot, door_of)
                 if v is None:
                     unchecked += 1
@@ -186,7 +188,13 @@ def check_assumptions(spec: LoadedSpec, play_env: Sequence[Iterable[str]],
                     broken.append(v)
                 continue
             if cont is None:
-                unknown = True
+                # the future is not known: broken only if no future can mend the play
+                doors = frozenset(door_of)
+                if prefix and holds_lasso3(c, [(x, frozenset()) for x in prefix],
+                                           [(frozenset(), doors)]) is False:
+                    broken.append(_describe(holds_lasso, c, prefix, prefix[-1:], door_of))
+                else:
+                    unknown = True
                 continue
             word = prefix + [frozenset(open_atom(d) for d in x) for x in cont[0]]
             loop = [frozenset(open_atom(d) for d in x) for x in cont[1]]
@@ -224,21 +232,28 @@ def _robot_labels(spec: LoadedSpec, poses: Sequence[Pose], n: int) -> tuple[
 
 def _robot_conjunct(c: Formula, prefix: list[Letter], cont, robot, door_of: dict[str, str]
                     ) -> _Violation | bool | None:
-    """A conjunct over door and robot atoms on the play and the environment's future: True
-    when it holds whatever the robot does next, a violation when it fails whatever the robot
-    does next, None when that depends on the robot (or on atoms the monitor does not know)."""
+    """A conjunct over door and robot atoms on the play and the environment's future (``cont``;
+    None: unknown): True when it holds whatever the robot (and an unknown environment) does
+    next, a violation when it fails whatever they do, None when that depends on them (or on
+    atoms the monitor does not know)."""
     atoms, labels = robot
     if not A.atoms_of(c) <= door_of.keys() | atoms:
         return None
     n = len(prefix)
-    env = prefix + [frozenset(open_atom(d) for d in x) for x in cont[0]]
-    loop = [frozenset(open_atom(d) for d in x) for x in cont[1]]
+    if cont is None:
+        env = list(prefix)
+        loop = [frozenset()]
+        later = atoms | frozenset(door_of)  # unknown in the loop
+    else:
+        env = prefix + [frozenset(open_atom(d) for d in x) for x in cont[0]]
+        loop = [frozenset(open_atom(d) for d in x) for x in cont[1]]
+        later = atoms
 
     def value(known: int) -> bool | None:
         """The conjunct's value with the robot's atoms known at steps 0..known-1 only."""
         word = [(x | labels[k], frozenset()) if k < known else (x, atoms)
                 for k, x in enumerate(env)]
-        return holds_lasso3(c, word, [(x, atoms) for x in loop])
+        return holds_lasso3(c, word, [(x, later) for x in loop])
 
     v = value(n)
     if v is not False:

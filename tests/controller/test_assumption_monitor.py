@@ -14,8 +14,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hrspec.controller.environments import (FOREVER, ScriptEnv, ScriptEvent, SpitefulEnv,
-                                            make_environment, parse_script)
+from hrspec.controller.environments import (FOREVER, Environment, ScriptEnv, ScriptEvent,
+                                            SpitefulEnv, make_environment, parse_script)
 from hrspec.logic import ast as A
 from hrspec.world import load_spec
 from tests.oracles.semantics import ltl_holds_lasso
@@ -178,6 +178,28 @@ def test_driven_environments_are_not_reported(assume):
     assert r.line() == "assumptions: ok so far (the environment's future is not known)"
 
 
+class Unknown(Environment):
+    """Plays the given door sets, then keeps the last; its future is not known."""
+
+    def __init__(self, letters):
+        self.doors = DOORS
+        self.letters = [frozenset(x) for x in letters]
+
+    def initial(self):
+        return self.letters[0]
+
+    def next(self, k):
+        return self.letters[min(k + 1, len(self.letters) - 1)]
+
+
+def test_without_a_known_future_a_play_no_future_can_mend_is_still_reported():
+    xs = [DOORS, DOORS, {"d1"}, {"d1"}, DOORS, DOORS]
+    r = judge("assume forall d in doors: G (!open(d) -> X open(d))", Unknown(xs), 5)
+    assert (r.ok, r.decided, r.step, r.doors) == (False, True, 3, ("d2", "d3", "d4"))
+    r = judge("assume forall d in doors: G F open(d)", Unknown([{"d1"}]), 5)
+    assert r.ok and not r.decided
+
+
 def test_conjuncts_over_robot_atoms_are_left_undecided():
     r = judge("assume G (at(a) -> F open(d1))", make_environment("spiteful", DOORS), 5)
     assert r.ok and not r.decided and r.unchecked == 1
@@ -210,6 +232,18 @@ def test_a_request_the_robot_has_not_made_is_left_undecided():
     result, r = robot_run("assume G (at(g) -> F open(d1))")
     assert all(y.cell.row == 1 and y.cell.col <= 2 for _, y in result.controller.play)
     assert r.ok and not r.decided and r.unchecked == 1
+
+
+def test_a_robot_conditioned_door_broken_in_the_play_is_named_without_a_known_future():
+    """d1 shut while the robot stands in a breaks ``G (at(a) -> open(d1))`` at once, whatever
+    either side does later."""
+    s = spec("assume G (at(a) -> open(d1))")
+    env = Unknown([{"d2"}] * 3)
+    from hrspec.controller.run import run_mission
+
+    poses = [y for _, y in run_mission(s, env="spiteful", steps=2).controller.play]
+    r = check_assumptions(s, play(env, len(poses) - 1), env, poses)
+    assert (r.ok, r.step, r.doors) == (False, 0, ("d1",))
 
 
 def test_a_door_conditioned_on_the_robot_kept_is_not_reported():
