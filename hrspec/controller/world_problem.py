@@ -44,6 +44,7 @@ from hrspec.world import (
     World,
     alpha_e,
     alpha_s,
+    closed_atom,
     context_of,
     initial_state,
     local_game,
@@ -422,6 +423,7 @@ class WorldProblem:
         self._arenas: dict[tuple, tuple] = {}
         self._dbas: dict[tuple, object] = {}
         self._classes: dict[tuple, tuple] = {}
+        self._door_atoms = {a: d for d in self.world.doors for a in (open_atom(d), closed_atom(d))}
         self.share = share
         self.solves = 0
         self.reused = 0
@@ -464,24 +466,32 @@ class WorldProblem:
         """Whether a local play of ``context`` at ``layer`` that starts with ``letter`` can
         still meet the context's task (the letter leads its DFA into a state from which an
         accepting one is reachable); the letter's env part is read with the context's own
-        variables. With ``any_env``, whether some state of the doors the task reads would do
-        (up to 2^10 of them; beyond that, True); the observed ``holding_*`` atoms stay as the
-        letter has them (the robot's items, not the environment's choice)."""
+        variables. With ``any_env``, whether some other state of the doors that letter sees
+        would do: at layer 0 the context's doors the task reads, above it the doors the
+        letter observes (up to 2^10 door states; beyond that, True). Items in hand and doors
+        the letter does not observe stay as they are."""
         ctx = self._context_name(layer, context)
         task = _task_dfa(self.spec.task(ctx))
         g = local_game(self.world, layer, ctx)
-        env = frozenset(g.env_atoms)
         x, y = letter
+        x = frozenset(x) & frozenset(g.env_atoms)
         base = g.label(frozenset(), y) | {context_atom(ctx)}
         live = co_reachable(task)
         if not any_env:
-            return task.step(task.initial, base | (frozenset(x) & env)) in live
-        held = frozenset(a for a in x if a.startswith("holding_"))  # the robot's, not chosen
-        read = sorted(a for a in env & frozenset(task.atoms) if not a.startswith("holding_"))
-        if len(read) > 10:
+            return task.step(task.initial, base | x) in live
+        door_of = self._door_atoms
+        seen = set(door_of.get(a) for a in (g.env_atoms if layer == 0 else x)) - {None}
+        doors = sorted(seen & {door_of[a] for a in task.atoms if a in door_of})
+        if len(doors) > 10:
             return True
-        return any(task.step(task.initial, base | held | set(c)) in live
-                   for n in range(len(read) + 1) for c in itertools.combinations(read, n))
+        fixed = frozenset(a for a in x if door_of.get(a) not in doors)
+        for n in range(len(doors) + 1):
+            for opened in itertools.combinations(doors, n):
+                state = (frozenset(open_atom(d) for d in opened) if layer == 0 else
+                         frozenset(open_atom(d) if d in opened else closed_atom(d) for d in doors))
+                if task.step(task.initial, base | fixed | state) in live:
+                    return True
+        return False
 
     def _arena(self, layer: int, ctx: str, held: frozenset[str] | None = None) -> tuple:
         """``(arena, ids, g, states, exits, starts)`` of G^layer_ctx (the part reached from
