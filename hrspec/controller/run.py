@@ -62,17 +62,18 @@ def verdict_line(controller: Controller, assumptions: AssumptionReport | None = 
     """``verdict: DONE`` | ``verdict: STUCK (layer L, context C: reason)`` |
     ``verdict: RUNNING (step limit)``; when the environment broke an assumption,
     ``verdict: ASSUMPTION BROKEN (assume … (file:line): what the environment did)`` instead of
-    STUCK or RUNNING, and appended to DONE."""
+    STUCK or RUNNING when it broke it within the play, else appended."""
     broken = assumptions is not None and not assumptions.ok
+    note = f" (but {assumptions.line()})" if broken else ""  # type: ignore[union-attr]
     if controller.finished == "DONE":
-        return "verdict: DONE" + (f" (but {assumptions.line()})" if broken else "")
-    if broken:
-        return f"verdict: ASSUMPTION BROKEN ({assumptions.line()})"
+        return "verdict: DONE" + note
+    if broken and assumptions.step <= len(controller.play) - 1:  # type: ignore[union-attr]
+        return f"verdict: ASSUMPTION BROKEN ({assumptions.line()})"  # type: ignore[union-attr]
     if controller.finished == "STUCK" and controller.stuck_at is not None:
         layer, context, reason, _ = controller.stuck_at
         name = controller.problem.world.name if context is None else context  # type: ignore[attr-defined]
-        return f"verdict: STUCK (layer {layer}, context {name}: {reason})"
-    return "verdict: RUNNING (step limit)"
+        return f"verdict: STUCK (layer {layer}, context {name}: {reason})" + note
+    return "verdict: RUNNING (step limit)" + note
 
 
 def run_mission(spec: LoadedSpec, *, env: str = "random", seed: int = 0, steps: int = 500,
@@ -100,7 +101,8 @@ def run_mission(spec: LoadedSpec, *, env: str = "random", seed: int = 0, steps: 
         if progress is not None:
             progress(record)
     verdict = controller.finished or "RUNNING"
-    kept = check_assumptions(spec, [x for x, _ in controller.play], environment)
+    kept = check_assumptions(spec, [x for x, _ in controller.play], environment,
+                             [y for _, y in controller.play])
     stuck = (controller.stuck_at[0], controller.stuck_at[1], controller.stuck_at[3]) \
         if controller.stuck_at else None
     admissible = kept.ok and (kept.decided or env in ("random", "admissible"))
