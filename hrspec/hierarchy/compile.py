@@ -15,19 +15,29 @@
 * ``concat/l<layer>_<context>__<target>.dot|json`` — φ·ψ^l_ν(ν') for every ν' ∈ Post(ν)
   and for ν' = ν (stay), at layers 0 and 1 (the top layer only ever plays its task);
 * ``index.html`` listing all of them per layer and context, with inline SVG drawn by
-  Graphviz's ``dot`` when it is on ``PATH`` (everything else works without it).
+  Graphviz's ``dot`` when it is on ``PATH`` (everything else works without it);
+* ``.hrspec-manifest.json`` listing the files above (see :class:`hrspec.output.OutputTree`).
 
-Output depends only on the spec (and, for the SVG, on the installed Graphviz): two runs
-write byte-identical trees. Context names are mangled into file names injectively (letters,
-digits and ``_`` are kept, ``.`` becomes ``-``, any other character ``~xx`` in hex).
+What is drawn is decided by size alone (:data:`MAX_RENDERED_VERTICES`,
+:data:`MAX_RENDERED_EDGES`), never by a timer: a larger local game is drawn as its summary
+(one node per system state, an edge where some move leads from one to the other), and a
+graph whose summary is still too large gets a note instead of a picture; the DOT and JSON
+files are always complete. Output depends only on the spec (and, for the SVG, on the
+installed Graphviz): two runs write byte-identical trees, whatever ``PYTHONHASHSEED`` and
+the machine's load. Context names are mangled into file names injectively (letters, digits
+and ``_`` are kept, ``.`` becomes ``-``, any other character ``~xx`` in hex).
+
+The tree is built beside the output directory and swapped in at the end, so an interrupted
+or failed compile leaves the previous tree as it was; files hrspec did not write are kept.
 """
 
 from __future__ import annotations
 
 import html
 import json
-import shutil
-import subprocess
+import os
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -38,17 +48,22 @@ from hrspec.hierarchy.arenas import local_arena, local_assumptions
 from hrspec.hierarchy.specs import check_semantics, local_spec, psi_formula
 from hrspec.logic.ast import atoms_of
 from hrspec.logic.printer import to_str
+from hrspec.output import GraphvizError, GraphvizStuck, OutputTree, find_dot, run_dot
 from hrspec.world import LoadedSpec, contexts, local_game, post
 
 __all__ = ["compile_spec", "safe_name", "game_arena", "MAX_DRAWN_VERTICES",
-           "MAX_GAME_VERTICES", "CompiledItem"]
+           "MAX_GAME_VERTICES", "MAX_RENDERED_VERTICES", "MAX_RENDERED_EDGES", "CompiledItem",
+           "game_summary_dot"]
 
 #: Games with more vertices get a placeholder DOT (JSON is still complete) and no SVG.
 MAX_DRAWN_VERTICES = 2000
 #: Games with more vertices are not built; their JSON holds the limit and no vertices.
 MAX_GAME_VERTICES = 200_000
-#: Seconds ``dot -Tsvg`` may take per graph.
-DOT_TIMEOUT = 30.0
+#: Graphs (automata, games, game summaries) with more vertices are not given to Graphviz:
+#: its layout time grows quickly beyond this (a 144-vertex, 504-edge game takes ~5 s).
+MAX_RENDERED_VERTICES = 100
+#: Graphs with more edges are not given to Graphviz either.
+MAX_RENDERED_EDGES = 300
 
 _LAYER_TITLES = {0: "Layer 0 — cells (context: a room)", 1: "Layer 1 — rooms (context: a floor)",
                  2: "Layer 2 — floors (context: the building)"}
@@ -79,6 +94,8 @@ class CompiledItem:
     dot: str | None = None  # None: not drawn
     note: str = ""
     svg: str = field(default="", repr=False)
+    vertices: int = 0  # of the graph ``dot`` draws (for the size rule)
+    edges: int = 0
 
 
 # --------------------------------------------------------------------------- games
@@ -160,6 +177,46 @@ def _game_dot(data: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
+def game_summary_dot(data: dict) -> tuple[str, int, int]:
+    """``(DOT, nodes, edges)`` of a local game summarised by system state: one node per
+    state ``y`` (green: where plays start, red: exits) and an edge ``y -> y'`` where some
+    system move of the game leads from ``y`` to ``y'``."""
+    by_id = {v["id"]: v for v in data["vertices"]}
+    states: list[str] = []
+    index: dict[str, int] = {}
+    start: set[str] = set()
+    exits: set[str] = set()
+    for v in data["vertices"]:
+        y = v["sys"]
+        if y not in index:
+            index[y] = len(states)
+            states.append(y)
+        if v["initial"]:
+            start.add(y)
+        if v["exit"]:
+            exits.add(y)
+    moves: set[tuple[int, int]] = set()
+    for e in data["edges"]:
+        a, b = by_id[e["from"]], by_id[e["to"]]
+        if a["owner"] == "sys":
+            moves.add((index[a["sys"]], index[b["sys"]]))
+    title = (f"G^{data['layer']}_{data['context']} by system state "
+             f"({data['num_vertices']} vertices in the game)")
+    lines = ["digraph local_game_summary {", "  rankdir=LR;", f"  label={_dot_str(title)};",
+             '  labelloc="t";', '  node [fontsize=10, shape=box];', '  edge [arrowsize=0.6];']
+    for i, y in enumerate(states):
+        attrs = [f"label={_dot_str(y)}"]
+        if y in exits:
+            attrs += ["style=filled", 'fillcolor="#f4cccc"']
+        elif y in start:
+            attrs += ["style=filled", 'fillcolor="#d9ead3"']
+        lines.append(f"  {i} [{', '.join(attrs)}];")
+    for a, b in sorted(moves):
+        lines.append(f"  {a} -> {b};")
+    lines.append("}")
+    return "\n".join(lines) + "\n", len(states), len(moves)
+
+
 # --------------------------------------------------------------------------- output
 
 
@@ -200,62 +257,85 @@ def _size(aut: SymbolicAutomaton) -> str:
     return f"{_n(aut.num_states, 'state')}, {_n(aut.num_edges, 'edge')}"
 
 
-def _svg(dot_text: str, dot_exe: str | None) -> tuple[str, str]:
-    """``(svg, note)``: the SVG element (empty if unavailable) and why not."""
-    if dot_exe is None:
-        return "", ""
+def _fits(vertices: int, edges: int) -> bool:
+    return vertices <= MAX_RENDERED_VERTICES and edges <= MAX_RENDERED_EDGES
+
+
+def _too_large(what: str, vertices: int, edges: int) -> str:
+    return (f"{what} not drawn: {vertices} vertices, {edges} edges (Graphviz draws at most "
+            f"{MAX_RENDERED_VERTICES} vertices and {MAX_RENDERED_EDGES} edges); see the DOT "
+            "and JSON")
+
+
+def _svg(dot_text: str, dot_exe: str) -> tuple[str, str]:
+    """``(svg, note)``: the SVG element (empty if ``dot`` failed) and why not."""
     try:
-        res = subprocess.run([dot_exe, "-Tsvg"], input=dot_text.encode("utf-8"),
-                             capture_output=True, timeout=DOT_TIMEOUT, check=False)
-    except subprocess.TimeoutExpired:
-        return "", f"dot timed out after {DOT_TIMEOUT:g} s"
-    except OSError as exc:
-        return "", f"dot failed: {exc.strerror or exc}"
-    if res.returncode != 0:
-        err = res.stderr.decode("utf-8", "replace").strip().splitlines()
-        return "", "dot failed" + (f": {err[0]}" if err else "")
-    text = res.stdout.decode("utf-8", "replace")
+        text = run_dot(dot_text, dot_exe)
+    except GraphvizStuck:
+        raise
+    except GraphvizError as exc:
+        return "", f"dot failed: {exc}"
     start = text.find("<svg")
     return (text[start:].strip() if start >= 0 else ""), ""
 
 
-def _write(path: Path, text: str, written: list[Path]) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_bytes(text.encode("utf-8"))
-    written.append(path)
+def _workers() -> int:
+    return max(1, min(8, os.cpu_count() or 1))
+
+
+def _render_all(items: list[CompiledItem], dot_exe: str,
+                progress: Callable[[str], None] | None) -> None:
+    """Fill in ``svg``/``note`` of every item with a DOT text (several ``dot`` at a time;
+    the result does not depend on their order)."""
+    todo = [it for it in items if it.dot is not None]
+    if not todo:
+        return
+    with ThreadPoolExecutor(max_workers=_workers()) as pool:
+        futures = [pool.submit(_svg, it.dot, dot_exe) for it in todo]
+        for n, (it, fut) in enumerate(zip(todo, futures), start=1):
+            if progress is not None:
+                progress(f"drawing {n}/{len(todo)}: {it.stem}")
+            it.svg, why = fut.result()
+            if why:
+                it.note = (it.note + "; " if it.note else "") + why
+
+
+def _aut_item(kind: str, stem: str, title: str, aut: SymbolicAutomaton, dot: str,
+              what: str) -> CompiledItem:
+    if _fits(aut.num_states, aut.num_edges):
+        return CompiledItem(kind, stem, title, _size(aut), dot, vertices=aut.num_states,
+                            edges=aut.num_edges)
+    return CompiledItem(kind, stem, title, _size(aut), None,
+                        _too_large(what, aut.num_states, aut.num_edges))
 
 
 def compile_spec(spec: LoadedSpec, out_dir: Path | str, *,
                  max_game_vertices: int = MAX_GAME_VERTICES,
-                 semantics: str | None = None) -> list[Path]:
+                 semantics: str | None = None, force: bool = False,
+                 progress: Callable[[str], None] | None = None) -> list[Path]:
     """Write every task DFA, assumption DBA, local game and φ·ψ automaton of ``spec`` under
     ``out_dir`` (see the module docstring), plus ``index.html``; return the written paths
-    in a fixed order (``index.html`` last). ``semantics`` is the task reading of the local
-    specifications (:func:`hrspec.hierarchy.specs.local_spec`; default the spec's own).
+    in a fixed order (``index.html`` last; the manifest is not listed). ``semantics`` is the
+    task reading of the local specifications (:func:`hrspec.hierarchy.specs.local_spec`;
+    default the spec's own). ``progress`` receives a short line per step of the work.
 
-    Stale ``.dot``/``.json`` files in the four output subdirectories are removed, so the
-    tree is the same whatever the directory held before.
+    The files an earlier compile wrote there and this one does not are removed; every other
+    file is kept. A non-empty ``out_dir`` without the manifest is refused unless ``force``.
 
     Raises
     ------
     HrspecError
-        If ``out_dir`` exists and is not a directory, or two contexts mangle to one file name.
+        If ``out_dir`` exists and is not a directory, holds a symbolic link, is not empty and
+        was not written by hrspec (without ``force``), cannot be written, or two contexts
+        mangle to one file name.
     """
     from hrspec.translators.ltl2dba import ltl_to_dba
     from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 
     semantics = check_semantics(semantics or spec.semantics)
-    out = Path(out_dir)
-    if out.exists() and not out.is_dir():
-        raise HrspecError(f"{out}: exists and is not a directory")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise HrspecError(f"{out}: cannot create the output directory: "
-                          f"{exc.strerror or exc}") from None
     world = spec.world
-    written: list[Path] = []
-    dot_exe = shutil.which("dot")
+    dot_exe = find_dot()
+    say = progress or (lambda text: None)
 
     # file names must be distinct
     all_ctx = [(layer, c) for layer in (0, 1, 2) for c in contexts(world, layer)]
@@ -266,100 +346,114 @@ def compile_spec(spec: LoadedSpec, out_dir: Path | str, *,
             raise HrspecError(f"contexts {seen[s]!r} and {c!r} map to the same file name {s!r}")
         seen[s] = c
 
-    # assumptions
-    conjuncts = spec.assumption_conjuncts
-    assumption_items: list[tuple[CompiledItem, str, list[str]]] = []
-    for n, c in enumerate(conjuncts):
-        dba = ltl_to_dba(c)
-        stem = f"assumptions/{n}"
-        text = to_str(c, "ltl")
-        _write(out / f"{stem}.json", _aut_json(dba, {"assumption": n, "formula": text}), written)
-        dot = to_dot(dba, label=text)
-        _write(out / f"{stem}.dot", dot, written)
-        users = [f"l{layer}:{ctx}" for layer, ctx in all_ctx
-                 if atoms_of(c) <= set(local_game(world, layer, ctx).env_atoms)]
-        assumption_items.append((CompiledItem("assumption", stem, text, _size(dba), dot),
-                                 text, users))
+    with OutputTree(out_dir, force=force) as tree:
+        written: list[Path] = []
 
-    # per context: task, game, concatenations
-    per_ctx: list[dict] = []
-    counts = {"tasks": 0, "games": 0, "concat": 0}
-    for layer, ctx in all_ctx:
-        g = local_game(world, layer, ctx)
-        formula = spec.task(ctx)
-        ftext = to_str(formula, "ltlf")
-        task = ltlf_to_dfa(formula)
-        has_task = any(t.context == ctx for t in spec.tasks)
-        stem = f"tasks/{safe_name(ctx)}"
-        _write(out / f"{stem}.json", _aut_json(task, {"context": ctx, "layer": layer,
-                                                      "formula": ftext}), written)
-        tdot = to_dot(task, label=f"φ {ctx}: {ftext}")
-        _write(out / f"{stem}.dot", tdot, written)
-        counts["tasks"] += 1
-        task_item = CompiledItem("task", stem, ftext + ("" if has_task else " (no task)"),
-                                 _size(task), tdot)
+        def write(rel: str, text: str) -> None:
+            written.append(tree.write(rel, text))
 
-        used = [n for n, c in enumerate(conjuncts) if atoms_of(c) <= set(g.env_atoms)]
-        data, _ = _game_json(spec, layer, ctx, used, max_game_vertices)
-        gstem = f"games/l{layer}_{safe_name(ctx)}"
-        _write(out / f"{gstem}.json", _game_json_text(data), written)
-        gdot = _game_dot(data)
-        _write(out / f"{gstem}.dot", gdot, written)
-        counts["games"] += 1
-        if data.get("truncated"):
-            gsize, gnote, gdraw = "not built", data.get("reason", ""), None
-        else:
-            gsize = (f"{_n(data['num_vertices'], 'vertex').replace('vertexs', 'vertices')}, "
-                     f"{_n(data['num_edges'], 'edge')}")
-            big = data["num_vertices"] > MAX_DRAWN_VERTICES
-            gnote = (f"too large to draw (more than {MAX_DRAWN_VERTICES} vertices); "
-                     "the JSON is complete") if big else ""
-            gdraw = None if big else gdot
-        game_item = CompiledItem("game", gstem, f"G^{layer}_{ctx}", gsize, gdraw, gnote)
+        # assumptions
+        conjuncts = spec.assumption_conjuncts
+        assumption_items: list[tuple[CompiledItem, str, list[str]]] = []
+        for n, c in enumerate(conjuncts):
+            say(f"assumption {n + 1}/{len(conjuncts)}")
+            dba = ltl_to_dba(c)
+            stem = f"assumptions/{n}"
+            text = to_str(c, "ltl")
+            write(f"{stem}.json", _aut_json(dba, {"assumption": n, "formula": text}))
+            dot = to_dot(dba, label=text)
+            write(f"{stem}.dot", dot)
+            users = [f"l{layer}:{ctx}" for layer, ctx in all_ctx
+                     if atoms_of(c) <= set(local_game(world, layer, ctx).env_atoms)]
+            assumption_items.append((_aut_item("assumption", stem, text, dba, dot, "automaton"),
+                                     text, users))
 
-        concat_items: list[CompiledItem] = []
-        if layer < _TOP:
-            for target in (*post(world, layer, ctx), ctx):
-                aut = local_spec(task, ctx, target, semantics)
-                cstem = f"concat/l{layer}_{safe_name(ctx)}__{safe_name(target)}"
-                psi = to_str(psi_formula(ctx, target), "ltlf")
-                kind = "stay" if target == ctx else "exit"
-                _write(out / f"{cstem}.json",
-                       _aut_json(aut, {"layer": layer, "context": ctx, "target": target,
-                                       "psi": psi, "task": ftext}), written)
-                cdot = to_dot(aut, label=f"φ·ψ {ctx} → {target}: ({ftext}) · {psi}")
-                _write(out / f"{cstem}.dot", cdot, written)
-                counts["concat"] += 1
-                title = f"stay in {ctx}" if kind == "stay" else f"exit into {target}"
-                concat_items.append(CompiledItem("concat", cstem, title, _size(aut), cdot))
-        per_ctx.append({"layer": layer, "context": ctx, "env": list(g.env_atoms),
-                        "post": list(post(world, layer, ctx)) if layer < _TOP else [],
-                        "task": task_item, "game": game_item, "concat": concat_items,
-                        "assumptions": used})
+        # per context: task, game, concatenations
+        per_ctx: list[dict] = []
+        counts = {"tasks": 0, "games": 0, "concat": 0}
+        for number, (layer, ctx) in enumerate(all_ctx, start=1):
+            say(f"context {number}/{len(all_ctx)}: layer {layer} {ctx}")
+            g = local_game(world, layer, ctx)
+            formula = spec.task(ctx)
+            ftext = to_str(formula, "ltlf")
+            task = ltlf_to_dfa(formula)
+            has_task = any(t.context == ctx for t in spec.tasks)
+            stem = f"tasks/{safe_name(ctx)}"
+            write(f"{stem}.json", _aut_json(task, {"context": ctx, "layer": layer,
+                                                   "formula": ftext}))
+            tdot = to_dot(task, label=f"φ {ctx}: {ftext}")
+            write(f"{stem}.dot", tdot)
+            counts["tasks"] += 1
+            task_item = _aut_item("task", stem, ftext + ("" if has_task else " (no task)"),
+                                  task, tdot, "automaton")
 
-    # stale files of an earlier run
-    keep = set(written)
-    for sub in ("tasks", "assumptions", "games", "concat"):
-        d = out / sub
-        if d.is_dir():
-            for p in sorted(d.iterdir()):
-                if p.is_file() and p.suffix in (".dot", ".json") and p not in keep:
-                    p.unlink()
+            used = [n for n, c in enumerate(conjuncts) if atoms_of(c) <= set(g.env_atoms)]
+            data, _ = _game_json(spec, layer, ctx, used, max_game_vertices)
+            gstem = f"games/l{layer}_{safe_name(ctx)}"
+            write(f"{gstem}.json", _game_json_text(data))
+            gdot = _game_dot(data)
+            write(f"{gstem}.dot", gdot)
+            counts["games"] += 1
+            game_item = _game_item(data, gstem, layer, ctx, gdot)
 
-    # SVG
-    items = [a[0] for a in assumption_items]
-    for c in per_ctx:
-        items += [c["task"], c["game"], *c["concat"]]
-    if dot_exe is not None:
-        for it in items:
-            if it.dot is not None:
-                it.svg, why = _svg(it.dot, dot_exe)
-                if why:
-                    it.note = (it.note + "; " if it.note else "") + why
+            concat_items: list[CompiledItem] = []
+            if layer < _TOP:
+                for target in (*post(world, layer, ctx), ctx):
+                    aut = local_spec(task, ctx, target, semantics)
+                    cstem = f"concat/l{layer}_{safe_name(ctx)}__{safe_name(target)}"
+                    psi = to_str(psi_formula(ctx, target), "ltlf")
+                    kind = "stay" if target == ctx else "exit"
+                    write(f"{cstem}.json",
+                          _aut_json(aut, {"layer": layer, "context": ctx, "target": target,
+                                          "psi": psi, "task": ftext}))
+                    cdot = to_dot(aut, label=f"φ·ψ {ctx} → {target}: ({ftext}) · {psi}")
+                    write(f"{cstem}.dot", cdot)
+                    counts["concat"] += 1
+                    title = f"stay in {ctx}" if kind == "stay" else f"exit into {target}"
+                    concat_items.append(_aut_item("concat", cstem, title, aut, cdot,
+                                                  "automaton"))
+            per_ctx.append({"layer": layer, "context": ctx, "env": list(g.env_atoms),
+                            "post": list(post(world, layer, ctx)) if layer < _TOP else [],
+                            "task": task_item, "game": game_item, "concat": concat_items,
+                            "assumptions": used})
 
-    html_text = _index_html(spec, assumption_items, per_ctx, counts, dot_exe is not None)
-    _write(out / "index.html", html_text, written)
+        # SVG
+        items = [a[0] for a in assumption_items]
+        for c in per_ctx:
+            items += [c["task"], c["game"], *c["concat"]]
+        if dot_exe is not None:
+            _render_all(items, dot_exe, progress)
+
+        html_text = _index_html(spec, assumption_items, per_ctx, counts, dot_exe is not None)
+        write("index.html", html_text)
+        say("writing the output directory")
+        tree.commit()
     return written
+
+
+def _game_item(data: dict, gstem: str, layer: int, ctx: str, gdot: str) -> CompiledItem:
+    """The index entry of a local game: drawn whole if small enough, else as its summary by
+    system state if that is small enough, else a note (see the module docstring)."""
+    title = f"G^{layer}_{ctx}"
+    if data.get("truncated"):
+        return CompiledItem("game", gstem, title, "not built", None, data.get("reason", ""))
+    n, m = data["num_vertices"], data["num_edges"]
+    gsize = f"{_n(n, 'vertex').replace('vertexs', 'vertices')}, {_n(m, 'edge')}"
+    if n > MAX_DRAWN_VERTICES:
+        return CompiledItem("game", gstem, title, gsize, None,
+                            f"too large to draw (more than {MAX_DRAWN_VERTICES} vertices); "
+                            "the JSON is complete")
+    if _fits(n, m):
+        return CompiledItem("game", gstem, title, gsize, gdot, vertices=n, edges=m)
+    sdot, sn, sm = game_summary_dot(data)
+    if _fits(sn, sm):
+        return CompiledItem("game", gstem, title, gsize, sdot,
+                            f"drawn by system state ({sn} states, {sm} moves): the whole game "
+                            f"has more than {MAX_RENDERED_VERTICES} vertices or "
+                            f"{MAX_RENDERED_EDGES} edges; see the DOT and JSON",
+                            vertices=sn, edges=sm)
+    return CompiledItem("game", gstem, title, gsize, None,
+                        _too_large("game and its summary", n, m))
 
 
 # --------------------------------------------------------------------------- HTML

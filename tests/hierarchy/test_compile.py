@@ -76,7 +76,7 @@ def test_hand_derived_layout_matches_world():
 
 def test_expected_files(no_dot_tree):
     root, paths = no_dot_tree
-    assert set(tree(root)) == expected_files()
+    assert set(tree(root)) == expected_files() | {".hrspec-manifest.json"}
     assert len(paths) == len(expected_files()) == 73
     assert paths[-1] == root / "index.html"
 
@@ -186,8 +186,8 @@ def test_byte_identical(no_dot_tree, tmp_path, monkeypatch):
     again = tmp_path / "again"
     compile_spec(SPEC, again)
     assert tree(again) == tree(root)
-    # recompiling into a used directory gives the same tree; stale outputs go away
-    (again / "games" / "l9_stale.json").write_text("{}")
+    # recompiling into a used directory gives the same tree (files hrspec did not write
+    # are kept: tests/test_safe_output.py)
     compile_spec(SPEC, again)
     assert tree(again) == tree(root)
 
@@ -231,7 +231,7 @@ def test_cli(tmp_path, capsys, monkeypatch):
     assert out.count("\n") == 1
     assert out.startswith("robot_building: wrote 73 files")
     assert "8 task DFAs, 3 assumption DBAs, 8 local games, 17 φ·ψ automata" in out
-    assert set(tree(out_dir)) == expected_files()
+    assert set(tree(out_dir)) == expected_files() | {".hrspec-manifest.json"}
 
 
 def test_cli_bad_input(tmp_path, capsys):
