@@ -32,7 +32,8 @@ from pathlib import Path
 
 from hrspec.errors import HrspecError
 
-__all__ = ["OutputError", "GraphvizError", "GraphvizStuck", "Terminated", "write_text", "write_bytes",
+__all__ = ["OutputError", "GraphvizError", "GraphvizStuck", "Terminated", "AtomicFile", "write_text",
+           "write_bytes",
            "check_writable_path", "deferred_signals", "handle_termination", "find_dot",
            "run_dot", "DOT_SAFETY_SECONDS", "OutputTree", "MANIFEST_NAME"]
 
@@ -79,6 +80,94 @@ def check_writable_path(path: Path | str) -> Path:
     return p
 
 
+class AtomicFile:
+    """An output file written in pieces and renamed into place by :meth:`commit` (see the
+    module docstring); :meth:`discard`, or leaving its ``with`` block by an exception, leaves
+    the destination as it was. Every :meth:`write` is flushed, so a reader of a device or
+    FIFO destination sees results as they come.
+
+    Raises
+    ------
+    OutputError
+        From the constructor if ``path`` is a symbolic link, a directory, or its directory
+        cannot be written; from :meth:`write` and :meth:`commit` if the data cannot be
+        written (the message names the file and the reason).
+    """
+
+    def __init__(self, path: Path | str, *, fsync: bool = True) -> None:
+        self.path = check_writable_path(path)
+        self.fsync = fsync
+        p = self.path
+        try:
+            st = p.stat()
+        except FileNotFoundError:
+            st = None
+        except OSError as exc:
+            raise OutputError(f"{p}: cannot write: {_reason(exc)}") from None
+        self._mode = stat.S_IMODE(st.st_mode) if st is not None else 0o666 & ~_umask()
+        self._tmp: str | None = None
+        try:
+            if st is not None and not stat.S_ISREG(st.st_mode):
+                self._fh = open(p, "wb")  # a device or FIFO: nothing to protect
+            else:
+                fd, self._tmp = tempfile.mkstemp(dir=p.parent, prefix=f".{p.name}.",
+                                                 suffix=".tmp")
+                self._fh = os.fdopen(fd, "wb")
+        except OSError as exc:
+            raise OutputError(f"{p}: cannot write: {_reason(exc)}") from None
+
+    def __enter__(self) -> AtomicFile:
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is None:
+            self.commit()
+        else:
+            self.discard()
+
+    def _fail(self, exc: OSError) -> OutputError:
+        self.discard()
+        return OutputError(f"{self.path}: cannot write: {_reason(exc)}")
+
+    def write(self, text: str) -> None:
+        """Append ``text`` (UTF-8) and flush it."""
+        try:
+            self._fh.write(text.encode("utf-8"))
+            self._fh.flush()
+        except OSError as exc:
+            raise self._fail(exc) from None
+
+    def commit(self) -> None:
+        """Make the written data the file's content (no-op once done or discarded)."""
+        if self._fh.closed:
+            return
+        try:
+            try:
+                self._fh.flush()
+                if self.fsync and self._tmp is not None:
+                    os.fsync(self._fh.fileno())
+            finally:
+                self._fh.close()
+            if self._tmp is not None:
+                os.chmod(self._tmp, self._mode)
+                os.replace(self._tmp, self.path)
+                self._tmp = None
+        except OSError as exc:
+            raise self._fail(exc) from None
+        except BaseException:
+            self.discard()
+            raise
+
+    def discard(self) -> None:
+        """Drop what was written: the destination keeps its previous content."""
+        with contextlib.suppress(OSError):
+            self._fh.close()
+        if self._tmp is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(self._tmp)
+            self._tmp = None
+
+
 def write_bytes(path: Path | str, data: bytes, *, fsync: bool = True) -> Path:
     """Write ``data`` to ``path`` atomically (see the module docstring); return the path.
 
@@ -88,52 +177,17 @@ def write_bytes(path: Path | str, data: bytes, *, fsync: bool = True) -> Path:
         If ``path`` is a symbolic link or a directory, or the data cannot be written (the
         message names the file and the reason, e.g. ``No space left on device``).
     """
-    p = check_writable_path(path)
-    try:
-        st = p.stat()
-    except FileNotFoundError:
-        st = None
-    except OSError as exc:
-        raise OutputError(f"{p}: cannot write: {_reason(exc)}") from None
-    if st is not None and not stat.S_ISREG(st.st_mode):
-        _write_special(p, data)
-        return p
-    parent = p.parent
-    try:
-        fd, tmp = tempfile.mkstemp(dir=parent, prefix=f".{p.name}.", suffix=".tmp")
-    except OSError as exc:
-        raise OutputError(f"{p}: cannot write: {_reason(exc)}") from None
-    try:
+    with AtomicFile(path, fsync=fsync) as fh:
         try:
-            with os.fdopen(fd, "wb") as fh:
-                fh.write(data)
-                fh.flush()
-                if fsync:
-                    os.fsync(fh.fileno())
-            os.chmod(tmp, stat.S_IMODE(st.st_mode) if st is not None else 0o666 & ~_umask())
-            os.replace(tmp, p)
+            fh._fh.write(data)
         except OSError as exc:
-            raise OutputError(f"{p}: cannot write: {_reason(exc)}") from None
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-    return p
+            raise fh._fail(exc) from None
+    return fh.path
 
 
 def write_text(path: Path | str, text: str, *, fsync: bool = True) -> Path:
     """:func:`write_bytes` of ``text`` encoded as UTF-8."""
     return write_bytes(path, text.encode("utf-8"), fsync=fsync)
-
-
-def _write_special(p: Path, data: bytes) -> None:
-    """Write to a device or FIFO in place (there is no previous content to protect)."""
-    try:
-        with open(p, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-    except OSError as exc:
-        raise OutputError(f"{p}: cannot write: {_reason(exc)}") from None
 
 
 _UMASK: int | None = None

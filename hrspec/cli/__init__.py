@@ -4,7 +4,10 @@ Each subcommand lives in a module of this package that defines
 ``register(subparsers)``; the module adds its parser and sets
 ``func=run`` where ``run(args) -> int`` returns the exit status.
 Input errors (:class:`hrspec.errors.HrspecError`) are printed as
-``SOURCE:line:col: message`` and give exit status 2, never a traceback.
+``SOURCE:line:col: message`` and give exit status 2, never a traceback; so do output files
+that cannot be written (:class:`hrspec.output.OutputError`). SIGINT and SIGTERM print one
+line on standard error and give exit status 130 and 143; output files are written whole or
+not at all (:mod:`hrspec.output`).
 """
 
 from __future__ import annotations
@@ -56,15 +59,47 @@ def main(argv: Sequence[str] | None = None) -> int:
     if getattr(args, "func", None) is None:
         parser.print_help(sys.stderr)
         return 2
+    from hrspec.output import Terminated, handle_termination
+
     try:
-        return int(args.func(args) or 0)
+        with handle_termination():
+            return int(args.func(args) or 0)
     except HrspecError as exc:
         print(str(exc), file=sys.stderr)
         return 2
     except KeyboardInterrupt:
+        _last_words(f"hrspec {args.command}: interrupted")
         return 130
+    except Terminated:
+        _last_words(f"hrspec {args.command}: terminated")
+        return 143
     except BrokenPipeError:
+        _quiet_stdout()
         return 0
+
+
+def _last_words(text: str) -> None:
+    """One line on standard error (after a live progress line, on a line of its own)."""
+    try:
+        if sys.stderr.isatty():
+            sys.stderr.write("\r\x1b[K")
+        sys.stderr.write(text + "\n")
+        sys.stderr.flush()
+    except (OSError, ValueError):
+        pass
+
+
+def _quiet_stdout() -> None:
+    """After a broken pipe, point standard output at /dev/null so the interpreter's final
+    flush does not complain."""
+    import os
+
+    try:
+        fd = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(fd, sys.stdout.fileno())
+        os.close(fd)
+    except (OSError, ValueError):
+        pass
 
 
 if __name__ == "__main__":  # pragma: no cover

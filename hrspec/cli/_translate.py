@@ -8,9 +8,10 @@ import time
 from collections.abc import Callable, Iterator
 
 from hrspec.automata.export import to_dot, to_hoa, to_json
-from hrspec.errors import HrspecError, LimitExceededError, UnsupportedFormulaError
+from hrspec.errors import HrspecError, SpecSyntaxError
 from hrspec.grammar.formula import parse_formula
 from hrspec.logic.ast import Formula
+from hrspec.output import AtomicFile
 
 __all__ = ["add_io_arguments", "read_formula_lines", "read_text", "translate_formulas"]
 
@@ -34,11 +35,7 @@ def read_formula_lines(text: str, source: str, logic: str, next_mode=None
     Blank lines and lines whose first non-blank character is ``#`` are skipped; line
     endings may be LF or CRLF. Syntax errors name ``source``, the line and the column.
     """
-    for number, line in enumerate(text.splitlines(), start=1):
-        stripped = line.strip()
-        if not stripped or stripped.startswith("#"):
-            continue
-        column = len(line) - len(line.lstrip()) + 1
+    for number, stripped, column in _formula_lines(text):
         yield number, stripped, parse_formula(stripped, logic=logic, next_mode=next_mode,
                                               source=source, line=number, column=column)
 
@@ -67,36 +64,81 @@ def _render(aut, fmt: str) -> str:
 
 def translate_formulas(args: argparse.Namespace, logic: str, translate: Callable,
                        stats: Callable[[object], str], next_mode=None) -> int:
-    """Translate ``-f`` or every line of ``-F``, and write the chosen output."""
+    """Translate ``-f`` or every line of ``-F``, and write the chosen output.
+
+    With ``-F`` each result is written as soon as it is computed (flushed); a line that
+    fails (syntax, unsupported formula, a limit) is reported on standard error as
+    ``FILE:LINE: message`` and the batch goes on; the exit status is 2 if any line failed.
+    ``-O FILE`` receives every good result and replaces FILE's previous content only when the
+    batch is over (an interrupted batch leaves FILE as it was).
+    """
     if args.max_states < 1:
         raise HrspecError("--max-states must be at least 1")
     if args.formula is not None:
         source = "<formula>"
-        items = [(None, args.formula.strip(),
-                  parse_formula(args.formula, logic=logic, next_mode=next_mode))]
+        batch = [(None, args.formula.strip(), None)]
+        formula = parse_formula(args.formula, logic=logic, next_mode=next_mode)
     else:
         source, text = read_text(args.file)
-        items = list(read_formula_lines(text, source, logic, next_mode))
-    chunks: list[str] = []
-    for line, text, formula in items:
-        where = f"{source}:{line}: " if line is not None else ""
-        start = time.perf_counter()
-        try:
-            aut = translate(formula, max_states=args.max_states, label=text)
-        except (UnsupportedFormulaError, LimitExceededError) as exc:
-            raise type(exc)(f"{where}{exc}") from None
-        seconds = time.perf_counter() - start
-        if args.output == "stats":
-            chunks.append(f"{where}{stats(aut)} seconds={seconds:.6f}\n")
-        else:
-            chunks.append(_render(aut, args.output))
-    out = "".join(chunks)
-    if args.outfile:
-        try:
-            with open(args.outfile, "w", encoding="utf-8") as fh:
-                fh.write(out)
-        except OSError as exc:
-            raise HrspecError(f"{args.outfile}: cannot write: {exc.strerror}") from None
-    else:
-        sys.stdout.write(out)
-    return 0
+        batch = list(_formula_lines(text))
+        formula = None
+    out = AtomicFile(args.outfile) if args.outfile else None
+    failed = 0
+    try:
+        for line, text, column in batch:
+            where = f"{source}:{line}: " if line is not None else ""
+            try:
+                if line is not None:
+                    formula = parse_formula(text, logic=logic, next_mode=next_mode,
+                                            source=source, line=line, column=column)
+                start = time.perf_counter()
+                aut = translate(formula, max_states=args.max_states, label=text)
+                seconds = time.perf_counter() - start
+                if args.output == "stats":
+                    chunk = f"{where}{stats(aut)} seconds={seconds:.6f}\n"
+                else:
+                    chunk = _render(aut, args.output)
+            except SpecSyntaxError as exc:
+                if line is None:
+                    raise
+                _report(exc.format())  # FILE:LINE:COL: message, excerpt, hint
+                failed += 1
+                continue
+            except HrspecError as exc:
+                if line is None:
+                    raise
+                _report(f"{where}{exc}")
+                failed += 1
+                continue
+            except RecursionError:
+                message = "formula nested too deeply for this translator"
+                if line is None:
+                    raise HrspecError(message) from None
+                _report(f"{where}{message}")
+                failed += 1
+                continue
+            if out is not None:
+                out.write(chunk)
+            else:
+                sys.stdout.write(chunk)
+                sys.stdout.flush()
+        if out is not None:
+            out.commit()
+    finally:
+        if out is not None:
+            out.discard()
+    return 2 if failed else 0
+
+
+def _report(text: str) -> None:
+    sys.stderr.write(text + "\n")
+    sys.stderr.flush()
+
+
+def _formula_lines(text: str) -> Iterator[tuple[int, str, int]]:
+    """``(line number, stripped text, column of its first character)`` of every formula
+    line (blank lines and ``#`` comments skipped)."""
+    for number, line in enumerate(text.splitlines(), start=1):
+        stripped = line.strip()
+        if stripped and not stripped.startswith("#"):
+            yield number, stripped, len(line) - len(line.lstrip()) + 1

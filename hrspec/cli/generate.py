@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
-
-from hrspec.errors import HrspecError
+from hrspec.output import write_text
 
 __all__ = ["register", "run"]
 
@@ -47,10 +45,7 @@ def run(args: argparse.Namespace) -> int:
     text = generate_building(params)
     loaded = load_spec(text, args.output or "<stdout>")  # never write an invalid spec
     if args.output:
-        try:
-            Path(args.output).write_text(text, encoding="utf-8")
-        except OSError as exc:
-            raise HrspecError(f"{args.output}: cannot write ({exc.strerror})") from None
+        write_text(args.output, text)
         print(loaded.summary(), file=sys.stderr)
     else:
         sys.stdout.write(text)

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from hrspec.cli import add_semantics_option
 from hrspec.errors import HrspecError
+from hrspec.output import check_writable_path, write_text
 
 __all__ = ["register", "run", "load"]
 
@@ -76,25 +77,30 @@ def run(args: argparse.Namespace) -> int:
 
     if args.steps < 0:
         raise HrspecError("--steps must be non-negative")
+    for out in (args.trace, args.svg, args.html):
+        if out:
+            check_writable_path(out)  # fail before the run, not after it
     spec = load(args.file).with_semantics(args.semantics)
     kind, script = _environment(args.env)
     live = sys.stderr.isatty()
-    result = run_mission(spec, env=kind, seed=args.seed, steps=args.steps, concept=args.concept,
-                         script=script, replan=args.replan, progress=_progress if live else None,
-                         share=not args.no_share)
-    if live:
-        sys.stderr.write("\n")
+    try:
+        result = run_mission(spec, env=kind, seed=args.seed, steps=args.steps,
+                             concept=args.concept, script=script, replan=args.replan,
+                             progress=_progress if live else None, share=not args.no_share)
+    finally:
+        if live:
+            sys.stderr.write("\n")
     if args.trace:
-        Path(args.trace).write_text(trace_json(result), encoding="utf-8")
+        write_text(args.trace, trace_json(result))
     if args.svg or args.html:
         from hrspec.controller.picture import render_html, render_svg
         from hrspec.controller.run import trace_of
 
         trace = trace_of(result)
         if args.svg:
-            Path(args.svg).write_text(render_svg(spec.world, trace), encoding="utf-8")
+            write_text(args.svg, render_svg(spec.world, trace))
         if args.html:
-            Path(args.html).write_text(render_html(spec.world, trace), encoding="utf-8")
+            write_text(args.html, render_html(spec.world, trace))
     ctl = result.controller
     print(f"{spec.name}: {result.steps} steps, {solves_text(result.problem)}, "
           f"{ctl.solve_seconds:.3f} s solving")
