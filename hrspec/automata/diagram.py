@@ -220,14 +220,16 @@ def from_rows(atoms: tuple[str, ...], rows: Sequence[Sequence[tuple[int, Guard]]
     bdd = manager()
     b = NodeTable()
     index = {a: i for i, a in enumerate(atoms)}
-    memo: dict[tuple, int] = {}
+    # keyed by the ``(target, guard)`` tuples themselves, which hold their guards (a node id
+    # alone could be reused by another BDD once the guard is freed)
+    memo: dict[tuple[tuple[int, Guard], ...], int] = {}
     roots = []
     for row in rows:
         top = tuple((t, g) for t, g in row if g != bdd.false)
         stack = [top]
         while stack:
             items = stack[-1]
-            key = tuple((t, int(g)) for t, g in items)
+            key = items
             if key in memo:
                 stack.pop()
                 continue
@@ -242,14 +244,13 @@ def from_rows(atoms: tuple[str, ...], rows: Sequence[Sequence[tuple[int, Guard]]
             a = atoms[lev]
             kids = [tuple((t, h) for t, g in items
                           if (h := bdd.let({a: val}, g)) != bdd.false) for val in (False, True)]
-            keys = [tuple((t, int(g)) for t, g in k) for k in kids]
-            missing = [k for k, kk in zip(kids, keys) if kk not in memo]
+            missing = [k for k in kids if k not in memo]
             if missing:
                 stack.extend(missing)
                 continue
             stack.pop()
-            memo[key] = b.mk(lev, memo[keys[0]], memo[keys[1]])
-        roots.append(memo[tuple((t, int(g)) for t, g in top)])
+            memo[key] = b.mk(lev, memo[kids[0]], memo[kids[1]])
+        roots.append(memo[top])
     return Diagram.unchecked(atoms, b.nodes, roots)
 
 

@@ -35,35 +35,40 @@ def guard_cubes(guard: Guard, atoms: Iterable[str]) -> list[list[tuple[str, bool
     ``(atom, positive)`` literals, atoms in sorted order.  ``[]`` is false, ``[[]]`` true."""
     bdd = manager()
     order = sorted(set(atoms) | bdd.support(guard))
-    memo: dict[tuple[int, int, int], tuple[Guard, list]] = {}
+    # keyed by the guards themselves: the table holds every node it is keyed by (a node id
+    # of a freed BDD may be reused by another one), and it is freed on return (no cycle)
+    memo: dict[tuple[Guard, Guard, int], tuple[Guard, list]] = {}
+    return _isop(bdd, order, memo, guard, guard, 0)[1]
 
-    def isop(lo: Guard, hi: Guard, start: int) -> tuple[Guard, list]:
-        if lo == bdd.false:
-            return bdd.false, []
-        if hi == bdd.true:
-            return bdd.true, [[]]
-        key = (int(lo), int(hi), start)
-        hit = memo.get(key)
-        if hit is not None:
-            return hit
-        supp = bdd.support(lo) | bdd.support(hi)
-        i = start
-        while order[i] not in supp:
-            i += 1
-        x = order[i]
-        vx = var(x)
-        l0, l1 = bdd.let({x: False}, lo), bdd.let({x: True}, lo)
-        u0, u1 = bdd.let({x: False}, hi), bdd.let({x: True}, hi)
-        c0, k0 = isop(l0 & ~u1, u0, i + 1)
-        c1, k1 = isop(l1 & ~u0, u1, i + 1)
-        rest_lo = (l0 & ~c0) | (l1 & ~c1)
-        cs, ks = isop(rest_lo, u0 & u1, i + 1)
-        cover = (~vx & c0) | (vx & c1) | cs
-        cubes = [[(x, False)] + c for c in k0] + [[(x, True)] + c for c in k1] + ks
-        memo[key] = (cover, cubes)
-        return cover, cubes
 
-    return isop(guard, guard, 0)[1]
+def _isop(bdd: Any, order: list[str], memo: dict, lo: Guard, hi: Guard, start: int
+          ) -> tuple[Guard, list]:
+    """Minato–Morreale: a cover ``c`` with ``lo <= c <= hi`` and its cubes over
+    ``order[start:]``."""
+    if lo == bdd.false:
+        return bdd.false, []
+    if hi == bdd.true:
+        return bdd.true, [[]]
+    key = (lo, hi, start)
+    hit = memo.get(key)
+    if hit is not None:
+        return hit
+    supp = bdd.support(lo) | bdd.support(hi)
+    i = start
+    while order[i] not in supp:
+        i += 1
+    x = order[i]
+    vx = var(x)
+    l0, l1 = bdd.let({x: False}, lo), bdd.let({x: True}, lo)
+    u0, u1 = bdd.let({x: False}, hi), bdd.let({x: True}, hi)
+    c0, k0 = _isop(bdd, order, memo, l0 & ~u1, u0, i + 1)
+    c1, k1 = _isop(bdd, order, memo, l1 & ~u0, u1, i + 1)
+    rest_lo = (l0 & ~c0) | (l1 & ~c1)
+    cs, ks = _isop(bdd, order, memo, rest_lo, u0 & u1, i + 1)
+    cover = (~vx & c0) | (vx & c1) | cs
+    cubes = [[(x, False)] + c for c in k0] + [[(x, True)] + c for c in k1] + ks
+    memo[key] = (cover, cubes)
+    return cover, cubes
 
 
 def guard_to_str(guard: Guard, atoms: Iterable[str] = ()) -> str:

@@ -160,7 +160,7 @@ class _Encoder:
         self.bdd = mgr.bdd
         self.nvars = 0
         self.subst: dict[str, Any] = {}      # state variable -> cur(variable's formula)
-        self.keys: dict[tuple, Any] = {}     # temporal key -> state variable BDD
+        self.keys: dict[tuple, Any] = {}     # (op, operand BDDs) -> state variable BDD
         # "atom a at the next position" variables are created on first use, next to the
         # temporal variables that read them (a static order that keeps facts local)
         self.atom_state: dict[str, Any] = {}
@@ -241,7 +241,7 @@ class _Encoder:
             elif op is Op.NEXT:
                 inner = enc[node.args[0]]
                 ne = self._nonempty()
-                e = self._temporal(("X", int(inner)), lambda v: ne & inner,
+                e = self._temporal(("X", inner), lambda v: ne & inner,
                                    lambda v: ~v | ne, (inner,))
                 c = self.subst_of(e)
             elif op is Op.UNTIL:
@@ -250,7 +250,7 @@ class _Encoder:
                 ne = self._nonempty()
                 ex, ey = enc[x], enc[y]
                 # non-empty and psi => phi U psi;  phi U psi => non-empty and (phi or psi)
-                e = self._temporal(("U", int(ex), int(ey)), lambda v: cy | (cx & v),
+                e = self._temporal(("U", ex, ey), lambda v: cy | (cx & v),
                                    lambda v: (~ne | ~ey | v) & (~v | ne), (ex, ey))
                 c = self.subst_of(e)
             else:  # pragma: no cover - _core leaves nothing else
@@ -280,7 +280,7 @@ class _Encoder:
 
     def _nonempty(self) -> Any:
         # "the suffix is non-empty" = true U true, whose expansion is true
-        return self._temporal(("U", int(self.bdd.true), int(self.bdd.true)),
+        return self._temporal(("U", self.bdd.true, self.bdd.true),
                               lambda v: self.bdd.true)
 
 
@@ -292,8 +292,7 @@ class _Splitter:
         self.natoms = natoms
         self.state_of = state_of
         self.build = NodeTable()
-        self.ref: dict[int, int] = {}
-        self.alive: list[Any] = []  # keeps the BDD nodes behind the keys of ``ref`` alive
+        self.ref: dict[Any, int] = {}  # BDD -> diagram ref (the keys hold their nodes)
 
     def split(self, root: Any) -> int:
         """The diagram ref of ``root``; new successor states are numbered (via
@@ -302,19 +301,17 @@ class _Splitter:
         stack: list[Any] = [root]
         while stack:
             u = stack[-1]
-            key = int(u)
-            if key in ref:
+            if u in ref:
                 stack.pop()
                 continue
             if u.level >= natoms:
-                ref[key] = ~self.state_of(u)
-                self.alive.append(u)
+                ref[u] = ~self.state_of(u)
                 stack.pop()
                 continue
             lo, hi = u.low, u.high
             if u.negated:
                 lo, hi = ~lo, ~hi
-            rlo, rhi = ref.get(int(lo)), ref.get(int(hi))
+            rlo, rhi = ref.get(lo), ref.get(hi)
             if rlo is None or rhi is None:
                 if rhi is None:
                     stack.append(hi)
@@ -322,9 +319,8 @@ class _Splitter:
                     stack.append(lo)
                 continue
             stack.pop()
-            ref[key] = self.build.mk(u.level, rlo, rhi)
-            self.alive.append(u)
-        return ref[int(root)]
+            ref[u] = self.build.mk(u.level, rlo, rhi)
+        return ref[root]
 
 
 def ltlf_to_dfa(formula: Formula | str, *, next_mode: NextMode = None,
@@ -487,16 +483,14 @@ def _monolithic(formula: Formula, max_states: int, label: str, minimal: bool,
     subst = {k: v & care for k, v in enc.subst.items()}
 
     # exploration ------------------------------------------------------------------------
-    ids: dict[int, int] = {}
+    ids: dict[Any, int] = {}  # state BDD (modulo the facts) -> state (the keys hold their nodes)
     states: list[Any] = []
-    keep: list[Any] = []  # the BDDs whose node ids are the keys of ``ids``
 
     def state_of(u: Any) -> int:
         # identity modulo the valid facts; a small representative (CUDD's restrict to the
         # care set) is kept for composition: composing ``care`` itself would blow up
         u = u & care
-        k = int(u)
-        q = ids.get(k)
+        q = ids.get(u)
         if q is None:
             q = len(states)
             if budget is not None and q >= budget:
@@ -505,8 +499,7 @@ def _monolithic(formula: Formula, max_states: int, label: str, minimal: bool,
                 raise LimitExceededError(
                     f"LTLf to DFA: more than {max_states} states explored for a formula over "
                     f"{natoms} atoms; raise max_states (--max-states) to go further")
-            ids[k] = q
-            keep.append(u)
+            ids[u] = q
             states.append(_cudd.restrict(u, care))
         return q
 
@@ -525,7 +518,6 @@ def _monolithic(formula: Formula, max_states: int, label: str, minimal: bool,
     diagram = Diagram.unchecked(tuple(levels), splitter.build.nodes, roots)
     del splitter, subst
     states.clear()
-    keep.clear()
     ids.clear()
 
     # minimisation and canonical numbering ------------------------------------------------
