@@ -3,6 +3,46 @@
 Guards of every automaton live in one manager so that products and comparisons need no
 transfer. Atom names are BDD variable names; internal variables of translators use names
 starting with ``#``, which no atom can have in formula syntax.
+
+Ownership of BDD nodes
+----------------------
+One rule holds for every BDD in :mod:`hrspec.automata` and :mod:`hrspec.translators`:
+
+**A node is used only while a dd ``Function`` object holding it is alive, and every such
+object is owned by an acyclic structure that releases it by reference counting.**
+
+In detail:
+
+* *Who holds nodes.*  Only ``Function`` objects (each holds one CUDD reference).  A node id
+  (``int(f)``) is never kept on its own: once the last ``Function`` of a node is gone, CUDD
+  may free the node and reuse its id for another BDD.  Memo tables therefore key by the
+  ``Function`` objects themselves (their hash is the node id, equality is node identity,
+  and a key holds its node) or by plain data, never by ``int(f)``.
+* *No reference cycles.*  Nothing that (transitively) holds a ``Function`` may be part of a
+  reference cycle: no recursive closures over memo tables, no objects that point to
+  themselves.  Such a ``Function`` is freed by Python's cyclic collector, which on Python
+  3.11 runs inside any allocation, including the one dd.cudd (0.5.7 and 0.6.0 alike) makes
+  between receiving a CUDD result and referencing it (``wrap``): when the collector frees
+  the last holder of that very node (or of its only parent), CUDD counts the node as dead
+  while it is returned alive, and its next garbage collection aborts the process
+  (``cuddGarbageCollect: problem in table … dead count != deleted``) or leaves nodes
+  referenced at shutdown.  Python 3.12 and later run the collector only between bytecodes,
+  which closes this window; the rule keeps hrspec safe on 3.11 as well.
+* *Managers.*  Functions of different managers never meet.  There are three kinds:
+
+  - the shared guard manager of this module (process-wide, never freed, dynamic reordering
+    on): guards of automata, held by the automata (their rows and caches) and by the
+    callers that build them;
+  - one manager per LTLf translation (:mod:`hrspec.translators.ltlf2dfa`, reordering off):
+    all of its ``Function`` objects are dropped before the translation returns, which
+    hands back only plain data (a :class:`~hrspec.automata.diagram.Diagram`);
+  - the translator's planning manager (process-wide, reordering off), which holds no
+    ``Function`` between translations.
+* *Reordering and collection.*  CUDD reorders variables and collects dead nodes only
+  inside an operation that creates nodes.  Reordering keeps the meaning of every held node
+  but may change its variable and children, so code that walks a BDD's structure (``low``,
+  ``high``, ``var``, ``level``; :func:`cube_literals`, the translator's splitter) creates no
+  node in the same manager during the walk, or runs in a manager whose reordering is off.
 """
 
 from __future__ import annotations
