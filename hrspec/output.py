@@ -19,6 +19,7 @@ place hrspec runs Graphviz's ``dot``.
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import os
 import shutil
@@ -434,6 +435,12 @@ class OutputTree:
 
     def _open(self) -> None:
         root = self.root
+        for up in root.parents:  # mkdir would say "File exists" for a file on the way
+            if up.exists() or up.is_symlink():
+                if not up.is_dir():
+                    raise self._error("", "cannot create the output directory: "
+                                          f"{os.strerror(errno.ENOTDIR)} ({up})")
+                break
         try:
             root.parent.mkdir(parents=True, exist_ok=True)
         except OSError as exc:

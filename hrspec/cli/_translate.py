@@ -35,7 +35,7 @@ def read_formula_lines(text: str, source: str, logic: str, next_mode=None
     Blank lines and lines whose first non-blank character is ``#`` are skipped; line
     endings may be LF or CRLF. Syntax errors name ``source``, the line and the column.
     """
-    for number, stripped, column in _formula_lines(text):
+    for number, stripped, column in _formula_lines(text.splitlines()):
         yield number, stripped, parse_formula(stripped, logic=logic, next_mode=next_mode,
                                               source=source, line=number, column=column)
 
@@ -78,9 +78,13 @@ def translate_formulas(args: argparse.Namespace, logic: str, translate: Callable
         source = "<formula>"
         batch = [(None, args.formula.strip(), None)]
         formula = parse_formula(args.formula, logic=logic, next_mode=next_mode)
+    elif args.file == "-":
+        source = "<stdin>"
+        batch = _formula_lines(_stdin_lines())  # one at a time: results come as lines do
+        formula = None
     else:
         source, text = read_text(args.file)
-        batch = list(_formula_lines(text))
+        batch = _formula_lines(text.splitlines())
         formula = None
     out = AtomicFile(args.outfile) if args.outfile else None
     failed = 0
@@ -135,10 +139,24 @@ def _report(text: str) -> None:
     sys.stderr.flush()
 
 
-def _formula_lines(text: str) -> Iterator[tuple[int, str, int]]:
+def _stdin_lines() -> Iterator[str]:
+    """The lines of standard input as they arrive (without their line ends)."""
+    while True:
+        try:
+            line = sys.stdin.readline()
+        except UnicodeDecodeError as exc:
+            raise HrspecError(f"<stdin>: not UTF-8 text ({exc.reason})") from None
+        if not line:
+            return
+        yield line.rstrip("\r\n")
+
+
+def _formula_lines(lines) -> Iterator[tuple[int, str, int]]:
     """``(line number, stripped text, column of its first character)`` of every formula
     line (blank lines and ``#`` comments skipped)."""
-    for number, line in enumerate(text.splitlines(), start=1):
+    for number, line in enumerate(lines, start=1):
+        if number == 1:
+            line = line.removeprefix("\ufeff")
         stripped = line.strip()
         if stripped and not stripped.startswith("#"):
             yield number, stripped, len(line) - len(line.lstrip()) + 1
