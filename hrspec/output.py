@@ -71,13 +71,19 @@ def _reason(exc: OSError) -> str:
 
 def check_writable_path(path: Path | str) -> Path:
     """``path`` as a :class:`Path` if a file may be written there; :class:`OutputError` if it
-    is a symbolic link or a directory."""
+    is a symbolic link or a directory, or its directory does not exist."""
     p = Path(path)
     if p.is_symlink():
         raise OutputError(f"{p}: is a symbolic link; hrspec does not write through links "
                           "(remove it or name the target)")
     if p.is_dir():
         raise OutputError(f"{p}: is a directory")
+    parent = p.parent
+    if not parent.is_dir():
+        code = errno.ENOTDIR if parent.exists() else errno.ENOENT
+        if code == errno.ENOENT and any(a.exists() and not a.is_dir() for a in parent.parents):
+            code = errno.ENOTDIR
+        raise OutputError(f"{p}: cannot write: {os.strerror(code)}")
     return p
 
 

@@ -440,3 +440,25 @@ def test_tempfile_names_stay_in_the_destination_directory(tmp_path, monkeypatch)
     monkeypatch.setattr(output.tempfile, "mkstemp", spy)
     output.write_text(tmp_path / "x.txt", "x")
     assert made == [tmp_path]
+
+
+@pytest.mark.parametrize("argv", [["ltlf2dfa", "-f", "F a"], ["compile", "-O", "out"],
+                                  ["run", "--steps", "3"]])
+def test_full_standard_output(tmp_path, argv):
+    with open("/dev/full", "w") as full:
+        res = subprocess.run([sys.executable, "-m", "hrspec", *argv], cwd=tmp_path,
+                             stdout=full, stderr=subprocess.PIPE, timeout=120,
+                             env=dict(os.environ, PATH=str(tmp_path)))
+    err = res.stderr.decode()
+    assert res.returncode == 2
+    assert err == f"hrspec {argv[0]}: cannot write standard output: No space left on device\n"
+
+
+def test_run_checks_its_output_paths_before_running(tmp_path, capsys, monkeypatch):
+    import hrspec.controller.run as R
+
+    monkeypatch.setattr(R, "run_mission", lambda *a, **k: pytest.fail("ran anyway"))
+    for target in (tmp_path / "missing" / "t.json", tmp_path):
+        assert main(["run", "--trace", str(target)]) == 2
+        _, err = capsys.readouterr()
+        assert err.startswith(f"{target}: ") and err.count("\n") == 1

@@ -63,9 +63,19 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     try:
         with handle_termination():
-            return int(args.func(args) or 0)
+            status = int(args.func(args) or 0)
+            sys.stdout.flush()  # a full disk behind stdout is reported here, not at exit
+            return status
     except HrspecError as exc:
         print(str(exc), file=sys.stderr)
+        return 2
+    except OSError as exc:
+        if isinstance(exc, BrokenPipeError):
+            _quiet_stdout()
+            return 0
+        if exc.filename is None:
+            _quiet_stdout()
+        _last_words(f"hrspec {args.command}: {_os_error_text(exc)}")
         return 2
     except KeyboardInterrupt:
         _last_words(f"hrspec {args.command}: interrupted")
@@ -73,9 +83,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Terminated:
         _last_words(f"hrspec {args.command}: terminated")
         return 143
-    except BrokenPipeError:
-        _quiet_stdout()
-        return 0
+
+
+def _os_error_text(exc: OSError) -> str:
+    import errno
+
+    reason = exc.strerror or str(exc)
+    if exc.filename is not None:
+        return f"{exc.filename}: {reason}"
+    if exc.errno in (errno.ENOSPC, errno.EIO, errno.EDQUOT, errno.EFBIG):
+        return f"cannot write standard output: {reason}"
+    return reason
 
 
 def _last_words(text: str) -> None:
@@ -90,10 +108,12 @@ def _last_words(text: str) -> None:
 
 
 def _quiet_stdout() -> None:
-    """After a broken pipe, point standard output at /dev/null so the interpreter's final
-    flush does not complain."""
+    """After a broken pipe or a failed write, point standard output at /dev/null so the
+    interpreter's final flush does not complain."""
     import os
 
+    if sys.stdout is not sys.__stdout__:
+        return  # replaced by the caller (a test harness): leave its descriptors alone
     try:
         fd = os.open(os.devnull, os.O_WRONLY)
         os.dup2(fd, sys.stdout.fileno())
