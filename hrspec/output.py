@@ -36,7 +36,13 @@ from hrspec.errors import HrspecError
 __all__ = ["OutputError", "GraphvizError", "GraphvizStuck", "Terminated", "AtomicFile", "write_text",
            "write_bytes",
            "check_writable_path", "deferred_signals", "handle_termination", "find_dot",
-           "run_dot", "DOT_SAFETY_SECONDS", "OutputTree", "MANIFEST_NAME"]
+           "run_dot", "DOT_SAFETY_SECONDS", "DOT_MAX_VERTICES", "DOT_MAX_EDGES", "OutputTree", "MANIFEST_NAME"]
+
+#: The size rule for pictures: graphs with more vertices are not given to Graphviz (its
+#: layout time grows quickly beyond this; a 144-vertex, 504-edge game takes ~5 s).
+DOT_MAX_VERTICES = 100
+#: Graphs with more edges are not given to Graphviz either.
+DOT_MAX_EDGES = 300
 
 #: ``dot`` runs longer than this are treated as a failure of the whole command (never as a
 #: silently missing picture): what is drawn is chosen by size, so a healthy ``dot`` never

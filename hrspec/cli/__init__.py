@@ -54,15 +54,16 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``hrspec`` command; returns the exit status."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    if getattr(args, "func", None) is None:
-        parser.print_help(sys.stderr)
-        return 2
     from hrspec.output import Terminated, handle_termination
 
+    name = _command_name(sys.argv[1:] if argv is None else list(argv))
     try:
-        with handle_termination():
+        with handle_termination():  # from the start: a signal while importing is clean too
+            parser = build_parser()
+            args = parser.parse_args(argv)
+            if getattr(args, "func", None) is None:
+                parser.print_help(sys.stderr)
+                return 2
             status = int(args.func(args) or 0)
             sys.stdout.flush()  # a full disk behind stdout is reported here, not at exit
             return status
@@ -75,14 +76,20 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 0
         if exc.filename is None:
             _quiet_stdout()
-        _last_words(f"hrspec {args.command}: {_os_error_text(exc)}")
+        _last_words(f"{name}: {_os_error_text(exc)}")
         return 2
     except KeyboardInterrupt:
-        _last_words(f"hrspec {args.command}: interrupted")
+        _last_words(f"{name}: interrupted")
         return 130
     except Terminated:
-        _last_words(f"hrspec {args.command}: terminated")
+        _last_words(f"{name}: terminated")
         return 143
+
+
+def _command_name(argv: list[str]) -> str:
+    """``hrspec COMMAND`` for messages, known before the parser is built."""
+    names = {m.name for m in pkgutil.iter_modules(__path__) if not m.name.startswith("_")}
+    return f"hrspec {argv[0]}" if argv and argv[0] in names else "hrspec"
 
 
 def _os_error_text(exc: OSError) -> str:

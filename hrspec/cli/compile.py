@@ -14,7 +14,7 @@ __all__ = ["register", "run"]
 
 def register(subparsers) -> None:
     """Add the ``compile`` subcommand."""
-    from hrspec.hierarchy.compile import MAX_RENDERED_EDGES, MAX_RENDERED_VERTICES
+    from hrspec.output import DOT_MAX_EDGES, DOT_MAX_VERTICES
 
     p = subparsers.add_parser(
         "compile", help="write every task DFA, assumption DBA, local game and φ·ψ automaton",
@@ -25,7 +25,7 @@ def register(subparsers) -> None:
         "and swapped in at the end: an interrupted compile leaves DIR as it was. Files in DIR "
         "that hrspec did not write are kept; a non-empty DIR without the manifest is refused "
         "(see --force), and so is a symbolic link inside DIR. Graphviz draws graphs of at most "
-        f"{MAX_RENDERED_VERTICES} vertices and {MAX_RENDERED_EDGES} edges; a larger local "
+        f"{DOT_MAX_VERTICES} vertices and {DOT_MAX_EDGES} edges; a larger local "
         "game is drawn by system state, and whatever is still larger gets a note.")
     p.add_argument("file", nargs="?", default=None,
                    help="the .hrs file (default: the bundled robot_building.hrs)")

@@ -48,7 +48,8 @@ from hrspec.hierarchy.arenas import local_arena, local_assumptions
 from hrspec.hierarchy.specs import check_semantics, local_spec, psi_formula
 from hrspec.logic.ast import atoms_of
 from hrspec.logic.printer import to_str
-from hrspec.output import GraphvizError, GraphvizStuck, OutputTree, find_dot, run_dot
+from hrspec.output import (DOT_MAX_EDGES, DOT_MAX_VERTICES, GraphvizError, GraphvizStuck,
+                           OutputTree, find_dot, run_dot)
 from hrspec.world import LoadedSpec, contexts, local_game, post
 
 __all__ = ["compile_spec", "safe_name", "game_arena", "MAX_DRAWN_VERTICES",
@@ -59,11 +60,11 @@ __all__ = ["compile_spec", "safe_name", "game_arena", "MAX_DRAWN_VERTICES",
 MAX_DRAWN_VERTICES = 2000
 #: Games with more vertices are not built; their JSON holds the limit and no vertices.
 MAX_GAME_VERTICES = 200_000
-#: Graphs (automata, games, game summaries) with more vertices are not given to Graphviz:
-#: its layout time grows quickly beyond this (a 144-vertex, 504-edge game takes ~5 s).
-MAX_RENDERED_VERTICES = 100
+#: Graphs (automata, games, game summaries) with more vertices are not given to Graphviz
+#: (:data:`hrspec.output.DOT_MAX_VERTICES`).
+MAX_RENDERED_VERTICES = DOT_MAX_VERTICES
 #: Graphs with more edges are not given to Graphviz either.
-MAX_RENDERED_EDGES = 300
+MAX_RENDERED_EDGES = DOT_MAX_EDGES
 
 _LAYER_TITLES = {0: "Layer 0 — cells (context: a room)", 1: "Layer 1 — rooms (context: a floor)",
                  2: "Layer 2 — floors (context: the building)"}
