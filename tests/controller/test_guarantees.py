@@ -544,3 +544,64 @@ def test_an_entry_no_letter_can_open_ends_stuck_not_running(env, seed):
     assert "up.landing" not in rooms_of_play(result), room_sequence(result)
     assert result.verdict.startswith("verdict: STUCK ("), result.verdict
     assert result.monitors.ok, result.monitors.line()
+
+
+# --------------------------------------------------------------------------- steps inside a room
+
+# beta (start) | gamma, whose stair is three cells from d2; the floor task asks d1 (a door of
+# beta, not of gamma) open when the robot enters gamma, which the joint assumption allows.
+CROSS_TO_STAIR = load_spec('''spec cross_to_stair
+world w {
+  floor ground {
+    map """
+      ############
+      #aa1b@2ccc^#
+      ############
+    """
+    legend {
+      a = room alpha
+      b = room beta
+      c = room gamma
+      1 = door d1
+      2 = door d2
+      ^ = stair st in gamma
+      @ = start in beta
+    }
+  }
+  floor up {
+    map """
+      #####
+      #^tt#
+      #####
+    """
+    legend {
+      t = room top
+      ^ = stair st in top
+    }
+  }
+}
+assume forall d in doors: G F open(d)
+assume G F (open(d1) & open(d2))
+task w: F at(up)
+task ground: G (at(gamma) -> open(d1))
+''', "cross_to_stair.hrs")
+
+
+@pytest.mark.parametrize("env,seed", [("random", s) for s in range(3)]
+                         + [("admissible", s) for s in range(3)])
+def test_walking_inside_a_room_adds_no_letter_to_the_floor_play(env, seed):
+    """Found by the random worlds (issue 14, part 3: a task is judged on the local play of its
+    context). Floor ground's local play has a letter per room change only: [beta, gamma
+    (entered while d1 and d2 are seen open), exit letter up.top], which meets ``G (at(gamma) ->
+    open(d1))``. At 54a5b48 the robot enters gamma as it should, and then, while it walks the
+    three cells to the stair, the floor game reads each step in gamma as a letter of its own
+    (a stay move, observing gamma's doors, where d1 is not seen), finds its task lost and the run
+    ends ``STUCK (layer 1, context ground: no move keeps the local specification possible (the
+    layers above did not allow the robot's move))`` with cause ``system`` on every seed, although
+    no layer refused anything. Expected: DONE."""
+    result = run_mission(CROSS_TO_STAIR, env=env, seed=seed, steps=200)
+    for k in entries(result, "ground.beta", "ground.gamma"):
+        assert door_open(result, k, "d1")
+    assert result.verdict == "verdict: DONE", result.verdict
+    assert room_sequence(result)[-1] == "up.top"
+    assert result.monitors.ok, result.monitors.line()
