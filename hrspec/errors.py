@@ -13,6 +13,7 @@ __all__ = [
     "UnsupportedFormulaError",
     "LimitExceededError",
     "GameError",
+    "InputError",
 ]
 
 
@@ -77,3 +78,24 @@ class LimitExceededError(HrspecError):
 
 class GameError(HrspecError):
     """A malformed game: unknown vertices, dead ends, bad priorities, bad files."""
+
+
+class InputError(HrspecError):
+    """An input that cannot be read: missing, too large (:mod:`hrspec.limits`), or not UTF-8.
+
+    Parameters
+    ----------
+    source : str
+        Name of the input (a file name or ``<stdin>``).
+    reason : str
+        What is wrong, in words.
+    line : int, optional
+        1-based line of the problem, when known.
+    """
+
+    def __init__(self, source: str, reason: str, *, line: int | None = None) -> None:
+        self.source = source
+        self.reason = reason
+        self.line = line
+        where = source if line is None else f"{source}:{line}"
+        super().__init__(f"{where}: {reason}")
