@@ -13,8 +13,9 @@ The parent process reports the child's exit status (an abort in CUDD is a signal
 ``-6``), the lines of the child's stderr saying that BDD nodes were still referenced upon
 shutdown, the child's peak memory (``resource.getrusage``), CPU time, and the child's own
 counts: translations, exports, formulas over ``--max-states``, other errors, read-back
-mismatches, and the BDD nodes and dd ``Function`` objects still alive after everything was
-dropped.
+mismatches, the BDD nodes and dd ``Function`` objects still alive after everything was
+dropped, and the number of formula nodes interned by :mod:`hrspec.logic.ast` (its table keeps
+every node ever built, which is most of the memory growth of a long run).
 
 Usage::
 
@@ -111,6 +112,7 @@ def child(args: argparse.Namespace) -> int:
     from hrspec.automata.export import from_json, to_dot, to_hoa, to_json
     from hrspec.errors import HrspecError, LimitExceededError
     from hrspec.grammar.formula import parse_formula
+    from hrspec.logic import ast
     from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 
     if args.gc_threshold:
@@ -164,7 +166,8 @@ def child(args: argparse.Namespace) -> int:
         if args.progress and (i + 1) % args.progress == 0:
             rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
             print(json.dumps({"progress": i + 1, "cpu_s": round(time.process_time() - t0, 1),
-                              "peak_rss_kib": rss, "live_bdd_nodes": len(manager())}),
+                              "peak_rss_kib": rss, "live_bdd_nodes": len(manager()),
+                              "interned_formulas": len(ast._TABLE)}),
                   flush=True)
     dfa = f = out = back = None  # noqa: F841 - drop the last automaton before counting
     del dfa, f, out, back
@@ -177,7 +180,9 @@ def child(args: argparse.Namespace) -> int:
               "cpu_s": round(time.process_time() - t0, 2),
               "wall_s": round(time.perf_counter() - wall0, 2),
               "peak_rss_kib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
-              "live_bdd_nodes_at_end": len(manager()), "live_functions_at_end": alive}
+              "live_bdd_nodes_at_end": len(manager()), "live_functions_at_end": alive,
+              # the formula AST interns every node it ever built (a strong table)
+              "interned_formulas_at_end": len(ast._TABLE)}
     print("RESULT " + json.dumps(result), flush=True)
     return 0
 
