@@ -96,17 +96,31 @@ def read_input(path: str | os.PathLike, *, source: str | None = None,
                 if len(text) > limit:
                     raise _too_large(source, limit)
                 return _clean(text)
-            data = buffer.read(limit + 1)
+            data = _read_bounded(buffer, limit + 1)
         else:
             if os.path.isdir(name):
                 raise InputError(source, "is a directory, not a file")
             with open(name, "rb") as fh:
-                data = fh.read(limit + 1)
+                data = _read_bounded(fh, limit + 1)
     except OSError as exc:
-        raise InputError(source, f"cannot read: {exc.strerror or exc}") from None
+        raise InputError(source, f"cannot read {'standard input' if stdin else 'file'}: "
+                                 f"{exc.strerror or exc}") from None
     if len(data) > limit:
         raise _too_large(source, limit)
     return decode_input(data, source)
+
+
+def _read_bounded(stream, most: int) -> bytes:
+    # A pipe or FIFO may return fewer bytes than asked before its end: read until EOF or `most`.
+    chunks: list[bytes] = []
+    got = 0
+    while got < most:
+        chunk = stream.read(min(most - got, 1 << 20))
+        if not chunk:
+            break
+        chunks.append(chunk)
+        got += len(chunk)
+    return b"".join(chunks)
 
 
 def decode_input(data: bytes, source: str) -> str:

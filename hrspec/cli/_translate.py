@@ -41,17 +41,15 @@ def read_formula_lines(text: str, source: str, logic: str, next_mode=None
 
 
 def read_text(path: str) -> tuple[str, str]:
-    """``(source name, text)`` of a file, or of standard input for ``-``."""
+    """``(source name, text)`` of a file, or of standard input for ``-``.
+
+    Read as UTF-8 (a byte-order mark is dropped), at most :data:`hrspec.limits.MAX_INPUT_BYTES`
+    bytes; :class:`hrspec.errors.InputError` otherwise.
+    """
+    from hrspec.limits import read_input
+
     source = "<stdin>" if path == "-" else path
-    try:
-        if path == "-":
-            return source, sys.stdin.read()
-        with open(path, encoding="utf-8-sig", newline=None) as fh:
-            return source, fh.read()
-    except OSError as exc:
-        raise HrspecError(f"{source}: cannot read: {exc.strerror}") from None
-    except UnicodeDecodeError as exc:
-        raise HrspecError(f"{source}: not UTF-8 text ({exc.reason})") from None
+    return source, read_input(path, source=source)
 
 
 def _render(aut, fmt: str) -> str:
@@ -140,14 +138,23 @@ def _report(text: str) -> None:
 
 
 def _stdin_lines() -> Iterator[str]:
-    """The lines of standard input as they arrive (without their line ends)."""
+    """The lines of standard input as they arrive (without their line ends); a line longer
+    than :data:`hrspec.limits.MAX_FORMULA_CHARS` ends the batch with an error."""
+    from hrspec.limits import MAX_FORMULA_CHARS
+
+    bound = MAX_FORMULA_CHARS + 2  # the longest formula, a CR and an LF
+    number = 0
     while True:
         try:
-            line = sys.stdin.readline()
+            line = sys.stdin.readline(bound)
         except UnicodeDecodeError as exc:
             raise HrspecError(f"<stdin>: not UTF-8 text ({exc.reason})") from None
         if not line:
             return
+        number += 1
+        if len(line) == bound and not line.endswith("\n"):
+            raise HrspecError(f"<stdin>:{number}: line longer than {MAX_FORMULA_CHARS:,} "
+                              "characters (the limit hrspec.limits.MAX_FORMULA_CHARS)")
         yield line.rstrip("\r\n")
 
 

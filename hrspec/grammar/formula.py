@@ -12,6 +12,7 @@ from typing import Literal
 from lark import Token, Transformer
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
+from hrspec import limits
 from hrspec.errors import SpecSyntaxError
 from hrspec.grammar._load import lalr, make_error
 from hrspec.logic import ast as A
@@ -123,7 +124,10 @@ def parse_formula(text: str, *, logic: Logic = "ltlf", next_mode: NextMode = Non
     Raises
     ------
     SpecSyntaxError
-        With position, caret excerpt and a hint in words.
+        With position, caret excerpt and a hint in words; also when the formula exceeds a
+        limit of :mod:`hrspec.limits` (``MAX_FORMULA_CHARS`` characters, nesting deeper than
+        ``MAX_FORMULA_DEPTH``, more than ``MAX_FORMULA_ATOMS`` distinct atoms or
+        ``MAX_FORMULA_SIZE`` distinct subformulas), checked while parsing.
     """
     if logic not in ("ltl", "ltlf"):
         raise ValueError(f"logic must be 'ltl' or 'ltlf', not {logic!r}")
@@ -142,6 +146,13 @@ def parse_formula(text: str, *, logic: Logic = "ltlf", next_mode: NextMode = Non
 
 def _parse(text: str, logic: Logic, next_mode: NextMode,
            positions: dict[str, tuple[int, int]] | None) -> A.Formula:
+    if text.startswith("\ufeff"):  # a byte-order mark is not part of the formula
+        text = " " + text[1:]
+    if len(text) > limits.MAX_FORMULA_CHARS:
+        line, column = _position_of(text, limits.MAX_FORMULA_CHARS)
+        raise make_error(f"formula longer than {limits.MAX_FORMULA_CHARS:,} characters (the limit "
+                         "hrspec.limits.MAX_FORMULA_CHARS)", text, "", line, column,
+                         "split it into several formulas (a task per part) or shorten atom names")
     if not text.strip():
         raise make_error("empty formula", text, "", 1, 1, "write a formula such as F goal")
     parser = lalr("formula")
@@ -154,9 +165,58 @@ def _parse(text: str, logic: Logic, next_mode: NextMode,
     return _transform(tree, builder)
 
 
+def _position_of(text: str, offset: int) -> tuple[int, int]:
+    line = text.count("\n", 0, offset) + 1
+    return line, offset - (text.rfind("\n", 0, offset) + 1) + 1
+
+
+class _Measure:
+    """Depth, distinct subformulas and atoms of the formula being built, against the limits."""
+
+    __slots__ = ("depth", "atoms", "text")
+
+    def __init__(self, text: str) -> None:
+        self.depth: dict[A.Formula, int] = {}
+        self.atoms: set[str] = set()
+        self.text = text
+
+    def _depth(self, f: A.Formula) -> int:
+        d = self.depth.get(f)
+        if d is None:  # not built by this parse (cannot happen for LALR reductions): compute it
+            for g in A.postorder(f):
+                if g not in self.depth:
+                    self.depth[g] = 1 + max((self.depth[a] for a in g.args), default=0)
+            d = self.depth[f]
+        return d
+
+    def add(self, f: A.Formula, meta) -> None:
+        if f in self.depth:
+            return
+        line = getattr(meta, "line", None) or 1
+        column = getattr(meta, "column", None) or 1
+        d = 1 + max((self._depth(a) for a in f.args), default=0)
+        if d > limits.MAX_FORMULA_DEPTH:
+            raise make_error(f"formula nested deeper than {limits.MAX_FORMULA_DEPTH} levels (the "
+                             "limit hrspec.limits.MAX_FORMULA_DEPTH)", self.text, "", line, column,
+                             "split it into several formulas or reduce its nesting")
+        self.depth[f] = d
+        if len(self.depth) > limits.MAX_FORMULA_SIZE:
+            raise make_error(f"formula has more than {limits.MAX_FORMULA_SIZE:,} distinct "
+                             "subformulas (the limit hrspec.limits.MAX_FORMULA_SIZE)", self.text,
+                             "", line, column, "split it into several formulas")
+        if f.op is A.Op.ATOM and f.name not in self.atoms:
+            self.atoms.add(f.name)  # type: ignore[arg-type]
+            if len(self.atoms) > limits.MAX_FORMULA_ATOMS:
+                raise make_error(f"formula has more than {limits.MAX_FORMULA_ATOMS} distinct atoms "
+                                 "(the limit hrspec.limits.MAX_FORMULA_ATOMS); this is atom "
+                                 f"number {len(self.atoms)}", self.text, "", line, column,
+                                 "split it into several formulas")
+
+
 def _transform(tree, builder: _Build) -> A.Formula:
     from lark import Tree
 
+    measure = _Measure(builder.text)
     stack: list[tuple[object, bool]] = [(tree, False)]
     out: list[object] = []
     while stack:
@@ -172,7 +232,10 @@ def _transform(tree, builder: _Build) -> A.Formula:
         n = len(node.children)
         children = out[len(out) - n:] if n else []
         del out[len(out) - n:]
-        out.append(getattr(builder, str(node.data))(children))
+        value = getattr(builder, str(node.data))(children)
+        if isinstance(value, A.Formula):
+            measure.add(value, node.meta)
+        out.append(value)
     (result,) = out
     assert isinstance(result, A.Formula)
     return result

@@ -339,6 +339,8 @@ def parse_spec_collect(text: str, source: str = "<spec>") -> tuple[Spec | None, 
     that failed (a formula, a map) are None in the returned tree and listed in ``errors``.
     """
     text = normalize_newlines(text)
+    if text.startswith("\ufeff"):  # a byte-order mark before `spec` (columns stay right)
+        text = text[1:]
     try:
         tree = lalr("hrs").parse(text)
     except UnexpectedInput as exc:

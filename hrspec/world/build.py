@@ -14,11 +14,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from hrspec.errors import SpecError, SpecSyntaxError
+from hrspec.errors import InputError, SpecError, SpecSyntaxError
 from hrspec.grammar._load import make_error
 from hrspec.grammar.hrs import (RESERVED_WORDS, SEMANTICS_WORDS, AssumeDecl, DoneStmt, EnvStmt,
                                 ExpectStmt, FloorDecl, LegendEntry, Name, Spec,
                                 parse_spec_collect)
+from hrspec.limits import read_input
 from hrspec.logic import ast as A
 from hrspec.world.model import (Cell, Door, Floor, Item, Pose, Room, Stair, World, at_atom,
                                 holding_atom, open_atom)
@@ -190,15 +191,16 @@ def load_spec(text: str, source: str = "<spec>") -> LoadedSpec:
 
 
 def load_spec_file(path: str | Path) -> LoadedSpec:
-    """:func:`load_spec` on a file (the file name is the error source)."""
-    p = Path(path)
+    """:func:`load_spec` on a file (the file name is the error source).
+
+    The file is read as UTF-8 (a leading byte-order mark is dropped), at most
+    :data:`hrspec.limits.MAX_INPUT_BYTES` bytes; a larger, unreadable or non-UTF-8 file is a
+    :class:`SpecError`.
+    """
     try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise SpecError([SpecSyntaxError(f"cannot read file: {exc.strerror or exc}",
-                                         source=str(path))]) from None
-    except UnicodeDecodeError as exc:
-        raise SpecError([SpecSyntaxError(f"not UTF-8 text ({exc.reason})", source=str(path))]) from None
+        text = read_input(path, source=str(path))
+    except InputError as exc:
+        raise SpecError([SpecSyntaxError(exc.reason, source=str(path), line=exc.line or 1)]) from None
     return load_spec(text, str(path))
 
 
