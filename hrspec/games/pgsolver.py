@@ -6,7 +6,10 @@ optional ``start I;`` line, then one vertex per line::
     id priority owner succ,succ,... "name";
 
 ``owner`` is 0 (even player, system) or 1 (odd player, environment); the name is
-optional.  Ids need not be contiguous; they are kept for output.
+optional.  Ids need not be contiguous; they are kept for output.  The header, when given,
+must name the largest id, and ``start`` a vertex of the file.  Ids and priorities are at most
+:data:`hrspec.limits.MAX_PGSOLVER_INT` (2**31 - 1); a file is read up to
+:data:`hrspec.limits.MAX_INPUT_BYTES`.
 """
 
 from __future__ import annotations
@@ -15,8 +18,9 @@ import re
 from array import array
 from dataclasses import dataclass
 
-from hrspec.errors import GameError
+from hrspec.errors import GameError, InputError
 from hrspec.games.arena import Arena
+from hrspec.limits import MAX_PGSOLVER_INT, read_input
 
 __all__ = ["ParityGame", "parse_pgsolver", "read_pgsolver", "write_pgsolver", "format_solution"]
 
@@ -54,9 +58,20 @@ _HEADER = re.compile(r"^\s*parity\s+(?P<n>\S+)\s*;\s*$")
 _START = re.compile(r"^\s*start\s+(?P<n>\S+)\s*;\s*$")
 
 
+_INT_DIGITS = len(str(MAX_PGSOLVER_INT))
+
+
 def _int(text: str, what: str, where: str) -> int:
     if not re.fullmatch(r"[+-]?\d+", text):
-        raise GameError(f"{where}: {what} {text!r} is not an integer")
+        shown = text if len(text) <= 40 else text[:40] + "..."
+        raise GameError(f"{where}: {what} {shown!r} is not an integer")
+    digits = text.lstrip("+-").lstrip("0")
+    if len(digits) > _INT_DIGITS or abs(int(text)) > MAX_PGSOLVER_INT:
+        shown = text if len(text) <= 40 else text[:40] + "..."
+        if text.startswith("-"):
+            raise GameError(f"{where}: {what} {shown} is negative")
+        raise GameError(f"{where}: {what} {shown} is larger than {MAX_PGSOLVER_INT} (the limit "
+                        "hrspec.limits.MAX_PGSOLVER_INT)")
     return int(text)
 
 
@@ -74,11 +89,14 @@ def parse_pgsolver(text: str, source: str = "<input>") -> ParityGame:
     ------
     GameError
         On a malformed line, duplicate id, unknown successor, vertex without
-        successors, non-integer or negative priority, bad owner, or a vertex count
-        exceeding the header.
+        successors, non-integer, negative or too large (above
+        :data:`hrspec.limits.MAX_PGSOLVER_INT`) id or priority, bad owner, a header that is not
+        the largest id, or a ``start`` vertex that is not defined.
     """
     rows: list[tuple[int, int, int, list[int], str | None, int]] = []
     header: int | None = None
+    header_line = 0
+    start: tuple[int, int] | None = None  # (vertex id, line)
     seen: dict[int, int] = {}
     for lineno, raw in enumerate(text.splitlines(), start=1):
         line = raw.strip()
@@ -92,9 +110,13 @@ def parse_pgsolver(text: str, source: str = "<input>") -> ParityGame:
             header = _int(m["n"], "header", where)
             if header < 0:
                 raise GameError(f"{where}: header {header} is negative")
+            header_line = lineno
             continue
-        if _START.match(line):
-            _int(_START.match(line)["n"], "start vertex", where)  # type: ignore[index]
+        m = _START.match(line)
+        if m:
+            if start is not None:
+                raise GameError(f"{where}: a second 'start' line (the first is line {start[1]})")
+            start = (_int(m["n"], "start vertex", where), lineno)
             continue
         m = _LINE.match(line)
         if not m:
@@ -129,6 +151,13 @@ def parse_pgsolver(text: str, source: str = "<input>") -> ParityGame:
         for vid, _, _, _, _, lineno in rows:
             if vid > header:
                 raise GameError(f"{source}:{lineno}: vertex id {vid} exceeds the header's maximum id {header}")
+        largest = max(r[0] for r in rows)
+        if largest != header:
+            raise GameError(f"{source}:{header_line}: the header 'parity {header};' says the largest "
+                            f"vertex id is {header}, but it is {largest} ({len(rows)} "
+                            f"{'vertex' if len(rows) == 1 else 'vertices'})")
+    if start is not None and start[0] not in seen:
+        raise GameError(f"{source}:{start[1]}: start vertex {start[0]} is not defined")
     rows.sort(key=lambda r: r[0])
     idx = {r[0]: i for i, r in enumerate(rows)}
     owners = bytearray(len(rows))
@@ -160,15 +189,14 @@ def parse_pgsolver(text: str, source: str = "<input>") -> ParityGame:
 
 
 def read_pgsolver(path: str) -> ParityGame:
-    """Read a PGSolver file; GameError if it cannot be read or parsed."""
+    """Read a PGSolver file (``"-"``: standard input), at most
+    :data:`hrspec.limits.MAX_INPUT_BYTES`; GameError if it cannot be read or parsed."""
+    source = "<stdin>" if path == "-" else path
     try:
-        with open(path, encoding="utf-8") as fh:
-            text = fh.read()
-    except OSError as exc:
-        raise GameError(f"{path}: cannot read: {exc.strerror}") from None
-    except UnicodeDecodeError:
-        raise GameError(f"{path}: not a UTF-8 text file") from None
-    return parse_pgsolver(text, path)
+        text = read_input(path, source=source)
+    except InputError as exc:
+        raise GameError(str(exc)) from None
+    return parse_pgsolver(text, source)
 
 
 def write_pgsolver(arena: Arena, priorities, ids=None, *, names: bool = True) -> str:
