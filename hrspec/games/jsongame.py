@@ -32,23 +32,27 @@ Format::
 
 Every other vertex needs at least one outgoing edge (add a self-loop to make a vertex
 absorbing).  Errors name the file and the JSON path, e.g.
-``game.json: edges[3]: unknown vertex 'q'``.
+``game.json: edges[3]: unknown vertex 'q'``.  Every field is type-checked.  A file is read up
+to :data:`hrspec.limits.MAX_INPUT_BYTES` (UTF-8, a byte-order mark is dropped) and may nest
+arrays and objects at most :data:`hrspec.limits.MAX_JSON_DEPTH` deep.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from hrspec.errors import GameError
+from hrspec.errors import GameError, InputError
 from hrspec.games.arena import ENVIRONMENT, SYSTEM, Arena
 from hrspec.grammar.formula import NextMode, parse_formula
+from hrspec.limits import MAX_JSON_DEPTH, read_input
 from hrspec.logic import ast as A
 
-__all__ = ["JsonGame", "parse_game", "load_game", "PLAYERS"]
+__all__ = ["JsonGame", "parse_game", "load_game", "decode_json", "PLAYERS"]
 
 PLAYERS = {"sys": SYSTEM, "env": ENVIRONMENT}
 _TOP_KEYS = ("vertices", "edges", "initial", "task", "objective", "assumption", "exits")
@@ -121,6 +125,15 @@ def _string(value: Any, source: str, path: str, what: str) -> str:
     return value
 
 
+def _show(value: Any) -> str:
+    """``value`` as JSON, shortened to a readable length."""
+    try:
+        text = json.dumps(value)
+    except (TypeError, ValueError, RecursionError):
+        text = _kind(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
 def _kind(value: Any) -> str:
     if value is None:
         return "null"
@@ -187,8 +200,8 @@ def parse_game(data: Any, *, source: str = "<game>", next_mode: NextMode = None)
         if "player" not in item:
             raise _err(source, path, f"vertex {vid!r}: missing 'player' (\"sys\" or \"env\")")
         player = item["player"]
-        if player not in PLAYERS:
-            raise _err(source, f"{path}.player", f"must be \"sys\" or \"env\", not {json.dumps(player)}")
+        if not isinstance(player, str) or player not in PLAYERS:
+            raise _err(source, f"{path}.player", f"must be \"sys\" or \"env\", not {_show(player)}")
         labs = item.get("labels", [])
         if not isinstance(labs, list):
             raise _err(source, f"{path}.labels", f"must be a list of atom names, not {_kind(labs)}")
@@ -221,7 +234,7 @@ def parse_game(data: Any, *, source: str = "<game>", next_mode: NextMode = None)
     for k, e in enumerate(edges):
         path = f"edges[{k}]"
         if not isinstance(e, list) or len(e) != 2:
-            raise _err(source, path, f"must be a pair [source, target], not {json.dumps(e)}")
+            raise _err(source, path, f"must be a pair [source, target], not {_show(e)}")
         a = _string(e[0], source, f"{path}[0]", "a vertex id")
         b = _string(e[1], source, f"{path}[1]", "a vertex id")
         if a not in index:
@@ -307,13 +320,58 @@ def load_game(path: str | os.PathLike, *, next_mode: NextMode = None) -> JsonGam
         If the file cannot be read, is not JSON, or is not a valid game.
     """
     source = os.fspath(path)
+    if source == "-":
+        source = "<stdin>"
     try:
-        with open(path, encoding="utf-8") as fh:
-            text = fh.read()
-    except OSError as exc:
-        raise GameError(f"{source}: cannot read the file: {exc.strerror or exc}") from None
+        text = read_input(path, source=source)
+    except InputError as exc:
+        raise GameError(str(exc)) from None
+    return parse_game(decode_json(text, source), source=source, next_mode=next_mode)
+
+
+# Strings (escapes first), then everything but brackets, are dropped to measure the nesting.
+_ESCAPE = re.compile(r"\\.", re.S)
+_STRING = re.compile(r'"[^"]*"')
+_NOT_BRACKET = re.compile(r"[^\[\]{}]+")
+_TOKEN = re.compile(r'"(?:[^"\\]|\\.)*"|[\[\]{}]', re.S)
+
+
+def decode_json(text: str, source: str = "<game>") -> Any:
+    """The JSON document ``text``, after checking it nests at most
+    :data:`hrspec.limits.MAX_JSON_DEPTH` arrays and objects deep.
+
+    Raises
+    ------
+    GameError
+        ``SOURCE:LINE:COL: message`` when the text is not JSON or nests too deeply.
+    """
+    brackets = _NOT_BRACKET.sub("", _STRING.sub("", _ESCAPE.sub("", text)))
+    depth = deepest = 0
+    for ch in brackets:
+        depth += 1 if ch in "[{" else -1
+        if depth > deepest:
+            deepest = depth
+            if deepest > MAX_JSON_DEPTH:
+                line, col = _too_deep_at(text)
+                raise GameError(f"{source}:{line}:{col}: JSON nested deeper than {MAX_JSON_DEPTH} "
+                                "levels (the limit hrspec.limits.MAX_JSON_DEPTH)")
     try:
-        data = json.loads(text)
+        return json.loads(text)
     except json.JSONDecodeError as exc:
         raise GameError(f"{source}:{exc.lineno}:{exc.colno}: not valid JSON: {exc.msg}") from None
-    return parse_game(data, source=source, next_mode=next_mode)
+    except (ValueError, RecursionError):  # an integer with more digits than Python converts
+        raise GameError(f"{source}: not valid JSON: a number with too many digits") from None
+
+
+def _too_deep_at(text: str) -> tuple[int, int]:
+    depth = 0
+    for m in _TOKEN.finditer(text):
+        ch = m.group()
+        if ch in "[{":
+            depth += 1
+            if depth > MAX_JSON_DEPTH:
+                pos = m.start()
+                return text.count("\n", 0, pos) + 1, pos - (text.rfind("\n", 0, pos) + 1) + 1
+        elif ch in "]}":
+            depth -= 1
+    return 1, 1
