@@ -19,7 +19,7 @@ from hrspec.automata.minimize import build_unchecked, minimize
 from hrspec.errors import LimitExceededError
 
 __all__ = ["product", "complement", "is_empty", "equivalent", "minimize", "concatenate",
-           "accepts", "co_reachable", "Word"]
+           "accepts", "co_reachable", "ignoring", "Word"]
 
 Word = tuple[frozenset[str], ...]
 BoolOp = Literal["and", "or", "xor", "diff"]
@@ -228,3 +228,19 @@ def co_reachable(dfa: DFA) -> frozenset[int]:
                 seen.add(p)
                 stack.append(p)
     return frozenset(seen)
+
+
+@functools.lru_cache(maxsize=4096)
+def ignoring(aut: DFA, atom: str) -> DFA:
+    """The DFA that reads a letter containing ``atom`` as no letter at all: it stays where
+    it is, and reads every other letter as ``aut`` does (``atom`` itself ignored)."""
+    from hrspec.automata.bdd import var
+
+    mark = var(atom)
+    edges = []
+    for q in range(aut.num_states):
+        out: dict[int, Guard] = {t: g & ~mark for t, g in aut.edges[q]}
+        out[q] = out[q] | mark if q in out else mark
+        edges.append(tuple(sorted(out.items())))
+    return minimize(DFA(tuple(sorted(set(aut.atoms) | {atom})), aut.initial, aut.accepting,
+                        tuple(edges), aut.label))

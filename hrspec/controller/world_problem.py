@@ -28,9 +28,9 @@ import itertools
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
 
-from hrspec.automata.ops import co_reachable
+from hrspec.automata.ops import co_reachable, ignoring
 from hrspec.errors import HrspecError
-from hrspec.hierarchy.arenas import held_atoms, local_arena, local_assumptions
+from hrspec.hierarchy.arenas import STAY_ATOM, Stay, held_atoms, local_arena, local_assumptions
 from hrspec.hierarchy.congruence import congruence, state_map
 from hrspec.hierarchy.plays import Layering
 from hrspec.hierarchy.specs import check_semantics, context_atom, local_spec
@@ -143,6 +143,10 @@ class WorldStrategy:
     def _context_of(self, y: Hashable) -> str:
         return self.context if self.layer >= TOP else context_of(self.graph.world, self.layer, y)
 
+    def _at(self, mem) -> Hashable:
+        """The system state of the arena vertex of ``mem`` (a :class:`Stay` after a stay)."""
+        return self.states[self.solution.strategy.game.base[mem.vertex]][2]
+
     def _memory_after(self, history: Sequence[tuple], step: int):
         """The strategy's memory after ``history``; above layer 0, steps without an event
         (the system stayed) since the previous call are replayed as stay moves."""
@@ -152,12 +156,13 @@ class WorldStrategy:
             mem = self._memory
             x_prev = self._x(last[3])
             y = history[last[1] - 1][1]
+            here = self._at(mem)
             if len(history) == last[1]:  # no event: the system stayed at y
-                mem = st.advance(mem, self.ids[("sys", x_prev, y)])
-                return st.advance(mem, self.ids[("env", x_prev, y)])
+                mem = st.advance(mem, self.ids[("sys", x_prev, here)])
+                return st.advance(mem, self.ids[("env", x_prev, Stay(y))])
             if len(history) == last[1] + 1:
                 x, y2 = history[-1]
-                mem = st.advance(mem, self.ids[("sys", self._x(x), y)])
+                mem = st.advance(mem, self.ids[("sys", self._x(x), here)])
                 return st.advance(mem, self.ids[("env", self._x(x), y2)])
         vertices = self._vertices(history)
         if vertices is None:
@@ -169,28 +174,28 @@ class WorldStrategy:
         """The system's non-dominated moves (value not lowered) after ``history`` when the
         environment moved to ``x_new``, in name order (for ``--replan``)."""
         st = self.solution.strategy
-        y = history[-1][1]
-        sys_vertex = self.ids.get(("sys", self._x(x_new), y))
         try:
-            mem = self._memory_after(history, step) if sys_vertex is not None else None
-            if mem is None:
+            mem = self._memory_after(history, step)
+            sys_vertex = None if mem is None else self.ids.get(("sys", self._x(x_new),
+                                                                  self._at(mem)))
+            if sys_vertex is None:
                 return ()
             p = st.advance(mem, sys_vertex).vertex
         except (KeyError, HrspecError):
             return ()
         game = self.solution.strategy.game
-        out = [self.states[w][2] for w, q in game.moves[p].items()
+        out = [_state(self.states[w][2]) for w, q in game.moves[p].items()
                if q is not None and st.sys_value[q] >= st.sys_value[p]]
         return tuple(sorted(out, key=str))
 
     def _after_env(self, history: Sequence[tuple], x_new: frozenset[str], step: int):
         """``(memory after history, memory after the environment's move)``, or None for a
         history or move outside the solved game; sets ``realizable`` and ``cause``."""
-        y = history[-1][1]
-        sys_vertex = self.ids.get(("sys", self._x(x_new), y))
         try:
             mem = self._memory_after(history, step)
-            if mem is None or sys_vertex is None:
+            sys_vertex = None if mem is None else self.ids.get(("sys", self._x(x_new),
+                                                                  self._at(mem)))
+            if sys_vertex is None:
                 self.cause = "unrealizable"
                 return None
             self._memory, self._seen = mem, (history, len(history), step, x_new)
@@ -208,7 +213,7 @@ class WorldStrategy:
     def _successors(self, after: Memory):
         """``(state, product vertex)`` of every system move from ``after``."""
         game = self.solution.strategy.game
-        return [(self.states[w][2], q) for w, q in game.moves[after.vertex].items()
+        return [(_state(self.states[w][2]), q) for w, q in game.moves[after.vertex].items()
                 if q is not None]
 
     def _keeps(self, after: Memory, q: int) -> bool:
@@ -247,7 +252,7 @@ class WorldStrategy:
             for choice in (prefer, y):
                 if choice in moves and self._keeps(after, moves[choice]):
                     return choice
-        return self.states[v][2]
+        return _state(self.states[v][2])
 
     def _wait(self, history: Sequence[tuple], x_new: frozenset[str], after: Memory):
         """The move while the task is met and the layer above asks to stay: at layer 0 under
@@ -498,11 +503,11 @@ class WorldProblem:
         the starts holding ``held``, when given), built once."""
         data = self._arenas.get((layer, ctx, held))
         if data is None:
-            arena, ids, g = local_arena(self.world, layer, ctx, held=held)
+            arena, ids, g = local_arena(self.world, layer, ctx, held=held, stays=True)
             states = {v: k for k, v in ids.items()}
             exits = [v for (kind, _, y), v in ids.items() if kind == "env" and g.is_exit(y)]
             starts = frozenset(v for (kind, _, y), v in ids.items()
-                               if kind == "env" and not g.is_exit(y))
+                               if kind == "env" and not isinstance(y, Stay) and not g.is_exit(y))
             data = self._arenas[(layer, ctx, held)] = (arena, ids, g, states, exits, starts)
         return data
 
@@ -520,6 +525,8 @@ class WorldProblem:
         arena, ids, g, states, exits, starts = self._arena(layer, ctx, held)
         task = _task_dfa(self.spec.task(ctx))
         spec_dfa = local_spec(task, ctx, target, self.semantics)
+        if layer > 0:  # a stay adds no letter to the projected play
+            spec_dfa = ignoring(spec_dfa, STAY_ATOM)
         dba = self._assumption(layer, ctx)
         concept = self.concept if dba else "winning"
         solution = solve(arena, spec_dfa, dba, concept=concept, initial=starts, exits=exits,
@@ -530,6 +537,11 @@ class WorldProblem:
         return WorldStrategy(layer, ctx, target, solution, ids, states, g, task,
                              solution.realizable, solution.reason, self.semantics, "",
                              frozenset(g.env_atoms))
+
+
+def _state(y: Hashable) -> Hashable:
+    """The system state of an arena vertex's state (a stay's copy is the state itself)."""
+    return y.state if isinstance(y, Stay) else y
 
 
 @functools.lru_cache(maxsize=1024)

@@ -8,6 +8,7 @@ letter carries the context atom of :mod:`hrspec.hierarchy.specs`.
 from __future__ import annotations
 
 import functools
+from dataclasses import dataclass
 
 from hrspec.errors import LimitExceededError
 from hrspec.hierarchy.specs import context_atom
@@ -22,9 +23,31 @@ from hrspec.world import (
     observed_assumption,
 )
 
-__all__ = ["TOP", "held_atoms", "local_arena", "local_assumptions"]
+__all__ = ["TOP", "STAY_ATOM", "Stay", "held_atoms", "local_arena", "local_assumptions"]
 
 TOP = 2
+
+#: The atom of the letters a stay move enters (above layer 0, with ``stays=True``): a stay is
+#: no event of the layer's projected play, so its task ignores these letters, while the
+#: assumption reads them (a door that opens while the robot waits).
+STAY_ATOM = "#stay"
+
+
+@dataclass(frozen=True, slots=True)
+class Stay:
+    """The system state ``state`` entered by a stay move (a copy of it in the arena). Stays
+    sort after every other state, and among themselves by their states' text."""
+
+    state: object
+
+    def _key(self) -> str:
+        return str(self.state)
+
+    def __lt__(self, other: object) -> bool:
+        return isinstance(other, Stay) and self._key() < other._key()
+
+    def __gt__(self, other: object) -> bool:
+        return not isinstance(other, Stay) or self._key() > other._key()
 
 
 MAX_ENV_MOVES = 5_000_000
@@ -32,12 +55,15 @@ MAX_ENV_MOVES = 5_000_000
 
 @functools.lru_cache(maxsize=1024)
 def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_000,
-                max_env_moves: int = MAX_ENV_MOVES, held: frozenset[str] | None = None):
+                max_env_moves: int = MAX_ENV_MOVES, held: frozenset[str] | None = None,
+                stays: bool = False):
     """``(arena, ids, g)``: the arena of G^layer_ctx, its vertex map ``{(kind, x, y): id}``
     and the local game graph. Built from every (env state, inside state) letter, or with
     ``held`` (a set of ``holding_*`` atoms) from the letters whose held set is ``held``: the
     part of the game that plays starting with those items in hand reach (items are never
-    dropped, so it is the game's restriction to held sets containing ``held``).
+    dropped, so it is the game's restriction to held sets containing ``held``). With
+    ``stays``, a stay move above layer 0 enters a copy ``Stay(y)`` of the state, whose letters
+    carry :data:`STAY_ATOM`.
 
     Raises
     ------
@@ -82,18 +108,21 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
     env_memo: dict = {}
     sys_memo: dict = {}
 
+    base_of: list = []  # the state itself, or the state a Stay copies
+
     def y_of(y) -> int:
         c = ycode.get(y)
         if c is None:
             c = ycode[y] = len(ys)
             ys.append(y)
-            exit_at.append(g.is_exit(y))
+            base_of.append(y.state if isinstance(y, Stay) else y)
+            exit_at.append(g.is_exit(base_of[c]))
         return c
 
     def env_moves(xi: int, yi: int):
         if exit_at[yi]:
             return (xi,)
-        x, y = xs[xi], ys[yi]
+        x, y = xs[xi], base_of[yi]
         key = (x & held_env, yi)  # env moves read the held items only
         out = env_memo.get(key)
         if out is None:
@@ -101,7 +130,7 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
         return out
 
     def sys_moves(xi: int, yi: int):
-        y = ys[yi]
+        y = base_of[yi]
         key = (xs[xi] & reads(y), yi)  # the doors the system may pass from y
         out = sys_memo.get(key)
         if out is None:
@@ -109,8 +138,9 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
                 out = ()
             else:
                 out = tuple(y_of(y2) for y2 in g.sys_moves(key[0], y))
-                if layer > 0 and yi not in out:
-                    out += (yi,)
+                stay = y_of(Stay(y)) if stays else y_of(y)
+                if layer > 0 and stay not in out:
+                    out += (stay,)
             sys_memo[key] = out
         return out
 
@@ -121,9 +151,10 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
     def label(xi: int, yi: int):
         base = base_memo.get(yi)
         if base is None:
-            y = ys[yi]
+            y = base_of[yi]
             ctx_y = ctx if layer >= TOP else context_of(world, layer, y)
-            base = base_memo[yi] = g.label(frozenset(), y) | {context_atom(ctx_y)}
+            base = g.label(frozenset(), y) | {context_atom(ctx_y)}
+            base = base_memo[yi] = base | {STAY_ATOM} if y is not ys[yi] else base
         return xs[xi] | base
 
     def name(kind: str, xi: int, yi: int) -> str:
@@ -132,7 +163,8 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
             xn = x_names[xi] = ",".join(sorted(xs[xi]))
         yn = y_names.get(yi)
         if yn is None:
-            yn = y_names[yi] = g.name(ys[yi])
+            yn = y_names[yi] = g.name(base_of[yi]) + (", stayed" if base_of[yi] is not ys[yi]
+                                                      else "")
         return f"{kind}({xn}|{yn})"
 
     starts = [y for y in g.inside

@@ -23,6 +23,7 @@ from collections import deque
 import pytest
 
 import hrspec.controller.run as run_module
+from hrspec.hierarchy.arenas import Stay
 from hrspec.controller.run import run_mission
 from hrspec.controller.world_problem import WorldProblem
 from hrspec.world import load_reference_spec, post
@@ -134,8 +135,8 @@ def test_restricted_solves_are_the_full_solve_on_the_reached_part(spec, concept)
             realizable_here = []
             for key in part.ids:
                 kind, x, y = key
-                if kind != "env" or g.is_exit(y):
-                    continue
+                if kind != "env" or isinstance(y, Stay) or g.is_exit(y):
+                    continue  # (a stay's copy of a state is no letter a history starts with)
                 counts["env_vertices"] += 1
                 for x_new in g.env_moves(x, y):
                     a = full.move([(x, y)], x_new, 0)
