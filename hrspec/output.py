@@ -22,6 +22,7 @@ import contextlib
 import errno
 import json
 import os
+import re
 import shutil
 import signal
 import stat
@@ -36,7 +37,7 @@ from hrspec.errors import HrspecError
 __all__ = ["OutputError", "GraphvizError", "GraphvizStuck", "Terminated", "AtomicFile", "write_text",
            "write_bytes",
            "check_writable_path", "deferred_signals", "handle_termination", "find_dot",
-           "run_dot", "DOT_SAFETY_SECONDS", "DOT_MAX_VERTICES", "DOT_MAX_EDGES", "OutputTree", "MANIFEST_NAME"]
+           "run_dot", "render_svgs", "DOT_SAFETY_SECONDS", "DOT_MAX_VERTICES", "DOT_MAX_EDGES", "OutputTree", "MANIFEST_NAME"]
 
 #: The size rule for pictures: graphs with more vertices are not given to Graphviz (its
 #: layout time grows quickly beyond this; a 144-vertex, 504-edge game takes ~5 s).
@@ -295,6 +296,67 @@ def run_dot(dot_text: str, dot_exe: str, fmt: str = "svg") -> str:
         raise GraphvizError(f"{dot_exe} -T{fmt} failed (exit {res.returncode})"
                             + (f": {err[0]}" if err else ""))
     return res.stdout.decode("utf-8", "replace")
+
+
+_SVG = re.compile(r"<svg\b.*?</svg>", re.DOTALL)
+_PAGE_ID = re.compile(r'<g id="page\d+,\d+_graph0"')
+#: Graphs per ``dot`` process (fixed, so that the output does not depend on the CPU count).
+_SHARE = 12
+
+
+def render_svgs(dot_texts: list[str], dot_exe: str, *, workers: int = 1,
+                progress=None) -> list[tuple[str, str]]:
+    """``(svg element, note)`` for every graph of ``dot_texts``, in order: the ``<svg>``
+    element (no XML prologue) and ``""``, or ``""`` and why ``dot`` failed on that graph.
+
+    Graphs are laid out a dozen per ``dot`` process (starting a process per graph costs more
+    than drawing a small one), ``workers`` processes at a time; a dozen that fails is drawn
+    graph by graph so that the failure is pinned on its graph. The SVG of a graph is the
+    same as ``dot`` alone would draw it, whatever ``workers``. ``progress`` (if given) is
+    called with the number of graphs drawn so far.
+
+    Raises
+    ------
+    GraphvizStuck
+        If a ``dot`` process runs past :data:`DOT_SAFETY_SECONDS`.
+    """
+    n = len(dot_texts)
+    if n == 0:
+        return []
+    shares = [list(range(a, min(a + _SHARE, n))) for a in range(0, n, _SHARE)]
+    workers = max(1, min(workers, len(shares)))
+    results: list[tuple[str, str] | None] = [None] * n
+
+    def draw(share: list[int]) -> None:
+        try:
+            text = run_dot("".join(dot_texts[i] for i in share), dot_exe)
+            svgs = _SVG.findall(text)
+        except GraphvizStuck:
+            raise
+        except GraphvizError:
+            svgs = []
+        if len(svgs) == len(share):
+            for i, svg in zip(share, svgs):
+                # dot names the root group of the 2nd, 3rd... graph of an input "page0,1_graph0"
+                results[i] = (_PAGE_ID.sub('<g id="graph0"', svg.strip(), count=1), "")
+            return
+        for i in share:  # one at a time, to name the graph dot refuses
+            try:
+                found = _SVG.findall(run_dot(dot_texts[i], dot_exe))
+                results[i] = (found[0].strip(), "") if found else ("", "dot wrote no SVG")
+            except GraphvizStuck:
+                raise
+            except GraphvizError as exc:
+                results[i] = ("", f"dot failed: {exc}")
+
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        for fut in [pool.submit(draw, share) for share in shares]:
+            fut.result()
+            if progress is not None:
+                progress(sum(r is not None for r in results))
+    return [r if r is not None else ("", "dot wrote no SVG") for r in results]
 
 
 # --------------------------------------------------------------------------- output trees

@@ -32,7 +32,7 @@ def tree(root: Path) -> dict[str, bytes]:
 
 @pytest.fixture()
 def slow_dot(tmp_path, monkeypatch):
-    """A ``dot`` that takes 0.05 s per graph and logs every graph it is given."""
+    """A ``dot`` that takes 0.05 s per run and logs every graph it is given."""
     log = tmp_path / "dot-log"
     log.mkdir()
     script = tmp_path / "dot"
@@ -40,8 +40,10 @@ def slow_dot(tmp_path, monkeypatch):
                       f'f=$(mktemp "{log}/g.XXXXXX")\n'
                       'cat > "$f"\n'
                       "sleep 0.05\n"
-                      "echo '<?xml version=\"1.0\"?>'\n"
-                      "echo '<svg xmlns=\"http://www.w3.org/2000/svg\"><g/></svg>'\n")
+                      "for g in $(grep '^digraph' \"$f\" | cut -c1-7); do\n"  # an SVG per graph
+                      "  echo '<?xml version=\"1.0\"?>'\n"
+                      "  echo '<svg xmlns=\"http://www.w3.org/2000/svg\"><g/></svg>'\n"
+                      "done\n")
     script.chmod(0o755)
     monkeypatch.setattr(shutil, "which", lambda name, *a, **k: str(script) if name == "dot"
                         else None)
@@ -51,8 +53,12 @@ def slow_dot(tmp_path, monkeypatch):
 def graph_sizes(log: Path) -> list[tuple[int, int, str]]:
     """``(nodes, edges, first line)`` of every graph the stand-in ``dot`` received."""
     out = []
-    for p in sorted(log.iterdir()):
-        lines = p.read_text(encoding="utf-8").splitlines()
+    graphs = []
+    for p in sorted(log.iterdir()):  # one file per dot process, maybe several graphs each
+        for text in re.split(r"^(?=digraph)", p.read_text(encoding="utf-8"), flags=re.M):
+            if text:
+                graphs.append(text.splitlines())
+    for lines in graphs:
         nodes = sum(1 for ln in lines if NODE.match(ln) and not ln.strip().startswith(
             ("__start", "node", "edge")))
         edges = sum(1 for ln in lines if " -> " in ln and not ln.strip().startswith("__start"))
@@ -117,7 +123,7 @@ def test_progress(tmp_path, slow_dot, capsys):
     compile_spec(SPEC, tmp_path / "out", progress=lines.append)
     assert lines[:3] == ["assumption 1/3", "assumption 2/3", "assumption 3/3"]
     assert "context 1/8: layer 0 f1.kitchen" in lines
-    assert "drawing 36/36: games/l2_building" in lines
+    assert lines[-2] == "drawing: 36/36 graphs"
     assert lines[-1] == "writing the output directory"
     # the command line shows progress only on a terminal
     assert main(["compile", "-O", str(tmp_path / "cli")]) == 0
@@ -141,3 +147,35 @@ def test_byte_identical_across_hash_seeds(tmp_path):
     assert len(a) == 74 and a == b
     if shutil.which("dot"):
         assert a["index.html"].count(b"<svg") == 36
+
+
+@pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz dot is not installed")
+def test_batched_drawing_equals_one_graph_at_a_time(tmp_path):
+    from hrspec.output import render_svgs, run_dot
+
+    compile_spec(SPEC, tmp_path / "out")
+    texts = [p.read_text(encoding="utf-8")
+             for p in sorted((tmp_path / "out" / "tasks").glob("*.dot"))]
+    texts += [(tmp_path / "out" / "games" / "l2_building.dot").read_text(encoding="utf-8")]
+    dot = shutil.which("dot")
+    alone = []
+    for t in texts:
+        svg = run_dot(t, dot)
+        alone.append(svg[svg.find("<svg"):].strip())
+    for workers in (1, 3):
+        assert render_svgs(texts * 2, dot, workers=workers) == [(s, "") for s in alone * 2]
+
+
+def test_a_graph_dot_refuses_is_named(tmp_path, monkeypatch):
+    from hrspec.output import render_svgs
+
+    script = tmp_path / "dot"  # fails on any input holding "bad", else one SVG per graph
+    script.write_text("#!/bin/sh\n"
+                      'f=$(mktemp)\ncat > "$f"\n'
+                      'if grep -q bad "$f"; then echo "syntax error near bad" >&2; exit 1; fi\n'
+                      "for g in $(grep '^digraph' \"$f\" | cut -c1-7); do echo '<svg>ok</svg>'; done\n")
+    script.chmod(0o755)
+    texts = ["digraph a {}\n", "digraph bad {}\n", "digraph c {}\n"]
+    got = render_svgs(texts, str(script), workers=2)
+    assert got[0] == ("<svg>ok</svg>", "") and got[2] == ("<svg>ok</svg>", "")
+    assert got[1][0] == "" and "syntax error near bad" in got[1][1]

@@ -37,7 +37,6 @@ import html
 import json
 import os
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -48,8 +47,7 @@ from hrspec.hierarchy.arenas import local_arena, local_assumptions
 from hrspec.hierarchy.specs import check_semantics, local_spec, psi_formula
 from hrspec.logic.ast import atoms_of
 from hrspec.logic.printer import to_str
-from hrspec.output import (DOT_MAX_EDGES, DOT_MAX_VERTICES, GraphvizError, GraphvizStuck,
-                           OutputTree, find_dot, run_dot)
+from hrspec.output import DOT_MAX_EDGES, DOT_MAX_VERTICES, OutputTree, find_dot, render_svgs
 from hrspec.world import LoadedSpec, contexts, local_game, post
 
 __all__ = ["compile_spec", "safe_name", "game_arena", "MAX_DRAWN_VERTICES",
@@ -268,37 +266,21 @@ def _too_large(what: str, vertices: int, edges: int) -> str:
             "and JSON")
 
 
-def _svg(dot_text: str, dot_exe: str) -> tuple[str, str]:
-    """``(svg, note)``: the SVG element (empty if ``dot`` failed) and why not."""
-    try:
-        text = run_dot(dot_text, dot_exe)
-    except GraphvizStuck:
-        raise
-    except GraphvizError as exc:
-        return "", f"dot failed: {exc}"
-    start = text.find("<svg")
-    return (text[start:].strip() if start >= 0 else ""), ""
-
-
 def _workers() -> int:
     return max(1, min(8, os.cpu_count() or 1))
 
 
 def _render_all(items: list[CompiledItem], dot_exe: str,
                 progress: Callable[[str], None] | None) -> None:
-    """Fill in ``svg``/``note`` of every item with a DOT text (several ``dot`` at a time;
-    the result does not depend on their order)."""
+    """Fill in ``svg``/``note`` of every item with a DOT text (the result does not depend
+    on how many ``dot`` run at a time)."""
     todo = [it for it in items if it.dot is not None]
-    if not todo:
-        return
-    with ThreadPoolExecutor(max_workers=_workers()) as pool:
-        futures = [pool.submit(_svg, it.dot, dot_exe) for it in todo]
-        for n, (it, fut) in enumerate(zip(todo, futures), start=1):
-            if progress is not None:
-                progress(f"drawing {n}/{len(todo)}: {it.stem}")
-            it.svg, why = fut.result()
-            if why:
-                it.note = (it.note + "; " if it.note else "") + why
+    say = None if progress is None else (lambda k: progress(f"drawing: {k}/{len(todo)} graphs"))
+    results = render_svgs([it.dot for it in todo], dot_exe, workers=_workers(), progress=say)
+    for it, (svg, why) in zip(todo, results):
+        it.svg = svg
+        if why:
+            it.note = (it.note + "; " if it.note else "") + why
 
 
 def _aut_item(kind: str, stem: str, title: str, aut: SymbolicAutomaton, dot: str,
