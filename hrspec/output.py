@@ -34,10 +34,10 @@ from pathlib import Path
 
 from hrspec.errors import HrspecError
 
-__all__ = ["OutputError", "GraphvizError", "GraphvizStuck", "Terminated", "AtomicFile", "write_text",
-           "write_bytes",
-           "check_writable_path", "deferred_signals", "handle_termination", "find_dot",
-           "run_dot", "render_svgs", "DOT_SAFETY_SECONDS", "DOT_MAX_VERTICES", "DOT_MAX_EDGES", "OutputTree", "MANIFEST_NAME"]
+__all__ = ["OutputError", "GraphvizError", "GraphvizStuck", "Terminated", "AtomicFile",
+           "write_text", "write_bytes", "check_writable_path", "deferred_signals",
+           "handle_termination", "find_dot", "run_dot", "render_svgs", "DOT_SAFETY_SECONDS",
+           "DOT_MAX_VERTICES", "DOT_MAX_EDGES", "OutputTree", "MANIFEST_NAME"]
 
 #: The size rule for pictures: graphs with more vertices are not given to Graphviz (its
 #: layout time grows quickly beyond this; a 144-vertex, 504-edge game takes ~5 s).

@@ -171,9 +171,11 @@ def test_a_graph_dot_refuses_is_named(tmp_path, monkeypatch):
 
     script = tmp_path / "dot"  # fails on any input holding "bad", else one SVG per graph
     script.write_text("#!/bin/sh\n"
-                      'f=$(mktemp)\ncat > "$f"\n'
+                      f'f=$(mktemp "{tmp_path}/in.XXXXXX")\ncat > "$f"\n'
                       'if grep -q bad "$f"; then echo "syntax error near bad" >&2; exit 1; fi\n'
-                      "for g in $(grep '^digraph' \"$f\" | cut -c1-7); do echo '<svg>ok</svg>'; done\n")
+                      "for g in $(grep '^digraph' \"$f\" | cut -c1-7); do\n"
+                      "  echo '<svg>ok</svg>'\n"
+                      "done\n")
     script.chmod(0o755)
     texts = ["digraph a {}\n", "digraph bad {}\n", "digraph c {}\n"]
     got = render_svgs(texts, str(script), workers=2)
