@@ -521,7 +521,9 @@ class OutputTree:
             raise self._error("", f"cannot create the output directory: {_reason(exc)}") \
                 from None
         cwd = Path(os.path.abspath(os.getcwd()))
-        self._in_place = self._exists and _inside(cwd, root)
+        # the directory the shell is in, or a mount point, is updated in place (a rename
+        # would leave the shell in a deleted directory, or fail)
+        self._in_place = self._exists and (_inside(cwd, root) or os.path.ismount(root))
         if not self._in_place:
             try:
                 self._staging = Path(tempfile.mkdtemp(dir=root.parent,
@@ -618,7 +620,11 @@ class OutputTree:
         with deferred_signals():
             if self._exists:
                 old = Path(tempfile.mkdtemp(dir=root.parent, prefix=f".{root.name}.hrspec-old-"))
-                os.rename(root, old)
+                try:
+                    os.rename(root, old)
+                except OSError:
+                    old.rmdir()
+                    raise
                 try:
                     os.rename(staging, root)
                 except OSError:

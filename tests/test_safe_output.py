@@ -212,6 +212,20 @@ def test_failed_swap_restores_the_old_tree(tmp_path, capsys, monkeypatch):
     assert leftovers(tmp_path) == []
 
 
+def test_failed_first_rename_leaves_nothing_behind(tmp_path, capsys, monkeypatch):
+    out = tmp_path / "out"
+    assert compile_cli(capsys, "-O", str(out))[0] == 0
+    before = tree(out)
+
+    def busy(src, dst):
+        raise OSError(errno.EBUSY, "Device or resource busy")
+
+    monkeypatch.setattr(output.os, "rename", busy)
+    status, _, err = compile_cli(capsys, "-O", str(out))
+    assert status == 2 and "Device or resource busy" in err
+    assert tree(out) == before and leftovers(tmp_path) == []
+
+
 def test_full_disk_during_compile(tmp_path, capsys, monkeypatch):
     out = tmp_path / "out"
     assert compile_cli(capsys, "-O", str(out))[0] == 0
