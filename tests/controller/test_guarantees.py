@@ -598,7 +598,9 @@ def test_walking_inside_a_room_adds_no_letter_to_the_floor_play(env, seed):
     (a stay move, observing gamma's doors, where d1 is not seen), finds its task lost and the run
     ends ``STUCK (layer 1, context ground: no move keeps the local specification possible (the
     layers above did not allow the robot's move))`` with cause ``system`` on every seed, although
-    no layer refused anything. Expected: DONE."""
+    no layer refused anything (fixed in 26940f6). At 3e924b3 the runs end DONE, but the robot
+    enters gamma with d1 closed on random seed 1 and admissible seeds 0, 1 (part 1). Expected:
+    DONE, gamma entered only with d1 open."""
     result = run_mission(CROSS_TO_STAIR, env=env, seed=seed, steps=200)
     for k in entries(result, "ground.beta", "ground.gamma"):
         assert door_open(result, k, "d1")
