@@ -326,8 +326,11 @@ def render_svgs(dot_texts: list[str], dot_exe: str, *, workers: int = 1,
     shares = [list(range(a, min(a + _SHARE, n))) for a in range(0, n, _SHARE)]
     workers = max(1, min(workers, len(shares)))
     results: list[tuple[str, str] | None] = [None] * n
+    stop = threading.Event()  # set when the caller is interrupted: start no more dot
 
     def draw(share: list[int]) -> None:
+        if stop.is_set():
+            return
         try:
             text = run_dot("".join(dot_texts[i] for i in share), dot_exe)
             svgs = _SVG.findall(text)
@@ -341,6 +344,8 @@ def render_svgs(dot_texts: list[str], dot_exe: str, *, workers: int = 1,
                 results[i] = (_PAGE_ID.sub('<g id="graph0"', svg.strip(), count=1), "")
             return
         for i in share:  # one at a time, to name the graph dot refuses
+            if stop.is_set():
+                return
             try:
                 found = _SVG.findall(run_dot(dot_texts[i], dot_exe))
                 results[i] = (found[0].strip(), "") if found else ("", "dot wrote no SVG")
@@ -352,10 +357,15 @@ def render_svgs(dot_texts: list[str], dot_exe: str, *, workers: int = 1,
     from concurrent.futures import ThreadPoolExecutor
 
     with ThreadPoolExecutor(max_workers=workers) as pool:
-        for fut in [pool.submit(draw, share) for share in shares]:
-            fut.result()
-            if progress is not None:
-                progress(sum(r is not None for r in results))
+        try:
+            for fut in [pool.submit(draw, share) for share in shares]:
+                fut.result()
+                if progress is not None:
+                    progress(sum(r is not None for r in results))
+        except BaseException:
+            stop.set()
+            pool.shutdown(wait=True, cancel_futures=True)
+            raise
     return [r if r is not None else ("", "dot wrote no SVG") for r in results]
 
 
