@@ -190,6 +190,8 @@ def main(argv=None) -> int:
                     outcome, status, detail = runner(case_argv)
                     slowest = max(slowest, time.monotonic() - t)
                     counts[outcome] += 1
+                    if (i + 1) % 2000 == 0:
+                        print(f"  {kind} {mode}: {i + 1} cases, {counts}", flush=True)
                     statuses[str(status)] = statuses.get(str(status), 0) + 1
                     if outcome != "ok" and len(examples) < 10:
                         examples.append({"argv": case_argv[:1] + ["..."], "text": text[:300] or
