@@ -54,11 +54,9 @@ def _environment(value: str):
 
     if value.startswith("script:"):
         path = value[len("script:"):]
-        try:
-            text = Path(path).read_text(encoding="utf-8")
-        except OSError as exc:
-            raise HrspecError(f"{path}: cannot read script ({exc.strerror})") from None
-        return "script", parse_script(text, path)
+        from hrspec.limits import read_input
+
+        return "script", parse_script(read_input(path), path)
     if value not in ("random", "admissible", "spiteful"):
         raise HrspecError(f"unknown environment {value!r}; choose random, admissible, spiteful "
                           f"or script:FILE")

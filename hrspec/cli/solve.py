@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from hrspec.games.pgsolver import format_solution, parse_pgsolver, read_pgsolver
+from hrspec.games.pgsolver import format_solution, read_pgsolver
 from hrspec.solver.objectives import Parity
 from hrspec.solver.parity import PARITY_ALGORITHMS, solve_parity
 from hrspec.solver.solution import strategy_dot
@@ -34,10 +34,7 @@ def register(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``hrspec solve``; returns the exit status (1 if --verify fails)."""
-    if args.file == "-":
-        game = parse_pgsolver(sys.stdin.read(), "<stdin>")
-    else:
-        game = read_pgsolver(args.file)
+    game = read_pgsolver(args.file)  # "-": standard input, bounded like every input
     sol = solve_parity(game.arena, game.priorities, args.algorithm)
     status = 0
     if args.verify:

@@ -239,7 +239,11 @@ def test_round_trip_ltl(f):
 
 # ------------------------------------------------------------------ big inputs (no recursion)
 
+# Inputs at the documented limits (hrspec.limits): depth 256, 512 atoms; parentheses alone
+# add no depth, so 10^4 of them still parse.
 N = 10_000
+DEPTH = 256
+ATOMS = 512
 
 
 def _round_trip(text: str, expected: A.Formula) -> None:
@@ -251,44 +255,46 @@ def _round_trip(text: str, expected: A.Formula) -> None:
 def test_deep_parentheses():
     _round_trip("(" * N + "a" + ")" * N, a)
     expected = a
-    for _ in range(N):
+    for _ in range(DEPTH - 1):
         expected = NOT(expected)
-    _round_trip("!(" * N + "a" + ")" * N, expected)
+    _round_trip("!(" * (DEPTH - 1) + "a" + ")" * (DEPTH - 1), expected)
 
 
 def test_deep_negation():
     expected = a
-    for _ in range(N):
+    for _ in range(DEPTH - 1):
         expected = NOT(expected)
-    _round_trip("!" * N + "a", expected)
+    _round_trip("!" * (DEPTH - 1) + "a", expected)
 
 
 def test_deep_until_right_and_left():
     right = a
-    for _ in range(N - 1):
+    for _ in range(DEPTH - 1):
         right = U(a, right)
-    _round_trip(" U ".join(["a"] * N), right)
+    _round_trip(" U ".join(["a"] * DEPTH), right)
     left = a
-    for _ in range(N // 2):
+    for _ in range(DEPTH - 1):
         left = U(left, b)
-    _round_trip("(" * (N // 2) + "a" + " U b)" * (N // 2), left)
+    _round_trip("(" * (DEPTH - 1) + "a" + " U b)" * (DEPTH - 1), left)
 
 
 def test_deep_unary_and_implication():
     f = a
-    for _ in range(N // 2):
+    for _ in range(DEPTH // 2 - 1):
         f = F(X(f))
-    _round_trip("F X[!] " * (N // 2) + "a", f)
+    _round_trip("F X[!] " * (DEPTH // 2 - 1) + "a", f)
     imp = a
-    for _ in range(N - 1):
+    for _ in range(DEPTH - 1):
         imp = IMP(b, imp)
-    _round_trip(" -> ".join(["b"] * (N - 1) + ["a"]), imp)
+    _round_trip(" -> ".join(["b"] * (DEPTH - 1) + ["a"]), imp)
 
 
 def test_flat_conjunction_and_disjunction():
-    atoms = [A.atom(f"p{i}") for i in range(N)]
+    atoms = [A.atom(f"p{i}") for i in range(ATOMS)]
     _round_trip(" & ".join(a_.name for a_ in atoms), AND(*atoms))
     _round_trip(" || ".join(a_.name for a_ in atoms), OR(*atoms))
+    same = [a] * N  # one atom repeated: long, but within every limit
+    _round_trip(" & ".join(["a"] * N), AND(*same))
 
 
 # ------------------------------------------------------------------ docs/syntax.md stays true
