@@ -14,7 +14,7 @@ from typing import Any
 
 from hrspec.automata.bdd import Guard, manager, var
 from hrspec.automata.dfa import DBA, DFA, SymbolicAutomaton
-from hrspec.errors import HrspecError, SpecSyntaxError
+from hrspec.errors import HrspecError, LimitExceededError, SpecSyntaxError
 from hrspec.logic import ast as A
 from hrspec.logic.ast import Op
 from hrspec.logic.printer import atom_to_str
@@ -30,9 +30,19 @@ class AutomatonFormatError(HrspecError):
 # --- guards ------------------------------------------------------------------------------
 
 
+#: At most this many cubes in the cover of one guard (a sum of products can be exponential in
+#: the atoms: ``G (p1 -> q1) & … & G (pn -> qn)`` needs 2^n); more raises LimitExceededError.
+MAX_GUARD_CUBES = 20_000
+
+
 def guard_cubes(guard: Guard, atoms: Iterable[str]) -> list[list[tuple[str, bool]]]:
     """An irredundant sum-of-products cover of ``guard``: a list of cubes, each a list of
-    ``(atom, positive)`` literals, atoms in sorted order.  ``[]`` is false, ``[[]]`` true."""
+    ``(atom, positive)`` literals, atoms in sorted order.  ``[]`` is false, ``[[]]`` true.
+
+    Raises
+    ------
+    LimitExceededError
+        If the cover needs more than :data:`MAX_GUARD_CUBES` cubes."""
     bdd = manager()
     order = sorted(set(atoms) | bdd.support(guard))
     # keyed by the guards themselves: the table holds every node it is keyed by (a node id
@@ -66,6 +76,10 @@ def _isop(bdd: Any, order: list[str], memo: dict, lo: Guard, hi: Guard, start: i
     rest_lo = (l0 & ~c0) | (l1 & ~c1)
     cs, ks = _isop(bdd, order, memo, rest_lo, u0 & u1, i + 1)
     cover = (~vx & c0) | (vx & c1) | cs
+    if len(k0) + len(k1) + len(ks) > MAX_GUARD_CUBES:
+        raise LimitExceededError(
+            f"a guard needs more than {MAX_GUARD_CUBES:,} cubes as a sum of products (the "
+            f"limit hrspec.automata.export.MAX_GUARD_CUBES); `-o stats` needs no guards")
     cubes = [[(x, False)] + c for c in k0] + [[(x, True)] + c for c in k1] + ks
     memo[key] = (cover, cubes)
     return cover, cubes
