@@ -220,7 +220,7 @@ class SymbolicAutomaton:
 
 @dataclass(frozen=True, slots=True)
 class DFA(SymbolicAutomaton):
-    """A complete deterministic finite automaton (DESIGN.md §2 convention: the initial
+    """A complete deterministic finite automaton (docs/syntax.md convention: the initial
     state is accepting iff the empty word is accepted)."""
 
     kind: ClassVar[str] = "dfa"

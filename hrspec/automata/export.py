@@ -214,7 +214,7 @@ def to_hoa(aut: SymbolicAutomaton, alive: str = "alive") -> str:
 
 
 def to_json_dict(aut: SymbolicAutomaton) -> dict[str, Any]:
-    """The DESIGN.md §3 JSON object (``kind``, ``atoms``, ``initial``, ``states``, ``edges``)."""
+    """The JSON object of docs/ltl2dba.md (``kind``, ``atoms``, ``initial``, ``states``, ``edges``)."""
     text = _GuardText(aut.atoms)
     return {
         "kind": aut.kind,

@@ -177,7 +177,7 @@ def equivalent(a: DFA, b: DFA) -> tuple[bool, Word | None]:
 
 
 def concatenate(a: DFA, b: DFA) -> DFA:
-    """Fused concatenation (DESIGN.md §3): ``{ξ·ξ' | ξ ∈ L(a), last(ξ)·ξ' ∈ L(b)}``.
+    """Fused concatenation (docs/semantics.md): ``{ξ·ξ' | ξ ∈ L(a), last(ξ)·ξ' ∈ L(b)}``.
 
     The last letter of ξ is also the first letter read by ``b``.  ξ must be non-empty (ε has
     no last letter), so ε ∈ L(a) contributes nothing and ε ∈ L(b) never matters; the result

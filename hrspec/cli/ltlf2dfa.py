@@ -14,7 +14,7 @@ def register(subparsers) -> None:
     p = subparsers.add_parser(
         "ltlf2dfa", help="compile LTLf formulas into minimal DFAs",
         description="Compile LTLf formulas into minimal complete DFAs (the empty trace follows "
-                    "DESIGN.md: the initial state is accepting iff the empty trace satisfies "
+                    "docs/syntax.md: the initial state is accepting iff the empty trace satisfies "
                     "the formula).")
     add_io_arguments(p, "HOA v1, finite words via an 'alive' atom", "atoms, states, edges, seconds")
     p.add_argument("--next", choices=["strong", "weak"], dest="next_mode",

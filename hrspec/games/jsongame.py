@@ -15,7 +15,7 @@ Format::
   last vertex is where the play continues).
 * ``task`` (LTLf) holds when some non-empty prefix of the play satisfies it; the
   letters are the labels of *every* visited vertex, system and environment alike,
-  starting with the initial vertex.  Bare ``X`` is an error (DESIGN.md §2) unless a
+  starting with the initial vertex.  Bare ``X`` is an error (docs/syntax.md) unless a
   ``next_mode`` is given.
 * ``objective`` (LTL), the alternative to ``task`` for an infinite-word goal such as a
   patrol ``G F r1 & G F r2``, ``G (req -> F grant)`` or ``G safe & G F goal``: it holds
@@ -27,7 +27,7 @@ Format::
 * ``assumption`` (LTL, optional; absent, ``null`` or ``"true"`` means none) is read over
   the same letters of the infinite play.
 * ``exits`` (optional) are vertices where the play ends (the local games of a hierarchy:
-  ASSUME-ADMISSIBLE.md, "Local games end at their exits"); an exit needs no edges, and
+  docs/semantics.md, "Exits are sinks"); an exit needs no edges, and
   any edges it has are ignored.
 
 Every other vertex needs at least one outgoing edge (add a self-loop to make a vertex

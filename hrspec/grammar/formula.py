@@ -1,4 +1,4 @@
-"""Parsing LTL and LTLf formulas (DESIGN.md §2).
+"""Parsing LTL and LTLf formulas (docs/syntax.md).
 
 >>> from hrspec.grammar.formula import parse_formula
 >>> str(parse_formula("G (req -> F grant)"))

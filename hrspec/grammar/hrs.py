@@ -1,4 +1,4 @@
-"""Parsing ``.hrs`` spec files (DSL.md) into a positioned, immutable AST.
+"""Parsing ``.hrs`` spec files (docs/dsl.md) into a positioned, immutable AST.
 
 The spec grammar (``hrs.lark``) reads the structure; formulas are raw text spans
 parsed with :func:`hrspec.grammar.formula.parse_formula` (LTL for ``assume``,

@@ -1,7 +1,7 @@
 """Negation normal form and meaning-preserving simplification of formulas.
 
 Both functions work for LTLf (finite traces, the empty trace included, with the
-ε rule of DESIGN.md §2) and for LTL (infinite words); rules that hold in only
+ε rule of docs/syntax.md) and for LTL (infinite words); rules that hold in only
 one of the two logics are applied only under the matching ``logic``.  Both are
 iterative (:func:`hrspec.logic.ast.fold`), so formulas of any depth are fine.
 
@@ -29,7 +29,7 @@ _DUAL = {Op.AND: Op.OR, Op.OR: Op.AND, Op.NEXT: Op.WNEXT, Op.WNEXT: Op.NEXT,
          Op.EVENTUALLY: Op.ALWAYS, Op.ALWAYS: Op.EVENTUALLY, Op.UNTIL: Op.RELEASE,
          Op.RELEASE: Op.UNTIL, Op.WUNTIL: Op.SRELEASE, Op.SRELEASE: Op.WUNTIL}
 
-# Truth on the empty trace of the temporal operators (DESIGN.md §2).
+# Truth on the empty trace of the temporal operators (docs/syntax.md).
 _EMPTY_TEMPORAL = {Op.NEXT: False, Op.EVENTUALLY: False, Op.UNTIL: False, Op.SRELEASE: False,
                    Op.WNEXT: True, Op.ALWAYS: True, Op.RELEASE: True, Op.WUNTIL: True,
                    Op.LAST: True}
@@ -49,7 +49,7 @@ def _no_last(f: Formula) -> None:
 
 
 def empty_trace_value(f: Formula) -> bool:
-    """Whether the empty trace ε satisfies ``f`` (the ε rule of DESIGN.md §2).
+    """Whether the empty trace ε satisfies ``f`` (the ε rule of docs/syntax.md).
 
     Atoms are false on ε, Boolean connectives are classical, ``X[!]``, ``F``,
     ``U``, ``M`` are false and ``WX``, ``G``, ``R``, ``W``, ``last`` are true.

@@ -2,7 +2,7 @@
 
 A *product game* is an arena times the task automaton (a DFA for a finite-word task, a
 deterministic Büchi automaton for an infinite-word one) times the assumption's
-deterministic Büchi automata (ASSUME-ADMISSIBLE.md, "Setting"):
+deterministic Büchi automata (docs/semantics.md):
 
 * a task DFA is frozen once it accepts, so the system objective ``φ1`` is Büchi (and
   reachability) on the absorbing set ``done`` of product vertices whose DFA state accepts;

@@ -26,7 +26,7 @@ Conventions
   reachable; for a DBA no cycle through an accepting state is reachable, nor an exit
   where the DBA accepts).  It also returns ``None`` outside the winning region of the
   chosen concept (the paper's ``Sol`` has an empty domain there: ``GotStuck``).
-* **Done** (DESIGN.md §5, convention (1)): a strategy for a finite-word task has no move
+* **Done** (docs/semantics.md, "Done after a won task"): a strategy for a finite-word task has no move
   once the history satisfies the task (the product state is accepting): ``move`` returns
   ``None`` there, which is what makes ``Done`` true in Algorithm 1.  An infinite-word
   task is never done before the play ends: its strategy keeps moving.

@@ -1,4 +1,4 @@
-"""LTLf → minimal DFA by symbolic progression (DESIGN.md §2–3).
+"""LTLf → minimal DFA by symbolic progression (docs/syntax.md).
 
 States of the unminimised automaton are LTLf formulas identified up to propositional
 equivalence: each temporal subformula (after rewriting every operator into strong next
@@ -106,7 +106,7 @@ def _plan_manager() -> _Manager:
 
 # --------------------------------------------------------------------------------------------
 # Rewriting into X[!] / U / booleans.  On the empty trace every X[!] and U is false, which
-# gives DESIGN.md's rule for the derived operators (G, R, W, WX, last true; F, M false).
+# gives the empty-trace rule (docs/syntax.md) for the derived operators (G, R, W, WX, last true; F, M false).
 
 
 def _neg(f: Formula) -> Formula:
@@ -326,7 +326,7 @@ class _Splitter:
 def ltlf_to_dfa(formula: Formula | str, *, next_mode: NextMode = None,
                 max_states: int = 10 ** 6, label: str | None = None,
                 minimal: bool = True, compositional: bool = True) -> DFA:
-    """The minimal complete DFA of an LTLf formula (DESIGN.md §2 convention, ε included).
+    """The minimal complete DFA of an LTLf formula (docs/syntax.md convention, ε included).
 
     Parameters
     ----------

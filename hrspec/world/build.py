@@ -1,6 +1,6 @@
 """From a parsed :class:`~hrspec.grammar.hrs.Spec` to a resolved world, tasks and assumptions.
 
-Every semantic error of DSL.md is collected (several per run) and raised as one
+Every semantic error of docs/dsl.md is collected (several per run) and raised as one
 :class:`~hrspec.errors.SpecError`; warnings are returned, not raised.
 """
 

@@ -14,7 +14,7 @@ A building has ``floors`` floors ``f1 … fF``; each floor holds ``rooms`` rooms
   stairs alternate ends and the robot crosses every floor on its way up.
 * **Start.** The corner cell of ``f1.r1``.
 
-Missions (tasks use only the layer tasks of DSL.md; every other context gets ``true``):
+Missions (tasks use only the layer tasks of docs/dsl.md; every other context gets ``true``):
 
 * ``reach`` — reach a target cell on the top floor. The cell holds an item ``target`` (cell-layer
   tasks see rooms, not cells, so the target cell is the item's cell) in the room at the other end

@@ -115,7 +115,7 @@ def alpha_s(world: World, layer: int, y: State) -> State:
 
 def alpha_e(world: World, layer: int, x: frozenset[str], y_prev: State) -> frozenset[str]:
     """α_e^layer(x, y): env state of layer ``layer`` from the env state below and the
-    *previous* system state below (DESIGN.md §5).
+    *previous* system state below (docs/semantics.md).
 
     Layer 1 keeps the doors of ``y_prev``'s room, each as ``open_d`` or ``closed_d``, and adds
     the observed ``holding_*`` atoms of the pose ``y_prev``; layer 2 keeps only the

@@ -1,7 +1,7 @@
 """The resolved world: floors, rooms, doors, stairs, items and the start cell.
 
 Names: floors are ``f1``; rooms, doors' and items' rooms are qualified ``f1.hall``;
-doors, stairs and items have building-wide names.  Atoms (DSL.md) are mangled with
+doors, stairs and items have building-wide names.  Atoms (docs/dsl.md) are mangled with
 :func:`mangle`: ``at(f1.hall)`` → ``at_f1_hall``, ``at(f1)`` → ``at_f1``,
 ``open(d1)`` → ``open_d1``, ``holding(bottle)`` → ``holding_bottle``.  Above the cell layer a
 door the robot saw shut is ``closed_d1`` (:func:`closed_atom`; no DSL spelling).
