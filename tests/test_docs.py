@@ -160,3 +160,44 @@ def test_example_notebook_is_nbformat4_and_its_cells_run(tmp_path, monkeypatch):
         assert cell["cell_type"] in ("markdown", "code") and "source" in cell
         if cell["cell_type"] == "code":
             exec(compile("".join(cell["source"]), f"tutorial.ipynb[{i}]", "exec"), namespace)
+
+
+# The team's notes outside the repository, spelt in pieces so that this file does not name them.
+_OUTSIDE = re.compile("|".join([
+    re.escape("DESIGN" + ".md"), re.escape("DSL" + ".md"), re.escape("ASSUME-" + "ADMISSIBLE"),
+    r"(?<![A-Za-z])bench" + "/ltlf", re.escape("/work" + "/shared"), re.escape("../" + "shared"),
+    r"""["']\.\.["']\s*/\s*["']shared["']""",
+]))
+_TEXT_SUFFIXES = {".py", ".md", ".toml", ".yml", ".yaml", ".txt", ".cfg", ".ini", ".hrs", ".lark",
+                  ".json", ".ipynb", ".sh", ".ltlf", ".html", ".svg", ""}
+
+
+def _repository_files() -> list[Path]:
+    skip = {".git", ".hypothesis", ".pytest_cache", "__pycache__", "site", "build", "dist",
+            ".benchmarks"}
+    out = []
+    for path in sorted(ROOT.rglob("*")):
+        rel = path.relative_to(ROOT)
+        if any(part in skip or part.endswith(".egg-info") for part in rel.parts):
+            continue
+        if path.is_file() and path.suffix in _TEXT_SUFFIXES and path.stat().st_size < 5_000_000:
+            out.append(path)
+    return out
+
+
+def test_no_file_names_files_outside_the_repository():
+    hits = []
+    for path in _repository_files():
+        text = path.read_text(encoding="utf-8", errors="replace")
+        for n, line in enumerate(text.splitlines(), 1):
+            if _OUTSIDE.search(line):
+                hits.append(f"{path.relative_to(ROOT)}:{n}: {line.strip()[:100]}")
+    assert not hits, "files outside the repository are named:\n" + "\n".join(hits)
+
+
+def test_outside_file_pattern_catches_what_it_should():
+    for bad in ("see DESIG" "N.md §2", "DS" "L.md", "ASSUME-ADMIS" "SIBLE.md", "in ben" "ch/ltlf/",
+                "/wor" "k/shared/paper", '"..' '" / "shared"'):
+        assert _OUTSIDE.search(bad), bad
+    for good in ("docs/design.md", "docs/dsl.md", "benchmarks/ltlf/families", "shared strategies"):
+        assert not _OUTSIDE.search(good), good

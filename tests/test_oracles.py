@@ -1,4 +1,4 @@
-"""Sanity tests of the reference semantics in tests/oracles (hand-derived facts, DESIGN.md §2)."""
+"""Sanity tests of the reference semantics in tests/oracles (hand-derived facts, docs/syntax.md)."""
 
 from __future__ import annotations
 

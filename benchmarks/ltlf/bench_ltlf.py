@@ -1,4 +1,4 @@
-"""Benchmark: hrspec's LTLf → minimal DFA on the families of ../shared/bench/ltlf/.
+"""Benchmark: hrspec's LTLf → minimal DFA on the families in benchmarks/ltlf/families/.
 
 Prints, per family and n (line number): atoms, states, seconds for hrspec, and — when the
 ``ltlf2dfa`` package and the ``mona`` binary are installed — LTLf2DFA's state count and time,
@@ -23,7 +23,7 @@ from hrspec.errors import HrspecError
 from hrspec.grammar.formula import parse_formula
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 
-DEFAULT_DIR = Path(__file__).resolve().parents[2] / ".." / "shared" / "bench" / "ltlf"
+DEFAULT_DIR = Path(__file__).resolve().parent / "families"
 
 
 def _ltlf2dfa_states(text: str, timeout: float) -> tuple[int | None, float | None, str]:

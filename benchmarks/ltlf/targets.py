@@ -17,7 +17,7 @@ import sys
 import time
 from pathlib import Path
 
-BENCH = Path(__file__).resolve().parents[2] / ".." / "shared" / "bench" / "ltlf"
+BENCH = Path(__file__).resolve().parent / "families"
 
 
 def _lines(name: str, sel=None) -> list[str]:

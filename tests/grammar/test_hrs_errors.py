@@ -1,4 +1,4 @@
-"""Golden table: every error case of DSL.md with its exact message, line and column.
+"""Golden table: every error case of docs/dsl.md with its exact message, line and column.
 
 Positions were worked out by hand from the texts below (map rows are indented by six
 spaces, so the map column c (1-based) is file column 6 + c; legend glyphs sit at column 7).

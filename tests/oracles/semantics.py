@@ -6,7 +6,7 @@ is shared with :mod:`hrspec`: formulas are only read through their ``op``,
 ``args`` and ``name`` fields, and operators are recognised by the *name* of
 ``op`` (``"AND"``, ``"UNTIL"``, ...).
 
-The empty trace follows DESIGN.md §2: on ε atoms are false, the Boolean
+The empty trace follows docs/syntax.md ("The empty trace"): on ε atoms are false, the Boolean
 connectives are classical, ``X[!]``, ``F``, ``U``, ``M`` are false and ``WX``,
 ``G``, ``R``, ``W``, ``last``, ``true`` are true.
 
@@ -28,7 +28,7 @@ _BOOLEAN = {"TRUE", "FALSE", "ATOM", "NOT", "AND", "OR", "IMPLIES", "IFF"}
 _KNOWN = _BOOLEAN | {"LAST", "NEXT", "WNEXT", "EVENTUALLY", "ALWAYS",
                      "UNTIL", "RELEASE", "WUNTIL", "SRELEASE"}
 
-# Truth on the empty trace of each temporal operator / constant (DESIGN.md §2).
+# Truth on the empty trace of each temporal operator / constant (docs/syntax.md, "The empty trace").
 _EMPTY = {"NEXT": False, "EVENTUALLY": False, "UNTIL": False, "SRELEASE": False,
           "WNEXT": True, "ALWAYS": True, "RELEASE": True, "WUNTIL": True,
           "LAST": True}
@@ -101,7 +101,7 @@ def ltlf_holds(f: Any, trace: Trace, i: int = 0) -> bool:
         Letters; a letter is the set of atoms that are true there.
     i : int
         Position, ``0 <= i <= len(trace)``; ``i == len(trace)`` evaluates the
-        empty suffix, i.e. the empty-trace rule of DESIGN.md §2.
+        empty suffix, i.e. the empty-trace rule of docs/syntax.md.
 
     Returns
     -------
@@ -150,7 +150,7 @@ def ltlf_holds(f: Any, trace: Trace, i: int = 0) -> bool:
 
 
 def _holds_empty(f: Any) -> bool:
-    """The empty-trace rule of DESIGN.md §2 (compositional through Booleans)."""
+    """The empty-trace rule of docs/syntax.md (compositional through Booleans)."""
     val: dict[int, bool] = {}
     for node in _subformulas(f):
         name = _opname(node)

@@ -7,7 +7,7 @@ nested fixpoint ``νZ. ∩_k μY. (B_k ∩ CPre(Z)) ∪ CPre(Y)``, cooperative v
 networkx SCCs), and analyses the graph of the outcomes of the strategy under test with
 networkx SCCs.  The strategy is only used through ``start`` / ``advance`` / ``choose``.
 
-Conventions (ASSUME-ADMISSIBLE.md): the letters are the labels of every visited vertex,
+Conventions (docs/design.md, "Assume-admissible synthesis"): the letters are the labels of every visited vertex,
 starting with the initial vertex's; a finite-word task (DFA) holds once the DFA has
 accepted a non-empty prefix; an infinite-word task (DBA, ``kind == "dba"``) holds when
 the DBA's run visits an accepting state infinitely often (the checker's ``b1``: nodes whose

@@ -1,5 +1,5 @@
 """Infinite-word (Büchi / generalised Büchi) system tasks: checks (a), (b), (d) of
-ASSUME-ADMISSIBLE.md on random small games, and the fast paths against their references.
+docs/design.md ("Solver checks") on random small games, and the fast paths against their references.
 
 Tasks are DBAs: patrols ``G F a & G F b`` (a generalised Büchi condition degeneralised by
 the automaton's own round-robin state, hand-built and translated by ``ltl2dba``),

@@ -1,4 +1,4 @@
-"""Checks (a), (b), (d) of ASSUME-ADMISSIBLE.md on random small games.
+"""Checks (a), (b), (d) of docs/design.md ("Solver checks") on random small games.
 
 The strategies returned by :func:`hrspec.solver.sol.solve` are judged by the independent
 checker of :mod:`tests.synthesis.checker` (own product, own values, own cycle analysis).

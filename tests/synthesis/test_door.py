@@ -1,4 +1,4 @@
-"""The door example of ASSUME-ADMISSIBLE.md (check (c)), from the JSON fixtures.
+"""The door example of docs/design.md (check (c)), from the JSON fixtures.
 
 Expected values are the ones worked out by hand in the notes, not solver output.
 """

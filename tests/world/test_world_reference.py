@@ -34,9 +34,13 @@ def f2(r, c):
     return Cell("f2", r, c)
 
 
-def test_reference_file_is_the_shared_one():
-    with open("/work/shared/examples/robot_building.hrs", encoding="utf-8") as fh:
-        assert fh.read() == reference_spec_text()
+def test_reference_text_is_the_bundled_file():
+    from pathlib import Path
+
+    import hrspec
+
+    bundled = Path(hrspec.__file__).parent / "data" / "robot_building.hrs"
+    assert bundled.read_text(encoding="utf-8") == reference_spec_text()
 
 
 def test_rooms_and_cells(world):
