@@ -44,6 +44,7 @@ from __future__ import annotations
 
 import copy
 import random
+import re
 from collections import deque
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -57,7 +58,7 @@ from hrspec.world.model import open_atom
 __all__ = ["Environment", "RandomEnv", "AdmissibleEnv", "SpitefulEnv", "ScriptEnv", "ScriptEvent",
            "DrivenComponent", "driven_components", "undriven_conjuncts", "parse_script",
            "make_environment", "MAX_COMPONENT_DOORS", "MAX_COMPONENT_TRANSITIONS",
-           "MAX_CONTINUATION", "FOREVER"]
+           "MAX_CONTINUATION", "FOREVER", "script_event"]
 
 #: At most this many doors in one component (its letters are enumerated: 2^doors of them).
 MAX_COMPONENT_DOORS = 12
@@ -696,25 +697,75 @@ class ScriptEnv(Environment):
         return tuple(self._state(k) for k in range(n + 1, last + 1)), (self._state(last + 1),)
 
 
-def parse_script(text: str, source: str = "<script>") -> list[ScriptEvent]:
-    """Lines ``open|close DOOR during A..B`` (``#`` comments, blank lines skipped)."""
+def script_event(action: str, door: str, start: int | None = None,
+                 end: int | None = None) -> ScriptEvent:
+    """The event of one ``env`` line: ``open|close DOOR`` for the whole run (no range),
+    ``during A..B`` for steps A to B (both included), ``at K`` for step K alone.
+
+    Shared by scenarios (``env`` lines of a ``.hrs`` spec) and ``--env script:FILE``.
+    """
+    if action not in ("open", "close"):
+        raise HrspecError(f"an env line opens or closes a door, not {action!r}")
+    if (start is None) != (end is None):
+        raise HrspecError("a step range needs both ends")
+    if start is None:
+        return ScriptEvent(door, action == "open", 0, FOREVER)
+    return ScriptEvent(door, action == "open", start, end)  # type: ignore[arg-type]
+
+
+_SCRIPT_WORD = re.compile(r"[^\s;]+|;")
+_SCRIPT_RANGE = re.compile(r"^(\d+)\.\.(\d+)$")
+_SCRIPT_DOOR = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")
+_SCRIPT_FORM = "expected '[env] open|close DOOR [during A..B | at K]'"
+
+
+def _script_line(raw: str, n: int, source: str) -> ScriptEvent | None:
+    """The event of one script line, None for a blank or comment line."""
     from hrspec.errors import SpecSyntaxError
 
+    code = re.split(r"#|//", raw, maxsplit=1)[0]
+    words = [(m.group(), m.start() + 1) for m in _SCRIPT_WORD.finditer(code)]
+    if not words:
+        return None
+    first = words[0][1]
+    if words[-1][0] == ";":
+        words.pop()
+    if words and words[0][0] == "env":
+        words.pop(0)
+    text = [w for w, _ in words]
+    if not (len(text) in (2, 4) and text[0] in ("open", "close") and _SCRIPT_DOOR.match(text[1])
+            and (len(text) == 2 or text[2] in ("during", "at"))):
+        raise SpecSyntaxError(_SCRIPT_FORM, source=source, line=n, column=first)
+    if len(text) == 2:
+        return script_event(text[0], text[1])
+    value, column = words[3]
+    m = re.match(r"^(\d+)$", value) if text[2] == "at" else _SCRIPT_RANGE.match(value)
+    if not m:
+        message = ("a step must be a whole number K" if text[2] == "at"
+                   else "step range must be two whole numbers A..B")
+        raise SpecSyntaxError(message, source=source, line=n, column=column)
+    a, b = int(m.group(1)), int(m.group(m.lastindex or 1))
+    if b < a:
+        raise SpecSyntaxError(f"empty step range {a}..{b}", source=source, line=n, column=column,
+                              hint="write A..B with A <= B")
+    return script_event(text[0], text[1], a, b)
+
+
+def parse_script(text: str, source: str = "<script>") -> list[ScriptEvent]:
+    """The events of a door script, one per line, as a scenario's ``env`` lines read:
+    ``[env] open|close DOOR [during A..B | at K] [;]`` (no range: the whole run); ``#`` and
+    ``//`` start comments, blank lines are skipped, later lines override earlier ones.
+
+    Raises
+    ------
+    SpecSyntaxError
+        ``source:line:column: message`` for a line of another form.
+    """
     events = []
     for n, raw in enumerate(text.splitlines(), 1):
-        line = raw.split("#", 1)[0].strip()
-        if not line:
-            continue
-        words = line.split()
-        if len(words) != 4 or words[0] not in ("open", "close") or words[2] != "during" \
-                or ".." not in words[3]:
-            raise SpecSyntaxError("expected 'open|close DOOR during A..B'", source=source, line=n,
-                                  column=1)
-        a, _, b = words[3].partition("..")
-        if not (a.isdigit() and b.isdigit()):
-            raise SpecSyntaxError("step range must be two whole numbers A..B", source=source,
-                                  line=n, column=raw.find(words[3]) + 1)
-        events.append(ScriptEvent(words[1], words[0] == "open", int(a), int(b)))
+        event = _script_line(raw, n, source)
+        if event is not None:
+            events.append(event)
     return events
 
 

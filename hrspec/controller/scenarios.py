@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from hrspec.controller.environments import ScriptEvent
+from hrspec.controller.environments import script_event
 from hrspec.automata.ops import co_reachable
 from hrspec.controller.run import RunResult, run_mission
 from hrspec.logic import ast as A
@@ -12,8 +12,6 @@ from hrspec.logic.printer import to_str
 from hrspec.world import LoadedSpec, ResolvedScenario, at_atom, holding_atom
 
 __all__ = ["ScenarioResult", "run_scenario", "play_labels"]
-
-_FOREVER = 10 ** 9
 
 
 @dataclass(frozen=True, slots=True)
@@ -61,8 +59,7 @@ def run_scenario(spec: LoadedSpec, scenario: ResolvedScenario, *, seed: int = 0,
     """
     from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 
-    events = [ScriptEvent(a.door, a.action == "open", 0 if a.start is None else a.start,
-                          _FOREVER if a.end is None else a.end) for a in scenario.env]
+    events = [script_event(a.action, a.door, a.start, a.end) for a in scenario.env]
     limit = max(steps, scenario.done_within or 0)
     result = run_mission(spec.with_semantics(semantics), env="script", seed=seed, steps=limit,
                          script=events)

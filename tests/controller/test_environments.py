@@ -328,3 +328,76 @@ def test_known_futures_of_the_rule_breakers():
         future = [script.next(k) for k in range(n, n + len(prefix) + 3)]
         assert future == list(prefix) + list(loop) * 3
     assert RandomEnv(DOORS, 0).continuation(0) is None
+
+
+# ------------------------------------------------------------ door scripts = scenario env lines
+def _oracle_open(lines, k):
+    """Which doors are open at step k, read from the lines' words (the last line covering k
+    decides; a door no line covers is open)."""
+    state = {d: True for d in DOORS}
+    for action, door, rng in lines:
+        if rng is None or (rng[0] == "at" and rng[1] == k) \
+                or (rng[0] == "during" and rng[1] <= k <= rng[2]):
+            state[door] = action == "open"
+    return {d for d, is_open in state.items() if is_open}
+
+
+def _line(action, door, rng):
+    tail = "" if rng is None else f" at {rng[1]}" if rng[0] == "at" else f" during {rng[1]}..{rng[2]}"
+    return f"{action} {door}{tail}"
+
+
+_env_lines = st.lists(st.tuples(
+    st.sampled_from(["open", "close"]), st.sampled_from(DOORS),
+    st.one_of(st.none(), st.tuples(st.just("at"), st.integers(0, 12)),
+              st.tuples(st.just("during"), st.integers(0, 6), st.integers(0, 6))
+              .map(lambda t: ("during", min(t[1:]), max(t[1:]))))), max_size=6)
+
+
+@given(_env_lines, st.booleans())
+@settings(max_examples=60, deadline=None)
+def test_a_script_reads_every_env_line_a_scenario_accepts(lines, with_env):
+    prefix = "env " if with_env else ""
+    text = "\n".join(prefix + _line(*ln) + (";" if with_env else "") for ln in lines)
+    env = ScriptEnv(DOORS, parse_script(text))
+    got = [env.initial()] + [env.next(k) for k in range(14)]
+    assert [set(x) for x in got] == [_oracle_open(lines, k) for k in range(15)]
+
+
+@given(_env_lines)
+@settings(max_examples=8, deadline=None)
+def test_a_scenario_and_a_script_of_the_same_lines_play_the_same_doors(lines):
+    from hrspec.controller.scenarios import run_scenario
+    from hrspec.world import open_atom
+
+    body = "\n".join("  env " + _line(*ln) for ln in lines)
+    loaded = load_spec(WORLD.replace("ASSUME", "") + "scenario s {\n" + body + "\n}\n", "s.hrs")
+    played = run_scenario(loaded, loaded.scenarios[0], steps=10).run.controller.play
+    assert played, "the play has at least its initial letter"
+    for k, (x, _) in enumerate(played):
+        assert {d for d in DOORS if open_atom(d) in x} == _oracle_open(lines, k), k
+
+
+@pytest.mark.parametrize("line, column, message", [
+    ("shut d1", 1, "expected '[env] open|close DOOR"),
+    ("env", 1, "expected '[env] open|close DOOR"),
+    ("close d1 from 2..3", 1, "expected '[env] open|close DOOR"),
+    ("close d1 at 3 4", 1, "expected '[env] open|close DOOR"),
+    ("  close d1 during 5..2", 19, "empty step range 5..2"),
+    ("close d1 during 3", 17, "step range must be two whole numbers A..B"),
+    ("close d1 at x", 13, "a step must be a whole number K"),
+])
+def test_a_bad_script_line_is_named_with_its_position(line, column, message):
+    from hrspec.errors import SpecSyntaxError
+
+    with pytest.raises(SpecSyntaxError) as info:
+        parse_script("# a comment\n\n" + line, "doors.txt")
+    assert str(info.value).startswith(f"doors.txt:3:{column}: {message}")
+
+
+def test_script_comments_and_semicolons():
+    events = parse_script("close d1 // shut for good\nclose d2 during 0..5\nopen d2 at 3;  # once\n")
+    env = ScriptEnv(DOORS, events)
+    doors = [set(env.initial())] + [set(env.next(k)) for k in range(8)]
+    assert [("d2" in x) for x in doors] == [False, False, False, True, False, False, True, True, True]
+    assert all("d1" not in x and {"d3", "d4"} <= x for x in doors)
