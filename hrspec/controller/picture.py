@@ -18,6 +18,10 @@ The trace schema (``steps[k]`` is the state at time ``k``)::
 
 The last step may have no ``"layers"`` (or an empty list).
 
+Steps are counted as everywhere in hrspec: a run of ``n`` steps has played ``n`` rounds
+(environment move, then system move), so its trace lists ``n + 1`` positions, ``k = 0..n``.
+The summary's ``steps`` is that ``n``, the number ``hrspec run`` prints.
+
 What the SVG shows, top to bottom:
 
 * the title (spec, env, seed) and the verdict;
@@ -532,14 +536,14 @@ def _summary_rows(world: World, trace: Mapping[str, Any]) -> list[tuple[str, str
     hops = sum(1 for a, b in zip(cells, cells[1:]) if a.floor != b.floor)
     rows = [("spec", str(trace.get("spec", world.name))), ("env", str(trace.get("env", "?"))),
             ("seed", str(trace.get("seed", "?"))), ("verdict", str(trace.get("verdict", "?"))),
-            ("steps", str(len(steps)))]
+            ("steps", str(max(len(steps) - 1, 0)))]
     for key in ("monitors", "solves", "shared"):  # optional keys written by ``hrspec run``
         if trace.get(key):
             rows.append((key, str(trace[key])))
     if cells:
         rows.append(("start cell", f"{cells[0]} ({world.cell_room.get(cells[0], '?')})"))
         rows.append(("end cell", f"{cells[-1]} ({world.cell_room.get(cells[-1], '?')})"))
-    rows.append(("moves / stair hops", f"{moves} / {hops}"))
+    rows.append(("cell changes / stair hops", f"{moves} / {hops}"))
     if steps:
         op = _open_at(steps[-1])
         rows.append(("doors open at the end",

@@ -185,3 +185,33 @@ def test_cell_off_the_world_is_an_error(world):
     trace["steps"][0]["cell"] = {"floor": "f9", "row": 0, "col": 0}
     with pytest.raises(ValueError, match="f9"):
         render_svg(world, trace)
+
+
+def _summary(page):
+    import re
+
+    return dict(re.findall(r"<tr><th>([^<]*)</th><td>([^<]*)</td></tr>", page))
+
+
+def test_summary_counts_steps_as_moves_played(world):
+    trace = make_trace(world)
+    rows = _summary(render_html(world, trace))
+    assert rows["steps"] == str(len(PATH) - 1)  # positions k = 0..n: n rounds played
+    changes = sum(1 for a, b in zip(PATH, PATH[1:]) if a != b)
+    assert rows["cell changes / stair hops"] == f"{changes} / 1"
+    one = dict(trace, steps=trace["steps"][:1])
+    assert _summary(render_html(world, one))["steps"] == "0"
+
+
+def test_picture_and_run_line_give_the_same_number_of_steps(tmp_path, capsys):
+    from hrspec.cli import main
+
+    page = tmp_path / "play.html"
+    assert main(["run", "--env", "spiteful", "--steps", "7", "--html", str(page)]) == 0
+    line = capsys.readouterr().out.splitlines()[0]
+    assert line.startswith("robot_building: 7 steps, ")
+    rows = _summary(page.read_text(encoding="utf-8"))
+    assert rows["steps"] == "7"
+    trace = json.loads(html.unescape(page.read_text(encoding="utf-8").split('<pre class="trace">')[1]
+                                     .split("</pre>")[0]))
+    assert len(trace["steps"]) == 8
