@@ -32,7 +32,7 @@ def _lines(text: str) -> list[str]:
 def test_ltl2dba_batch_goes_on_past_bad_lines(tmp_path, capsys):
     src = tmp_path / "batch.ltl"
     src.write_text(BATCH)
-    assert main(["ltl2dba", "-F", str(src), "-o", "stats"]) == 2
+    assert main(["ltl2dba", "-F", str(src), "--stats"]) == 2
     out, err = capsys.readouterr()
     got = _lines(out)
     assert [line.split(":")[1] for line in got] == ["1", "6"]
@@ -49,7 +49,7 @@ def test_ltlf2dfa_json_lines_keep_the_good_results(tmp_path, capsys):
     src.write_text(BATCH)
     dest = tmp_path / "out.jsonl"
     dest.write_text("old content\n")
-    assert main(["ltlf2dfa", "-F", str(src), "-o", "json", "-O", str(dest)]) == 2
+    assert main(["ltlf2dfa", "-F", str(src), "--json", "-O", str(dest)]) == 2
     out, err = capsys.readouterr()
     assert out == ""
     records = [json.loads(line) for line in dest.read_text().splitlines()]
@@ -61,7 +61,7 @@ def test_ltlf2dfa_json_lines_keep_the_good_results(tmp_path, capsys):
 def test_limits_per_line(tmp_path, capsys):
     src = tmp_path / "limits.ltlf"
     src.write_text("a\nF a & F b & F c\nb\n")
-    assert main(["ltlf2dfa", "-F", str(src), "-o", "stats", "--max-states", "3"]) == 2
+    assert main(["ltlf2dfa", "-F", str(src), "--stats", "--max-states", "3"]) == 2
     out, err = capsys.readouterr()
     assert [line.split(":")[1] for line in _lines(out)] == ["1", "3"]
     assert err.startswith(f"{src}:2: ") and err.count("\n") == 1
@@ -70,7 +70,7 @@ def test_limits_per_line(tmp_path, capsys):
 def test_all_good_exits_0(tmp_path, capsys):
     src = tmp_path / "good.ltl"
     src.write_text("G F a\nG (r -> F g)\n")
-    assert main(["ltl2dba", "-F", str(src), "-o", "hoa"]) == 0
+    assert main(["ltl2dba", "-F", str(src), "-H"]) == 0
     out, err = capsys.readouterr()
     assert out.count("HOA: v1") == 2 and err == ""
 
@@ -108,8 +108,8 @@ def _readline(stream, timeout: float) -> bytes:
 @pytest.mark.skipif(sys.platform == "win32", reason="select on pipes")
 def test_results_come_as_lines_do(tmp_path):
     """With ``-F -`` each result is printed before the next line is even read."""
-    proc = subprocess.Popen([sys.executable, "-m", "hrspec", "ltl2dba", "-F", "-", "-o",
-                             "stats"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+    proc = subprocess.Popen([sys.executable, "-m", "hrspec", "ltl2dba", "-F", "-",
+                             "--stats"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, cwd=tmp_path)
     try:
         proc.stdin.write(b"G F a\n")

@@ -276,7 +276,7 @@ def _commands(tmp: Path, target: str) -> list[list[str]]:
         ["run", "--steps", "5", "--html", target],
         ["generate", "building", "--floors", "1", "--rooms", "2", "--cells", "2", "-O", target],
         ["ltlf2dfa", "-f", "F a", "-O", target],
-        ["ltl2dba", "-f", "G F a", "-o", "hoa", "-O", target],
+        ["ltl2dba", "-f", "G F a", "-H", "-O", target],
     ]
 
 

@@ -1,4 +1,5 @@
-"""``hrspec ltl2dba``: compile LTL assumptions into deterministic Büchi automata."""
+"""``hrspec ltl2dba``: compile LTL assumptions into deterministic Büchi automata, and test
+lasso words on them."""
 
 from __future__ import annotations
 
@@ -18,8 +19,8 @@ def register(subparsers) -> None:
                     "safety, co-safety, and their combinations with & | X G R W) into complete "
                     "deterministic Büchi automata with state-based acceptance. F G p and other "
                     "persistence formulas have no deterministic Büchi automaton and are rejected.")
-    add_io_arguments(p, "HOA v1, Acceptance: 1 Inf(0)",
-                     "atoms, states, accepting states, edges, seconds")
+    add_io_arguments(p, "Acceptance: 1 Inf(0)",
+                     "atoms, states, accepting states, edges, seconds", lasso=True)
     p.add_argument("--max-states", type=int, default=DEFAULT_MAX_STATES, metavar="N",
                    help=f"give up beyond N states (default {DEFAULT_MAX_STATES})")
     p.set_defaults(func=run)
@@ -30,6 +31,6 @@ def run(args: argparse.Namespace) -> int:
     from hrspec.translators.ltl2dba import ltl_to_dba
 
     return translate_formulas(
-        args, "ltl", ltl_to_dba,
+        args, "ltl", ltl_to_dba, command="ltl2dba", lasso=True,
         stats=lambda a: f"atoms={len(a.atoms)} states={a.num_states} "
                         f"accepting={len(a.accepting)} edges={a.num_edges}")

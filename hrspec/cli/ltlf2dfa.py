@@ -1,4 +1,5 @@
-"""``hrspec ltlf2dfa``: compile LTLf formulas into minimal DFAs (DOT, HOA, JSON, stats)."""
+"""``hrspec ltlf2dfa``: compile LTLf formulas into minimal DFAs (DOT, HOA, JSON, stats), and
+test words on them."""
 
 from __future__ import annotations
 
@@ -16,7 +17,7 @@ def register(subparsers) -> None:
         description="Compile LTLf formulas into minimal complete DFAs (the empty trace follows "
                     "docs/syntax.md: the initial state is accepting iff the empty trace satisfies "
                     "the formula).")
-    add_io_arguments(p, "HOA v1, finite words via an 'alive' atom", "atoms, states, edges, seconds")
+    add_io_arguments(p, "finite words via an 'alive' atom", "atoms, states, edges, seconds")
     p.add_argument("--next", choices=["strong", "weak"], dest="next_mode",
                    help="read a bare X as strong (X[!], LTLf2DFA) or weak (WX, Lydia) next")
     p.add_argument("--max-states", type=int, default=10 ** 6, metavar="N",
@@ -29,5 +30,5 @@ def run(args: argparse.Namespace) -> int:
     from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 
     return translate_formulas(
-        args, "ltlf", ltlf_to_dfa, next_mode=args.next_mode,
+        args, "ltlf", ltlf_to_dfa, next_mode=args.next_mode, command="ltlf2dfa",
         stats=lambda a: f"atoms={len(a.atoms)} states={a.num_states} edges={a.num_edges}")

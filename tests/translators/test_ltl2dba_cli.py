@@ -13,13 +13,13 @@ from tests.oracles.semantics import ltl_holds_lasso
 
 
 def test_formula_stats(capsys):
-    assert main(["ltl2dba", "-f", "G F a & G F b", "-o", "stats"]) == 0
+    assert main(["ltl2dba", "-f", "G F a & G F b", "--stats"]) == 0
     out = capsys.readouterr().out
     assert "states=3" in out and "accepting=1" in out and "atoms=2" in out
 
 
 def test_json_round_trips_and_matches_the_reference(capsys):
-    assert main(["ltl2dba", "-f", "G (r -> F g)", "-o", "json"]) == 0
+    assert main(["ltl2dba", "-f", "G (r -> F g)", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["kind"] == "dba" and data["atoms"] == ["g", "r"]
     aut = from_json(data)
@@ -30,7 +30,7 @@ def test_json_round_trips_and_matches_the_reference(capsys):
 
 
 def test_hoa_and_dot(capsys):
-    assert main(["ltl2dba", "-f", "G F a", "-o", "hoa"]) == 0
+    assert main(["ltl2dba", "-f", "G F a", "-H"]) == 0
     hoa = capsys.readouterr().out
     assert hoa.startswith("HOA: v1") and "Acceptance: 1 Inf(0)" in hoa and "States: 2" in hoa
     assert main(["ltl2dba", "-f", "G F a"]) == 0
@@ -42,7 +42,7 @@ def test_file_json_lines_crlf_comments(tmp_path, capsys):
     src = tmp_path / "assume.ltl"
     src.write_bytes(b"# doors\r\nG F open1\r\n\r\n   G (req -> F grant)\r\n  # more\r\nG safe\r\n")
     out = tmp_path / "out.jsonl"
-    assert main(["ltl2dba", "-F", str(src), "-o", "json", "-O", str(out)]) == 0
+    assert main(["ltl2dba", "-F", str(src), "--json", "-O", str(out)]) == 0
     lines = out.read_text().splitlines()
     assert len(lines) == 3
     kinds = [json.loads(line)["kind"] for line in lines]
@@ -53,7 +53,7 @@ def test_file_json_lines_crlf_comments(tmp_path, capsys):
 def test_file_unsupported_names_file_and_line(tmp_path, capsys):
     src = tmp_path / "bad.ltl"
     src.write_text("G F a\n\nF G p\n")
-    assert main(["ltl2dba", "-F", str(src), "-o", "stats"]) == 2
+    assert main(["ltl2dba", "-F", str(src), "--stats"]) == 2
     err = capsys.readouterr().err
     assert err.strip() == (f"{src}:3: F G p has no deterministic Büchi automaton: "
                            "it is a persistence property")

@@ -18,7 +18,7 @@ def test_formula_to_dot(capsys):
 def test_file_to_json_lines_in_order(tmp_path, capsys):
     path = tmp_path / "f.ltlf"
     path.write_bytes(b"# comment\r\nF a\r\n\r\n  G (a -> X b)\r\nb U c\r\n")
-    assert main(["ltlf2dfa", "-F", str(path), "-o", "json", "--next", "strong"]) == 0
+    assert main(["ltlf2dfa", "-F", str(path), "--json", "--next", "strong"]) == 0
     lines = capsys.readouterr().out.splitlines()
     assert len(lines) == 3
     for line, text in zip(lines, ["F a", "G (a -> X[!] b)", "b U c"]):
@@ -31,7 +31,7 @@ def test_stats_and_outfile(tmp_path, capsys):
     path = tmp_path / "f.ltlf"
     path.write_text("F a\nF a & F b\n")
     out = tmp_path / "stats.txt"
-    assert main(["ltlf2dfa", "-F", str(path), "-o", "stats", "-O", str(out)]) == 0
+    assert main(["ltlf2dfa", "-F", str(path), "--stats", "-O", str(out)]) == 0
     assert capsys.readouterr().out == ""
     rows = out.read_text().splitlines()
     assert rows[0].startswith(f"{path}:1: atoms=1 states=2 ")
@@ -40,7 +40,7 @@ def test_stats_and_outfile(tmp_path, capsys):
 
 
 def test_hoa(capsys):
-    assert main(["ltlf2dfa", "-f", "WX a", "-o", "hoa"]) == 0
+    assert main(["ltlf2dfa", "-f", "WX a", "-H"]) == 0
     assert capsys.readouterr().out.startswith("HOA: v1")
 
 
