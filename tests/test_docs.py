@@ -11,6 +11,10 @@ Rules (also in docs/index.md, "Writing docs"):
   FILE. Any other command is an error (mark the block ``<!-- no-test -->`` instead). Commands
   chained with ``&&`` run one after the other.
 * ``python`` blocks are executed with ``exec`` in a fresh namespace.
+* A ``text`` block that follows a tested ``sh`` block with only blank lines between is the output
+  of that block's last command (standard output, then standard error), compared line by line
+  after :func:`normalise` (times in seconds become ``N s``, trailing blanks go); a line ``...``
+  in it stands for any number of lines. Mark sample output that cannot match ``<!-- no-test -->``.
 * Graphviz is hidden (``shutil.which("dot")`` returns None) so that ``hrspec compile`` does not
   spend its time drawing; everything else behaves as documented.
 """
@@ -36,9 +40,15 @@ HEREDOC = re.compile(r"^cat\s*>\s*(\S+)\s*<<\s*'?(\w+)'?\s*$")
 
 def code_blocks(text: str) -> list[tuple[int, str, str]]:
     """``(line, language, body)`` of every fenced block tagged sh or python, not marked
-    ``<!-- no-test -->`` on the line before."""
+    ``<!-- no-test -->`` on the line before, and of every ``text`` block shown as the output of
+    the tested sh block before it (language ``output``)."""
+    return [(line, lang, body) for line, lang, body, _ in _blocks(text)]
+
+
+def _blocks(text: str) -> list[tuple[int, str, str, int]]:
+    """As :func:`code_blocks`, with the line after each block's closing fence."""
     lines = text.splitlines()
-    out: list[tuple[int, str, str]] = []
+    out: list[tuple[int, str, str, int]] = []
     i = 0
     while i < len(lines):
         m = FENCE.match(lines[i])
@@ -54,12 +64,61 @@ def code_blocks(text: str) -> list[tuple[int, str, str]]:
             i += 1
         i += 1
         skipped = start > 0 and lines[start - 1].strip() == "<!-- no-test -->"
+        follows_sh = bool(out) and out[-1][1] == "sh" \
+            and all(not s.strip() for s in lines[out[-1][3]:start])
         if info in ("sh", "python") and not skipped:
-            out.append((start + 1, info, "\n".join(body) + "\n"))
+            out.append((start + 1, info, "\n".join(body) + "\n", i))
+        elif info == "text" and not skipped and follows_sh:
+            out.append((start + 1, "output", "\n".join(body) + "\n", i))
     return out
 
 
-def run_shell(body: str, where: str, capsys) -> None:
+_SECONDS = re.compile(r"\b\d+(?:\.\d+)?(?= ?s\b)|(?<=seconds=)\d+(?:\.\d+)?")
+# Graphviz is hidden while the docs run; the docs show what a user with Graphviz sees.
+_NO_DOT = ("index.html no SVG (dot not found)", "index.html with SVG")
+
+
+def normalise(text: str) -> list[str]:
+    """The lines of a command's output with every time in seconds (``0.273 s``,
+    ``seconds=0.0012``) as ``N``, the hidden Graphviz as found, and without trailing blanks or
+    blank lines at the end."""
+    lines = [_SECONDS.sub("N", line.replace(*_NO_DOT)).rstrip() for line in text.splitlines()]
+    while lines and not lines[-1]:
+        lines.pop()
+    return lines
+
+
+def _interleaves(shown: list[str], out: list[str], err: list[str]) -> bool:
+    """Whether ``shown`` is ``out`` and ``err`` merged, each in its own order (a terminal shows
+    standard error as it comes)."""
+    can = [[False] * (len(err) + 1) for _ in range(len(out) + 1)]
+    can[0][0] = True
+    for i in range(len(out) + 1):
+        for j in range(len(err) + 1):
+            k = i + j - 1
+            if (i, j) != (0, 0) and k < len(shown):
+                can[i][j] = (i > 0 and can[i - 1][j] and out[i - 1] == shown[k]) \
+                    or (j > 0 and can[i][j - 1] and err[j - 1] == shown[k])
+    return len(shown) == len(out) + len(err) and can[len(out)][len(err)]
+
+
+def output_matches(shown: str, out: str, err: str = "") -> bool:
+    """Whether a command that printed ``out`` and ``err`` printed what the docs show: the two
+    streams one after the other, where a line ``...`` matches any lines, or, without ``...``,
+    the streams' lines interleaved."""
+    lines = normalise(shown)
+    pattern = "".join(r"(?:[^\n]*\n)*?" if line.strip() == "..." else re.escape(line) + r"\n"
+                      for line in lines)
+    real = "".join(line + "\n" for line in normalise(out) + normalise(err))
+    if re.fullmatch(pattern, real) is not None:
+        return True
+    return all(line.strip() != "..." for line in lines) \
+        and _interleaves(lines, normalise(out), normalise(err))
+
+
+def run_shell(body: str, where: str, capsys) -> tuple[str, str] | None:
+    """Run a tested sh block; the standard output and error of its last hrspec command."""
+    last = None
     lines = body.splitlines()
     i = 0
     while i < len(lines):
@@ -96,6 +155,8 @@ def run_shell(body: str, where: str, capsys) -> None:
             out, err = capsys.readouterr()
             assert status == expected, (f"{where}: {command.strip()!r} exited {status}, "
                                         f"expected {expected}\n{out}\n{err}")
+            last = out, err
+    return last
 
 
 def _cases():
@@ -110,10 +171,15 @@ def test_page_code_blocks_run(page: Path, tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(shutil, "which",
                         lambda name, *a, **k: None if name == "dot" else real_which(name, *a, **k))
     monkeypatch.chdir(tmp_path)
+    last = None
     for line, lang, body in code_blocks(page.read_text(encoding="utf-8")):
         where = f"{page.relative_to(ROOT)}:{line}"
         if lang == "sh":
-            run_shell(body, where, capsys)
+            last = run_shell(body, where, capsys)
+        elif lang == "output":
+            assert last is not None, f"{where}: output shown after a block that ran no command"
+            assert output_matches(body, *last), (
+                f"{where}: the docs show\n{body}\nbut the command printed\n{last[0]}{last[1]}")
         else:
             code = compile(body, where, "exec")
             exec(code, {"__name__": "__docs__"})  # noqa: S102 - the docs' own examples
@@ -131,6 +197,36 @@ def test_collector_rules():
     assert [(lang, body) for _, lang, body in blocks] == [
         ("sh", "hrspec check x.hrs  # exit 2\n"), ("python", "x = 1\n"),
         ("sh", "```\nhrspec --version\n")]
+
+
+def test_output_blocks_follow_a_tested_sh_block():
+    text = "\n".join([
+        "```sh", "hrspec run", "```", "", "```text", "shown", "```",
+        "```sh", "hrspec run", "```", "words", "```text", "not output", "```",
+        "```sh", "hrspec run", "```", "<!-- no-test -->", "```text", "sample", "```",
+        "```python", "x = 1", "```", "```text", "not output", "```",
+    ])
+    assert [(lang, body) for _, lang, body in code_blocks(text)] == [
+        ("sh", "hrspec run\n"), ("output", "shown\n"), ("sh", "hrspec run\n"),
+        ("sh", "hrspec run\n"), ("python", "x = 1\n")]
+
+
+def test_output_comparison_normalises_times_and_elides():
+    real = "spec: 42 steps, 13 local solves, 0.273 s solving\nverdict: DONE  \nmonitors: ok\n\n"
+    assert output_matches("spec: 42 steps, 13 local solves, 1.5 s solving\nverdict: DONE\n"
+                          "monitors: ok\n", real)
+    assert output_matches("spec: 42 steps, ...\n...\nmonitors: ok\n", real) is False
+    assert output_matches("...\nmonitors: ok\n", real)
+    assert output_matches("spec: 42 steps, 13 local solves, 0.273 s solving\n...\n", real)
+    assert output_matches("  ...\nmonitors: ok\n", real)
+    assert output_matches("a: seconds=0.5\nerror\nb: seconds=7\n", "a: seconds=0.1\nb: seconds=2\n",
+                          "error\n")
+    assert not output_matches("error\nb\na\n", "a\nb\n", "error\n")
+    assert output_matches("x\nerror\n...\n", "x\ny\n", "error\n") is False
+    assert output_matches("wrote 3 files, index.html with SVG\n",
+                          "wrote 3 files, index.html no SVG (dot not found)\n")
+    assert not output_matches("spec: 43 steps, 13 local solves, 0.273 s solving\n...\n", real)
+    assert not output_matches("verdict: DONE\n", real)
 
 
 def test_every_page_has_been_collected():
