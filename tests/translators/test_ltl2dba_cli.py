@@ -87,3 +87,49 @@ def test_formula_and_file_are_exclusive(capsys):
     with pytest.raises(SystemExit) as exc:
         main(["ltl2dba", "-f", "a", "-F", "x"])
     assert exc.value.code == 2
+
+
+# ----------------------------------------------------------- Spot-style options and --word
+
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from hrspec.automata.words import format_lasso  # noqa: E402
+from hrspec.logic.printer import to_str  # noqa: E402
+from tests.oracles.strategies import lassos  # noqa: E402
+from tests.translators.test_ltl2dba import recurrence  # noqa: E402
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+                                                                  HealthCheck.function_scoped_fixture])
+@given(recurrence(1), st.lists(lassos(("a", "b", "c"), 3, 3), min_size=1, max_size=6))
+def test_word_lines_match_the_lasso_semantics(capsys, f, ls):
+    argv = ["ltl2dba", "-f", to_str(f, "ltl")]
+    for prefix, loop in ls:
+        argv += ["--word", format_lasso(prefix, loop) + "^w"]
+    assert main(argv) == 0, capsys.readouterr().err
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == len(ls)
+    for line, (prefix, loop) in zip(lines, ls):
+        shown, verdict = line.rsplit(": ", 1)
+        assert shown == format_lasso(prefix, loop)
+        assert verdict == ("accepted" if ltl_holds_lasso(f, prefix, loop) else "rejected")
+
+
+def test_a_finite_word_is_not_a_lasso(capsys):
+    assert main(["ltl2dba", "-f", "G F a", "--word", "{a} {}"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("<word>:1:7: a lasso needs a loop")
+
+
+def test_spot_flags_and_the_old_scheme(tmp_path, capsys):
+    assert main(["ltl2dba", "-f", "G F a", "-H"]) == 0
+    new = capsys.readouterr().out
+    assert main(["ltl2dba", "-f", "G F a", "-o", "hoa"]) == 0
+    old, err = capsys.readouterr()
+    assert old == new and "-o hoa is deprecated, use -H" in err
+    dest = tmp_path / "a.json"
+    assert main(["ltl2dba", "-f", "G F a", "--json", "-o", str(dest)]) == 0
+    assert json.loads(dest.read_text())["kind"] == "dba"
+    assert main(["ltl2dba", "-f", "G F a & G F b", "--stats=%s %A %a"]) == 0
+    assert capsys.readouterr().out == "3 1 1\n"
