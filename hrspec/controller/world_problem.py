@@ -30,7 +30,8 @@ from dataclasses import dataclass, field
 
 from hrspec.automata.ops import co_reachable, ignoring
 from hrspec.errors import HrspecError
-from hrspec.hierarchy.arenas import STAY_ATOM, Stay, held_atoms, local_arena, local_assumptions
+from hrspec.hierarchy.arenas import (STAY_ATOM, ExplicitVertices, Stay, accept_dba, held_atoms,
+                                     local_arena, local_assumptions, reduced_arena)
 from hrspec.hierarchy.congruence import congruence, state_map
 from hrspec.hierarchy.plays import Layering
 from hrspec.hierarchy.specs import check_semantics, context_atom, local_spec
@@ -99,26 +100,37 @@ class WorldStrategy:
     _memory: object = None
     _seen: tuple = ()
     _read: tuple = ()  # (history, letters read, task state): won() reads new letters only
+    vertices: object = None  # letters -> arena vertices (ExplicitVertices by default)
+
+    def __post_init__(self) -> None:
+        if self.vertices is None:
+            self.vertices = ExplicitVertices(self.ids)
 
     def _x(self, x: frozenset[str]) -> frozenset[str]:
         return frozenset(x) & self._env_atoms
 
     def _vertices(self, history: Sequence[tuple]) -> list[int] | None:
+        vm = self.vertices
         out: list[int] = []
-        prev_y = None
+        v = None
         for i, (x, y) in enumerate(history):
             x = self._x(x)
             if i:
-                v = self.ids.get(("sys", x, prev_y))
-                if v is None:
+                s = vm.after_env(v, x)
+                if s is None:
                     return None
-                out.append(v)
-            v = self.ids.get(("env", x, y))
+                out.append(s)
+                v = vm.after_sys(s, x, y)
+            else:
+                v = vm.start(x, y)
             if v is None:
                 return None
             out.append(v)
-            prev_y = y
         return out
+
+    def _arena_vertex(self, mem) -> int:
+        """The arena vertex of the product vertex of ``mem``."""
+        return self.solution.strategy.game.base[mem.vertex]
 
     def _task_state(self, history: Sequence[tuple]) -> tuple[int, bool]:
         """The task DFA's state after the local history, and whether some non-empty prefix
@@ -156,14 +168,14 @@ class WorldStrategy:
             mem = self._memory
             x_prev = self._x(last[3])
             y = history[last[1] - 1][1]
-            here = self._at(mem)
+            vm, here = self.vertices, self._arena_vertex(mem)
             if len(history) == last[1]:  # no event: the system stayed at y
-                mem = st.advance(mem, self.ids[("sys", x_prev, here)])
-                return st.advance(mem, self.ids[("env", x_prev, Stay(y))])
+                s = _known(vm.after_env(here, x_prev))
+                return st.advance(st.advance(mem, s), _known(vm.after_sys(s, x_prev, Stay(y))))
             if len(history) == last[1] + 1:
-                x, y2 = history[-1]
-                mem = st.advance(mem, self.ids[("sys", self._x(x), here)])
-                return st.advance(mem, self.ids[("env", self._x(x), y2)])
+                x, y2 = self._x(history[-1][0]), history[-1][1]
+                s = _known(vm.after_env(here, x))
+                return st.advance(st.advance(mem, s), _known(vm.after_sys(s, x, y2)))
         vertices = self._vertices(history)
         if vertices is None:
             return None
@@ -176,8 +188,8 @@ class WorldStrategy:
         st = self.solution.strategy
         try:
             mem = self._memory_after(history, step)
-            sys_vertex = None if mem is None else self.ids.get(("sys", self._x(x_new),
-                                                                  self._at(mem)))
+            sys_vertex = None if mem is None else self.vertices.after_env(
+                self._arena_vertex(mem), self._x(x_new))
             if sys_vertex is None:
                 return ()
             p = st.advance(mem, sys_vertex).vertex
@@ -193,8 +205,8 @@ class WorldStrategy:
         history or move outside the solved game; sets ``realizable`` and ``cause``."""
         try:
             mem = self._memory_after(history, step)
-            sys_vertex = None if mem is None else self.ids.get(("sys", self._x(x_new),
-                                                                  self._at(mem)))
+            sys_vertex = None if mem is None else self.vertices.after_env(
+                self._arena_vertex(mem), self._x(x_new))
             if sys_vertex is None:
                 self.cause = "unrealizable"
                 return None
@@ -412,10 +424,17 @@ class WorldProblem:
     semantics : {"whole", "prefix"}, optional
         How a task reads a local play (:mod:`hrspec.hierarchy.specs`); default the spec's own
         (``LoadedSpec.semantics``), else ``"whole"``.
+    explicit : bool
+        Solve the explicit local games (every door state a vertex, ``2^doors`` environment
+        moves per vertex) instead of their quotient by the door states no automaton, move or
+        task tells apart (:func:`hrspec.hierarchy.arenas.reduced_arena`, default); both give
+        the same answers, the explicit games are the reference the tests compare with.
     """
 
     def __init__(self, spec: LoadedSpec, *, concept: str = "aa", open_doors=None,
-                 share: bool = True, semantics: str | None = None) -> None:
+                 share: bool = True, semantics: str | None = None,
+                 explicit: bool = False) -> None:
+        self.explicit = explicit
         self.spec = spec
         self.semantics = check_semantics(semantics or spec.semantics)
         self.world = spec.world
@@ -498,17 +517,32 @@ class WorldProblem:
                     return True
         return False
 
+    def _reduces(self, layer: int) -> bool:
+        """Whether the local games of ``layer`` are solved reduced (doors are set there)."""
+        return not self.explicit and layer < TOP
+
     def _arena(self, layer: int, ctx: str, held: frozenset[str] | None = None) -> tuple:
-        """``(arena, ids, g, states, exits, starts)`` of G^layer_ctx (the part reached from
-        the starts holding ``held``, when given), built once."""
+        """``(arena, vertices, g, states, exits, starts)`` of G^layer_ctx (the part reached
+        from the starts holding ``held``, when given), built once; reduced
+        (:meth:`_reduces`) or explicit."""
         data = self._arenas.get((layer, ctx, held))
         if data is None:
-            arena, ids, g = local_arena(self.world, layer, ctx, held=held, stays=True)
-            states = {v: k for k, v in ids.items()}
-            exits = [v for (kind, _, y), v in ids.items() if kind == "env" and g.is_exit(y)]
-            starts = frozenset(v for (kind, _, y), v in ids.items()
-                               if kind == "env" and not isinstance(y, Stay) and not g.is_exit(y))
-            data = self._arenas[(layer, ctx, held)] = (arena, ids, g, states, exits, starts)
+            if self._reduces(layer):
+                task_atoms = frozenset(atoms_of(self.spec.task(ctx)))
+                arena, vertices, g = reduced_arena(self.world, layer, ctx,
+                                                   self._assumption(layer, ctx), task_atoms,
+                                                   held=held, stays=True)
+                starts = vertices.starts
+            else:
+                arena, ids, g = local_arena(self.world, layer, ctx, held=held, stays=True)
+                vertices = ExplicitVertices(ids)
+                starts = frozenset(v for (kind, _, y), v in ids.items() if kind == "env"
+                                   and not isinstance(y, Stay) and not g.is_exit(y))
+            states = vertices.states
+            exits = [v for (kind, _, y), v in vertices.ids.items()
+                     if kind == "env" and g.is_exit(y)]
+            data = (arena, vertices, g, states, exits, starts)
+            self._arenas[(layer, ctx, held)] = data
         return data
 
     def _assumption(self, layer: int, ctx: str):
@@ -522,21 +556,30 @@ class WorldProblem:
     def _solve(self, layer: int, ctx: str, target: str | None,
                held: frozenset[str] | None = None) -> WorldStrategy:
         self.solves += 1
-        arena, ids, g, states, exits, starts = self._arena(layer, ctx, held)
+        arena, vertices, g, states, exits, starts = self._arena(layer, ctx, held)
         task = _task_dfa(self.spec.task(ctx))
         spec_dfa = local_spec(task, ctx, target, self.semantics)
         if layer > 0:  # a stay adds no letter to the projected play
             spec_dfa = ignoring(spec_dfa, STAY_ATOM)
         dba = self._assumption(layer, ctx)
         concept = self.concept if dba else "winning"
+        if dba is not None and self._reduces(layer):  # the arena's letters say where it accepts
+            dba = accept_dba()
         solution = solve(arena, spec_dfa, dba, concept=concept, initial=starts, exits=exits,
                          prune_done=True, merge=True)
         if not solution.realizable:  # the reason names the vertices as they are
             solution = solve(arena, spec_dfa, dba, concept=concept, initial=starts, exits=exits,
                              prune_done=True)
-        return WorldStrategy(layer, ctx, target, solution, ids, states, g, task,
+        return WorldStrategy(layer, ctx, target, solution, vertices.ids, states, g, task,
                              solution.realizable, solution.reason, self.semantics, "",
-                             frozenset(g.env_atoms))
+                             frozenset(g.env_atoms), vertices=vertices)
+
+
+def _known(v: int | None) -> int:
+    """``v``, or KeyError for a letter outside the arena."""
+    if v is None:
+        raise KeyError("a letter outside the local game")
+    return v
 
 
 def _state(y: Hashable) -> Hashable:

@@ -8,22 +8,29 @@ letter carries the context atom of :mod:`hrspec.hierarchy.specs`.
 from __future__ import annotations
 
 import functools
+import itertools
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from hrspec.errors import LimitExceededError
+from hrspec.hierarchy.envclasses import env_classes, signature
 from hrspec.hierarchy.specs import context_atom
 from hrspec.logic.ast import Formula, atoms_of
 from hrspec.world import (
     LoadedSpec,
     World,
+    closed_atom,
     context_of,
     holding_atom,
     local_game,
     open_atom,
     observed_assumption,
+    pose_moves,
 )
 
-__all__ = ["TOP", "STAY_ATOM", "Stay", "held_atoms", "local_arena", "local_assumptions"]
+__all__ = ["TOP", "STAY_ATOM", "ACCEPT_ATOM", "Stay", "held_atoms", "local_arena",
+           "local_assumptions", "reduced_arena", "accept_dba", "ExplicitVertices",
+           "ReducedVertices"]
 
 TOP = 2
 
@@ -218,3 +225,340 @@ def local_assumptions(spec: LoadedSpec, layer: int, ctx: str) -> tuple[Formula, 
     local_vars = set(local_game(spec.world, layer, ctx).env_atoms)
     own = (c for c in spec.assumption_conjuncts if _atoms(c) <= local_vars)
     return tuple(observed_assumption(c) if layer == 1 else c for c in own)
+
+
+# --------------------------------------------------------------------------- reduced arenas
+
+#: The atom of the letters that take the assumption automaton of a reduced arena
+#: (:func:`reduced_arena`) into an accepting state.
+ACCEPT_ATOM = "#assumed"
+
+
+class ExplicitVertices:
+    """The vertex map of an explicit arena (:func:`local_arena`): a letter's vertex is
+    ``ids[(kind, x, y)]`` whatever came before."""
+
+    __slots__ = ("ids", "states")
+
+    def __init__(self, ids: dict) -> None:
+        self.ids = ids
+        self.states = {v: k for k, v in ids.items()}
+
+    def start(self, x: frozenset[str], y) -> int | None:
+        """The environment vertex of a local history's first letter (None outside)."""
+        return self.ids.get(("env", x, y))
+
+    def after_env(self, v: int, x: frozenset[str]) -> int | None:
+        """The system vertex after environment vertex ``v`` when the environment sets ``x``."""
+        return self.ids.get(("sys", x, self.states[v][2]))
+
+    def after_sys(self, v: int, x: frozenset[str], y) -> int | None:
+        """The environment vertex after system vertex ``v`` (whose env state is ``x``) when
+        the system moves to ``y``."""
+        return self.ids.get(("env", x, y))
+
+
+class ReducedVertices(ExplicitVertices):
+    """The vertex map of a reduced arena (:func:`reduced_arena`): a vertex stands for a
+    class of letters, which depends on the assumption automaton's state before it."""
+
+    __slots__ = ("_classify", "starts")
+
+    def __init__(self, ids: dict, classify) -> None:
+        ExplicitVertices.__init__(self, ids)
+        self._classify = classify
+
+    def start(self, x: frozenset[str], y) -> int | None:
+        return self.ids.get(("env", self._classify(None, x, y), y))
+
+    def after_env(self, v: int, x: frozenset[str]) -> int | None:
+        _, key, y = self.states[v]
+        return self.ids.get(("sys", self._classify(key, x, y), y))
+
+    def after_sys(self, v: int, x: frozenset[str], y) -> int | None:
+        return self.ids.get(("env", self.states[v][1], y))
+
+
+@functools.cache
+def accept_dba():
+    """The DBA of ``G F #assumed`` (the assumption of a reduced arena)."""
+    from hrspec.automata.bdd import var
+    from hrspec.automata.dfa import DBA
+
+    a = var(ACCEPT_ATOM)
+    row = ((0, ~a), (1, a))
+    return DBA((ACCEPT_ATOM,), 0, frozenset({1}), (row, row), f"G F {ACCEPT_ATOM}")
+
+
+def reduced_arena(world: World, layer: int, ctx: str, dba, task_atoms: frozenset[str], *,
+                  max_vertices: int = 1_000_000, held: frozenset[str] | None = None,
+                  stays: bool = False):
+    """``(arena, vertices, g)``: :func:`local_arena` with the environment's moves quotiented
+    by :func:`hrspec.hierarchy.envclasses.env_classes` (layers 0 and 1).
+
+    A vertex's environment state is ``(q, x)``: the state of the assumption DBA ``dba`` (None:
+    no assumption) after the letter and a member ``x`` of its class; letters whose DBA state is
+    accepting carry :data:`ACCEPT_ATOM`, so solving the arena under :func:`accept_dba` instead
+    of ``dba`` gives the values, strategies and AA solution of the explicit arena on the
+    vertices standing for its vertices (``task_atoms``: the atoms a task may read; they are
+    kept in the letters). The starts are the classes of the explicit arena's starts (every
+    environment vertex of an inside state that is no stay copy); ``vertices`` maps letters to
+    vertices (:class:`ReducedVertices`).
+    """
+    from hrspec.games.arena import arena_from_game_graph
+
+    b = _Reduced(world, layer, ctx, dba, task_atoms, held)
+    arena, coded = arena_from_game_graph(
+        b.initial(stays), b.env_moves, b.sys_moves(stays), b.label, dead_ends="loop",
+        max_vertices=max_vertices, name=b.name, distinct=True)
+    ids = {(kind, b.xs[xi], b.ys[yi]): v for (kind, xi, yi), v in coded.items()}
+    vertices = ReducedVertices(ids, b.classify)
+    vertices.starts = frozenset(coded[("env", xi, yi)] for xi, yi in b.starts)
+    return arena, vertices, b.g
+
+
+class _Reduced:
+    """The move, label and start functions of :func:`reduced_arena` (over coded states)."""
+
+    def __init__(self, world: World, layer: int, ctx: str, dba, task_atoms: frozenset[str],
+                 held: frozenset[str] | None) -> None:
+        self.world, self.layer, self.ctx, self.dba, self.held = world, layer, ctx, dba, held
+        self.g = g = local_game(world, layer, ctx)
+        env = frozenset(g.env_atoms)
+        self.hold = frozenset(a for a in env if a.startswith("holding_"))
+        self.tatoms = (frozenset(task_atoms) & env) - self.hold
+        self.tdoors = frozenset(d for d in world.doors
+                                if open_atom(d) in self.tatoms or closed_atom(d) in self.tatoms)
+        self.init = dba.initial if dba is not None else 0
+        self.accepting = dba.accepting if dba is not None else frozenset()
+        self.xs: list = []
+        self.xcode: dict = {}
+        self.ys: list = []
+        self.ycode: dict = {}
+        self.base_of: list = []
+        self.exit_at: list[bool] = []
+        self.memo: dict = {}
+        self.reads = _move_reads(world, layer, g)
+        self.starts: list = []
+
+    # -- coding --------------------------------------------------------------------
+    def x_of(self, x) -> int:
+        c = self.xcode.get(x)
+        if c is None:
+            c = self.xcode[x] = len(self.xs)
+            self.xs.append(x)
+        return c
+
+    def y_of(self, y) -> int:
+        c = self.ycode.get(y)
+        if c is None:
+            c = self.ycode[y] = len(self.ys)
+            self.ys.append(y)
+            self.base_of.append(y.state if isinstance(y, Stay) else y)
+            self.exit_at.append(self.g.is_exit(self.base_of[c]))
+        return c
+
+    # -- doors ---------------------------------------------------------------------
+    def doors(self, y) -> tuple[str, ...]:
+        """The doors an environment move at ``y`` sets."""
+        room = self.ctx if self.layer == 0 else str(y)
+        return tuple(sorted(self.world.room_doors(room)))
+
+    def groups(self, y) -> tuple[tuple[str, ...], ...]:
+        """The door groups whose 'one of them is open' the system's moves and the task
+        read at ``y``: the doors at the cell, or per neighbouring room the doors into it."""
+        w, doors = self.world, self.doors(y)
+        if self.layer == 0:
+            own = set(w.doors_at(y.cell)) & set(doors)
+            out = [(d,) for d in sorted(own | (self.tdoors & set(doors)))]
+        else:
+            by_room: dict[str, list[str]] = {}
+            for d in doors:
+                by_room.setdefault(_other_room(w.doors[d].rooms, str(y)), []).append(d)
+            out = [tuple(v) for _, v in sorted(by_room.items())]
+            out += [(d,) for d in sorted(self.tdoors & set(doors))]
+        return tuple(out)
+
+    def config(self, doors: Sequence[str], opened: frozenset[str]) -> frozenset[str]:
+        """The env atoms of the doors with ``opened`` open (observed doors above layer 0)."""
+        if self.layer == 0:
+            return frozenset(open_atom(d) for d in opened)
+        return frozenset(open_atom(d) if d in opened else closed_atom(d) for d in doors)
+
+    def classes(self, p: int, doors: tuple[str, ...], groups, rest: frozenset[str],
+                require=None) -> dict:
+        """``{(target, signature): (members...)}`` of :func:`env_classes`, memoised."""
+        key = (p, doors, groups, rest, require)
+        out = self.memo.get(key)
+        if out is None:
+            found = env_classes(self.dba, p, doors, rest, groups, observed=self.layer == 1,
+                                require=require)
+            out = self.memo[key] = {(t, sig): reps for t, sig, reps in found}
+        return out
+
+    # -- moves ---------------------------------------------------------------------
+    def rests(self, y, held_now: frozenset[str]) -> list[frozenset[str]]:
+        """The held sets after an environment move at ``y`` (layer 1: items of the room
+        may be picked up)."""
+        if self.layer == 0:
+            return [frozenset()]
+        new = sorted(holding_atom(i) for i in self.world.room_items(str(y))
+                     if holding_atom(i) not in held_now)
+        return [held_now | frozenset(c) for k in range(len(new) + 1)
+                for c in itertools.combinations(new, k)]
+
+    def env_moves(self, xi: int, yi: int):
+        if self.exit_at[yi]:
+            return (xi,)
+        p, bits = self.xs[xi]
+        r0 = bits & self.hold
+        key = (p, r0, yi)
+        out = self.memo.get(key)
+        if out is None:
+            y = self.base_of[yi]
+            doors, groups = self.doors(y), self.groups(y)
+            out = []
+            for r in self.rests(y, r0):
+                for (t, _), reps in self.classes(p, doors, groups, r).items():
+                    out.extend(self.x_of((t, self.config(doors, rep) | r)) for rep in reps)
+            out = self.memo[key] = tuple(out)
+        return out
+
+    def sys_moves(self, stays: bool):
+        g, layer, memo = self.g, self.layer, {}
+
+        def moves(xi: int, yi: int):
+            y = self.base_of[yi]
+            key = (self.xs[xi][1] & self.reads(y), yi)
+            out = memo.get(key)
+            if out is None:
+                if self.exit_at[yi]:
+                    out = ()
+                else:
+                    out = tuple(self.y_of(y2) for y2 in g.sys_moves(key[0], y))
+                    stay = self.y_of(Stay(y)) if stays else self.y_of(y)
+                    if layer > 0 and stay not in out:
+                        out += (stay,)
+                memo[key] = out
+            return out
+
+        return moves
+
+    def label(self, xi: int, yi: int):
+        key = ("label", yi)
+        base = self.memo.get(key)
+        if base is None:
+            y = self.base_of[yi]
+            ctx_y = self.ctx if self.layer >= TOP else context_of(self.world, self.layer, y)
+            base = self.g.label(frozenset(), y) | {context_atom(ctx_y)}
+            base = self.memo[key] = base | {STAY_ATOM} if y is not self.ys[yi] else base
+        p, bits = self.xs[xi]
+        return bits | base | ({ACCEPT_ATOM} if p in self.accepting else frozenset())
+
+    def name(self, kind: str, xi: int, yi: int) -> str:
+        p, bits = self.xs[xi]
+        y = self.base_of[yi]
+        stayed = ", stayed" if y is not self.ys[yi] else ""
+        return f"{kind}({','.join(sorted(bits))}|{self.g.name(y)}{stayed}; assumption {p})"
+
+    # -- starts --------------------------------------------------------------------
+    def initial(self, stays: bool) -> list[tuple[int, int]]:
+        """The coded starts: the classes of the explicit arena's starts."""
+        out: dict[tuple[int, int], None] = {}
+        letters = self._start_letters0() if self.layer == 0 else self._start_letters1(stays)
+        for y, doors, rest, require in letters:
+            groups = tuple((d,) for d in sorted(self.tdoors & set(doors)))
+            for (t, _), reps in self.classes(self.init, doors, groups, rest, require).items():
+                x = (t, (self.config(doors, reps[0]) & self.tatoms) | rest)
+                out[(self.x_of(x), self.y_of(y))] = None
+        self.starts = list(out)
+        return self.starts
+
+    def _start_letters0(self) -> list[tuple]:
+        """Layer 0: every door state at every pose reachable from the starts."""
+        g, held = self.g, self.held
+        todo = [y for y in g.inside if held is None or held_atoms(0, frozenset(), y) == held]
+        seen = dict.fromkeys(todo)
+        every = frozenset(g.env_atoms)
+        while todo:
+            y = todo.pop()
+            for y2 in pose_moves(self.world, every, y):
+                if y2 not in seen and g.is_inside(y2):
+                    seen[y2] = None
+                    todo.append(y2)
+        doors = self.doors(None)
+        return [(y, doors, frozenset(), None) for y in seen]
+
+    def _sources(self, room: str) -> list[tuple]:
+        """``(doors, require)`` of the observations a letter at ``room`` may carry
+        (:func:`hrspec.world.local.LocalGameGraph.env_states_at`)."""
+        w = self.world
+        out = [(self.doors(room), None)]
+        for r in _neighbour_rooms(w, room):
+            if w.floor_of_room(r) != w.floor_of_room(room):
+                out.append(((), None))
+            else:
+                out.append((self.doors(r), _joins(w, r, room)))
+        return out
+
+    def _start_letters1(self, stays: bool) -> list[tuple]:
+        """Layer 1: the initial letters, and every letter a move into an inside room
+        reads from a reachable (room, held set)."""
+        g, hold = self.g, sorted(self.hold)
+        firsts = ([frozenset(c) for k in range(len(hold) + 1)
+                   for c in itertools.combinations(hold, k)]
+                  if self.held is None else [self.held])
+        letters = [(y, d, r, req) for y in g.inside for r in firsts for d, req in self._sources(y)]
+        todo = [(y, r) for y in g.inside for r in firsts]
+        seen = set(todo)
+        while todo:
+            y, r = todo.pop()
+            doors = self.doors(y)
+            every = frozenset(open_atom(d) for d in doors)
+            for r2 in self.rests(y, r):
+                nxt = [(y2, _joins(self.world, y, y2)) for y2 in g.sys_moves(every, y)
+                       if not g.is_exit(y2)]
+                if not stays:
+                    nxt.append((y, None))
+                for y2, req in nxt:
+                    letters.append((y2, doors, r2, req))
+                for state in [(y2, r2) for y2, _ in nxt] + [(y, r2)]:
+                    if state not in seen:
+                        seen.add(state)
+                        todo.append(state)
+        return list(dict.fromkeys(letters))
+
+    def classify(self, key, x: frozenset[str], y):
+        """The coded environment state of the letter (x, y) after the environment vertex
+        whose environment state is ``key`` (None: a start)."""
+        dba = self.dba
+        if key is None:
+            t = dba.step(self.init, x) if dba is not None else 0
+            return (t, x & (self.tatoms | self.hold))
+        p, _ = key
+        t = dba.step(p, x) if dba is not None else 0
+        base = y.state if isinstance(y, Stay) else y
+        doors, groups = self.doors(base), self.groups(base)
+        opened = frozenset(d for d in doors if open_atom(d) in x)
+        rest = x & self.hold
+        reps = self.classes(p, doors, groups, rest).get((t, signature(groups, opened)))
+        return None if reps is None else (t, self.config(doors, reps[0]) | rest)
+
+
+def _neighbour_rooms(world: World, room: str) -> tuple[str, ...]:
+    out = {_other_room(world.doors[d].rooms, room) for d in world.room_doors(room)}
+    out.update(_other_room(world.stairs[s].rooms, room) for s in world.room_stairs(room))
+    out.discard(room)
+    return tuple(sorted(out))
+
+
+def _other_room(pair: tuple[str, str], room: str) -> str:
+    return pair[1] if pair[0] == room else pair[0]
+
+
+def _joins(world: World, a: str, b: str) -> tuple[str, ...] | None:
+    """The doors between rooms ``a`` and ``b``; None when a stair joins them (a letter
+    then needs none of them open)."""
+    if any(b in world.stairs[s].rooms for s in world.room_stairs(a)):
+        return None
+    return tuple(sorted(d for d in world.room_doors(a) if b in world.doors[d].rooms))
