@@ -13,6 +13,7 @@ nav:
   - LTL to DBA: ltl2dba.md
   - Benchmarks: benchmarks.md
   - API: api.md
+  - Design: design.md
 markdown_extensions:
   - toc:
       permalink: true

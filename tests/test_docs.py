@@ -231,7 +231,8 @@ def test_output_comparison_normalises_times_and_elides():
 
 def test_every_page_has_been_collected():
     names = {p.name for p in PAGES}
-    assert {"tutorial.md", "index.md", "cli.md", "dsl.md", "semantics.md", "api.md", "README.md"} <= names
+    assert {"tutorial.md", "index.md", "cli.md", "dsl.md", "semantics.md", "api.md", "design.md",
+            "README.md"} <= names
     assert os.path.exists(ROOT / "mkdocs.yml")
 
 
