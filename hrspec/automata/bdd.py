@@ -48,12 +48,18 @@ In detail:
 from __future__ import annotations
 
 import functools
+import sys
 from collections.abc import Iterable
 from typing import Any
 
 __all__ = ["manager", "var", "declare", "Guard", "BACKEND", "guard_key", "pick_letter",
            "letter_to_guard", "evaluate", "cube_literals"]
 
+# dd imports networkx (0.15-0.25 s of every start) only for graph exports hrspec does not use:
+# dd is imported with networkx hidden, and later imports of networkx work as usual
+_hide = "networkx" not in sys.modules
+if _hide:
+    sys.modules["networkx"] = None  # type: ignore[assignment]
 try:  # pragma: no cover - depends on the wheel
     from dd import cudd as _backend
 
@@ -62,6 +68,9 @@ except ImportError:  # pragma: no cover
     from dd import autoref as _backend
 
     BACKEND = "autoref"
+finally:
+    if _hide:
+        del sys.modules["networkx"]
 
 Guard = Any  # a dd Function of the manager
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import functools
 from importlib import resources
 
+import lark.lexer as _lexer
 from lark import Lark
 
 from hrspec.errors import SpecSyntaxError
@@ -20,9 +21,18 @@ def grammar_text(name: str) -> str:
 
 @functools.cache
 def lalr(name: str, start: str = "start") -> Lark:
-    """An LALR parser (positions kept) for grammar ``name``, built once."""
-    return Lark(grammar_text(name), parser="lalr", start=start, propagate_positions=True,
-                maybe_placeholders=False)
+    """An LALR parser (positions kept) for grammar ``name``, built once.
+
+    lark's check for colliding terminals (with ``interegular``, when installed) is a grammar
+    author's diagnostic that costs more than building the parser; the package's grammars are
+    fixed (``tests/grammar`` runs the check), so it is skipped here."""
+    checked = _lexer.has_interegular
+    _lexer.has_interegular = False
+    try:
+        return Lark(grammar_text(name), parser="lalr", start=start, propagate_positions=True,
+                    maybe_placeholders=False)
+    finally:
+        _lexer.has_interegular = checked
 
 
 def excerpt(text: str, line: int, column: int) -> str:
