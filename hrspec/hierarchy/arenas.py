@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from hrspec.errors import LimitExceededError
-from hrspec.hierarchy.envclasses import env_classes, signature
+from hrspec.hierarchy.envclasses import DoorClasses, signature
 from hrspec.hierarchy.specs import context_atom
 from hrspec.logic.ast import Formula, atoms_of
 from hrspec.world import (
@@ -338,6 +338,9 @@ class _Reduced:
         self.base_of: list = []
         self.exit_at: list[bool] = []
         self.memo: dict = {}
+        self.door_classes = DoorClasses(dba, layer == 1)
+        self.open_of = {d: open_atom(d) for d in world.doors}
+        self.closed_of = {d: closed_atom(d) for d in world.doors}
         self.reads = _move_reads(world, layer, g)
         self.starts: list = []
 
@@ -381,19 +384,22 @@ class _Reduced:
 
     def config(self, doors: Sequence[str], opened: frozenset[str]) -> frozenset[str]:
         """The env atoms of the doors with ``opened`` open (observed doors above layer 0)."""
+        op = self.open_of
         if self.layer == 0:
-            return frozenset(open_atom(d) for d in opened)
-        return frozenset(open_atom(d) if d in opened else closed_atom(d) for d in doors)
+            return frozenset(op[d] for d in opened)
+        cl = self.closed_of
+        return frozenset(op[d] if d in opened else cl[d] for d in doors)
 
     def classes(self, p: int, doors: tuple[str, ...], groups, rest: frozenset[str],
                 require=None) -> dict:
-        """``{(target, signature): (members...)}`` of :func:`env_classes`, memoised."""
-        key = (p, doors, groups, rest, require)
+        """``{(target, signature): (env states...)}``: :func:`env_classes` with each member
+        as its env state (with ``rest``), memoised."""
+        key = ("classes", p, doors, groups, rest, require)
         out = self.memo.get(key)
         if out is None:
-            found = env_classes(self.dba, p, doors, rest, groups, observed=self.layer == 1,
-                                require=require)
-            out = self.memo[key] = {(t, sig): reps for t, sig, reps in found}
+            found = self.door_classes.classes(p, doors, rest, groups, require)
+            out = self.memo[key] = {(t, sig): tuple(self.config(doors, r) | rest for r in reps)
+                                    for t, sig, reps in found}
         return out
 
     # -- moves ---------------------------------------------------------------------
@@ -420,7 +426,7 @@ class _Reduced:
             out = []
             for r in self.rests(y, r0):
                 for (t, _), reps in self.classes(p, doors, groups, r).items():
-                    out.extend(self.x_of((t, self.config(doors, rep) | r)) for rep in reps)
+                    out.extend(self.x_of((t, x)) for x in reps)
             out = self.memo[key] = tuple(out)
         return out
 
@@ -469,7 +475,7 @@ class _Reduced:
         for y, doors, rest, require in letters:
             groups = tuple((d,) for d in sorted(self.tdoors & set(doors)))
             for (t, _), reps in self.classes(self.init, doors, groups, rest, require).items():
-                x = (t, (self.config(doors, reps[0]) & self.tatoms) | rest)
+                x = (t, (reps[0] & self.tatoms) | rest)
                 out[(self.x_of(x), self.y_of(y))] = None
         self.starts = list(out)
         return self.starts
@@ -542,7 +548,7 @@ class _Reduced:
         opened = frozenset(d for d in doors if open_atom(d) in x)
         rest = x & self.hold
         reps = self.classes(p, doors, groups, rest).get((t, signature(groups, opened)))
-        return None if reps is None else (t, self.config(doors, reps[0]) | rest)
+        return None if reps is None else (t, reps[0])
 
 
 def _neighbour_rooms(world: World, room: str) -> tuple[str, ...]:

@@ -27,7 +27,7 @@ from hrspec.hierarchy.specs import context_atom
 from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula, Op
 from hrspec.world import LoadedSpec, at_atom, closed_atom, local_game, open_atom
-from hrspec.world.local import _observations_at, _other
+from hrspec.world.local import _other, _room_neighbours
 from hrspec.world.model import Cell
 
 __all__ = ["Congruence", "congruence", "state_map"]
@@ -162,13 +162,31 @@ def _floor(spec: LoadedSpec, floor: str, target: str | None) -> Congruence:
         through = sorted((atoms[open_atom(d)], keys[_other(w.doors[d].rooms, r)])
                          for d in w.room_doors(r))
         up = sorted(keys[o] for s in w.room_stairs(r) for o in w.stairs[s].rooms if o != r)
-        seen = sorted(tuple(sorted(atoms[a] for a in o)) for o in _observations_at(w, r))
         desc.append((keys[r], tuple(through), tuple(up), tuple(sorted(w.room_items(r))),
-                     tuple(seen)))
+                     _sources(w, r, atoms)))
     outside = tuple((k, floors[w.floor_of_room(x)]) for x, k in exits.items())
     aim = None if target is None else floors.get(target, ("?", target))
     signature = (1, tuple(desc), outside, len(doors), aim, _specs(spec, 1, floor, atoms))
     return Congruence(signature, keys, atoms)
+
+
+def _sources(w, room: str, atoms: Mapping[str, str]) -> tuple:
+    """What the observations a letter at ``room`` may carry are made of, renamed: the doors
+    of the room the robot came from and those of them one of which must be open (None when
+    any state of them will do) — ``room`` itself, a neighbour, or none (another floor)."""
+    def names(doors) -> tuple:
+        return tuple(sorted(atoms[open_atom(d)] for d in doors))
+
+    out = {(names(w.room_doors(room)), None)}
+    for r in _room_neighbours(w, room):
+        if w.floor_of_room(r) != w.floor_of_room(room):
+            out.add(((), None))
+        elif any(r in w.stairs[s].rooms for s in w.room_stairs(room)):
+            out.add((names(w.room_doors(r)), None))
+        else:
+            out.add((names(w.room_doors(r)), names(d for d in w.room_doors(room)
+                                                   if r in w.doors[d].rooms)))
+    return tuple(sorted(out, key=repr))
 
 
 def _room_order(spec: LoadedSpec, floor: str, target: str | None, rooms: list[str]) -> list[str]:

@@ -14,10 +14,10 @@ from __future__ import annotations
 import itertools
 from collections.abc import Sequence
 
-from hrspec.automata.bdd import manager, pick_letter, var
+from hrspec.automata.bdd import manager, var
 from hrspec.world.model import closed_atom, open_atom
 
-__all__ = ["EnvClass", "env_classes", "signature"]
+__all__ = ["EnvClass", "DoorClasses", "env_classes", "signature"]
 
 #: A class: the automaton state after the move, the signature (per group of doors, whether
 #: one of them is open) and one or two canonical door configurations (sets of open doors).
@@ -56,47 +56,111 @@ def env_classes(dba, state: int, doors: Sequence[str], rest: frozenset[str],
     configuration (doors in sorted order, closed before open) and, when there is another,
     the least of the others.
     """
-    bdd = manager()
-    doors = tuple(sorted(doors))
-    atoms = tuple(open_atom(d) for d in doors)
-    for a in atoms:
-        var(a)
-    domain = bdd.true
-    if require is not None:
-        domain = bdd.false
-        for d in require:
-            domain |= var(open_atom(d))
-    if dba is None:
-        targets = [(0, domain)]
-    else:
-        targets = [(t, _guard_on_doors(dba.guard(state, t), dba.atoms, doors, rest, observed)
-                    & domain) for t in dba.successors(state)]
-    cells = []
-    for sig in itertools.product((False, True), repeat=len(groups)):
-        cell = bdd.true
-        for on, grp in zip(sig, groups):
-            anyopen = bdd.false
-            for d in grp:
-                anyopen |= var(open_atom(d))
-            cell &= anyopen if on else ~anyopen
-        if cell != bdd.false:
-            cells.append((sig, cell))
-    out: list[EnvClass] = []
-    for t, g in sorted(targets, key=lambda tg: tg[0]):
-        if g == bdd.false:
-            continue
-        for sig, cell in cells:
-            f = g & cell
-            first = pick_letter(f, atoms)
-            if first is None:
+    return DoorClasses(dba, observed).classes(state, doors, rest, groups, require)
+
+
+class DoorClasses:
+    """:func:`env_classes` for one automaton, with the guards' restrictions to a set of doors
+    and the signatures' cells memoised (BDDs of the shared manager, held here only)."""
+
+    __slots__ = ("dba", "observed", "_targets", "_cells", "_vars")
+
+    def __init__(self, dba, observed: bool = False) -> None:
+        self.dba, self.observed = dba, observed
+        self._targets: dict = {}
+        self._cells: dict = {}
+        self._vars: dict = {}
+
+    def _var(self, atom: str):
+        v = self._vars.get(atom)
+        if v is None:
+            v = self._vars[atom] = var(atom)
+        return v
+
+    def _any_open(self, doors: Sequence[str]):
+        f = manager().false
+        for d in doors:
+            f |= self._var(open_atom(d))
+        return f
+
+    def targets(self, state: int, doors: tuple[str, ...], rest: frozenset[str]) -> tuple:
+        """``((target, guard on the doors), ...)`` from ``state``, sorted by target."""
+        key = (state, doors, rest)
+        out = self._targets.get(key)
+        if out is None:
+            dba = self.dba
+            if dba is None:
+                out = ((0, manager().true),)
+            else:
+                out = tuple(sorted(
+                    ((t, _guard_on_doors(dba.guard(state, t), dba.atoms, doors, rest,
+                                         self.observed)) for t in dba.successors(state)),
+                    key=lambda tg: tg[0]))
+            self._targets[key] = out
+        return out
+
+    def cells(self, groups: tuple) -> tuple:
+        """``((signature, its door configurations), ...)``, the satisfiable ones."""
+        out = self._cells.get(groups)
+        if out is None:
+            bdd = manager()
+            found = []
+            for sig in itertools.product((False, True), repeat=len(groups)):
+                cell = bdd.true
+                for on, grp in zip(sig, groups):
+                    anyopen = self._any_open(grp)
+                    cell &= anyopen if on else ~anyopen
+                if cell != bdd.false:
+                    found.append((sig, cell))
+            out = self._cells[groups] = tuple(found)
+        return out
+
+    def _least(self, f, atoms: tuple[str, ...]) -> tuple[bool, ...] | None:
+        """:func:`hrspec.automata.bdd.pick_letter`, skipping atoms ``f`` does not read."""
+        bdd = manager()
+        if f == bdd.false:
+            return None
+        support = bdd.support(f)
+        values = []
+        for a in atoms:
+            if a not in support:
+                values.append(False)
                 continue
-            reps = [first]
-            cube = bdd.true
-            for a, v in zip(atoms, first):
-                cube &= var(a) if v else ~var(a)
-            second = pick_letter(f & ~cube, atoms)
-            if second is not None:
-                reps.append(second)
-            out.append((t, sig, tuple(frozenset(d for d, v in zip(doors, r) if v)
-                                      for r in reps)))
-    return tuple(out)
+            v = self._var(a)
+            low = f & ~v
+            if low != bdd.false:
+                values.append(False)
+                f = low
+            else:
+                values.append(True)
+                f = f & v
+        return tuple(values)
+
+    def classes(self, state: int, doors: Sequence[str], rest: frozenset[str],
+                groups: Sequence[Sequence[str]], require: Sequence[str] | None = None
+                ) -> tuple[EnvClass, ...]:
+        """See :func:`env_classes`."""
+        bdd = manager()
+        doors = tuple(sorted(doors))
+        atoms = tuple(open_atom(d) for d in doors)
+        domain = bdd.true if require is None else self._any_open(require)
+        out: list[EnvClass] = []
+        for t, g in self.targets(state, doors, frozenset(rest)):
+            g = g & domain
+            if g == bdd.false:
+                continue
+            for sig, cell in self.cells(tuple(tuple(grp) for grp in groups)):
+                f = g & cell
+                first = self._least(f, atoms)
+                if first is None:
+                    continue
+                reps = [first]
+                cube = bdd.true
+                for a, v in zip(atoms, first):
+                    cube &= self._var(a) if v else ~self._var(a)
+                second = self._least(f & ~cube, atoms)
+                if second is not None:
+                    reps.append(second)
+                out.append((t, sig, tuple(frozenset(d for d, v in zip(doors, r) if v)
+                                          for r in reps)))
+        return tuple(out)
