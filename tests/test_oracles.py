@@ -232,6 +232,7 @@ def test_ltl_lasso_representation_does_not_matter(f, uv):
     assert ltl_holds_lasso(f, u + v[:1], v[1:] + v[:1]) == expected   # rotate the loop
 
 
+@pytest.mark.slow
 @given(st.tuples(formulas(max_depth=2, logic="ltl"), formulas(max_depth=2, logic="ltl")),
        lassos())
 @settings(max_examples=300, deadline=None)
@@ -254,6 +255,7 @@ def test_ltl_identities(pp, uv):
 
 # ---------------------------------------------------------------- strategies
 
+@pytest.mark.slow
 @given(formulas(logic="ltl", max_depth=4))
 @settings(max_examples=200, deadline=None)
 def test_ltl_strategy_has_no_last(f):

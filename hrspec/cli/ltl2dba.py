@@ -6,7 +6,10 @@ from __future__ import annotations
 import argparse
 
 from hrspec.cli._translate import add_io_arguments, translate_formulas
-from hrspec.translators.ltl2dba import DEFAULT_MAX_STATES
+
+#: hrspec.translators.ltl2dba.DEFAULT_MAX_STATES, without importing the translator (and the
+#: BDD package) while the parser is built; a test keeps the two equal.
+DEFAULT_MAX_STATES = 100_000
 
 __all__ = ["register", "run"]
 

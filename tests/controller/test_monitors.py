@@ -411,6 +411,7 @@ def random_plays(draw):
     return play
 
 
+@pytest.mark.slow
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(random_plays(), st.sampled_from(ROOM_TASKS), st.sampled_from(FLOOR_TASKS),
        st.sampled_from(["whole", "prefix"]), st.booleans())

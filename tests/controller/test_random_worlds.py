@@ -216,6 +216,7 @@ def check_run(plan, env, seed, replan, semantics) -> list[str]:
     return problems
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(worlds(), st.sampled_from(ENV_KINDS), st.integers(0, 50), st.booleans(),
        st.sampled_from(["whole", "prefix"]))

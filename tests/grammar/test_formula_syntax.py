@@ -231,6 +231,7 @@ def test_round_trip_ltlf(f):
     assert parse_formula(to_str(f)) is f
 
 
+@pytest.mark.slow
 @given(formulas(atoms=NAMES, max_depth=5, logic="ltl"))
 @settings(max_examples=300, deadline=None)
 def test_round_trip_ltl(f):

@@ -114,6 +114,7 @@ def name(nu) -> str:
 # --------------------------------------------------------------------------- prop:Play-l
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(game_and_play())
 def test_projected_plays_are_plays_of_the_abstract_game_graphs(case):
@@ -196,6 +197,7 @@ def test_first_letter_restricted_to_the_context_left_is_not_local():
 # --------------------------------------------------------------------------- lem:kappallp1
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(game_and_play())
 def test_upper_timescale_events_are_lower_events(case):
@@ -260,6 +262,7 @@ def local_cases(draw):
     return layering, layer, context, local, target, piece
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(local_cases())
 def test_cond_reach_on_random_local_plays(case):
@@ -280,6 +283,7 @@ def test_cond_reach_on_random_local_plays(case):
     assert dfa.accepts(word_of(layering, layer, piece)) == member
 
 
+@pytest.mark.slow
 @settings(max_examples=40, deadline=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(local_cases(), formulas(atoms=("a", "b"), max_depth=2), st.sampled_from(SEMANTICS))

@@ -27,6 +27,7 @@ def _drop_last(f: A.Formula) -> A.Formula:
 
 # ---------------------------------------------------------------- holds (finite traces)
 
+@pytest.mark.slow
 @given(formulas(max_depth=4), traces(max_len=7))
 @settings(max_examples=800, deadline=None)
 def test_holds_matches_oracle(f, w):
@@ -56,6 +57,7 @@ def test_strong_and_weak_next_at_the_end():
 
 # ---------------------------------------------------------------- holds_lasso
 
+@pytest.mark.slow
 @given(formulas(max_depth=4, logic="ltl"), lassos(max_prefix=4, max_loop=4))
 @settings(max_examples=800, deadline=None)
 def test_holds_lasso_matches_oracle(f, uv):
@@ -63,6 +65,7 @@ def test_holds_lasso_matches_oracle(f, uv):
     assert holds_lasso(f, u, v) == ltl_holds_lasso(f, u, v)
 
 
+@pytest.mark.slow
 @given(formulas(max_depth=3, logic="ltlf"), lassos(max_prefix=3, max_loop=3))
 @settings(max_examples=300, deadline=None)
 def test_holds_lasso_last_is_false(f, uv):
@@ -83,6 +86,7 @@ def test_holds_lasso_examples():
 
 # ---------------------------------------------------------------- prefix_holds
 
+@pytest.mark.slow
 @given(formulas(max_depth=4), traces(max_len=6))
 @settings(max_examples=600, deadline=None)
 def test_prefix_holds_matches_oracle(f, w):
@@ -100,6 +104,7 @@ def _extendable_by_brute_force(f, w, up_to):
                for n in range(up_to + 1) for v in itertools.product(ALPHABET, repeat=n))
 
 
+@pytest.mark.slow
 @given(formulas(atoms=("a", "b"), max_depth=3), traces(atoms=("a", "b"), max_len=3))
 @settings(max_examples=400, deadline=None)
 def test_witness_against_brute_force(f, w):

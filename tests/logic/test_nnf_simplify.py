@@ -30,6 +30,7 @@ def tree_size(f: A.Formula) -> int:
 
 # ---------------------------------------------------------------- semantics, LTLf
 
+@pytest.mark.slow
 @given(formulas(max_depth=4), traces(max_len=5))
 @settings(max_examples=500, deadline=None)
 def test_nnf_preserves_ltlf(f, w):
@@ -38,6 +39,7 @@ def test_nnf_preserves_ltlf(f, w):
     assert ltlf_holds(g, w) == ltlf_holds(f, w)
 
 
+@pytest.mark.slow
 @given(formulas(max_depth=4), traces(max_len=5))
 @settings(max_examples=500, deadline=None)
 def test_simplify_preserves_ltlf(f, w):
@@ -54,6 +56,7 @@ def test_empty_trace_value_matches_oracle(f):
     assert ltlf_holds(nnf(f), ()) == ltlf_holds(f, ())
 
 
+@pytest.mark.slow
 @given(formulas(max_depth=4))
 @settings(max_examples=300, deadline=None)
 def test_simplify_is_idempotent_and_keeps_nnf(f):
@@ -66,6 +69,7 @@ def test_simplify_is_idempotent_and_keeps_nnf(f):
 
 # ---------------------------------------------------------------- semantics, LTL
 
+@pytest.mark.slow
 @given(formulas(max_depth=4, logic="ltl"), lassos(max_prefix=3, max_loop=3))
 @settings(max_examples=400, deadline=None)
 def test_nnf_preserves_ltl(f, uv):
@@ -76,6 +80,7 @@ def test_nnf_preserves_ltl(f, uv):
     assert ltl_holds_lasso(g, u, v) == ltl_holds_lasso(f, u, v)
 
 
+@pytest.mark.slow
 @given(formulas(max_depth=4, logic="ltl"), lassos(max_prefix=3, max_loop=3))
 @settings(max_examples=400, deadline=None)
 def test_simplify_preserves_ltl(f, uv):

@@ -107,6 +107,7 @@ def _checker_game(arena, task, dbas, exits):
     return dbl, cp, CK.compute_values(cp, bool(dbl), buchi_task=True)
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(arenas(), buchi_tasks(), assumptions())
 def test_d_aa_strategies_for_buchi_tasks_pass_the_independent_checker(game, task, dbas):
@@ -136,6 +137,7 @@ def test_d_on_door_rings(game, task, dbas):
         assert sol.realizable == win.realizable
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(arenas(), buchi_tasks(), assumptions())
 def test_buchi_values_agree_with_the_checker(game, task, dbas):
@@ -151,6 +153,7 @@ def test_buchi_values_agree_with_the_checker(game, task, dbas):
         assert sol.env_adm.value[p] == val.v2[node], (node, "environment value")
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(arenas(), buchi_tasks(), assumptions())
 def test_concepts_for_buchi_tasks_are_ordered_and_their_strategies_win(game, task, dbas):
@@ -178,6 +181,7 @@ def test_concepts_for_buchi_tasks_are_ordered_and_their_strategies_win(game, tas
         assert not any(g.done[p] and not (g.tail[p] or g.base[p] in exits) for p in range(g.num_vertices))
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(arenas(), buchi_tasks())
 def test_a_without_assumption_aa_is_winning_for_buchi_tasks(game, task):
@@ -187,6 +191,7 @@ def test_a_without_assumption_aa_is_winning_for_buchi_tasks(game, task):
         assert _solve(arena, task, dbas, "aa", exits).realizable == win.realizable
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(arenas(), buchi_tasks(), assumptions())
 def test_sol_blocks_only_where_the_task_cannot_hold_any_more(game, task, dbas):
@@ -295,6 +300,7 @@ def test_brute_force_finds_no_aa_strategy_the_solver_misses_for_patrols():
     assert checked >= 100 and found >= 10, (checked, found)
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(arenas(), buchi_tasks(), st.sampled_from([None, [AU.dba_gf("e")],

@@ -8,6 +8,7 @@ The dominated moves are recomputed here from the environment's values (not read 
 
 from __future__ import annotations
 
+import pytest
 import random
 from unittest import mock
 
@@ -147,6 +148,7 @@ def _check_solve(arena, task, dbas, exits, read="all"):
     return bool(dominated)
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(st.one_of(arenas(), trap_arenas(), trap_arenas()), st.one_of(tasks(), buchi_tasks()), assumptions(),
        st.sampled_from(["all", "env"]), st.booleans())
@@ -168,6 +170,7 @@ def test_pruned_parity_game_on_door_rings(game, task, dbas):
     event("env has a dominated move" if _check_pruned(g) else "no dominated env move")
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(st.one_of(arenas(), trap_arenas(), trap_arenas()), st.one_of(tasks(), buchi_tasks()), assumptions())
 def test_solve_aa_with_the_pruned_game_agrees_with_the_full_reduction(game, task, dbas):

@@ -6,6 +6,7 @@ checker of :mod:`tests.synthesis.checker` (own product, own values, own cycle an
 
 from __future__ import annotations
 
+import pytest
 import random
 
 from hypothesis import HealthCheck, given, settings
@@ -76,6 +77,7 @@ SETTINGS = settings(max_examples=200, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(arenas(), tasks(), assumptions())
 def test_d_aa_strategies_pass_the_independent_checker(game, dfa, dbas):
@@ -90,6 +92,7 @@ def test_d_aa_strategies_pass_the_independent_checker(game, dfa, dbas):
                for p in range(n))
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(arenas(), tasks(), assumptions())
 def test_values_agree_with_the_checker(game, dfa, dbas):
@@ -109,6 +112,7 @@ def test_values_agree_with_the_checker(game, dfa, dbas):
         assert sol.env_adm.value[p] == val.v2[node], (node, "environment value")
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(arenas(), tasks(), assumptions())
 def test_concepts_are_ordered_and_their_strategies_win(game, dfa, dbas):
@@ -131,6 +135,7 @@ def test_concepts_are_ordered_and_their_strategies_win(game, dfa, dbas):
         assert s.realizable == (not s.reason)
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(arenas(), tasks())
 def test_a_without_assumption_aa_is_winning(game, dfa):
@@ -141,6 +146,7 @@ def test_a_without_assumption_aa_is_winning(game, dfa):
         assert aa.realizable == win.realizable
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(arenas(), tasks(), assumptions())
 def test_sol_blocks_only_where_def_solaa_says(game, dfa, dbas):

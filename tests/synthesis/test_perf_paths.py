@@ -31,6 +31,7 @@ def _game_fields(g: aa.ProductGame):
             g.exits, g.initial, g.moves, g.read, g.source)
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(arenas(), tasks(), assumption_lists(), st.sampled_from(["all", "env", "sys"]),
        st.booleans())
@@ -86,6 +87,7 @@ def _reference_aa_parity_game(game, sys_adm, env_adm):
     return Arena.from_csr(bytes(pa.owner) * 2, off, tgt, names, list(pa.labels) * 2), prio0 + prio1
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(arenas(), tasks(), assumption_lists(), st.sampled_from(["all", "env"]))
 def test_aa_parity_game_matches_its_definition(game, dfa, dbas, read):

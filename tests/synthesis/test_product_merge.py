@@ -30,6 +30,7 @@ verdicts with the world's merged local solves as with ``merge=False``.
 
 from __future__ import annotations
 
+import pytest
 import dataclasses
 import random
 import warnings
@@ -491,6 +492,7 @@ def test_unread_exit_keeps_its_tail():
 # --------------------------------------------------------------------------- random
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(games, any_tasks, any_assumptions, st.sampled_from(["all", "env"]), st.booleans(),
        st.data())

@@ -22,6 +22,7 @@ and without pruning.
 
 from __future__ import annotations
 
+import pytest
 import random
 from collections import Counter
 
@@ -220,6 +221,7 @@ def test_a_environment_always_wins_is_its_documented_condition(game, dbas, read,
     assert got == reference_always_wins(arena, dbas, inits, exits, read)
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(games, tasks(), st.one_of(assumptions(), st.sampled_from(LIVE_ASSUMPTIONS)),
        st.sampled_from(["all", "env"]))
@@ -360,6 +362,7 @@ def _random_play(arena, exits, full, pruned, rng, start=0, steps=30):
     return 1
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(door_heavy, tasks(), st.one_of(assumptions(), st.sampled_from(LIVE_ASSUMPTIONS),
                                       st.sampled_from(LIVE_ASSUMPTIONS)),
@@ -376,6 +379,7 @@ def test_b_pruned_solve_agrees_with_the_full_solve(game, dfa, dbas, read, data):
             _random_play(arena, exits, full, pruned, rng, start=min(h[0] for h in hists))
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(door_heavy, tasks(), st.one_of(assumptions(), st.sampled_from(LIVE_ASSUMPTIONS)))
 def test_b_pruned_strategies_pass_the_independent_checker(game, dfa, dbas):
@@ -501,6 +505,7 @@ def test_c_fixture_door_does_not_prune_for_aa():
 # --------------------------------------------------------------------------- (d)
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(arenas(), buchi_tasks(), st.one_of(assumptions(), st.sampled_from(LIVE_ASSUMPTIONS)),
        st.sampled_from(["all", "env"]))

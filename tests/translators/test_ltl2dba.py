@@ -81,6 +81,7 @@ _SETTINGS = settings(max_examples=200, deadline=None,
                      suppress_health_check=[HealthCheck.too_slow])
 
 
+@pytest.mark.slow
 @_SETTINGS
 @given(recurrence(2), st.lists(lassos(ATOMS, 3, 3), min_size=1, max_size=8))
 def test_random_recurrence_formulas_match_reference(f, words):
@@ -101,6 +102,7 @@ def _gf_or_response(depth: int = 1):
     )
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.lists(st.one_of(_gf_or_response(1), recurrence(1)), min_size=2, max_size=3),
        st.lists(lassos(ATOMS, 3, 3), min_size=1, max_size=8))
@@ -113,6 +115,7 @@ def test_random_conjunctions_match_reference(parts, words):
             str(f), prefix, loop)
 
 
+@pytest.mark.slow
 @settings(max_examples=100, deadline=None)
 @given(cosafety(3), st.lists(lassos(ATOMS, 3, 3), min_size=1, max_size=8))
 def test_random_cosafety_formulas_match_reference(f, words):
@@ -120,6 +123,7 @@ def test_random_cosafety_formulas_match_reference(f, words):
         _check(f, prefix, loop)
 
 
+@pytest.mark.slow
 @settings(max_examples=100, deadline=None)
 @given(safety(3), st.lists(lassos(ATOMS, 3, 3), min_size=1, max_size=8))
 def test_random_safety_formulas_match_reference(f, words):

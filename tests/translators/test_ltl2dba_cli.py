@@ -133,3 +133,10 @@ def test_spot_flags_and_the_old_scheme(tmp_path, capsys):
     assert json.loads(dest.read_text())["kind"] == "dba"
     assert main(["ltl2dba", "-f", "G F a & G F b", "--stats=%s %A %a"]) == 0
     assert capsys.readouterr().out == "3 1 1\n"
+
+
+def test_the_default_state_limit_is_the_translators():
+    from hrspec.cli import ltl2dba as cli
+    from hrspec.translators import ltl2dba as translator
+
+    assert cli.DEFAULT_MAX_STATES == translator.DEFAULT_MAX_STATES

@@ -82,6 +82,7 @@ def _fast_path_applies(f: A.Formula) -> bool:
     return M._recurrence_goals(prepare(f).formula) is not None
 
 
+@pytest.mark.slow
 @_SETTINGS
 @given(gf_conjunctions(), st.data())
 def test_fast_path_equals_general_construction(case, data):
@@ -102,6 +103,7 @@ def test_fast_path_equals_general_construction(case, data):
     assert ltl_to_dba(f, atoms=extra) == _general(f, alphabet, label), text
 
 
+@pytest.mark.slow
 @_SETTINGS
 @given(gf_conjunctions(), st.lists(lassos(("a", "b", "c", "d"), 3, 4), min_size=1, max_size=10))
 def test_gf_conjunctions_match_lasso_oracle(case, words):

@@ -54,6 +54,7 @@ def explicit_reachable(dfa):
     return seen
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(formulas(ATOMS, max_depth=4), st.lists(traces(ATOMS, max_len=6), min_size=1, max_size=8))
 def test_acceptance_equals_reference_semantics(f, words):

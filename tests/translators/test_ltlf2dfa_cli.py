@@ -176,3 +176,26 @@ def test_stats_format(tmp_path, capsys):
 def test_syntax_option_is_accepted(capsys):
     assert main(["ltlf2dfa", "-f", "F a", "--syntax", "spot", "--stats"]) == 0
     assert capsys.readouterr().out.startswith("atoms=1")
+
+
+def test_syntax_is_passed_to_the_parser(capsys):
+    import inspect
+
+    from hrspec.grammar.formula import parse_formula
+
+    if "syntax" not in inspect.signature(parse_formula).parameters:
+        assert main(["ltlf2dfa", "-f", "a", "--syntax", "lydia"]) == 2
+        assert "not supported" in capsys.readouterr().err
+        return
+    text = "G (a -> X b) & F end"  # a bare X and end: both read only in Lydia's syntax
+    try:
+        expected = ltlf_to_dfa(parse_formula(text, syntax="lydia"))
+    except Exception:  # noqa: BLE001 - whatever the dialect rejects, the command must too
+        assert main(["ltlf2dfa", "-f", text, "--syntax", "lydia"]) == 2
+        return
+    assert main(["ltlf2dfa", "-f", text, "--syntax", "lydia", "--json"]) == 0
+    got = from_json(json.loads(capsys.readouterr().out))
+    from hrspec.automata.ops import equivalent
+
+    assert equivalent(got, expected)[0]
+    assert main(["ltlf2dfa", "-f", text, "--syntax", "spot"]) == 2  # bare X in hrspec's syntax

@@ -4,6 +4,7 @@ when some are not (whatever the unobserved doors did, the original formula impli
 
 from __future__ import annotations
 
+import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
@@ -34,6 +35,7 @@ def _lasso(views):
     return st.tuples(st.lists(views, max_size=3), st.lists(views, min_size=1, max_size=3))
 
 
+@pytest.mark.slow
 @settings(max_examples=300, deadline=None)
 @given(formulas(ATOMS, max_depth=3, logic="ltl"), _lasso(full_views))
 def test_same_meaning_when_every_door_is_observed(f, lasso):
@@ -44,6 +46,7 @@ def test_same_meaning_when_every_door_is_observed(f, lasso):
     assert ltl_holds_lasso(f, *full) == ltl_holds_lasso(observed_assumption(f), *seen)
 
 
+@pytest.mark.slow
 @settings(max_examples=1000, deadline=None)
 @given(formulas(ATOMS, max_depth=3, logic="ltl"), _lasso(partial_views), st.data())
 @example(parse_formula("open_a -> X open_b", logic="ltl"),

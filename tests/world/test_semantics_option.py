@@ -245,6 +245,7 @@ def test_letters_by_hand_are_the_local_game_s():
     assert set(g.env_atoms) == _OPEN | _CLOSED
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None)
 @given(formulas(_ATOMS, max_depth=3))
 def test_warning_against_the_reference_semantics(f):
