@@ -1,0 +1,60 @@
+"""Suite-wide options: the ``slow`` marker and the hypothesis example budgets.
+
+``pytest`` (the default run, also CI's) keeps every property but spends less on the slow ones:
+
+* a hypothesis test marked ``@pytest.mark.slow`` runs with a tenth of its examples (at least
+  :data:`FAST_MIN_EXAMPLES`);
+* any other test marked ``slow`` is skipped.
+
+``pytest --runslow`` (or ``HRSPEC_RUNSLOW=1``, or ``HYPOTHESIS_PROFILE=ci``) runs every test with
+its full budget. The hypothesis profile ``ci`` also prints the reproduction blob of a failure.
+"""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+from hypothesis import settings
+
+#: Share of its examples a slow hypothesis test runs by default.
+FAST_FRACTION = 0.1
+#: Fewest examples a slow hypothesis test runs by default.
+FAST_MIN_EXAMPLES = 10
+
+settings.register_profile("ci", print_blob=True)
+if os.environ.get("HYPOTHESIS_PROFILE"):
+    settings.load_profile(os.environ["HYPOTHESIS_PROFILE"])
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption("--runslow", action="store_true", default=False,
+                     help="run the tests marked slow, hypothesis tests with all their examples")
+
+
+def _run_slow(config: pytest.Config) -> bool:
+    return (config.getoption("--runslow") or os.environ.get("HRSPEC_RUNSLOW") == "1"
+            or os.environ.get("HYPOTHESIS_PROFILE") == "ci")
+
+
+def fast_budget(max_examples: int) -> int:
+    """The examples a slow hypothesis test with ``max_examples`` runs by default."""
+    return min(max_examples, max(FAST_MIN_EXAMPLES, round(max_examples * FAST_FRACTION)))
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    if _run_slow(config):
+        return
+    skip = pytest.mark.skip(reason="slow: run with pytest --runslow")
+    cut: set[int] = set()
+    for item in items:
+        if item.get_closest_marker("slow") is None:
+            continue
+        test = getattr(getattr(item, "obj", None), "__func__", getattr(item, "obj", None))
+        if not getattr(test, "is_hypothesis_test", False):
+            item.add_marker(skip)
+        elif id(test) not in cut:  # one function may stand behind several parametrized items
+            cut.add(id(test))
+            full = getattr(test, "_hypothesis_internal_use_settings", None) or settings.default
+            test._hypothesis_internal_use_settings = settings(
+                full, max_examples=fast_budget(full.max_examples))
