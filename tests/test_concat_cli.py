@@ -155,6 +155,7 @@ def test_spec_form_defaults_and_errors(tmp_path, capsys):
         (["-f", "a"], "give -f PHI and -g PSI"),
         (["-f", "a", "-g", "b", "--semantics", "prefix"], "--semantics is for --context"),
         (["-f", "a", "-g", "b("], "<-g>:1:"),
+        (["--stats", "away.hrs", "--context", "f1", "--target", "f2"], "no %-directive"),
         ([str(tmp_path / "missing.hrs"), "--context", "f1", "--target", "f2"], "missing.hrs"),
     ]:
         assert main(["concat", *argv]) == 2, argv

@@ -174,6 +174,10 @@ def _parse_stats(text: str) -> tuple[tuple[str, str], ...]:
         pieces.append(("".join(literal), d))
         literal = []
         i += 2
+    if not pieces:
+        raise HrspecError(f"--stats: the format {text!r} has no %-directive (an argument read "
+                          "as the format? write --stats=FORMAT, or give the argument before "
+                          "--stats)")
     pieces.append(("".join(literal), ""))
     return tuple(pieces)
 

@@ -171,6 +171,8 @@ def test_stats_format(tmp_path, capsys):
     assert "unknown directive %q at column 1" in capsys.readouterr().err
     assert main(["ltlf2dfa", "-f", f, "--stats=50%"]) == 2
     assert "a lone %" in capsys.readouterr().err
+    assert main(["ltlf2dfa", "-f", f, "--stats", "states"]) == 2
+    assert "has no %-directive" in capsys.readouterr().err
 
 
 def test_syntax_option_is_accepted(capsys):
