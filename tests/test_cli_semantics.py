@@ -146,8 +146,10 @@ def _rooms_visited(trace: dict) -> set[str]:
 
 def test_run_whole_is_stuck_prefix_walks_through_the_ward(tmp_path, capsys):
     code, out, trace = run(tmp_path, capsys, STAIR_WARD)
-    assert code == 0
+    assert code == 3  # STUCK
     assert out[1].startswith("verdict: STUCK (layer 1, context f1")
+    assert f"`G !at(ward)` of f1 ({tmp_path / 's.hrs'}:{TASK_LINE})" in out[1]
+    assert "at_f1_ward" not in out[1] and "ctx:" not in out[1] and "env(" not in out[1]
     assert out[2] == "monitors: ok"
     assert _rooms_visited(trace) == {"f1.alpha"}
     code, out, trace = run(tmp_path, capsys, STAIR_WARD, "--semantics", "whole")

@@ -313,7 +313,8 @@ def test_a_previous_good_file_is_never_truncated(tmp_path, capsys, monkeypatch, 
     assert good.read_text() == "previous good content\n"
     assert sorted(os.listdir(tmp_path)) == ["good.out"]
     monkeypatch.undo()
-    assert main(argv) == 0  # and a good write replaces it whole, keeping its mode
+    # and a good write replaces it whole, keeping its mode (run: 5 steps end RUNNING, status 4)
+    assert main(argv) == (4 if argv[0] == "run" else 0)
     capsys.readouterr()
     assert good.read_text() != "previous good content\n"
     assert sorted(os.listdir(tmp_path)) == ["good.out"]

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from hrspec.cli import add_semantics_option
+from hrspec.cli.check import add_next_option
 
 __all__ = ["register", "run"]
 
@@ -34,6 +35,7 @@ def register(subparsers) -> None:
                    help="write into a non-empty DIR that has no .hrspec-manifest.json, "
                         "replacing files of the same names (its other files are kept)")
     add_semantics_option(p)
+    add_next_option(p)
     p.set_defaults(func=run)
 
 
@@ -46,9 +48,10 @@ def run(args: argparse.Namespace) -> int:
     """Run ``hrspec compile``; returns the exit status."""
     from hrspec.hierarchy.compile import compile_spec
     from hrspec.output import find_dot
-    from hrspec.world import load_reference_spec, load_spec_file
+    from hrspec.world import load_spec, load_spec_file, reference_spec_text
 
-    loaded = load_reference_spec() if args.file is None else load_spec_file(args.file)
+    loaded = (load_spec(reference_spec_text(), "robot_building.hrs", next_mode=args.next_mode)
+              if args.file is None else load_spec_file(args.file, next_mode=args.next_mode))
     loaded = loaded.with_semantics(args.semantics)
     live = sys.stderr.isatty()
     try:

@@ -24,6 +24,9 @@ import sys
 import textwrap
 from collections import defaultdict
 
+from hrspec.cli._status import GameStatus, Status
+from hrspec.cli.check import add_warning_options
+from hrspec.diagnostics import GAME_WARNINGS
 from hrspec.errors import HrspecError
 from hrspec.games.arena import SYSTEM
 from hrspec.games.jsongame import JsonGame, load_game
@@ -59,6 +62,7 @@ def register(subparsers) -> None:
     p.add_argument("-o", "--output", choices=("text", "dot"), default="text")
     p.add_argument("--next", dest="next_mode", choices=("strong", "weak"), default=None,
                    help="read a bare X in the task as X[!] (strong) or WX (weak)")
+    add_warning_options(p, GAME_WARNINGS)
     p.set_defaults(func=run)
 
 
@@ -196,13 +200,26 @@ def format_dot(sol: Solution, title: str = "game") -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run ``hrspec game``; exit 0 when solved (realizable or not), 2 on bad input."""
+    """Run ``hrspec game``; as ltlsynt, exit 0 when realizable, 1 when unrealizable, 2 on bad
+    input (or a warning made an error)."""
+    from hrspec.diagnostics import WarningPolicy, game_warning_category
+
+    policy = WarningPolicy.from_flags(args.warning_flags, GAME_WARNINGS, strict=args.strict,
+                                      quiet=args.quiet)
     game = load_game(args.file, next_mode=args.next_mode)
+    failed = False
     for w in game.warnings:
-        print(f"warning: {w}", file=sys.stderr)
+        category = game_warning_category(w)
+        level = policy.level(category)
+        if level is not None:
+            flag = category if level == "warning" else f"error={category}"
+            print(f"{level}: {w} [-W {flag}]", file=sys.stderr)
+            failed = failed or level == "error"
+    if failed:
+        return Status.ERROR
     sol = solve_json_game(game, args.concept)
     if args.output == "dot":
         sys.stdout.write(format_dot(sol, title=game.source))
     else:
         sys.stdout.write(format_text(sol))
-    return 0
+    return GameStatus.REALIZABLE if sol.realizable else GameStatus.UNREALIZABLE

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from hrspec.cli import add_semantics_option
+from hrspec.cli.check import add_next_option
 from hrspec.errors import HrspecError
 from hrspec.output import check_writable_path, write_text
 
@@ -17,7 +18,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("run", help="run the hierarchical controller on a spec",
                        description="Run Algorithm 1 (dynamic hierarchical controller) on a .hrs "
                                    "spec against a simulated environment. Without FILE, runs the "
-                                   "bundled robot_building.hrs.")
+                                   "bundled robot_building.hrs. Prints a summary, the verdict "
+                                   "(DONE, STUCK, RUNNING or ASSUMPTION BROKEN) and the monitors' "
+                                   "line; the exit status tells the verdict (see below).")
     p.add_argument("file", nargs="?", metavar="FILE.hrs", help="the spec (default: bundled example)")
     p.add_argument("--env", default="random", metavar="KIND",
                    help="random | admissible | spiteful | script:FILE (default random)")
@@ -32,21 +35,26 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="solve every context itself (by default congruent rooms and floors share "
                         "one solve)")
     add_semantics_option(p)
+    add_next_option(p)
+    p.add_argument("-v", "--verbose", action="store_true",
+                   help="after a STUCK verdict, also print the controller's reason in the local "
+                        "games' internal encoding (atoms, vertices, automaton labels)")
     p.add_argument("--trace", metavar="OUT.json", help="write every step as JSON")
     p.add_argument("--svg", metavar="OUT.svg", help="draw the play")
     p.add_argument("--html", metavar="OUT.html", help="picture and trace in one page")
     p.set_defaults(func=run)
 
 
-def load(file: str | None):
-    """The spec of ``file``, or the bundled reference spec."""
-    from hrspec.world import load_reference_spec, load_spec_file
+def load(file: str | None, next_mode: str | None = None):
+    """The spec of ``file``, or the bundled reference spec (``next_mode``: how a bare ``X``
+    reads, over the spec's ``next`` line)."""
+    from hrspec.world import load_spec, load_spec_file, reference_spec_text
 
     if file is None:
-        return load_reference_spec()
+        return load_spec(reference_spec_text(), "robot_building.hrs", next_mode=next_mode)
     if not Path(file).is_file():
         raise HrspecError(f"{file}: no such file")
-    return load_spec_file(file)
+    return load_spec_file(file, next_mode=next_mode)
 
 
 def _environment(value: str):
@@ -71,6 +79,8 @@ def _progress(record) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``hrspec run``; the exit status tells the verdict
+    (:func:`hrspec.cli._status.run_status`)."""
     from hrspec.controller.run import run_mission, solves_text, trace_json
 
     if args.steps < 0:
@@ -78,7 +88,7 @@ def run(args: argparse.Namespace) -> int:
     for out in (args.trace, args.svg, args.html):
         if out:
             check_writable_path(out)  # fail before the run, not after it
-    spec = load(args.file).with_semantics(args.semantics)
+    spec = load(args.file, args.next_mode).with_semantics(args.semantics)
     kind, script = _environment(args.env)
     live = sys.stderr.isatty()
     try:
@@ -102,6 +112,8 @@ def run(args: argparse.Namespace) -> int:
     ctl = result.controller
     print(f"{spec.name}: {result.steps} steps, {solves_text(result.problem)}, "
           f"{ctl.solve_seconds:.3f} s solving")
-    print(result.verdict)
+    print(result.verdict_line)
+    if args.verbose and result.internal:
+        print(f"internal: {result.internal}")
     print(result.monitors.line())
-    return 0 if result.monitors.ok else 1
+    return result.status

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 
 from hrspec.cli import add_semantics_option
+from hrspec.cli._status import Status
+from hrspec.cli.check import add_next_option
 
 __all__ = ["register", "run"]
 
@@ -17,14 +19,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--steps", type=int, default=500, help="step limit per scenario (default 500)")
     p.add_argument("--seed", type=int, default=0)
     add_semantics_option(p)
+    add_next_option(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``hrspec test``; 0 when every scenario passes, 1 when one fails."""
     from hrspec.cli.run import load
     from hrspec.controller.scenarios import run_scenario
 
-    spec = load(args.file)
+    spec = load(args.file, args.next_mode)
     failed = 0
     for scenario in spec.scenarios:
         result = run_scenario(spec, scenario, seed=args.seed, steps=args.steps,
@@ -32,4 +36,4 @@ def run(args: argparse.Namespace) -> int:
         print(result.line())
         failed += not result.passed
     print(f"{len(spec.scenarios) - failed} passed, {failed} failed")
-    return 1 if failed else 0
+    return Status.FAILED if failed else Status.OK

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from enum import Enum
 
 from hrspec.controller.algorithm import Controller, StepRecord
 from hrspec.controller.assumptions import AssumptionReport, check_assumptions
@@ -13,12 +14,35 @@ from hrspec.controller.monitors import MonitorReport, check_play
 from hrspec.controller.world_problem import WorldProblem
 from hrspec.world import LoadedSpec, Pose, open_atom
 
-__all__ = ["RunResult", "run_mission", "solves_text", "trace_of", "trace_json", "verdict_line"]
+__all__ = ["Verdict", "RunResult", "run_mission", "solves_text", "trace_of", "trace_json",
+           "verdict_of", "verdict_line", "stuck_reason"]
+
+
+class Verdict(Enum):
+    """How a run ended; the value is the word ``hrspec run`` prints after ``verdict:``."""
+
+    DONE = "DONE"
+    STUCK = "STUCK"
+    RUNNING = "RUNNING"
+    ASSUMPTION_BROKEN = "ASSUMPTION BROKEN"
+
+    @property
+    def status(self) -> int:
+        """The exit status of ``hrspec run`` for this verdict when the monitors hold
+        (:func:`hrspec.cli._status.run_status`)."""
+        from hrspec.cli._status import run_status
+
+        return int(run_status(self.name, True))
 
 
 @dataclass(frozen=True, slots=True)
 class RunResult:
-    """A finished (or step-limited) run."""
+    """A finished (or step-limited) run.
+
+    ``verdict`` is how it ended; ``verdict_line`` the line ``hrspec run`` prints for it
+    (``verdict: STUCK (layer 1, context f1: ...)``, in the spec's own terms) and
+    ``internal`` the controller's own reason over the local games' encodings (``-v``).
+    """
 
     spec: LoadedSpec
     env: str
@@ -26,19 +50,34 @@ class RunResult:
     problem: WorldProblem
     controller: Controller
     records: tuple[StepRecord, ...]
-    verdict: str
+    verdict: Verdict
+    verdict_line: str
     monitors: MonitorReport
     assumptions: AssumptionReport = AssumptionReport(True)
+    internal: str = ""
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.verdict, Verdict):
+            raise TypeError(f"verdict must be a Verdict, not {type(self.verdict).__name__}")
+        if not self.verdict_line.startswith(f"verdict: {self.verdict.value}"):
+            raise ValueError(f"verdict line {self.verdict_line!r} is not about {self.verdict}")
 
     @property
     def steps(self) -> int:
         return len(self.controller.play) - 1
 
+    @property
+    def status(self) -> int:
+        """The exit status of ``hrspec run`` (:func:`hrspec.cli._status.run_status`)."""
+        from hrspec.cli._status import run_status
+
+        return int(run_status(self.verdict.name, self.monitors.ok))
+
     # ------------------------------------------------------------------ notebook display
     def _repr_text(self) -> str:
         """The three lines ``hrspec run`` prints: summary, verdict, monitors."""
         return (f"{self.spec.name}: {self.steps} steps, {solves_text(self.problem)} "
-                f"(env {self.env}, seed {self.seed})\n{self.verdict}\n{self.monitors.line()}")
+                f"(env {self.env}, seed {self.seed})\n{self.verdict_line}\n{self.monitors.line()}")
 
     def _repr_pretty_(self, p, cycle: bool) -> None:
         """IPython's text display."""
@@ -58,21 +97,72 @@ def solves_text(problem: WorldProblem) -> str:
     return f"{problem.solves} local solves{shared}"
 
 
-def verdict_line(controller: Controller, assumptions: AssumptionReport | None = None) -> str:
+def verdict_of(controller: Controller, assumptions: AssumptionReport | None = None) -> Verdict:
+    """How the play of ``controller`` ended: ASSUMPTION BROKEN when the environment broke an
+    assumption within the play and the play did not end DONE."""
+    broken = assumptions is not None and not assumptions.ok
+    if controller.finished == "DONE":
+        return Verdict.DONE
+    if broken and assumptions.step <= len(controller.play) - 1:  # type: ignore[union-attr]
+        return Verdict.ASSUMPTION_BROKEN
+    if controller.finished == "STUCK":
+        return Verdict.STUCK
+    return Verdict.RUNNING
+
+
+def stuck_reason(controller: Controller, records: Sequence[StepRecord] = (), *,
+                 internal: bool = False) -> str:
+    """Why the play got stuck, in the spec's terms (tasks and assumptions as written, with
+    ``file:line``; places and doors by name); with ``internal``, the controller's own reason
+    over the local games' encodings. Empty when the play is not stuck."""
+    if controller.stuck_at is None:
+        return ""
+    layer, context, reason, cause = controller.stuck_at
+    if internal:
+        return reason
+    from hrspec.controller.wording import Wording
+
+    spec = controller.problem.spec  # type: ignore[attr-defined]
+    words = Wording(spec)
+    text = words.reason(layer, context, reason)
+    if cause == "environment" and records:
+        changed = _door_changes(spec, controller.play[-1][0], records[-1].x)
+        if changed:
+            text += f" ({changed} at step {records[-1].k + 1})"
+    return text
+
+
+def _door_changes(spec: LoadedSpec, before, after) -> str:
+    """``d2 closed, d3 opened``: the doors whose state differs between two env states."""
+    parts = []
+    for d in sorted(spec.world.doors):
+        was, now = open_atom(d) in before, open_atom(d) in after
+        if was != now:
+            parts.append(f"{d} {'opened' if now else 'closed'}")
+    return ", ".join(parts)
+
+
+def verdict_line(controller: Controller, assumptions: AssumptionReport | None = None,
+                 records: Sequence[StepRecord] = ()) -> str:
     """``verdict: DONE`` | ``verdict: STUCK (layer L, context C: reason)`` |
     ``verdict: RUNNING (step limit)``; when the environment broke an assumption,
     ``verdict: ASSUMPTION BROKEN (assume … (file:line): what the environment did)`` instead of
-    STUCK or RUNNING when it broke it within the play, else appended."""
+    STUCK or RUNNING when it broke it within the play, else appended. The reason is in the
+    spec's terms (:func:`stuck_reason`)."""
+    verdict = verdict_of(controller, assumptions)
     broken = assumptions is not None and not assumptions.ok
     note = f" (but {assumptions.line()})" if broken else ""  # type: ignore[union-attr]
-    if controller.finished == "DONE":
+    if verdict is Verdict.DONE:
         return "verdict: DONE" + note
-    if broken and assumptions.step <= len(controller.play) - 1:  # type: ignore[union-attr]
+    if verdict is Verdict.ASSUMPTION_BROKEN:
         return f"verdict: ASSUMPTION BROKEN ({assumptions.line()})"  # type: ignore[union-attr]
-    if controller.finished == "STUCK" and controller.stuck_at is not None:
-        layer, context, reason, _ = controller.stuck_at
+    if verdict is Verdict.STUCK and controller.stuck_at is not None:
+        layer, context = controller.stuck_at[:2]
         name = controller.problem.world.name if context is None else context  # type: ignore[attr-defined]
-        return f"verdict: STUCK (layer {layer}, context {name}: {reason})" + note
+        return (f"verdict: STUCK (layer {layer}, context {name}: "
+                f"{stuck_reason(controller, records)})" + note)
+    if verdict is Verdict.STUCK:
+        return "verdict: STUCK" + note
     return "verdict: RUNNING (step limit)" + note
 
 
@@ -100,16 +190,17 @@ def run_mission(spec: LoadedSpec, *, env: str = "random", seed: int = 0, steps: 
         records.append(record)
         if progress is not None:
             progress(record)
-    verdict = controller.finished or "RUNNING"
+    finished = controller.finished or "RUNNING"
     kept = check_assumptions(spec, [x for x, _ in controller.play], environment,
                              [y for _, y in controller.play])
     stuck = (controller.stuck_at[0], controller.stuck_at[1], controller.stuck_at[3]) \
         if controller.stuck_at else None
     admissible = kept.ok and (kept.decided or env in ("random", "admissible"))
-    report = check_play(spec, problem.layering, controller.play, verdict, records=records,
+    report = check_play(spec, problem.layering, controller.play, finished, records=records,
                         admissible=admissible, stuck=stuck, semantics=problem.semantics)
     return RunResult(spec, env, seed, problem, controller, tuple(records),
-                     verdict_line(controller, kept), report, kept)
+                     verdict_of(controller, kept), verdict_line(controller, kept, records),
+                     report, kept, stuck_reason(controller, records, internal=True))
 
 
 def _cell(y: Pose) -> dict:
@@ -138,7 +229,7 @@ def trace_of(result: RunResult) -> dict:
             entry["layers"] = []
         steps.append(entry)
     return {"spec": result.spec.name, "env": result.env, "seed": result.seed,
-            "verdict": result.verdict.removeprefix("verdict: "),
+            "verdict": result.verdict_line.removeprefix("verdict: "),
             "monitors": result.monitors.line().removeprefix("monitors: "),
             "assumptions": result.assumptions.line(),
             "doors": doors, "solves": result.problem.solves, "shared": result.problem.reused,

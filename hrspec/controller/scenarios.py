@@ -83,7 +83,7 @@ def run_scenario(spec: LoadedSpec, scenario: ResolvedScenario, *, seed: int = 0,
         if result.controller.finished != "DONE" or result.steps > scenario.done_within:
             return ScenarioResult(scenario.name, False, result.steps,
                                   f"expect done within {scenario.done_within}: "
-                                  f"{result.verdict.removeprefix('verdict: ')}", result.steps, result)
+                                  f"{result.verdict_line.removeprefix('verdict: ')}", result.steps, result)
     if not result.monitors.ok:
         return ScenarioResult(scenario.name, False, result.steps, result.monitors.line(),
                               result.monitors.step, result)

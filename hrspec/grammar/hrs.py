@@ -27,8 +27,9 @@ from hrspec.logic.ast import Formula
 
 __all__ = [
     "Name", "MapBlock", "LegendEntry", "FloorDecl", "WorldDecl", "AssumeDecl", "TaskDecl",
-    "SemanticsDecl", "EnvStmt", "ExpectStmt", "DoneStmt", "ScenarioDecl", "Spec", "parse_spec",
+    "SemanticsDecl", "NextDecl", "EnvStmt", "ExpectStmt", "DoneStmt", "ScenarioDecl", "Spec", "parse_spec",
     "parse_spec_collect", "normalize_newlines", "RESERVED_WORDS", "SEMANTICS_WORDS",
+    "NEXT_WORDS", "BARE_X_HINT",
 ]
 
 #: Words that may not be used as names (formula operators and constants).
@@ -39,6 +40,16 @@ RESERVED_WORDS = frozenset({"G", "F", "X", "U", "R", "W", "M", "N", "V", "WX", "
 #: ``whole`` (the default): the whole part of every local play inside the context is in the
 #: task; ``prefix`` (the paper's reading): some non-empty prefix of it is.
 SEMANTICS_WORDS = ("whole", "prefix")
+
+#: The words of a ``next`` line: how a bare ``X`` in the spec's LTLf formulas (tasks and
+#: scenario expectations) is read: ``strong`` as ``X[!]``, ``weak`` as ``WX``.
+NEXT_WORDS = ("strong", "weak")
+
+#: The hint of a bare ``X`` in a ``.hrs`` spec: what fixes it there.
+BARE_X_HINT = ("write X[!] for strong next (a next position must exist) or WX (also N) for "
+               "weak next (true at the last position); or read every bare X one way with a "
+               "`next strong` or `next weak` line in the spec, or with --next strong or "
+               "--next weak on hrspec check, run, compile and test")
 
 LegendKind = Literal["room", "door", "stair", "item", "start"]
 
@@ -218,6 +229,29 @@ class SemanticsDecl:
 
 
 @dataclass(frozen=True, slots=True)
+class NextDecl:
+    """``next strong|weak``: how the spec's LTLf formulas read a bare ``X``.
+
+    ``word`` is one of :data:`NEXT_WORDS`; (``line``, ``column``) is the keyword's position.
+    """
+
+    word: Name
+    line: int
+    column: int
+
+    def __post_init__(self) -> None:
+        if self.word.text not in NEXT_WORDS:
+            raise ValueError(f"next must be one of {', '.join(NEXT_WORDS)}, not "
+                             f"{self.word.text!r}")
+        _check_pos(self.line, self.column)
+
+    @property
+    def mode(self) -> str:
+        """``"strong"`` or ``"weak"``."""
+        return self.word.text
+
+
+@dataclass(frozen=True, slots=True)
 class EnvStmt:
     """``env open|close DOOR [during A..B | at K]`` (no range: for the whole run)."""
 
@@ -286,7 +320,8 @@ class Spec:
 
     ``world`` is None only when the file has no world block (a reported error).
     ``text`` is the file text with newlines normalised to ``\\n``.
-    ``semantics`` is the file's ``semantics`` line (None: there is none, or it was wrong).
+    ``semantics`` is the file's ``semantics`` line (None: there is none, or it was wrong);
+    ``next`` its ``next`` line, likewise.
     """
 
     name: Name
@@ -297,6 +332,7 @@ class Spec:
     source: str
     text: str = field(repr=False, compare=False)
     semantics: SemanticsDecl | None = None
+    next: NextDecl | None = None
 
 
 def normalize_newlines(text: str) -> str:
@@ -304,7 +340,7 @@ def normalize_newlines(text: str) -> str:
     return text.replace("\r\n", "\n").replace("\r", "\n")
 
 
-def parse_spec(text: str, source: str = "<spec>") -> Spec:
+def parse_spec(text: str, source: str = "<spec>", *, next_mode: str | None = None) -> Spec:
     """Parse the text of a ``.hrs`` file.
 
     Parameters
@@ -313,6 +349,9 @@ def parse_spec(text: str, source: str = "<spec>") -> Spec:
         File contents (LF, CRLF or CR newlines; a final newline is optional).
     source : str
         File name used in error messages.
+    next_mode : {"strong", "weak", None}
+        How a bare ``X`` in LTLf formulas is read, over the file's own ``next`` line
+        (None: as that line says; without one a bare ``X`` is an error).
 
     Returns
     -------
@@ -325,14 +364,15 @@ def parse_spec(text: str, source: str = "<spec>") -> Spec:
         Every syntax-level error found (structure, formulas, tabbed/ragged maps,
         unterminated ``\"\"\"``), each as ``FILE:line:col: message``.
     """
-    spec, errors = parse_spec_collect(text, source)
+    spec, errors = parse_spec_collect(text, source, next_mode=next_mode)
     if errors:
         raise SpecError(errors)
     assert spec is not None
     return spec
 
 
-def parse_spec_collect(text: str, source: str = "<spec>") -> tuple[Spec | None, list[SpecSyntaxError]]:
+def parse_spec_collect(text: str, source: str = "<spec>", *, next_mode: str | None = None
+                       ) -> tuple[Spec | None, list[SpecSyntaxError]]:
     """Like :func:`parse_spec` but return ``(spec, errors)`` without raising.
 
     ``spec`` is None only when the structure itself does not parse; otherwise parts
@@ -345,7 +385,10 @@ def parse_spec_collect(text: str, source: str = "<spec>") -> tuple[Spec | None, 
         tree = lalr("hrs").parse(text)
     except UnexpectedInput as exc:
         return None, [_structure_error(exc, text, source)]
-    builder = _Builder(text, source)
+    if next_mode not in (None,) + NEXT_WORDS:
+        raise ValueError(f"next_mode must be one of {', '.join(NEXT_WORDS)} or None, not "
+                         f"{next_mode!r}")
+    builder = _Builder(text, source, next_mode)
     spec = builder.spec(tree)
     return spec, builder.errors
 
@@ -376,6 +419,8 @@ def _structure_error(exc: UnexpectedInput, text: str, source: str) -> SpecSyntax
         expected = set(getattr(exc, "expected", ()) or ())
         if _after_keyword(exc) == "SEMANTICS":
             expected = {"SEMANTICS_WORD"}
+        elif _after_keyword(exc) == "NEXT":
+            expected = {"NEXT_WORD"}
         if token is None or token.type == "$END":
             lines = text.rstrip().split("\n")
             line, column = len(lines), len(lines[-1]) + 1
@@ -407,6 +452,7 @@ _TERMINAL_WORDS = {
     "EXPECT": "'expect'", "ACTION": "'open' or 'close'", "EXPECT_KIND": "'eventually', 'always', "
     "'never' or 'done'", "$END": "the end of the file",
     "SEMANTICS_WORD": " or ".join(repr(w) for w in SEMANTICS_WORDS),
+    "NEXT": "'next'", "NEXT_WORD": " or ".join(repr(w) for w in NEXT_WORDS),
 }
 
 
@@ -439,10 +485,12 @@ _FORALL_START = re.compile(r"forall\b")
 
 
 class _Builder:
-    def __init__(self, text: str, source: str) -> None:
+    def __init__(self, text: str, source: str, next_mode: str | None = None) -> None:
         self.text = text
         self.source = source
         self.errors: list[SpecSyntaxError] = []
+        self.next_mode = next_mode  # the caller's reading of a bare X, over the `next` line
+        self.next_decl: NextDecl | None = None
 
     def error(self, message: str, line: int, column: int, hint: str = "") -> None:
         self.errors.append(make_error(message, self.text, self.source, line, column, hint))
@@ -460,6 +508,7 @@ class _Builder:
         scenarios: list[ScenarioDecl] = []
         semantics: SemanticsDecl | None = None
         first_semantics: Token | None = None
+        self.next_lines([i for i in items if i.data == "next_line"])
         for item in items:
             kind = item.data
             if kind == "world":
@@ -483,13 +532,35 @@ class _Builder:
                     continue
                 first_semantics = kw
                 semantics = self.semantics(item)
+            elif kind == "next_line":
+                continue
             else:
                 scenarios.append(self.scenario(item))
         if world is None:
             self.error("the spec has no world block", name.line, name.column,
                        "add `world NAME { floor NAME { map \"\"\"...\"\"\" legend { ... } } }`")
         return Spec(name, world, tuple(assumptions), tuple(tasks), tuple(scenarios), self.source,
-                    self.text, semantics)
+                    self.text, semantics, self.next_decl)
+
+    def next_lines(self, items: list[Tree]) -> None:
+        """Read the ``next`` lines before any formula: they apply to the whole file."""
+        for item in items:
+            kw, word = item.children
+            if self.next_decl is not None:
+                first = self.next_decl
+                self.error(f"a second next line (the first is at {first.line}:{first.column})",
+                           kw.line, kw.column,
+                           "a spec has at most one: `next strong` or `next weak`")
+                continue
+            if str(word) not in NEXT_WORDS:
+                self.error(f"unknown next {str(word)!r}; choose " + " or ".join(NEXT_WORDS),
+                           word.line, word.column,
+                           "`next strong`: a bare X is X[!] (a next position must exist); "
+                           "`next weak`: a bare X is WX (true at the last position)")
+                continue
+            self.next_decl = NextDecl(self.name(word), kw.line, kw.column)
+        if self.next_mode is None and self.next_decl is not None:
+            self.next_mode = self.next_decl.mode
 
     def world(self, tree: Tree) -> WorldDecl:
         tok, *floors = tree.children
@@ -577,10 +648,12 @@ class _Builder:
         positions: dict[str, tuple[int, int]] = {}
         try:
             f = parse_formula(text, logic=logic, source=self.source, line=tok.line, column=column,
-                              positions=positions)
+                              positions=positions,
+                              next_mode=self.next_mode if logic == "ltlf" else None)
         except SpecSyntaxError as exc:
+            hint = BARE_X_HINT if exc.message.startswith("bare 'X'") else exc.hint
             self.errors.append(make_error(exc.message, self.text, self.source, exc.line,
-                                          exc.column, exc.hint))
+                                          exc.column, hint))
             f = None
         pos = tuple((a, ln, c) for a, (ln, c) in positions.items())
         return text, f, pos, tok.line, column

@@ -14,7 +14,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from hrspec.errors import InputError, SpecError, SpecSyntaxError
+from hrspec.diagnostics import SPEC_WARNINGS
+from hrspec.errors import HrspecError, InputError, SpecError, SpecSyntaxError
 from hrspec.grammar._load import make_error
 from hrspec.grammar.hrs import (RESERVED_WORDS, SEMANTICS_WORDS, AssumeDecl, DoneStmt, EnvStmt,
                                 ExpectStmt, FloorDecl, LegendEntry, Name, Spec,
@@ -31,6 +32,7 @@ __all__ = [
     "ResolvedTask", "ResolvedAssumption", "ResolvedEnvAction", "ResolvedExpectation",
     "ResolvedScenario", "SpecWarning", "LoadedSpec", "load_spec", "load_spec_file",
     "resolve_spec", "prefix_warnings", "entry_states", "LAYER_OF_KIND", "SEMANTICS_WORDS",
+    "WARNING_CATEGORIES",
 ]
 
 #: Layer whose context is a room / a floor / the building.
@@ -38,19 +40,31 @@ LAYER_OF_KIND = {"room": 0, "floor": 1, "building": 2}
 
 _WALLS = frozenset("# ")
 
+#: The name of every category of spec warning, with what it warns about (``hrspec check
+#: -W no-NAME`` silences one, ``-W error=NAME`` makes it an error).
+WARNING_CATEGORIES = SPEC_WARNINGS
+
 
 @dataclass(frozen=True, slots=True)
 class SpecWarning:
-    """A positioned warning (``format()`` like errors, with ``warning:``)."""
+    """A positioned warning of a category of :data:`WARNING_CATEGORIES` (``format()`` like
+    errors, with ``warning:``)."""
 
     message: str
     source: str
     line: int
     column: int
+    category: str = "missing-task"
 
-    def format(self) -> str:
-        """``SOURCE:line:col: warning: message``."""
-        return f"{self.source}:{self.line}:{self.column}: warning: {self.message}"
+    def __post_init__(self) -> None:
+        if self.category not in WARNING_CATEGORIES:
+            raise ValueError(f"unknown warning category {self.category!r}")
+
+    def format(self, level: str = "warning") -> str:
+        """``SOURCE:line:col: warning: message [-W category]`` (``level`` ``"error"``: a
+        warning made an error, ``[-W error=category]``)."""
+        flag = self.category if level == "warning" else f"{level}={self.category}"
+        return f"{self.source}:{self.line}:{self.column}: {level}: {self.message} [-W {flag}]"
 
 
 @dataclass(frozen=True, slots=True)
@@ -176,21 +190,24 @@ class LoadedSpec:
                 + ("" if self.semantics == "whole" else f", semantics {self.semantics}"))
 
 
-def load_spec(text: str, source: str = "<spec>") -> LoadedSpec:
+def load_spec(text: str, source: str = "<spec>", *, next_mode: str | None = None) -> LoadedSpec:
     """Parse, build and check a spec.
+
+    ``next_mode`` (``"strong"`` or ``"weak"``) reads a bare ``X`` of the spec's LTLf formulas
+    as ``X[!]`` or ``WX``, over the spec's own ``next`` line (None: as that line says).
 
     Raises
     ------
     SpecError
         All syntax and semantic errors found, each ``FILE:line:col: message``.
     """
-    spec, errors = parse_spec_collect(text, source)
+    spec, errors = parse_spec_collect(text, source, next_mode=next_mode)
     if spec is None:
         raise SpecError(errors)
     return resolve_spec(spec, errors)
 
 
-def load_spec_file(path: str | Path) -> LoadedSpec:
+def load_spec_file(path: str | Path, *, next_mode: str | None = None) -> LoadedSpec:
     """:func:`load_spec` on a file (the file name is the error source).
 
     The file is read as UTF-8 (a leading byte-order mark is dropped), at most
@@ -201,7 +218,7 @@ def load_spec_file(path: str | Path) -> LoadedSpec:
         text = read_input(path, source=str(path))
     except InputError as exc:
         raise SpecError([SpecSyntaxError(exc.reason, source=str(path), line=exc.line or 1)]) from None
-    return load_spec(text, str(path))
+    return load_spec(text, str(path), next_mode=next_mode)
 
 
 def resolve_spec(spec: Spec, errors: list[SpecSyntaxError] | None = None) -> LoadedSpec:
@@ -286,7 +303,7 @@ def prefix_warnings(spec: LoadedSpec) -> tuple[SpecWarning, ...]:
                 f"under `semantics prefix`, task {task.context} (`{task.text}`) is met by the "
                 f"first letter of a local play of {what} {task.context}{place}, so it constrains "
                 f"nothing after that letter; write `semantics whole` to have it constrain the "
-                f"whole local play", spec.spec.source, task.line, task.column))
+                f"whole local play", spec.spec.source, task.line, task.column, "prefix-vacuous"))
             break
     return tuple(out)
 
@@ -321,6 +338,8 @@ def _did_you_mean(word: str, candidates) -> str:
 
 
 _PRED = re.compile(r"([a-z_][a-z0-9_]*)\((.*)\)\Z")
+_QUOTED_ATOM = re.compile(r'"([a-z_][a-z0-9_]*\([^"()]*\))"')
+_TOP_WORDS = ("building", "world", "top")
 
 
 @dataclass
@@ -347,8 +366,8 @@ class _Resolver:
     def err(self, message: str, line: int, column: int, hint: str = "") -> None:
         self.errors.append(make_error(message, self.text, self.source, line, column, hint))
 
-    def warn(self, message: str, line: int, column: int) -> None:
-        self.warnings.append(SpecWarning(message, self.source, line, column))
+    def warn(self, message: str, line: int, column: int, category: str) -> None:
+        self.warnings.append(SpecWarning(message, self.source, line, column, category))
 
     # ------------------------------------------------------------------ names
     def declare(self, name: Name, what: str) -> bool:
@@ -779,6 +798,8 @@ class _Resolver:
         out: list[ResolvedTask] = []
         seen: dict[str, Name] = {}
         for t in self.spec.tasks:
+            if self._misnamed_top(t.context):
+                continue
             place = self.resolve_place(t.context, "context")
             if t.formula is None:
                 continue
@@ -813,6 +834,16 @@ class _Resolver:
             out.append(ResolvedTask(ctx, layer, f, t.text, t.line, t.column))
         return out
 
+    def _misnamed_top(self, name: Name) -> bool:
+        """Report ``task building:`` (or ``world``, ``top``) in a world of another name."""
+        t = name.text
+        if t not in _TOP_WORDS or t == self.world_name or t in self.floors or t in self.short_rooms:
+            return False
+        self.err(f"there is no context {t!r}: the top-layer task is named after the world, "
+                 f"here {self.world_name!r}", name.line, name.column,
+                 f"write `task {self.world_name}: ...`")
+        return True
+
     def _last_mapping(self, atom: str) -> dict[str, str]:
         """Mangling of one source atom (no errors reported; identity if unresolvable)."""
         m = _PRED.match(atom)
@@ -844,8 +875,31 @@ class _Resolver:
                 out.append(res)
         return out
 
+    def supported_assumption(self, a: AssumeDecl) -> bool:
+        """Whether the assumption has a deterministic Büchi automaton (what every run needs);
+        reported at the ``assume`` line, in the user's formula, when not."""
+        from hrspec.errors import UnsupportedFormulaError
+        from hrspec.translators.ltl2dba import ltl_to_dba
+
+        assert a.formula is not None
+        try:
+            ltl_to_dba(a.formula)
+        except UnsupportedFormulaError as exc:
+            why = _QUOTED_ATOM.sub(r"\1", str(exc))
+            text = f"forall {a.variable.text} in doors: {a.text}" if a.variable else a.text
+            self.err(f"assumption `{text}` is not supported: {why}", a.line, a.column,
+                     "an assumption needs a deterministic Büchi automaton: use recurrence "
+                     "formulas such as G F open(d), G (p -> F q), G safe, F goal and "
+                     "conjunctions of them")
+            return False
+        except HrspecError:  # a size limit: the run meets it in a context's own conjuncts
+            pass
+        return True
+
     def resolve_assumption(self, a: AssumeDecl) -> ResolvedAssumption | None:
         assert a.formula is not None
+        if not self.supported_assumption(a):
+            return None
         default = (a.line, a.column)
         if a.variable is None:
             f = self.mangle_formula(a.formula, a.atom_positions, default)
@@ -921,13 +975,14 @@ class _Resolver:
                 if q not in have:
                     e = info.rooms[q.split(".", 1)[1]]
                     self.warn(f"context {q} (room, layer 0) has no task; it gets `true`",
-                              e.line, e.column)
+                              e.line, e.column, "missing-task")
             if f.name not in have:
                 self.warn(f"context {f.name} (floor, layer 1) has no task; it gets `true`",
-                          info.decl.name.line, info.decl.name.column)
+                          info.decl.name.line, info.decl.name.column, "missing-task")
         if world.name not in have:
-            self.warn(f"context {world.name} (building, layer 2) has no task; it gets `true`",
-                      wdecl.name.line, wdecl.name.column)
+            self.warn(f"context {world.name} (building, layer 2) has no task; it gets `true` "
+                      f"(the top-layer task is named after the world: `task {world.name}: ...`)",
+                      wdecl.name.line, wdecl.name.column, "missing-task")
         adj: dict[str, set[str]] = {q: set() for q in world.rooms}
         for d in world.doors.values():
             adj[d.rooms[0]].add(d.rooms[1])
@@ -948,7 +1003,7 @@ class _Resolver:
                 f, short = q.split(".", 1)
                 e = self.floors[f].rooms[short]
                 self.warn(f"room {q} is unreachable from the start even with all doors open",
-                          e.line, e.column)
+                          e.line, e.column, "unreachable-room")
         self.warnings.sort(key=lambda w: (w.line, w.column))
 
 

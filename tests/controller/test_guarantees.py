@@ -50,7 +50,7 @@ def door_open(result, k: int, door: str) -> bool:
 def stuck_cause(result) -> str:
     """The cause the controller gives for STUCK (the fourth field of ``stuck_at``)."""
     stuck_at = result.controller.stuck_at
-    assert stuck_at is not None, result.verdict
+    assert stuck_at is not None, result.verdict_line
     assert len(stuck_at) == 4, f"stuck_at has no cause: {stuck_at!r}"
     return stuck_at[3]
 
@@ -100,7 +100,7 @@ def test_the_robot_enters_beta_only_while_the_floor_task_allows_it(replan):
     for k in into_beta:
         assert door_open(result, k, "d2"), f"entered beta at step {k} with d2 closed"
     assert result.monitors.ok, result.monitors.line()
-    assert result.verdict == "verdict: DONE"
+    assert result.verdict_line == "verdict: DONE"
 
 
 # Room a has doors d1 (to b), d2 (to c) and d5 (to a dead end e). The floor prefers c (its
@@ -157,7 +157,7 @@ def test_a_replanned_exit_is_checked_at_the_step_the_robot_takes_it():
     assert into_b, room_sequence(result)
     assert door_open(result, into_b[0], "d5"), f"entered b at step {into_b[0]} with d5 closed"
     assert result.monitors.ok, result.monitors.line()
-    assert result.verdict == "verdict: DONE"
+    assert result.verdict_line == "verdict: DONE"
     assert room_sequence(result)[-1] == "f1.g"
 
 
@@ -198,8 +198,8 @@ def test_a_room_task_met_only_by_the_exit_letter_is_never_done(env, seed, semant
     spec = load_spec(EXIT_LETTER.replace("FLOOR_TASK", "F at(beta)"), "exit_letter.hrs")
     kwargs = {} if semantics is None else {"semantics": semantics}
     result = run_mission(spec, env=env, seed=seed, steps=80, **kwargs)
-    assert result.verdict != "verdict: DONE", room_sequence(result)
-    assert result.verdict.startswith("verdict: STUCK (layer 0, context f1.alpha"), result.verdict
+    assert result.verdict_line != "verdict: DONE", room_sequence(result)
+    assert result.verdict_line.startswith("verdict: STUCK (layer 0, context f1.alpha"), result.verdict_line
     assert stuck_cause(result) == "unrealizable"
     assert result.monitors.ok, result.monitors.line()
 
@@ -214,8 +214,8 @@ def test_a_room_below_a_done_floor_does_not_walk_out_to_meet_its_task(env, seed)
     spec = load_spec(EXIT_LETTER.replace("FLOOR_TASK", "true"), "done_above.hrs")
     result = run_mission(spec, env=env, seed=seed, steps=80)
     assert set(rooms_of_play(result)) == {"f1.alpha"}, room_sequence(result)
-    assert result.verdict.startswith("verdict: STUCK (layer 0, context f1.alpha"), result.verdict
-    assert "environment left" not in result.verdict
+    assert result.verdict_line.startswith("verdict: STUCK (layer 0, context f1.alpha"), result.verdict_line
+    assert "environment left" not in result.verdict_line
     assert stuck_cause(result) == "unrealizable"
     assert result.monitors.ok, result.monitors.line()
 
@@ -272,7 +272,7 @@ def test_an_avoid_task_keeps_the_robot_out_of_the_ward(env, seed):
     result = run_mission(WARD, env=env, seed=seed, steps=300)
     assert "ground.ward" not in rooms_of_play(result), room_sequence(result)
     assert result.monitors.ok, result.monitors.line()
-    assert result.verdict == "verdict: DONE"
+    assert result.verdict_line == "verdict: DONE"
     assert room_sequence(result)[-1] == "up.top"
 
 
@@ -282,7 +282,7 @@ def test_the_prefix_reading_stays_selectable():
     ``run_mission`` has no ``semantics`` parameter (TypeError)."""
     result = run_mission(WARD, env="random", seed=2, steps=300, semantics="prefix")
     assert result.monitors.ok, result.monitors.line()
-    assert result.verdict == "verdict: DONE"
+    assert result.verdict_line == "verdict: DONE"
 
 
 # --------------------------------------------------------------------------- part 4: environments
@@ -304,7 +304,7 @@ def test_simulated_environments_meet_a_door_recovery_assumption(env, seed):
     for k in range(len(xs) - 1):
         assert "open_d1" in xs[k] or "open_d1" in xs[k + 1], f"d1 closed at steps {k} and {k + 1}"
     assert result.monitors.ok, result.monitors.line()
-    assert result.verdict == "verdict: DONE"
+    assert result.verdict_line == "verdict: DONE"
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -317,7 +317,7 @@ def test_the_admissible_environment_meets_a_joint_liveness_assumption(seed):
     xs = [x for x, _ in result.controller.play]
     assert any({"open_d1", "open_d2"} <= x for x in xs)
     assert result.monitors.ok, result.monitors.line()
-    assert result.verdict == "verdict: DONE"
+    assert result.verdict_line == "verdict: DONE"
     for k in entries(result, "f1.alpha", "f1.beta"):
         assert door_open(result, k, "d2")
 
@@ -373,7 +373,7 @@ def test_the_robot_does_not_take_a_stair_into_a_room_the_next_floor_forbids(env,
     run ends STUCK with a reason (the mission is unrealizable), monitors ok."""
     result = run_mission(STAIR_INTO_WARD, env=env, seed=seed, steps=120)
     assert "up.ward" not in rooms_of_play(result), room_sequence(result)
-    assert result.verdict.startswith("verdict: STUCK ("), result.verdict
+    assert result.verdict_line.startswith("verdict: STUCK ("), result.verdict_line
     assert result.monitors.ok, result.monitors.line()
 
 
@@ -388,7 +388,7 @@ def test_a_task_the_start_letter_violates_is_reported_unrealizable_not_unsound()
     3a587fb the verdict is right but ``monitors: FAILED (thm:SoundnessRecursivePlay, step 0 ...)``."""
     result = run_mission(START_VIOLATES, env="random", seed=0, steps=40)
     assert result.steps == 0
-    assert result.verdict.startswith("verdict: STUCK (layer 1, context f1"), result.verdict
+    assert result.verdict_line.startswith("verdict: STUCK (layer 1, context f1"), result.verdict_line
     assert stuck_cause(result) == "unrealizable"
     assert result.monitors.ok, result.monitors.line()
 
@@ -435,7 +435,7 @@ def test_a_door_that_always_reopens_is_passed(env, seed):
     strategy wins (the environment has lost), so it waits. With ``G F open(d2)`` every seed
     ends DONE."""
     result = run_mission(RECOVER_EXIT, env=env, seed=seed, steps=300)
-    assert result.verdict == "verdict: DONE", (result.verdict, room_sequence(result))
+    assert result.verdict_line == "verdict: DONE", (result.verdict_line, room_sequence(result))
     assert result.monitors.ok, result.monitors.line()
     xs = [x for x, _ in result.controller.play]
     assert all("open_d2" in a or "open_d2" in b for a, b in zip(xs, xs[1:]))
@@ -492,7 +492,7 @@ def test_an_entry_refused_for_good_ends_stuck_not_running(env, seed):
     assumption-satisfying environment, and the play ends neither DONE nor STUCK)."""
     result = run_mission(BOX_UPSTAIRS, env=env, seed=seed, steps=200)
     assert "up.landing" not in rooms_of_play(result), room_sequence(result)
-    assert result.verdict.startswith("verdict: STUCK ("), result.verdict
+    assert result.verdict_line.startswith("verdict: STUCK ("), result.verdict_line
     assert result.monitors.ok, result.monitors.line()
 
 
@@ -501,7 +501,7 @@ def test_an_entry_refused_for_good_ends_stuck_not_running(env, seed):
 
 def _said(result) -> str:
     """Everything ``hrspec run`` prints about the run's outcome: verdict and monitors lines."""
-    return result.verdict + "\n" + result.monitors.line()
+    return result.verdict_line + "\n" + result.monitors.line()
 
 
 def test_a_scripted_environment_that_breaks_the_assumption_is_named():
@@ -518,7 +518,7 @@ def test_spiteful_doors_are_named_instead_of_running():
     (gate.hrs:20); the verdict says so instead of RUNNING. At 3e924b3 and still at 6842a04:
     ``verdict: RUNNING (step limit)``, ``monitors: ok``."""
     result = run_mission(GATE, env="spiteful", steps=50)
-    assert not result.verdict.startswith("verdict: RUNNING"), result.verdict
+    assert not result.verdict_line.startswith("verdict: RUNNING"), result.verdict_line
     assert "gate.hrs:20" in _said(result), _said(result)
 
 
@@ -542,7 +542,7 @@ def test_an_entry_no_letter_can_open_ends_stuck_not_running(env, seed):
     Expected: STUCK with a reason, the landing never entered."""
     result = run_mission(DOOR_UPSTAIRS, env=env, seed=seed, steps=200)
     assert "up.landing" not in rooms_of_play(result), room_sequence(result)
-    assert result.verdict.startswith("verdict: STUCK ("), result.verdict
+    assert result.verdict_line.startswith("verdict: STUCK ("), result.verdict_line
     assert result.monitors.ok, result.monitors.line()
 
 
@@ -604,6 +604,6 @@ def test_walking_inside_a_room_adds_no_letter_to_the_floor_play(env, seed):
     result = run_mission(CROSS_TO_STAIR, env=env, seed=seed, steps=200)
     for k in entries(result, "ground.beta", "ground.gamma"):
         assert door_open(result, k, "d1")
-    assert result.verdict == "verdict: DONE", result.verdict
+    assert result.verdict_line == "verdict: DONE", result.verdict_line
     assert room_sequence(result)[-1] == "up.top"
     assert result.monitors.ok, result.monitors.line()

@@ -188,7 +188,7 @@ def test_controller_runs_are_the_same_with_restricted_solves(spec, seed, monkeyp
     # the two runs did solve differently: held sets in the keys vs never
     assert all(k[3] is not None for k in restricted.problem.cache)
     assert all(k[3] is None for k in unrestricted.problem.cache)
-    assert restricted.verdict == unrestricted.verdict == "verdict: DONE"
+    assert restricted.verdict_line == unrestricted.verdict_line == "verdict: DONE"
     assert [y for _, y in restricted.controller.play] == [y for _, y in unrestricted.controller.play]
     assert _records(restricted) == _records(unrestricted)
     # the mission picks its item up on the way

@@ -233,7 +233,7 @@ def test_done_with_a_task_not_met_fails_against_an_admissible_environment():
 def test_a_truncated_real_play_is_not_done():
     s = load_reference_spec()
     result = run_mission(s, env="script", script=())   # every door open all the time
-    assert result.controller.finished == "DONE", result.verdict
+    assert result.controller.finished == "DONE", result.verdict_line
     play = result.controller.play
     lay = WorldLayering(s.world)
     # Cut the play when the robot is on f2 for the first time: the building task
@@ -303,7 +303,7 @@ def test_a_real_stuck_run_passes_and_a_wrong_cause_fails():
     # F at(beta) in alpha is unrealizable: only the exit letter is in beta.
     s = spec("task alpha: F at(beta)")
     result = run_mission(s, env="random", seed=0, steps=30)
-    assert result.verdict.startswith("verdict: STUCK (layer 0, context f1.alpha")
+    assert result.verdict_line.startswith("verdict: STUCK (layer 0, context f1.alpha")
     layer, context, _, cause = result.controller.stuck_at
     assert cause == "unrealizable"
     lay, play, records = WorldLayering(s.world), result.controller.play, result.records

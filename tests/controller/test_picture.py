@@ -207,7 +207,7 @@ def test_picture_and_run_line_give_the_same_number_of_steps(tmp_path, capsys):
     from hrspec.cli import main
 
     page = tmp_path / "play.html"
-    assert main(["run", "--env", "spiteful", "--steps", "7", "--html", str(page)]) == 0
+    assert main(["run", "--env", "spiteful", "--steps", "7", "--html", str(page)]) == 5  # ASSUMPTION BROKEN
     line = capsys.readouterr().out.splitlines()[0]
     assert line.startswith("robot_building: 7 steps, ")
     rows = _summary(page.read_text(encoding="utf-8"))

@@ -201,18 +201,18 @@ def check_run(plan, env, seed, replan, semantics) -> list[str]:
     problems = []
     if not result.monitors.ok:
         problems.append(result.monitors.line())
-    for v in check_tasks(spec, play, result.verdict, semantics=semantics,
+    for v in check_tasks(spec, play, result.verdict_line, semantics=semantics,
                          geometry=geometry_of_plan(plan)):
-        problems.append(f"{result.verdict}, but {v}")
+        problems.append(f"{result.verdict_line}, but {v}")
     problems += gate_violations(plan, result)
     broken = assumption_broken(plan, play)
     if broken:
         problems.append(f"the {env} environment broke its assumption: {broken}")
-    verdict = result.verdict.removeprefix("verdict: ")
+    verdict = result.verdict_line.removeprefix("verdict: ")
     stuck_with_reason = verdict.startswith("STUCK (") and verdict.rstrip(")").split(": ", 1)[-1]
     if verdict != "DONE" and not stuck_with_reason:
         problems.append(f"an assumption-satisfying {env} environment, {result.steps} steps: "
-                        f"{result.verdict}")
+                        f"{result.verdict_line}")
     return problems
 
 

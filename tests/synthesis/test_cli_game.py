@@ -28,13 +28,13 @@ def test_door_gf_aa(capsys):
                                            ("cooperative", "REALIZABLE"), ("naive", "REALIZABLE")])
 def test_door_gf_concepts(capsys, concept, first):
     rc, out, _ = run(capsys, FIXTURES / "door_gf.json", "--concept", concept)
-    assert rc == 0 and out.splitlines()[0] == first
+    assert rc == (0 if first == "REALIZABLE" else 1) and out.splitlines()[0] == first
 
 
 def test_door_true_unrealizable_explains(capsys):
     rc, out, _ = run(capsys, FIXTURES / "door_true.json")
     lines = out.splitlines()
-    assert rc == 0 and lines[0] == "UNREALIZABLE"
+    assert rc == 1 and lines[0] == "UNREALIZABLE"  # as ltlsynt: 1 is unrealizable
     assert any(ln.startswith("env region:") and "s0" in ln and "e" in ln for ln in lines)
     assert "env strategy: e -> s0" in lines
     reason = [ln for ln in lines if ln.startswith("reason: ")]
@@ -99,7 +99,23 @@ def test_bad_input(capsys, tmp_path, change, message):
 def test_missing_atom_is_a_warning(capsys, tmp_path):
     rc, out, err = run(capsys, _bad(tmp_path, task="F (g | zz)"))
     assert rc == 0 and out.startswith("REALIZABLE")
-    assert "warning:" in err and "'zz'" in err
+    assert "warning:" in err and "'zz'" in err and err.rstrip().endswith("[-W unused-atom]")
+
+
+def test_game_warnings_are_named_and_can_be_silenced_or_made_errors(capsys, tmp_path):
+    path = _bad(tmp_path, task="F (g | zz)")
+    rc, out, err = run(capsys, path, "-W", "no-unused-atom")
+    assert rc == 0 and out.startswith("REALIZABLE") and err == ""
+    for flags in (["--strict"], ["-W", "error"], ["-W", "error=unused-atom"]):
+        rc, out, err = run(capsys, path, *flags)
+        assert rc == 2 and out == "", flags
+        assert err.startswith("error: ") and "'zz'" in err and "[-W error=unused-atom]" in err
+    rc, out, err = run(capsys, path, "-W", "error=unknown-field")  # another category
+    assert rc == 0 and "warning: " in err
+    rc, out, err = run(capsys, path, "-q")
+    assert rc == 0 and err == ""
+    rc, out, err = run(capsys, path, "-W", "no-such-thing")
+    assert rc == 2 and out == "" and "unknown warning 'such-thing'" in err
 
 
 def test_invalid_json(capsys, tmp_path):

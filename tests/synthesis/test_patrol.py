@@ -77,7 +77,7 @@ def test_aa_patrol_strategy_passes_the_independent_checker():
                                            ("cooperative", "REALIZABLE"), ("naive", "REALIZABLE")])
 def test_patrol_concepts(capsys, concept, first):
     rc, out, _ = run(capsys, PATROL, "--concept", concept)
-    assert rc == 0 and out.splitlines()[0] == first
+    assert rc == (0 if first == "REALIZABLE" else 1) and out.splitlines()[0] == first
     if concept == "winning":
         assert "reason: the environment may repeat the cycle r1 -> d1 -> r1 forever (choosing d1 -> r1), " \
                "so the task G F r1 & G F r2 is violated: the concept 'winning' ignores the assumption " \
@@ -87,7 +87,7 @@ def test_patrol_concepts(capsys, concept, first):
 def test_patrol_without_assumption_is_unrealizable(capsys):
     rc, out, _ = run(capsys, FIXTURES / "patrol_true.json")
     lines = out.splitlines()
-    assert rc == 0 and lines[0] == "UNREALIZABLE"
+    assert rc == 1 and lines[0] == "UNREALIZABLE"
     assert "env strategy: d1 -> r1" in lines
     assert lines[-1] == ("reason: the environment may repeat the cycle r1 -> d1 -> r1 forever "
                          "(choosing d1 -> r1), so the task G F r1 & G F r2 is violated: no "
@@ -150,7 +150,7 @@ def test_objective_reads_bare_x_as_ltl_next(capsys, tmp_path):
 
 def test_objective_atoms_no_vertex_carries_are_a_warning(capsys, tmp_path):
     rc, out, err = run(capsys, _write(tmp_path, dict(BASE, objective="G F r1 & G F zz")))
-    assert rc == 0 and out.splitlines()[0] == "UNREALIZABLE"
+    assert rc == 1 and out.splitlines()[0] == "UNREALIZABLE"
     assert "objective: no vertex carries atom 'zz'" in err
 
 

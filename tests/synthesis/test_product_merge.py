@@ -625,8 +625,8 @@ def test_missions_have_the_same_verdicts_with_and_without_merging(monkeypatch):
                 monkeypatch.setattr(wp, "solve", no_merge)
                 b = run_mission(spec, env=env, seed=seed)
                 monkeypatch.setattr(wp, "solve", real)
-                assert a.verdict == b.verdict, (name, env, seed, a.verdict, b.verdict)
-                assert a.verdict == "verdict: DONE", (name, env, seed, a.verdict)
+                assert a.verdict_line == b.verdict_line, (name, env, seed, a.verdict_line, b.verdict_line)
+                assert a.verdict_line == "verdict: DONE", (name, env, seed, a.verdict_line)
                 assert a.monitors.ok and b.monitors.ok, (name, env, seed)
                 if list(a.controller.play) != list(b.controller.play):
                     differ.append((name, env, seed, len(a.records), len(b.records)))

@@ -561,7 +561,7 @@ def test_missions_reach_done_with_and_without_pruning(monkeypatch):
             monkeypatch.setattr(wp, "solve", no_prune)
             b = run_mission(spec, env="random", seed=seed)
             monkeypatch.setattr(wp, "solve", real)
-            assert a.verdict == "verdict: DONE" and b.verdict == "verdict: DONE", (name, seed)
+            assert a.verdict_line == "verdict: DONE" and b.verdict_line == "verdict: DONE", (name, seed)
             assert a.monitors.ok and b.monitors.ok, (name, seed, a.monitors.line(), b.monitors.line())
             if a.steps != b.steps or list(a.controller.play) != list(b.controller.play):
                 differ.append((name, seed, a.steps, b.steps))

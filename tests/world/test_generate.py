@@ -106,7 +106,7 @@ def test_small_missions_finish(mission):
 
     s = building_spec(BuildingParams(2, 2, 2, mission=mission))
     r = run_mission(s, env="random", seed=1, steps=400)
-    assert r.verdict == "verdict: DONE"
+    assert r.verdict_line == "verdict: DONE"
     y = r.controller.play[-1][1]
     if mission == "reach":
         assert "target" in y.held and s.world.room_of(y.cell) == "f2.r1"

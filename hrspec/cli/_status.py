@@ -1,0 +1,103 @@
+"""Exit statuses of the ``hrspec`` subcommands, defined once.
+
+Every subcommand returns one of these; ``scripts/gen_cli_docs.py`` renders the table of each
+command (:data:`EXIT_STATUS`) into ``docs/cli.md``.  ``hrspec game`` follows ltlsynt
+(0 realizable, 1 unrealizable, 2 error); ``hrspec run`` gives every verdict its own status.
+Kept free of heavy imports: the parser is built from it.
+"""
+
+from __future__ import annotations
+
+from enum import IntEnum
+
+__all__ = ["Status", "RunStatus", "GameStatus", "EXIT_STATUS", "run_status"]
+
+
+class Status(IntEnum):
+    """The statuses every subcommand shares."""
+
+    OK = 0
+    FAILED = 1
+    ERROR = 2
+    INTERRUPTED = 130
+    TERMINATED = 143
+
+
+class RunStatus(IntEnum):
+    """``hrspec run``: one status per verdict (names match :class:`hrspec.controller.run.Verdict`)."""
+
+    DONE = 0
+    MONITORS_FAILED = 1
+    ERROR = 2
+    STUCK = 3
+    RUNNING = 4
+    ASSUMPTION_BROKEN = 5
+
+
+class GameStatus(IntEnum):
+    """``hrspec game``, as ltlsynt."""
+
+    REALIZABLE = 0
+    UNREALIZABLE = 1
+    ERROR = 2
+
+
+def run_status(verdict: str, monitors_ok: bool) -> RunStatus:
+    """The status of a run from its verdict's name (``"DONE"``, ``"STUCK"``, ``"RUNNING"``,
+    ``"ASSUMPTION_BROKEN"``) and its monitors: a failed monitor outranks every verdict (the
+    controller broke a guarantee, whatever the play's end).
+
+    Raises
+    ------
+    KeyError
+        For a name that is not a verdict.
+    """
+    if not monitors_ok:
+        return RunStatus.MONITORS_FAILED
+    if verdict in ("MONITORS_FAILED", "ERROR"):
+        raise KeyError(verdict)
+    return RunStatus[verdict]
+
+
+_ERROR = (int(Status.ERROR), "bad input (`FILE:line:col: message` on standard error), an "
+          "unwritable output file, or a size limit reached")
+_SIGNALS = ((int(Status.INTERRUPTED), "interrupted (SIGINT)"),
+            (int(Status.TERMINATED), "terminated (SIGTERM)"))
+_PLAIN = ((int(Status.OK), "success"), _ERROR) + _SIGNALS
+
+#: Per subcommand, its ``(status, meaning)`` rows in increasing order of status.
+EXIT_STATUS: dict[str, tuple[tuple[int, str], ...]] = {
+    "check": ((int(Status.OK), "the spec is valid (warnings may have been printed)"),
+              (int(Status.FAILED), "with `--solve`: some task cannot be enforced in its "
+                                   "context's local game"),
+              (_ERROR[0], _ERROR[1] + "; with `--strict` or `-W error`, also a warning"))
+             + _SIGNALS,
+    "compile": _PLAIN,
+    "game": ((int(GameStatus.REALIZABLE), "REALIZABLE"),
+             (int(GameStatus.UNREALIZABLE), "UNREALIZABLE"),
+             _ERROR) + _SIGNALS,
+    "generate": _PLAIN,
+    "layers": _PLAIN,
+    "ltl2dba": ((int(Status.OK), "every formula translated"),
+                (_ERROR[0], "a formula or the input is bad (the other formulas are still "
+                            "translated), or a limit was reached")) + _SIGNALS,
+    "ltlf2dfa": ((int(Status.OK), "every formula translated"),
+                 (_ERROR[0], "a formula or the input is bad (the other formulas are still "
+                             "translated), or a limit was reached")) + _SIGNALS,
+    "run": ((int(RunStatus.DONE), "verdict DONE: every task met"),
+            (int(RunStatus.MONITORS_FAILED), "a monitor failed: the controller broke one of "
+                                             "its guarantees (whatever the verdict)"),
+            _ERROR,
+            (int(RunStatus.STUCK), "verdict STUCK: some layer has no move that keeps its task "
+                                   "possible"),
+            (int(RunStatus.RUNNING), "verdict RUNNING: the step limit (`--steps`) was reached"),
+            (int(RunStatus.ASSUMPTION_BROKEN), "verdict ASSUMPTION BROKEN: the environment "
+                                               "broke an `assume` line during the play"))
+           + _SIGNALS,
+    "solve": ((int(Status.OK), "solved (and verified, with `--verify`)"),
+              (int(Status.FAILED), "with `--verify`: a strategy failed verification"),
+              _ERROR) + _SIGNALS,
+    "test": ((int(Status.OK), "every scenario passed"),
+             (int(Status.FAILED), "some scenario failed"),
+             _ERROR) + _SIGNALS,
+}
