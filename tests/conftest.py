@@ -17,6 +17,8 @@ import os
 import pytest
 from hypothesis import settings
 
+pytest_plugins = ["pytester"]  # tests/test_suite_options.py runs the suite's options on toy tests
+
 #: Share of its examples a slow hypothesis test runs by default.
 FAST_FRACTION = 0.1
 #: Fewest examples a slow hypothesis test runs by default.
