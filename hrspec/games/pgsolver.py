@@ -10,6 +10,11 @@ optional.  Ids need not be contiguous; they are kept for output.  The header, wh
 must name the largest id, and ``start`` a vertex of the file.  Ids and priorities are at most
 :data:`hrspec.limits.MAX_PGSOLVER_INT` (2**31 - 1); a file is read up to
 :data:`hrspec.limits.MAX_INPUT_BYTES`.
+
+:func:`parse_pgsolver` reads well-formed files in a few whole-text passes (regular
+expressions and numpy); on anything it does not accept as well-formed it hands over to
+:func:`parse_pgsolver_reference`, the line-by-line reader that reports the error, so both
+give the same game or the same message.
 """
 
 from __future__ import annotations
@@ -22,7 +27,8 @@ from hrspec.errors import GameError, InputError
 from hrspec.games.arena import Arena
 from hrspec.limits import MAX_PGSOLVER_INT, read_input
 
-__all__ = ["ParityGame", "parse_pgsolver", "read_pgsolver", "write_pgsolver", "format_solution"]
+__all__ = ["ParityGame", "parse_pgsolver", "parse_pgsolver_reference", "read_pgsolver",
+           "write_pgsolver", "format_solution"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -77,6 +83,28 @@ def _int(text: str, what: str, where: str) -> int:
 
 def parse_pgsolver(text: str, source: str = "<input>") -> ParityGame:
     """Parse PGSolver text.
+
+    Parameters
+    ----------
+    text : str
+        File contents.
+    source : str
+        Name used in error messages (``SOURCE:LINE: message``).
+
+    Raises
+    ------
+    GameError
+        As :func:`parse_pgsolver_reference` (which handles every input the fast reader
+        does not accept).
+    """
+    from hrspec.games.pgsolver_fast import parse_well_formed
+
+    game = parse_well_formed(text)
+    return game if game is not None else parse_pgsolver_reference(text, source)
+
+
+def parse_pgsolver_reference(text: str, source: str = "<input>") -> ParityGame:
+    """Parse PGSolver text line by line (the reference reader; reports every error).
 
     Parameters
     ----------

@@ -14,15 +14,24 @@ from collections.abc import Sequence
 from hrspec.errors import GameError
 from hrspec.games.arena import Arena
 from hrspec.solver.attractor import AttractorWorkspace
+from hrspec.solver.priority_promotion import priority_promotion
 from hrspec.solver.solution import Solution
 
-__all__ = ["solve_parity", "zielonka", "small_progress_measures", "compress_priorities",
-           "PARITY_ALGORITHMS"]
+__all__ = ["solve_parity", "zielonka", "zielonka_reference", "zielonka_numpy", "small_progress_measures",
+           "compress_priorities", "PARITY_ALGORITHMS", "NUMPY_MIN_VERTICES"]
+
+#: Games with at least this many vertices are solved by the numpy kernel
+#: (:func:`hrspec.solver.parity_fast.zielonka_numpy`), which gives the same solution.
+NUMPY_MIN_VERTICES = 2000
 
 
 def _check(arena: Arena, priorities: Sequence[int]) -> None:
     if len(priorities) != arena.num_vertices:
         raise GameError(f"parity game: {len(priorities)} priorities for {arena.num_vertices} vertices")
+    if isinstance(priorities, array) and priorities.typecode in "bhilq" and len(priorities):
+        if min(priorities) < 0:
+            raise GameError(f"parity game: priority {min(priorities)!r} is not a non-negative integer")
+        return
     for p in priorities:
         if not isinstance(p, int) or p < 0:
             raise GameError(f"parity game: priority {p!r} is not a non-negative integer")
@@ -51,7 +60,32 @@ def _merge(a: list[int], b: list[int]) -> list[int]:
 
 
 def zielonka(arena: Arena, priorities: Sequence[int]) -> Solution:
-    """Solve a max-parity game with Zielonka's recursive algorithm, run on an explicit stack.
+    """Solve a max-parity game with Zielonka's recursive algorithm.
+
+    Games of at least :data:`NUMPY_MIN_VERTICES` vertices go to the numpy kernel
+    (:func:`hrspec.solver.parity_fast.zielonka_numpy`), smaller ones to
+    :func:`zielonka_reference`; both return the same solution (the tie-breaking is
+    described in :mod:`hrspec.solver.parity_fast`).
+
+    Parameters
+    ----------
+    arena : Arena
+    priorities : sequence of int
+        Non-negative priority per vertex.
+
+    Returns
+    -------
+    Solution
+        Both winning regions and positional winning strategies.
+    """
+    if arena.num_vertices < NUMPY_MIN_VERTICES:
+        return zielonka_reference(arena, priorities)
+    return zielonka_numpy(arena, priorities)
+
+
+def zielonka_reference(arena: Arena, priorities: Sequence[int]) -> Solution:
+    """Solve a max-parity game with Zielonka's recursive algorithm, run on an explicit stack
+    in pure Python (the reference the numpy kernel is tested against).
 
     Parameters
     ----------
@@ -284,7 +318,18 @@ def small_progress_measures(arena: Arena, priorities: Sequence[int]) -> Solution
     return Solution(bytes(winner), choice, owner, stats)
 
 
-PARITY_ALGORITHMS = {"zielonka": zielonka, "spm": small_progress_measures}
+def zielonka_numpy(arena: Arena, priorities: Sequence[int]) -> Solution:
+    """Zielonka's algorithm on the numpy kernel whatever the game's size (same solution as
+    :func:`zielonka_reference`)."""
+    _check(arena, priorities)
+    from hrspec.solver import parity_fast
+
+    return parity_fast.zielonka_numpy(arena, parity_fast.compress_priorities_numpy(priorities))
+
+
+PARITY_ALGORITHMS = {"zielonka": zielonka, "zielonka-ref": zielonka_reference,
+                     "zielonka-numpy": zielonka_numpy, "pp": priority_promotion,
+                     "spm": small_progress_measures}
 
 
 def solve_parity(arena: Arena, priorities: Sequence[int], algorithm: str = "zielonka") -> Solution:
@@ -294,7 +339,11 @@ def solve_parity(arena: Arena, priorities: Sequence[int], algorithm: str = "ziel
     ----------
     arena : Arena
     priorities : sequence of int
-    algorithm : {"zielonka", "spm"}
+    algorithm : {"zielonka", "zielonka-ref", "zielonka-numpy", "pp", "spm"}
+        ``zielonka`` (the numpy kernel on large games, else pure Python), ``zielonka-ref``
+        (always pure Python), ``zielonka-numpy`` (always numpy) -- all three give the same
+        solution --, ``pp`` (priority promotion, :mod:`hrspec.solver.priority_promotion`)
+        or ``spm``.
     """
     try:
         fn = PARITY_ALGORITHMS[algorithm]

@@ -1,0 +1,315 @@
+"""Zielonka's algorithm over numpy CSR arrays, equal to the pure-Python reference.
+
+:func:`zielonka_numpy` performs exactly the computation of
+:func:`hrspec.solver.parity.zielonka_reference`: the same recursion, the same attractors
+and the same choices, so both return the same :class:`~hrspec.solver.solution.Solution`
+(winners, strategies and statistics).  The tie-breaking both follow:
+
+* the vertices of one priority are taken in increasing index order;
+* a top-priority vertex of the attracting player moves to its first live successor
+  (in the arena's successor order);
+* an attractor is a FIFO queue: the seeds in the given order, then each vertex in the
+  order it was attracted.  A vertex of the attracting player moves to the queue vertex
+  that attracted it (the earliest one in queue order among its successors); an opponent
+  vertex is attracted when the last of its live successors is processed;
+* regions are concatenated longer-first (the reference's small-to-large merge).
+
+Each attractor is computed level by level (one BFS layer per numpy step); a layer
+reproduces the FIFO order by sorting the discovery events by edge position.  Layers with
+few edges are processed by a plain loop, which gives the same result.
+"""
+
+from __future__ import annotations
+
+import time
+from array import array
+from collections.abc import Sequence
+
+import numpy as np
+
+from hrspec.games.arena import Arena
+from hrspec.solver.solution import Solution
+
+__all__ = ["zielonka_numpy", "compress_priorities_numpy", "SMALL_LAYER"]
+
+#: Attractor layers with fewer predecessor edges than this use the plain loop.
+SMALL_LAYER = 48
+
+_EMPTY = np.zeros(0, dtype=np.int64)
+
+
+def _np(a, dtype) -> np.ndarray:
+    """A numpy array of ``a`` (no copy for array('i') / bytes when the dtype matches)."""
+    if isinstance(a, array) and a.typecode == "i" and a.itemsize == 4:
+        out = np.frombuffer(a, dtype=np.int32) if len(a) else np.zeros(0, np.int32)
+    elif isinstance(a, (bytes, bytearray)):
+        out = np.frombuffer(a, dtype=np.uint8) if len(a) else np.zeros(0, np.uint8)
+    else:
+        out = np.asarray(a)
+    return out.astype(dtype, copy=False)
+
+
+def _segments(starts: np.ndarray, lens: np.ndarray) -> np.ndarray:
+    """Concatenation of the index ranges ``starts[k] .. starts[k] + lens[k] - 1``."""
+    tot = int(lens.sum())
+    if tot == 0:
+        return _EMPTY
+    shift = starts - (np.cumsum(lens) - lens)
+    return np.repeat(shift, lens) + np.arange(tot)
+
+
+class _Attractors:
+    """Attractors inside the live subgame, with the reference's FIFO tie-breaking."""
+
+    def __init__(self, arena: Arena, alive: np.ndarray, small: int) -> None:
+        n = arena.num_vertices
+        self.owner = _np(arena.owner, np.uint8)
+        self.soff = _np(arena.succ_offsets, np.int64)
+        self.stgt = _np(arena.succ_targets, np.int64)
+        self.poff = _np(arena.pred_offsets, np.int64)
+        self.psrc = _np(arena.pred_sources, np.int64)
+        self.alive = alive
+        self.mark = np.zeros(n, dtype=np.int64)
+        self.rem = np.zeros(n, dtype=np.int64)
+        self.cstamp = np.zeros(n, dtype=np.int64)
+        self.stamp = 0
+        self.calls = 0
+        self.edges = 0
+        self.small = small
+
+    def first_live_successor(self, xs: np.ndarray) -> np.ndarray:
+        """For each vertex of ``xs``, its first live successor (each has one)."""
+        s0 = self.soff[xs]
+        idx = _segments(s0, self.soff[xs + 1] - s0)
+        live = np.flatnonzero(self.alive[self.stgt[idx]])
+        seg0 = np.cumsum(self.soff[xs + 1] - s0) - (self.soff[xs + 1] - s0)
+        return self.stgt[idx[live[np.searchsorted(live, seg0)]]]
+
+    def attract(self, player: int, seeds: np.ndarray, choice: np.ndarray) -> np.ndarray:
+        """Attractor of ``player`` to the distinct live ``seeds``, in FIFO order."""
+        self.stamp += 1
+        self.calls += 1
+        self.mark[seeds] = self.stamp
+        layers = [seeds]
+        layer = seeds
+        while layer.size:
+            lens = self.poff[layer + 1] - self.poff[layer]
+            tot = int(lens.sum())
+            self.edges += tot
+            if tot == 0:
+                break
+            if tot < self.small:
+                layer = self._layer_loop(player, layer, choice)
+            else:
+                layer = self._layer_numpy(player, layer, lens, choice)
+            layers.append(layer)
+        return layers[0] if len(layers) == 1 else np.concatenate(layers)
+
+    def _fresh_counts(self, us: np.ndarray) -> None:
+        """Start the counters of ``us`` at their number of live successors."""
+        st = self.stamp
+        fresh = us[self.cstamp[us] != st]
+        if fresh.size:
+            s0 = self.soff[fresh]
+            lens = self.soff[fresh + 1] - s0
+            live = self.alive[self.stgt[_segments(s0, lens)]].astype(np.int64)
+            self.rem[fresh] = np.add.reduceat(live, np.cumsum(lens) - lens)
+            self.cstamp[fresh] = st
+
+    def _layer_numpy(self, player: int, layer: np.ndarray, lens: np.ndarray,
+                     choice: np.ndarray) -> np.ndarray:
+        st = self.stamp
+        eidx = _segments(self.poff[layer], lens)
+        u = self.psrc[eidx]
+        pos = np.flatnonzero(self.alive[u] & (self.mark[u] != st))
+        if pos.size == 0:
+            return _EMPTY
+        u = u[pos]
+        # (vertex, position) keys are distinct: sorting them groups each vertex's
+        # occurrences in edge order, whatever the sorting algorithm.
+        m = u.size
+        keys = np.sort(u * m + np.arange(m))
+        us = keys // m
+        order = keys - us * m
+        gstart = np.flatnonzero(np.r_[True, us[1:] != us[:-1]])
+        gsize = np.diff(np.r_[gstart, us.size])
+        gu = us[gstart]
+        mine = self.owner[gu] == player
+        need = np.ones(gu.size, dtype=np.int64)
+        opp = ~mine
+        if opp.any():
+            ou = gu[opp]
+            self._fresh_counts(ou)
+            need[opp] = self.rem[ou]
+        found = need <= gsize
+        late = opp & ~found
+        if late.any():
+            self.rem[gu[late]] -= gsize[late]
+        at = order[gstart[found] + need[found] - 1]
+        srt = np.argsort(at)
+        at = at[srt]
+        new = u[at]
+        self.mark[new] = st
+        won = mine[found][srt]
+        if won.any():
+            src = np.repeat(layer, lens)
+            choice[new[won]] = src[pos[at[won]]]
+        return new
+
+    def _layer_loop(self, player: int, layer: np.ndarray, choice: np.ndarray) -> np.ndarray:
+        """:meth:`_layer_numpy` as a plain loop (the reference's FIFO, for small layers)."""
+        soff, stgt, poff, psrc, owner = self.soff, self.stgt, self.poff, self.psrc, self.owner
+        st = self.stamp
+        mark, rem, cstamp, alive = self.mark, self.rem, self.cstamp, self.alive
+        out: list[int] = []
+        for v in layer.tolist():
+            for u in psrc[poff[v]:poff[v + 1]].tolist():
+                if mark[u] == st or not alive[u]:
+                    continue
+                if owner[u] == player:
+                    mark[u] = st
+                    choice[u] = v
+                    out.append(u)
+                    continue
+                if cstamp[u] != st:
+                    cstamp[u] = st
+                    c = int(np.count_nonzero(alive[stgt[soff[u]:soff[u + 1]]])) - 1
+                else:
+                    c = int(rem[u]) - 1
+                if c == 0:
+                    mark[u] = st
+                    out.append(u)
+                else:
+                    rem[u] = c
+        return np.array(out, dtype=np.int64)
+
+
+def _merge(a: tuple[list, int], b: tuple[list, int]) -> tuple[list, int]:
+    """The reference's small-to-large merge on chunked vertex lists ``(chunks, size)``."""
+    if a[1] < b[1]:
+        a, b = b, a
+    return a[0] + b[0], a[1] + b[1]
+
+
+def _flat(w: tuple[list, int]) -> np.ndarray:
+    return w[0][0] if len(w[0]) == 1 else np.concatenate(w[0])
+
+
+def zielonka_numpy(arena: Arena, prio: Sequence[int], *, small: int = SMALL_LAYER) -> Solution:
+    """Zielonka's algorithm on numpy arrays; the same result as the reference.
+
+    Parameters
+    ----------
+    arena : Arena
+    prio : sequence of int
+        Compressed priorities (:func:`hrspec.solver.parity.compress_priorities`), checked
+        by the caller.
+    small : int
+        Attractor layers with fewer predecessor edges use a plain loop (any value gives the
+        same result).
+
+    Returns
+    -------
+    Solution
+        As :func:`hrspec.solver.parity.zielonka_reference` returns it.
+    """
+    t0 = time.perf_counter()
+    n = arena.num_vertices
+    pr = np.asarray(prio, dtype=np.int64)
+    maxp = int(pr.max()) if n else 0
+    byprio = np.argsort(pr, kind="stable")
+    bstart = np.r_[0, np.cumsum(np.bincount(pr, minlength=maxp + 1))]
+    cnt = np.bincount(pr, minlength=maxp + 1).astype(np.int64)
+    alive = np.ones(n, dtype=bool)
+    winner = np.zeros(n, dtype=np.uint8)
+    choice = np.full(n, -1, dtype=np.int64)
+    ws = _Attractors(arena, alive, small)
+    owner = ws.owner
+
+    def kill(vs: np.ndarray) -> None:
+        alive[vs] = False
+        np.subtract.at(cnt, pr[vs], 1)
+
+    def revive(vs: np.ndarray) -> None:
+        alive[vs] = True
+        np.add.at(cnt, pr[vs], 1)
+
+    stack: list[list] = [[0, maxp, 0, None]]
+    ret: tuple = (([], 0), ([], 0))
+    frames = 0
+    max_depth = 1
+    while stack:
+        fr = stack[-1]
+        if fr[0] == 0:
+            frames += 1
+            p = _top(cnt, fr[1])
+            if p < 0:
+                ret = (([], 0), ([], 0))
+                stack.pop()
+                continue
+            i = p & 1
+            b = byprio[bstart[p]:bstart[p + 1]]
+            U = b[alive[b]]
+            own = U[owner[U] == i]
+            if own.size:
+                choice[own] = ws.first_live_successor(own)
+            A = ws.attract(i, U, choice)
+            winner[A] = i
+            kill(A)
+            fr[:] = [1, p, i, A]
+            stack.append([0, p - 1, 0, None])
+            max_depth = max(max_depth, len(stack))
+        elif fr[0] == 1:
+            i, A = fr[2], fr[3]
+            revive(A)
+            w_own, w_opp = (ret[0], ret[1]) if i == 0 else (ret[1], ret[0])
+            if not w_opp[1]:
+                merged = _merge(([A], A.size), w_own)
+                ret = (merged, ([], 0)) if i == 0 else (([], 0), merged)
+                stack.pop()
+                continue
+            B = ws.attract(1 - i, _flat(w_opp), choice)
+            winner[B] = 1 - i
+            kill(B)
+            fr[0], fr[3] = 2, B
+            stack.append([0, fr[1], 0, None])
+            max_depth = max(max_depth, len(stack))
+        else:
+            i, B = fr[2], fr[3]
+            revive(B)
+            w_own, w_opp = (ret[0], ret[1]) if i == 0 else (ret[1], ret[0])
+            merged = _merge(([B], B.size), w_opp)
+            ret = (w_own, merged) if i == 0 else (merged, w_own)
+            stack.pop()
+    choice[owner != winner] = -1
+    stats = {"algorithm": "zielonka", "calls": frames, "max_depth": max_depth,
+             "attractor_calls": ws.calls, "edges_visited": ws.edges,
+             "priorities": maxp + 1 if n else 0, "seconds": time.perf_counter() - t0}
+    out = array("i")
+    out.frombytes(choice.astype(np.int32).tobytes())
+    return Solution(winner.tobytes(), out, bytes(arena.owner), stats)
+
+
+def _top(cnt: np.ndarray, p: int) -> int:
+    """The largest priority ``<= p`` that some live vertex has, or -1."""
+    while p >= 0:
+        if cnt[p]:
+            return p
+        lo = max(0, p - 255)
+        nz = np.flatnonzero(cnt[lo:p])
+        if nz.size:
+            return lo + int(nz[-1])
+        p = lo - 1
+    return -1
+
+
+def compress_priorities_numpy(priorities: Sequence[int]) -> np.ndarray:
+    """:func:`hrspec.solver.parity.compress_priorities` on a numpy array."""
+    pr = _np(priorities, np.int64) if isinstance(priorities, array) else np.asarray(priorities, np.int64)
+    if pr.size == 0:
+        return pr
+    distinct, inverse = np.unique(pr, return_inverse=True)
+    parity = distinct & 1
+    steps = np.r_[0, (parity[1:] != parity[:-1]).astype(np.int64)]
+    remap = parity[0] + np.cumsum(steps)
+    return remap[inverse]

@@ -1,0 +1,95 @@
+"""The numpy Zielonka kernel equals the pure-Python reference; priority promotion agrees on
+regions (its strategies are checked by the solver suite in test_games_solvers.py)."""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from games_strategies import games
+from hrspec.games.arena import Arena
+from hrspec.solver.objectives import Parity
+from hrspec.solver.parity import (NUMPY_MIN_VERTICES, compress_priorities, solve_parity, zielonka,
+                                  zielonka_reference)
+from hrspec.solver.parity_fast import compress_priorities_numpy, zielonka_numpy
+from hrspec.solver.priority_promotion import priority_promotion
+from hrspec.solver.verify import verify
+
+FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+def _stats(sol):
+    return {k: v for k, v in sol.stats.items() if k != "seconds"}
+
+
+@FAST
+@given(g=games(max_vertices=60, max_degree=4, max_priority=60), small=st.integers(0, 80))
+def test_numpy_kernel_equals_reference(g, small):
+    arena, prios = g
+    ref = zielonka_reference(arena, prios)
+    fast = zielonka_numpy(arena, compress_priorities(prios), small=small)
+    assert fast.winner == ref.winner
+    assert fast.choice == ref.choice
+    assert _stats(fast) == _stats(ref)
+
+
+@FAST
+@given(g=games(max_vertices=40, max_priority=2 ** 31 - 1))
+def test_numpy_compression_equals_reference(g):
+    _, prios = g
+    assert compress_priorities_numpy(prios).tolist() == compress_priorities(prios)
+
+
+def _random_arena(n: int, seed: int) -> tuple[Arena, list[int]]:
+    import random
+
+    rnd = random.Random(seed)
+    succs = [sorted(rnd.sample(range(n), rnd.randint(1, 4))) for _ in range(n)]
+    off = [0]
+    for s in succs:
+        off.append(off[-1] + len(s))
+    owners = [rnd.getrandbits(1) for _ in range(n)]
+    prios = [rnd.randrange(n) for _ in range(n)]
+    return Arena.from_csr(owners, off, [t for s in succs for t in s]), prios
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_default_zielonka_on_a_large_game_equals_reference(seed):
+    arena, prios = _random_arena(NUMPY_MIN_VERTICES + 500, seed)
+    auto = zielonka(arena, prios)
+    ref = zielonka_reference(arena, prios)
+    assert (auto.winner, auto.choice, _stats(auto)) == (ref.winner, ref.choice, _stats(ref))
+    for player in (0, 1):
+        assert verify(arena, auto.strategy(player), auto.region(player), Parity(tuple(prios), player))
+
+
+@FAST
+@given(g=games(max_vertices=150, max_degree=5, max_priority=150))
+def test_priority_promotion_regions_equal_zielonka(g):
+    arena, prios = g
+    assert priority_promotion(arena, prios).winner == zielonka_reference(arena, prios).winner
+
+
+@pytest.mark.parametrize("seed", [3, 4])
+def test_priority_promotion_on_a_large_game(seed):
+    arena, prios = _random_arena(3000, seed)
+    pp = solve_parity(arena, prios, "pp")
+    assert pp.winner == zielonka_reference(arena, prios).winner
+    for player in (0, 1):
+        assert verify(arena, pp.strategy(player), pp.region(player), Parity(tuple(prios), player))
+
+
+@pytest.mark.parametrize("n", [7, 40])
+def test_solvers_on_the_ladder_ring(n):
+    # ring with self-loops and distinct priorities (many promotions / Zielonka calls);
+    # the highest vertex n-1 wins for its player by staying put, and so on downwards
+    arena = Arena.from_csr([v % 2 for v in range(n)], list(range(0, 2 * n + 1, 2)),
+                           [t for v in range(n) for t in ((v + 1) % n, v)])
+    prios = list(range(n))
+    ref = zielonka_reference(arena, prios)
+    assert ref.winner == bytes(v % 2 for v in range(n))
+    assert zielonka_numpy(arena, prios, small=0).choice == ref.choice
+    pp = priority_promotion(arena, prios)
+    assert pp.winner == ref.winner
+    assert verify(arena, pp.strategy(0), pp.win0, Parity(tuple(prios), 0))
