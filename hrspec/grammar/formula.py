@@ -7,6 +7,7 @@
 
 from __future__ import annotations
 
+import re
 from typing import Literal
 
 from lark import Token, Transformer
@@ -17,23 +18,32 @@ from hrspec.errors import SpecSyntaxError
 from hrspec.grammar._load import lalr, make_error
 from hrspec.logic import ast as A
 
-__all__ = ["parse_formula", "Logic", "NextMode"]
+__all__ = ["parse_formula", "Logic", "NextMode", "Syntax"]
 
 Logic = Literal["ltl", "ltlf"]
 NextMode = Literal["strong", "weak"] | None
+Syntax = Literal["spot", "lydia"]
+
+_GRAMMARS = {"spot": "formula", "lydia": "formula_lydia"}
+_ESCAPE = re.compile(r"\\(.)")
 
 _CONSTANTS = {"TRUE": A.TRUE, "TT": A.TRUE, "FALSE": A.FALSE, "FF": A.FALSE, "LAST": A.LAST}
 _BINARY = {"IFF": A.iff, "IMPLIES": A.implies, "OR": A.or_, "AND": A.and_, "UNTIL": A.until,
-           "RELEASE": A.release, "WUNTIL": A.wuntil, "SRELEASE": A.srelease}
+           "RELEASE": A.release, "WUNTIL": A.wuntil, "SRELEASE": A.srelease,
+           "XOR": lambda x, y: A.not_(A.iff(x, y))}  # Spot's xor: exactly one of the two
 _UNARY = {"NOT": A.not_, "SNEXT": A.next_, "WNEXT": A.wnext, "EVENTUALLY": A.eventually,
           "ALWAYS": A.always}
 
 # Tokens that start an operand ('(' alone after an atom only starts a predicate's arguments).
-_OPERAND = {"NAME", "QNAME", "TRUE", "TT", "FALSE", "FF", "LAST", "NOT", "SNEXT",
-            "WNEXT", "XNEXT", "EVENTUALLY", "ALWAYS"}
+_OPERAND = {"NAME", "QNAME", "SQNAME", "TRUE", "TT", "FALSE", "FF", "LAST", "END", "NOT",
+            "SNEXT", "WNEXT", "XNEXT", "EVENTUALLY", "ALWAYS"}
 _BINOPS = set(_BINARY)
-_SYNTAX_HINT = ("operators: ! & | -> <-> X[!] WX N F G U R W M; atoms are lower-case names "
-                "such as p1 or at_hall, or \"quoted\" text")
+_SYNTAX_HINTS = {
+    "spot": ("operators: ! & | xor -> <-> X[!] WX N F G U R W M; atoms are names such as p1, "
+             "at_hall or Door2, or \"quoted\" text"),
+    "lydia": ("operators: ! & | -> <-> X[!] X F G U R (and hrspec's WX N W M); atoms are "
+              "lower-case names such as p1 or at_hall, or \"quoted\" or 'quoted' text"),
+}
 _BARE_X_HINT = ("write X[!] for strong next (a next position must exist) or WX (also N) for weak "
                 "next (true at the last position); or pass --next strong or --next weak to read "
                 "every bare X one way")
@@ -42,11 +52,12 @@ _BARE_X_HINT = ("write X[!] for strong next (a next position must exist) or WX (
 class _Build(Transformer):
     """Builds the hash-consed AST while LALR reduces (no recursion over the tree)."""
 
-    def __init__(self, logic: Logic, next_mode: NextMode, text: str, source: str,
-                 positions: dict[str, tuple[int, int]] | None) -> None:
+    def __init__(self, logic: Logic, next_mode: NextMode, syntax: Syntax, text: str,
+                 source: str, positions: dict[str, tuple[int, int]] | None) -> None:
         super().__init__()
         self.logic = logic
         self.next_mode = next_mode
+        self.syntax = syntax
         self.text = text
         self.source = source
         self.positions = positions
@@ -56,25 +67,49 @@ class _Build(Transformer):
             self.positions[name] = (token.line, token.column)
         return A.atom(name)
 
+    def _finite_only(self, tok: Token) -> None:
+        if self.logic == "ltl":
+            raise make_error(f"'{tok.value}' is only meaningful on finite traces (LTLf)",
+                             self.text, self.source, tok.line, tok.column,
+                             "in LTL there is no last position; write \"" + tok.value
+                             + "\" to use an atom named " + tok.value)
+
     def constant(self, children: list) -> A.Formula:
         (tok,) = children
-        if tok.type == "LAST" and self.logic == "ltl":
-            raise make_error("'last' is only meaningful on finite traces (LTLf)", self.text,
-                             self.source, tok.line, tok.column,
-                             "in LTL there is no last position; write \"last\" to use an atom "
-                             "named last")
+        if tok.type == "LAST":
+            self._finite_only(tok)
         return _CONSTANTS[tok.type]
+
+    # Lydia's constants are LDLf formulas: true and tt are <true>tt (a current position exists,
+    # false on the empty trace), last is <true>end, end is [true]ff (no current position).
+    def lydia_true(self, children: list) -> A.Formula:
+        return A.TRUE if self.logic == "ltl" else A.eventually(A.TRUE)
+
+    def lydia_last(self, children: list) -> A.Formula:
+        self._finite_only(children[0])
+        return A.and_(A.LAST, A.eventually(A.TRUE))
+
+    def lydia_end(self, children: list) -> A.Formula:
+        self._finite_only(children[0])
+        return A.always(A.FALSE)
+
+    def _name(self, tok: Token) -> str:
+        if tok.type == "SQNAME" or (tok.type == "QNAME" and self.syntax == "lydia"):
+            return tok.value[1:-1]
+        if tok.type == "QNAME":
+            return _ESCAPE.sub(r"\1", tok.value[1:-1])
+        return tok.value
 
     def atom(self, children: list) -> A.Formula:
         (tok,) = children
-        name = tok.value[1:-1] if tok.type == "QNAME" else tok.value
+        name = self._name(tok)
         if not name:
             raise make_error("empty quoted atom", self.text, self.source, tok.line, tok.column)
         return self._atom(name, tok)
 
     def predicate(self, children: list) -> A.Formula:
         head, _lpar, args, _rpar = children
-        parts = [t.value[1:-1] if t.type == "QNAME" else t.value for t in args.children]
+        parts = [self._name(t) for t in args.children]
         return self._atom(f"{head.value}({','.join(parts)})", head)
 
     def group(self, children: list) -> A.Formula:
@@ -83,9 +118,10 @@ class _Build(Transformer):
     def unary(self, children: list) -> A.Formula:
         op, arg = children
         if op.type == "XNEXT":
-            if self.logic == "ltl" or self.next_mode == "strong":
+            mode = self.next_mode or ("weak" if self.syntax == "lydia" else None)
+            if self.logic == "ltl" or mode == "strong":
                 return A.next_(arg)
-            if self.next_mode == "weak":
+            if mode == "weak":
                 return A.wnext(arg)
             raise make_error("bare 'X' is ambiguous on finite traces", self.text, self.source,
                              op.line, op.column, _BARE_X_HINT)
@@ -95,6 +131,8 @@ class _Build(Transformer):
         left, op, right = children
         return _BINARY[op.type](left, right)
 
+    xor = binary
+
     def nary(self, children: list) -> A.Formula:
         # children: operand, OP, operand, OP, ... (one operator kind per node)
         build = A.and_ if children[1].type == "AND" else A.or_
@@ -103,7 +141,8 @@ class _Build(Transformer):
 
 def parse_formula(text: str, *, logic: Logic = "ltlf", next_mode: NextMode = None,
                   source: str = "<formula>", line: int = 1, column: int = 1,
-                  positions: dict[str, tuple[int, int]] | None = None) -> A.Formula:
+                  positions: dict[str, tuple[int, int]] | None = None,
+                  syntax: Syntax = "spot") -> A.Formula:
     """Parse one LTL or LTLf formula.
 
     Parameters
@@ -114,12 +153,19 @@ def parse_formula(text: str, *, logic: Logic = "ltlf", next_mode: NextMode = Non
         ``"ltlf"``: finite traces, bare ``X`` is an error unless ``next_mode`` is given.
         ``"ltl"``: infinite traces, ``X`` is plain next and ``last`` is rejected.
     next_mode : {"strong", "weak", None}
-        How to read a bare ``X`` in LTLf.
+        How to read a bare ``X`` in LTLf (``None``: an error in the ``"spot"`` syntax, weak
+        next in the ``"lydia"`` syntax).
     source, line, column
         Where ``text`` starts, for error positions (``line``/``column`` shift the reported
         position when the formula is embedded in a larger file).
     positions : dict, optional
         Filled with the first (line, column) of each atom name.
+    syntax : {"spot", "lydia"}
+        ``"spot"`` (the default, also used for ``.hrs`` files): hrspec's syntax, which reads
+        every formula Spot accepts in its infix LTL syntax as Spot does, within the operators
+        of docs/syntax.md. ``"lydia"``: Lydia's precedence (``U`` and ``R`` bind weaker than
+        ``&`` and ``|``), its constants ``tt``, ``ff``, ``end``, ``last`` with Lydia's
+        meaning, and ``'single quoted'`` atoms.
 
     Raises
     ------
@@ -133,9 +179,11 @@ def parse_formula(text: str, *, logic: Logic = "ltlf", next_mode: NextMode = Non
         raise ValueError(f"logic must be 'ltl' or 'ltlf', not {logic!r}")
     if next_mode not in (None, "strong", "weak"):
         raise ValueError(f"next_mode must be 'strong', 'weak' or None, not {next_mode!r}")
+    if syntax not in _GRAMMARS:
+        raise ValueError(f"syntax must be 'spot' or 'lydia', not {syntax!r}")
     local_positions: dict[str, tuple[int, int]] | None = {} if positions is not None else None
     try:
-        result = _parse(text, logic, next_mode, local_positions)
+        result = _parse(text, logic, next_mode, syntax, local_positions)
     except SpecSyntaxError as exc:
         raise _shift(exc, text, source, line, column) from None
     if positions is not None and local_positions is not None:
@@ -144,7 +192,7 @@ def parse_formula(text: str, *, logic: Logic = "ltlf", next_mode: NextMode = Non
     return result
 
 
-def _parse(text: str, logic: Logic, next_mode: NextMode,
+def _parse(text: str, logic: Logic, next_mode: NextMode, syntax: Syntax,
            positions: dict[str, tuple[int, int]] | None) -> A.Formula:
     if text.startswith("\ufeff"):  # a byte-order mark is not part of the formula
         text = " " + text[1:]
@@ -155,12 +203,12 @@ def _parse(text: str, logic: Logic, next_mode: NextMode,
                          "split it into several formulas (a task per part) or shorten atom names")
     if not text.strip():
         raise make_error("empty formula", text, "", 1, 1, "write a formula such as F goal")
-    parser = lalr("formula")
-    builder = _Build(logic, next_mode, text, "", positions)
+    parser = lalr(_GRAMMARS[syntax])
+    builder = _Build(logic, next_mode, syntax, text, "", positions)
     try:
         tree = parser.parse(text, on_error=None)
     except UnexpectedInput as exc:
-        raise _describe(exc, text) from None
+        raise _describe(exc, text, syntax) from None
     # The tree is shallow to walk iteratively: transform bottom-up with an explicit stack.
     return _transform(tree, builder)
 
@@ -241,17 +289,18 @@ def _transform(tree, builder: _Build) -> A.Formula:
     return result
 
 
-_WORD_FIXES = {"TRUE": "true", "FALSE": "false", "LAST": "last", "AND": "&", "OR": "|",
-               "NOT": "!", "IMPLIES": "->", "IFF": "<->", "NEXT": "X[!] or WX",
-               "XOR": "!(a <-> b)"}
+_WORD_FIXES = {"LAST": "last", "AND": "&", "OR": "|", "NOT": "!", "IMPLIES": "->",
+               "IFF": "<->", "NEXT": "X[!] or WX", "XOR": "xor (or ^)", "UNTIL": "U",
+               "END": "end (with --syntax lydia)"}
 _OPERATOR_CHARS = "<>=-!&|~"
 
 
-def _describe(exc: UnexpectedInput, text: str) -> SpecSyntaxError:
+def _describe(exc: UnexpectedInput, text: str, syntax: Syntax) -> SpecSyntaxError:
+    base_hint = _SYNTAX_HINTS[syntax]
     line = getattr(exc, "line", 1) or 1
     column = getattr(exc, "column", 1) or 1
     if isinstance(exc, UnexpectedCharacters):
-        return _describe_character(exc.pos_in_stream, text, line, column)
+        return _describe_character(exc.pos_in_stream, text, line, column, syntax)
     if isinstance(exc, (UnexpectedToken, UnexpectedEOF)):
         token = getattr(exc, "token", None)
         expected = set(getattr(exc, "expected", ()) or ())
@@ -285,44 +334,64 @@ def _describe(exc: UnexpectedInput, text: str) -> SpecSyntaxError:
             elif token.type in _BINOPS:
                 hint = (f"'{token.value}' joins two formulas; an operand is missing before it")
             else:
-                hint = _SYNTAX_HINT
+                hint = base_hint
             return make_error(f"unexpected {found}; expected {wanted}", text, "", line, column,
                               hint)
         # An operand has just ended: only a binary operator, ')' or the end may follow.
         follow = "')'" if opened else "the end of the formula"
+        if token is not None and token.value[:1].isupper():
+            word = _word_at(text, token.start_pos)
+            if token.type == "NAME" or len(word) > len(token.value):  # e.g. AND, XOR
+                return _unknown_word(word, text, line, column, syntax)
         hint = "join two formulas with a binary operator, as in 'a & b' or 'a U b'"
-        if token is not None and token.type == "LPAR":
+        if token is not None and token.value == "<>":
+            hint = "<> is eventually (F), a unary operator; equivalence is written <->"
+        elif token is not None and token.type == "LPAR":
             hint = ("only atom names take arguments, as in at(f1.hall); join formulas with "
                     "an operator")
         elif token is not None and token.type in ("NAME", "QNAME"):
             hint += "; quote an atom whose name has spaces, as in \"my atom\""
         return make_error(f"unexpected {found}; expected a binary operator or {follow}",
                           text, "", line, column, hint)
-    return make_error("syntax error", text, "", line, column, _SYNTAX_HINT)
+    return make_error("syntax error", text, "", line, column, base_hint)
 
 
-def _describe_character(pos: int, text: str, line: int, column: int) -> SpecSyntaxError:
+def _unknown_word(word: str, text: str, line: int, column: int,
+                  syntax: Syntax) -> SpecSyntaxError:
+    fix = _WORD_FIXES.get(word.upper())
+    if fix is not None:
+        hint = f"write {fix}"
+    elif syntax == "lydia":
+        hint = (f"Lydia's atoms are lower-case; write \"{word}\" to quote it; "
+                f"{_SYNTAX_HINTS[syntax]}")
+    else:
+        hint = (f"a capitalised word is an atom only where a formula is expected (as in "
+                f"F {word}; \"{word}\" quotes it); {_SYNTAX_HINTS[syntax]}")
+    return make_error(f"unknown operator '{word}'", text, "", line, column, hint)
+
+
+def _describe_character(pos: int, text: str, line: int, column: int,
+                        syntax: Syntax) -> SpecSyntaxError:
     char = text[pos] if pos < len(text) else "?"
     if char.isupper():
-        word = _word_at(text, pos)
-        fix = _WORD_FIXES.get(word.upper())
-        if fix is not None:
-            hint = f"write {fix}"
-        else:
-            hint = (f"atoms start with a lower-case letter or '_' (write \"{word}\" to quote "
-                    f"it); {_SYNTAX_HINT}")
-        return make_error(f"unknown operator '{word}'", text, "", line, column, hint)
-    if char == '"':
-        return make_error("unterminated quoted atom: missing the closing '\"'", text, "", line,
-                          column, "a quoted atom ends with '\"' on the same line")
+        return _unknown_word(_word_at(text, pos), text, line, column, syntax)
+    if char == "'" and syntax == "spot":
+        return make_error("unexpected character \"'\"", text, "", line, column,
+                          "single-quoted atoms are Lydia's ('a b' with --syntax lydia); "
+                          "hrspec quotes atoms with \"...\"")
+    if char in "\"'":
+        shown = "'\"'" if char == '"' else "\"'\""
+        return make_error(f"unterminated quoted atom: missing the closing {shown}", text, "",
+                          line, column, f"a quoted atom ends with {shown} on the same line")
     if char.isdigit():
         word = _word_at(text, pos)
         return make_error(f"an atom cannot start with a digit: '{word}'", text, "", line, column,
-                          f"atoms start with a lower-case letter or '_'; write \"{word}\" to "
+                          f"atoms start with a letter or '_'; write \"{word}\" to "
                           "quote it")
     if char == "[":
         return make_error("unexpected '['", text, "", line, column,
-                          "strong next is written X[!], with no spaces")
+                          "strong next is written X[!] and always also [] (X[n], F[n..m], "
+                          "G[n..m] are not supported)")
     if char in _OPERATOR_CHARS:
         end = pos
         while end < len(text) and text[end] in _OPERATOR_CHARS:
@@ -332,7 +401,8 @@ def _describe_character(pos: int, text: str, line: int, column: int) -> SpecSynt
                           "implication is -> (or =>), equivalence <-> (or <=>), negation ! "
                           "(or ~), and & (or &&), or | (or ||)")
     shown = char if char.isprintable() else repr(char)
-    return make_error(f"unexpected character '{shown}'", text, "", line, column, _SYNTAX_HINT)
+    return make_error(f"unexpected character '{shown}'", text, "", line, column,
+                      _SYNTAX_HINTS[syntax])
 
 
 def _describe_token(token: Token) -> str:

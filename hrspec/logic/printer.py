@@ -1,4 +1,5 @@
-"""Printing formulas in hrspec's syntax; the output re-parses to the same AST.
+"""Printing formulas in hrspec's (default, Spot-compatible) syntax; the output re-parses with
+``parse_formula(text)`` to the same AST.
 
 >>> from hrspec.logic.ast import atom, until, eventually, and_
 >>> to_str(and_(atom("a"), until(atom("b"), eventually(atom("c")))))
@@ -13,25 +14,28 @@ from hrspec.logic.ast import ATOM_RE, Formula, Op
 
 __all__ = ["to_str", "atom_to_str"]
 
-_KEYWORDS = frozenset({"true", "false", "tt", "ff", "last"})
+# Lower-case words that the parser does not read as atoms (xor is an operator after an operand).
+_KEYWORDS = frozenset({"true", "false", "tt", "ff", "last", "xor"})
 
-# Binding strength: higher binds tighter.
-_PREC = {Op.IFF: 1, Op.IMPLIES: 2, Op.OR: 3, Op.AND: 4, Op.UNTIL: 5,
-         Op.RELEASE: 6, Op.WUNTIL: 6, Op.SRELEASE: 6}
-_UNARY_PREC = 7
-_ATOMIC = 8
+# Binding strength (higher binds tighter), the grammar's levels: -> and <-> share one level,
+# so do U R W M; both levels nest to the right.
+_PREC = {Op.IFF: 1, Op.IMPLIES: 1, Op.OR: 2, Op.AND: 3, Op.UNTIL: 4,
+         Op.RELEASE: 4, Op.WUNTIL: 4, Op.SRELEASE: 4}
+_UNARY_PREC = 5
+_ATOMIC = 6
 _SYMBOL = {Op.IFF: "<->", Op.IMPLIES: "->", Op.OR: "|", Op.AND: "&", Op.UNTIL: "U",
            Op.RELEASE: "R", Op.WUNTIL: "W", Op.SRELEASE: "M"}
-_RIGHT_ASSOC = {Op.IMPLIES, Op.UNTIL, Op.RELEASE, Op.WUNTIL, Op.SRELEASE}
+_RIGHT_ASSOC = {Op.IFF, Op.IMPLIES, Op.UNTIL, Op.RELEASE, Op.WUNTIL, Op.SRELEASE}
 
 
 def atom_to_str(name: str) -> str:
-    """An atom as written: bare when it is a plain lower-case name, else quoted."""
+    """An atom as written: bare when it is a plain lower-case name, else quoted (``\\``
+    escapes ``"`` and ``\\`` inside the quotes)."""
     if ATOM_RE.match(name) and name not in _KEYWORDS:
         return name
-    if '"' in name or "\n" in name:
+    if "\n" in name:
         raise ValueError(f"atom name {name!r} cannot be written in formula syntax")
-    return f'"{name}"'
+    return '"' + name.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
 def _prec(f: Formula) -> int:
@@ -75,8 +79,6 @@ def to_str(f: Formula, logic: Literal["ltl", "ltlf"] = "ltlf") -> str:
             for i, child in enumerate(item.args):
                 if op in _RIGHT_ASSOC:
                     need = prec if i == last else prec + 1
-                elif op is Op.IFF:
-                    need = prec if i == 0 else prec + 1
                 else:  # n-ary & and |
                     need = prec + 1
                 if i:

@@ -43,10 +43,20 @@ GOLDEN = [
     ('"abc & d', "ltlf", "unterminated quoted atom: missing the closing '\"'", 1, 1),
     ('""', "ltlf", "empty quoted atom", 1, 1),
     ("1a & b", "ltlf", "an atom cannot start with a digit: '1a'", 1, 1),
-    ("a <> b", "ltlf", "unknown operator '<>'", 1, 3),
+    ("a <> b", "ltlf",
+     "unexpected '<>'; expected a binary operator or the end of the formula", 1, 3),
     ("a - b", "ltlf", "unknown operator '-'", 1, 3),
     ("a AND b", "ltlf", "unknown operator 'AND'", 1, 3),
-    ("TRUE", "ltlf", "unknown operator 'TRUE'", 1, 1),
+    ("a XOR b", "ltlf", "unknown operator 'XOR'", 1, 3),
+    ("a Hall", "ltlf", "unknown operator 'Hall'", 1, 3),
+    ("U", "ltlf", f"unexpected 'U'; expected {OPERAND}", 1, 1),
+    ("F W b", "ltlf", f"unexpected 'W'; expected {OPERAND}", 1, 3),
+    ("a ^", "ltlf", f"unexpected end of input; expected {OPERAND}", 1, 4),
+    ("10", "ltlf", "an atom cannot start with a digit: '10'", 1, 1),
+    ("X[2] a", "ltl", "unexpected '['", 1, 2),
+    ("Falsey", "ltlf",
+     "unexpected atom y; expected a binary operator or the end of the formula", 1, 6),
+    ("'a b'", "ltlf", "unexpected character \"'\"", 1, 1),
     ("at()", "ltlf", "unexpected ')'; expected a predicate argument (a name or \"quoted\" text)",
      1, 4),
     ("at(x y)", "ltlf",
@@ -82,7 +92,9 @@ def test_golden_table_is_big_enough():
 HINTS = [
     ("X a", ["X[!]", "WX", "--next strong", "--next weak"]),
     ("a AND b", ["&"]),
-    ("TRUE", ["true"]),
+    ("a XOR b", ["xor", "^"]),
+    ("'a'", ["--syntax lydia"]),
+    ("X[2] a", ["X[!]"]),
     ("a <> b", ["<->"]),
     ("a P b", ['"P"']),
     ("F last", ['"last"']),
@@ -121,7 +133,8 @@ def test_positions_shift_with_embedding():
 
 _INTERNAL = re.compile(r"\$END|\bRPAR\b|\bLPAR\b|\bQNAME\b|\bNAME\b|\bSNEXT\b|\bXNEXT\b|"
                        r"\bWNEXT\b|\bCOMMA\b|\bSRELEASE\b|\bWUNTIL\b|\bEVENTUALLY\b|__ANON|"
-                       r"\bIMPLIES\b|\bUNTIL\b|\bRELEASE\b|Token\(|\bTree\(")
+                       r"\bIMPLIES\b|\bUNTIL\b|\bRELEASE\b|\bSQNAME\b|\bXOR\b|\bALWAYS\b|"
+                       r"Token\(|\bTree\(")
 
 
 def _no_internal_names(text: str, e: SpecSyntaxError) -> None:
@@ -132,15 +145,17 @@ def _no_internal_names(text: str, e: SpecSyntaxError) -> None:
 
 PIECES = ["a", "b", "at(x)", '"q q"', "true", "last", "lastx", "(", ")", "!", "&", "|", "->",
           "<->", "U", "R", "W", "M", "X", "X[!]", "WX", "N", "F", "G", " ", "\n", "\r\n", ",",
-          "$", "P", "1", '"', "[", "-", "=>", "~", "&&"]
+          "$", "P", "1", '"', "[", "-", "=>", "~", "&&", "xor", "^", "[]", "<>", "Hall", "0",
+          "TRUE", "'", "'q'", "tt", "end", "Ua", "V"]
 
 
 @given(st.lists(st.sampled_from(PIECES), max_size=12).map("".join),
-       st.sampled_from(["ltlf", "ltl"]), st.sampled_from([None, "strong", "weak"]))
+       st.sampled_from(["ltlf", "ltl"]), st.sampled_from([None, "strong", "weak"]),
+       st.sampled_from(["spot", "lydia"]))
 @settings(max_examples=600, deadline=None)
-def test_fuzz_never_crashes(text, logic, next_mode):
+def test_fuzz_never_crashes(text, logic, next_mode, syntax):
     try:
-        parse_formula(text, logic=logic, next_mode=next_mode)
+        parse_formula(text, logic=logic, next_mode=next_mode, syntax=syntax)
     except SpecSyntaxError as e:
         n_lines = max(1, len(text.splitlines()))
         assert 1 <= e.line <= n_lines
