@@ -714,7 +714,8 @@ def script_event(action: str, door: str, start: int | None = None,
 
 
 _SCRIPT_WORD = re.compile(r"[^\s;]+|;")
-_SCRIPT_RANGE = re.compile(r"^(\d+)\.\.(\d+)$")
+_SCRIPT_STEP = re.compile(r"^([0-9]{1,18})$")
+_SCRIPT_RANGE = re.compile(r"^([0-9]{1,18})\.\.([0-9]{1,18})$")
 _SCRIPT_DOOR = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")
 _SCRIPT_FORM = "expected '[env] open|close DOOR [during A..B | at K]'"
 
@@ -739,10 +740,11 @@ def _script_line(raw: str, n: int, source: str) -> ScriptEvent | None:
     if len(text) == 2:
         return script_event(text[0], text[1])
     value, column = words[3]
-    m = re.match(r"^(\d+)$", value) if text[2] == "at" else _SCRIPT_RANGE.match(value)
+    m = (_SCRIPT_STEP if text[2] == "at" else _SCRIPT_RANGE).match(value)
     if not m:
         message = ("a step must be a whole number K" if text[2] == "at"
                    else "step range must be two whole numbers A..B")
+        message += " (of at most 18 digits)"
         raise SpecSyntaxError(message, source=source, line=n, column=column)
     a, b = int(m.group(1)), int(m.group(m.lastindex or 1))
     if b < a:

@@ -386,6 +386,8 @@ def test_a_scenario_and_a_script_of_the_same_lines_play_the_same_doors(lines):
     ("  close d1 during 5..2", 19, "empty step range 5..2"),
     ("close d1 during 3", 17, "step range must be two whole numbers A..B"),
     ("close d1 at x", 13, "a step must be a whole number K"),
+    ("close d1 at " + "9" * 5000, 13, "a step must be a whole number K (of at most 18 digits)"),
+    ("close d1 during 1.." + "9" * 19, 17, "step range must be two whole numbers A..B"),
 ])
 def test_a_bad_script_line_is_named_with_its_position(line, column, message):
     from hrspec.errors import SpecSyntaxError
