@@ -20,8 +20,9 @@ from hrspec.world import LoadedSpec, at_atom, closed_atom, holding_atom, open_at
 __all__ = ["Wording", "user_atoms"]
 
 _TOP = 2
-_VERTEX = r"(?:env|sys)\([^|()]*\|[^()]*\)"
+_VERTEX = r"(?:(?:env|sys)\([^|()]*\|[^()]*\)|[A-Za-z]+#\d+\([^()]*\))"
 _VERTEX_PARTS = re.compile(r"(env|sys)\(([^|()]*)\|([^()]*)\)")
+_STEP_VERTEX = re.compile(r"[A-Za-z]+#\d+\(([^()]*)\)")  # an intermediate vertex at a state
 _CHOOSING = re.compile(r" \(choosing (?:[^()]|\([^()]*\))*\)")
 _CYCLE = re.compile(rf"repeat the cycle ({_VERTEX}(?: -> {_VERTEX})*) forever")
 _POSE = re.compile(r"(?P<room>[^@+]+)@(?P<row>\d+),(?P<col>\d+)(?P<held>(?:\+[^+]+)*)\Z")
@@ -89,6 +90,8 @@ class Wording:
                 if name in self._doors and name.startswith("closed_"):
                     return A.not_(A.atom(f"open({self._doors[name]})"))
                 return A.atom(self.atoms.get(name, name))
+            if node.op is A.Op.NOT and args[0].op is A.Op.NOT:  # !closed_d is open(d)
+                return args[0].args[0]
             return A.make(node.op, args, node.name)
 
         return _QUOTED.sub(r"\1", to_str(A.fold(f, fn)))
@@ -113,12 +116,14 @@ class Wording:
             parts.append(f"`{text}`{scope} ({self.where(a.line)})")
         return " and ".join(parts)
 
-    def vertex(self, layer: int, context: str, x_text: str, y_text: str) -> str:
-        """A local-game vertex ``env(x|y)`` in words: ``f1.hall (d2 closed, robot waiting)``."""
+    def vertex(self, layer: int, context: str, x_text: str, y_text: str, *,
+               waiting: bool = True) -> str:
+        """A local-game vertex ``env(x|y)`` in words: ``f1.hall (d2 closed, robot waiting)``
+        (without ``waiting``, never the note ``robot waiting``)."""
         from hrspec.world import local_game
 
         place, *extra = re.split(r"[;,] ", y_text)  # the state, then "stayed", automaton notes
-        waiting = "stayed" in extra
+        waiting = waiting and "stayed" in extra
         held: list[str] = []
         m = _POSE.match(place)
         if m:
@@ -149,19 +154,25 @@ class Wording:
         text = self._assumption_label(layer, ctx, text)
 
         def cycle(m: re.Match) -> str:
-            phrases: list[str] = []
+            # the players' vertices only; one stop per place and doors (waiting there or not)
+            stops: list[list] = []
             for v in _VERTEX_PARTS.finditer(m.group(1)):
-                p = self.vertex(layer, ctx, v.group(2), v.group(3))
-                if not phrases or phrases[-1] != p:
-                    phrases.append(p)
-            if len(phrases) > 1 and phrases[-1] == phrases[0]:
-                phrases.pop()
+                key = self.vertex(layer, ctx, v.group(2), v.group(3), waiting=False)
+                waiting = self.vertex(layer, ctx, v.group(2), v.group(3)) != key
+                if stops and stops[-1][0] == key:
+                    stops[-1][1] = stops[-1][1] or waiting
+                else:
+                    stops.append([key, waiting])
+            if len(stops) > 1 and stops[-1][0] == stops[0][0]:
+                stops[0][1] = stops[0][1] or stops.pop()[1]
+            phrases = [_waiting(key) if waiting else key for key, waiting in stops]
             if len(phrases) == 1:
                 return f"keep the play at {phrases[0]}"
             return f"repeat the cycle {' -> '.join(phrases + phrases[:1])}"
 
         text = _CYCLE.sub(lambda m: cycle(m) + " forever", text)
         text = _VERTEX_PARTS.sub(lambda v: self.vertex(layer, ctx, v.group(2), v.group(3)), text)
+        text = _STEP_VERTEX.sub(lambda v: v.group(1), text)
         return self.atoms_in(text)
 
     def atoms_in(self, text: str) -> str:
@@ -192,3 +203,10 @@ class Wording:
         if not words:
             return text
         return _ASSUMPTION_LABEL.sub(lambda m: "the assumption " + words, text)
+
+
+def _waiting(phrase: str) -> str:
+    """``phrase`` (a place, maybe with notes in parentheses) with the note ``robot waiting``."""
+    if phrase.endswith(")"):
+        return phrase[:-1] + ", robot waiting)"
+    return phrase + " (robot waiting)"
