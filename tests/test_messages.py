@@ -329,3 +329,31 @@ def test_rooms_of_the_same_name_stay_qualified():
         "in office", "in hall")
     atoms = user_atoms(load_spec(text, "s.hrs"))
     assert atoms["at_f1_hall"] == "at(f1.hall)" and atoms["at_f2_hall"] == "at(f2.hall)"
+
+
+def test_gate_reasons_name_the_task_and_the_cell():
+    words = Wording(load_spec(reference_spec_text(), "s.hrs"))
+    text = words.reason(0, "f1.lab", "its target f2.office cannot be entered: the first letter "
+                        "of a local play entering at f2:1,1+bottle violates the task of f2, "
+                        "whatever the environment does")
+    assert "entering at f2.office@1,1 holding bottle violates the task `F at(storage)` of f2 " \
+           "(s.hrs:50)" in text
+
+
+def test_an_environment_move_is_told_in_words():
+    from types import SimpleNamespace
+
+    from hrspec.controller.run import stuck_reason
+    from hrspec.world import Pose
+
+    spec = load_spec(reference_spec_text(), "s.hrs")
+    start = Pose(spec.world.start)
+    reason = "the environment's move at step 4 left the strategy's winning region"
+    controller = SimpleNamespace(problem=SimpleNamespace(spec=spec),
+                                 stuck_at=(0, "f1.hall", reason, "environment"),
+                                 play=[(frozenset({"open_d1", "open_d2"}), start)] * 4)
+    records = [SimpleNamespace(x=frozenset({"open_d1", "open_d3"}), k=3)]
+    assert stuck_reason(controller, records) == f"{reason} (d2 closed, d3 opened at step 4)"
+    assert stuck_reason(controller, records, internal=True) == reason
+    controller.stuck_at = (0, "f1.hall", reason, "unrealizable")
+    assert stuck_reason(controller, records) == reason

@@ -30,6 +30,8 @@ _TASK_LABEL = re.compile(r'the task \((?P<task>.*?)\) · (?:G "ctx:[^"]*"|F \(la
                          r"(?: \[(?P<sem>whole|prefix)\])?")
 _ASSUMPTION_LABEL = re.compile(r"the assumption (?P<label>.+?)"
                                r"(?=, so |, and the system| cannot be satisfied|\Z)")
+_TASK_OF = re.compile(r"\bthe task of ([A-Za-z_][A-Za-z0-9_.]*[A-Za-z0-9_])")
+_POSE_TEXT = re.compile(r"\b([A-Za-z_][A-Za-z0-9_]*):(\d+),(\d+)((?:\+[A-Za-z_][A-Za-z0-9_]*)*)")
 _WORD = re.compile(r"!?[A-Za-z_][A-Za-z0-9_]*")
 _QUOTED = re.compile(r'"((?:at|open|holding)\([^"()]*\))"')
 
@@ -173,7 +175,26 @@ class Wording:
         text = _CYCLE.sub(lambda m: cycle(m) + " forever", text)
         text = _VERTEX_PARTS.sub(lambda v: self.vertex(layer, ctx, v.group(2), v.group(3)), text)
         text = _STEP_VERTEX.sub(lambda v: v.group(1), text)
+        text = _TASK_OF.sub(lambda m: self.task(m[1]) if self._is_context(m[1]) else m[0], text)
+        text = _POSE_TEXT.sub(self._pose, text)
         return self.atoms_in(text)
+
+    def _is_context(self, name: str) -> bool:
+        w = self.world
+        return name == w.name or name in w.rooms or name in w.floor_names
+
+    def _pose(self, m: re.Match) -> str:
+        """A layer-0 state ``f1:1,5+bottle`` as ``f1.hall@1,5 holding bottle``."""
+        from hrspec.world import Cell
+
+        floor, row, col, held = m[1], int(m[2]), int(m[3]), m[4]
+        if floor not in self.world.floor_names:
+            return m[0]
+        room = self.world.cell_room.get(Cell(floor, row, col))
+        if room is None:
+            return m[0]
+        items = [h for h in held.split("+") if h]
+        return f"{room}@{row},{col}" + (f" holding {', '.join(items)}" if items else "")
 
     def atoms_in(self, text: str) -> str:
         """``text`` with every internal atom spelled as in the DSL."""
