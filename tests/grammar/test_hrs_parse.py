@@ -60,3 +60,37 @@ def test_unterminated_map_at_end_of_file():
         parse_spec('spec s\nworld w {\n  floor f {\n    map """\n      #a#\n', "u.hrs")
     (err,) = info.value.errors
     assert (err.line, err.column) == (4, 9) and err.message.startswith('unterminated """')
+
+
+# --------------------------------------------------------------------------- next strong|weak
+
+
+def test_next_line_is_parsed_with_its_position():
+    from hrspec.grammar.hrs import NextDecl
+
+    spec = parse_spec("spec s\nworld w { }\n  next weak;\ntask w: X true\n")
+    assert spec.next == NextDecl(spec.next.word, 3, 3) and spec.next.mode == "weak"
+    assert spec.next.word.line == 3 and spec.next.word.column == 8
+    assert spec.tasks[0].formula.op is A.Op.WNEXT
+    assert parse_spec("spec s\nworld w { }\n").next is None
+
+
+def test_next_mode_argument_overrides_the_line():
+    text = "spec s\nworld w { }\nnext weak\ntask w: X true\n"
+    ops = {m: parse_spec(text, next_mode=m).tasks[0].formula.op for m in ("strong", "weak")}
+    assert ops == {"strong": A.Op.NEXT, "weak": A.Op.WNEXT}
+    with pytest.raises(ValueError):
+        parse_spec(text, next_mode="both")
+
+
+def test_next_without_a_word_names_the_words():
+    with pytest.raises(SpecError) as info:
+        parse_spec("spec s\nworld w { }\nnext\n", "n.hrs")
+    text = str(info.value)
+    assert text.startswith("n.hrs:3:5: unexpected end of file") and "'strong' or 'weak'" in text
+
+
+def test_a_room_may_be_called_next():
+    spec = parse_spec('spec s\nworld w {\n floor f1 {\n  map """\n   ###\n   #@#\n   ###\n  """\n'
+                      '  legend {\n   @ = start in next\n  }\n }\n}\n')
+    assert spec.world.floors[0].legend[0].room.text == "next"
