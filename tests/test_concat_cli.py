@@ -161,3 +161,13 @@ def test_spec_form_defaults_and_errors(tmp_path, capsys):
         assert main(["concat", *argv]) == 2, argv
         err = capsys.readouterr().err
         assert words in err and "Traceback" not in err, (argv, err)
+
+
+@pytest.mark.parametrize("command", ["concat", "ltlf2dfa", "ltl2dba", "equiv"])
+def test_help_lists_the_stats_directives(command, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main([command, "--help"])
+    assert exc.value.code == 0
+    out = " ".join(capsys.readouterr().out.split())
+    if command != "equiv":
+        assert "%s states" in out and "%% a single %" in out and "--word W" in out

@@ -61,7 +61,7 @@ def add_output_arguments(p: argparse.ArgumentParser, hoa_help: str, stats_help: 
                      help=f"HOA v1 ({hoa_help})")
     fmt.add_argument("--json", dest="format", action="store_const", const="json",
                      help="JSON (JSON Lines with -F)")
-    directives = ", ".join(f"%{k} {v}" for k, v in STATS_DIRECTIVES.items())
+    directives = ", ".join(f"%{k} {v}" for k, v in STATS_DIRECTIVES.items()).replace("%", "%%")
     fmt.add_argument("--stats", dest="stats_format", nargs="?", const="", default=None,
                      metavar="FORMAT",
                      help=f"one line of statistics ({stats_help}); --stats=FORMAT prints FORMAT "
