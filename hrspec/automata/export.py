@@ -155,17 +155,19 @@ def _hoa_quote(s: str) -> str:
 
 
 def to_hoa(aut: SymbolicAutomaton, alive: str = "alive") -> str:
-    """HOA v1 text.
+    """HOA v1 text, using only the header items of the HOA v1 format (any HOA reader reads it).
 
     * A :class:`DBA` is written as is: state-based Büchi acceptance, ``Acceptance: 1 Inf(0)``.
-    * A :class:`DFA` uses Spot's finite-word convention (``spot.from_finite``): an extra
+    * A :class:`DFA` is written as the Büchi automaton of Spot's finite-word convention
+      (``spot.from_finite``; the ``alive`` encoding of ``ltlfilt --from-ltlf``): an extra
       atomic proposition ``alive`` (renamed ``alive_``, ``alive__``… if an atom has that
-      name) is true on every letter of the finite word and false forever after.  Each DFA
-      edge gets ``& alive``; every accepting state gets an edge ``!alive`` to one extra
-      state (the last state), which loops on ``!alive`` and is the only Büchi state.  So the
-      finite word ``w`` is accepted by the DFA iff ``w`` (with ``alive``) followed by
-      ``{!alive}^ω`` is accepted by the HOA automaton; ``spot.to_finite`` recovers the DFA.
-      The output is deterministic but not complete.
+      name), the last one of ``AP:``, is true on every letter of the finite word and false
+      forever after.  Each DFA edge gets ``& alive``; every accepting state gets an edge
+      ``!alive`` to one extra state (the last state), which loops on ``!alive`` and is the
+      only Büchi state.  So the finite word ``w`` is accepted by the DFA iff ``w`` (with
+      ``alive``) followed by ``{!alive}^ω`` is accepted by the HOA automaton;
+      ``spot.to_finite(aut, "alive")`` recovers the DFA.  The output is deterministic but not
+      complete.
     """
     atoms = aut.atoms
     if isinstance(aut, DFA):
@@ -186,8 +188,6 @@ def to_hoa(aut: SymbolicAutomaton, alive: str = "alive") -> str:
              "acc-name: Buchi", "Acceptance: 1 Inf(0)"]
     props = "properties: trans-labels explicit-labels state-acc deterministic"
     head.append(props + ("" if finite else " complete"))
-    if finite:
-        head.append(f"finite-words: {_hoa_quote(alive)}")  # lower-case header: ignorable
     body = ["--BODY--"]
     memo: dict[Guard, str] = {}
     for q, row in enumerate(aut.edges):

@@ -108,7 +108,7 @@ def read_hoa(text: str) -> _Explicit:
     a Büchi state."""
     head, body = text.split("--BODY--")
     aps = re.findall(r'"([^"]*)"', re.search(r"^AP: \d+(.*)$", head, re.M)[1])
-    alive = re.search(r'^finite-words: "([^"]*)"', head, re.M)[1]
+    alive = aps[-1]  # to_hoa puts the alive proposition last
     start = int(re.search(r"^Start: (\d+)", head, re.M)[1])
     edges: dict[int, list] = {}
     marked: set[int] = set()

@@ -198,3 +198,126 @@ def test_automata_lib_agrees_on_minimisation(f):
     for w in [(), (frozenset({"a"}),), (frozenset(), frozenset({"b"}))]:
         w = tuple(frozenset(x & set(dfa.atoms)) for x in w)  # automata-lib reads its own letters
         assert lib.accepts_input(list(w)) == ltlf_holds(f, w)
+
+
+# --- HOA read by an independent parser (hoa-utils) ------------------------------------------
+
+def _hoa_read(text):
+    """The automaton of a HOA file as parsed by hoa-utils: (AP names, initial state,
+    {state: (state accepting, [(label, target, edge accepting)])}), checked to be
+    deterministic Büchi."""
+    from hoa.parsers import HOAParser
+
+    parsed = HOAParser()(text)
+    head, body = parsed.header, parsed.body
+    cond = head.acceptance.condition
+    assert head.acceptance.name == "Buchi"
+    assert (cond.atom_type.value, cond.acceptance_set, cond.negated) == ("Inf", 0, False)
+    (start,) = head.start_states
+    (initial,) = start
+    states = {}
+    for state, edges in body.state2edges.items():
+        states[state.index] = (0 in (state.acc_sig or ()),
+                               [(e.label, e.state_conj[0], 0 in (e.acc_sig or ()))
+                                for e in edges])
+    assert len(states) == head.nb_states
+    return list(head.propositions), initial, states
+
+
+def _label_holds(label, true_aps):
+    kind = type(label).__name__
+    if kind == "LabelAtom":
+        return label.proposition in true_aps
+    if kind == "_And":
+        return all(_label_holds(x, true_aps) for x in label.operands)
+    if kind == "_Or":
+        return any(_label_holds(x, true_aps) for x in label.operands)
+    if kind == "_Not":
+        return not _label_holds(label.argument, true_aps)
+    assert kind in ("TrueFormula", "FalseFormula"), kind
+    return kind == "TrueFormula"
+
+
+def _hoa_lasso_accepts(aut, prefix, loop):
+    """Whether the deterministic Büchi automaton accepts prefix · loop^ω (letters: sets of AP
+    names); a letter without a transition rejects."""
+    aps, q, states = aut
+
+    def step(q, letter):
+        true_aps = {i for i, name in enumerate(aps) if name in letter}
+        hits = [(t, acc) for lab, t, acc in states[q][1] if _label_holds(lab, true_aps)]
+        assert len(hits) <= 1, "not deterministic"
+        return hits[0] if hits else (None, False)
+
+    for letter in prefix:
+        q, _ = step(q, letter)
+        if q is None:
+            return False
+    seen, marks, k = {}, [], 0
+    while (q, k) not in seen:
+        seen[(q, k)] = len(marks)
+        nxt, acc_edge = step(q, loop[k])
+        if nxt is None:
+            return False
+        marks.append(states[q][0] or acc_edge)
+        q, k = nxt, (k + 1) % len(loop)
+    return any(marks[seen[(q, k)]:])
+
+
+def _words(atoms, max_len):
+    import itertools
+
+    letters = [frozenset(c) for r in range(len(atoms) + 1)
+               for c in itertools.combinations(atoms, r)]
+    return [w for n in range(max_len + 1) for w in itertools.product(letters, repeat=n)]
+
+
+@SETTINGS
+@given(formulas(("a", "b"), max_depth=3))
+def test_hoa_of_a_dfa_read_by_hoa_utils_has_the_dfa_language(f):
+    dfa = ltlf_to_dfa(f)
+    aut = _hoa_read(to_hoa(dfa))
+    aps = aut[0]
+    assert aps[:-1] == list(dfa.atoms) and aps[-1] == "alive"
+    for w in _words(dfa.atoms, 3):
+        with_alive = [set(x) | {"alive"} for x in w]
+        assert _hoa_lasso_accepts(aut, with_alive, [set()]) == dfa.accepts(w), w
+        assert dfa.accepts(w) == ltlf_holds(f, w)
+
+
+def test_hoa_alive_is_renamed_and_read_back():
+    dfa = ltlf_to_dfa("F alive & G (alive_ -> b)")
+    aut = _hoa_read(to_hoa(dfa))
+    assert aut[0] == ["alive", "alive_", "b", "alive__"]
+    for w in _words(dfa.atoms, 2):
+        marked = [set(x) | {"alive__"} for x in w]
+        assert _hoa_lasso_accepts(aut, marked, [set()]) == dfa.accepts(w)
+
+
+@pytest.mark.parametrize("text", ["G F a", "G (a -> F b)", "G F a & G F !b", "a U b",
+                                  "F G true", "G (a -> X b)", "false"])
+def test_hoa_of_a_dba_read_by_hoa_utils_has_the_dba_language(text):
+    from hrspec.grammar.formula import parse_formula
+    from hrspec.translators.ltl2dba import ltl_to_dba
+    from tests.oracles.semantics import ltl_holds_lasso
+
+    f = parse_formula(text, logic="ltl")
+    dba = ltl_to_dba(f, atoms=("a", "b"))
+    aut = _hoa_read(to_hoa(dba))
+    assert aut[0] == list(dba.atoms)
+    words = _words(dba.atoms, 2)
+    for prefix in words:
+        for loop in (w for w in words if w):
+            got = _hoa_lasso_accepts(aut, [set(x) for x in prefix], [set(x) for x in loop])
+            assert got == dba.accepts_lasso(prefix, loop) == ltl_holds_lasso(f, prefix, loop)
+
+
+def test_hoa_header_has_only_hoa_v1_items():
+    dfa = ltlf_to_dfa('a U "b c"', label='x "quoted" \\ label')
+    text = to_hoa(dfa)
+    head = text.split("--BODY--")[0]
+    names = [line.split(":")[0] for line in head.splitlines()]
+    assert set(names) <= {"HOA", "name", "States", "Start", "AP", "acc-name", "Acceptance",
+                          "properties"}
+    aps, _, _ = _hoa_read(text)
+    assert aps == ["a", "b c", "alive"]
