@@ -6,8 +6,10 @@ fresh child process:
 
 * **hier** — the run of ``run_mission(env="random", seed=0)``: CPU seconds of the whole online run
   (every local solve and every step; ``time.process_time`` in the child), verdict, solves;
-  with ``--explicit`` also the explicit local games (``WorldProblem(explicit=True)``, every
-  door state a vertex), which stop at their size limit from 2-3 doors per wall;
+  the local games as ``WorldProblem`` builds them by default (``games="auto"``: reduced, or
+  explicit where that is small); with ``--explicit`` also every local game explicit
+  (``games="explicit"``, every door state a vertex), which stops at its size limit from 3
+  doors per wall;
 * **gr1** — the flat GR(1) game with omega over dd.cudd (``flat.solve_flat_gr1``): CPU
   seconds of building and solving, killed after ``--timeout`` seconds of wall time.
 
@@ -34,9 +36,9 @@ from flat import gr1_available, run_child  # noqa: E402
 from hrspec.world.generate import BuildingParams, building_spec  # noqa: E402
 
 
-def _hier(p: BuildingParams, explicit: bool) -> dict:
-    """The online run of ``run_mission(env="random", seed=0)``, with the explicit or the
-    reduced local games."""
+def _hier(p: BuildingParams, games: str) -> dict:
+    """The online run of ``run_mission(env="random", seed=0)``, with the local games built as
+    ``games`` says (:class:`hrspec.controller.world_problem.WorldProblem`)."""
     from hrspec.controller.algorithm import Controller
     from hrspec.controller.environments import make_environment
     from hrspec.controller.world_problem import WorldProblem
@@ -46,7 +48,7 @@ def _hier(p: BuildingParams, explicit: bool) -> dict:
     spec = building_spec(p)
     t0 = time.process_time()
     env = make_environment("random", tuple(spec.world.doors), 0, (), spec.assumptions)
-    problem = WorldProblem(spec, open_doors=env.initial(), explicit=explicit)
+    problem = WorldProblem(spec, open_doors=env.initial(), games=games)
     ctl = Controller(problem)
     steps = 0
     try:
@@ -74,7 +76,7 @@ def _gr1(p: BuildingParams) -> dict:
 def _child(arg: str) -> int:
     which, fields = json.loads(arg)
     p = BuildingParams(*fields)
-    out = _gr1(p) if which == "gr1" else _hier(p, which == "explicit")
+    out = _gr1(p) if which == "gr1" else _hier(p, {"hier": "auto"}.get(which, which))
     print(json.dumps(out), flush=True)
     return 0
 

@@ -30,8 +30,9 @@ from dataclasses import dataclass, field
 
 from hrspec.automata.ops import co_reachable, ignoring
 from hrspec.errors import HrspecError
-from hrspec.hierarchy.arenas import (STAY_ATOM, ExplicitVertices, Stay, accept_dba, held_atoms,
-                                     local_arena, local_assumptions, reduced_arena)
+from hrspec.hierarchy.arenas import (AUTO_EXPLICIT_MOVES, GAMES, STAY_ATOM, ExplicitVertices,
+                                     Stay, accept_dba, explicit_moves, held_atoms, local_arena,
+                                     local_assumptions, reduced_arena)
 from hrspec.hierarchy.congruence import congruence, state_map
 from hrspec.hierarchy.plays import Layering
 from hrspec.hierarchy.specs import check_semantics, context_atom, local_spec
@@ -116,11 +117,11 @@ class WorldStrategy:
         for i, (x, y) in enumerate(history):
             x = self._x(x)
             if i:
-                s = vm.after_env(v, x)
-                if s is None:
+                path = vm.after_env(v, x)
+                if path is None:
                     return None
-                out.append(s)
-                v = vm.after_sys(s, x, y)
+                out.extend(path)
+                v = vm.after_sys(path[-1], x, y)
             else:
                 v = vm.start(x, y)
             if v is None:
@@ -170,12 +171,16 @@ class WorldStrategy:
             y = history[last[1] - 1][1]
             vm, here = self.vertices, self._arena_vertex(mem)
             if len(history) == last[1]:  # no event: the system stayed at y
-                s = _known(vm.after_env(here, x_prev))
-                return st.advance(st.advance(mem, s), _known(vm.after_sys(s, x_prev, Stay(y))))
-            if len(history) == last[1] + 1:
+                x, y2 = x_prev, Stay(y)
+            elif len(history) == last[1] + 1:
                 x, y2 = self._x(history[-1][0]), history[-1][1]
-                s = _known(vm.after_env(here, x))
-                return st.advance(st.advance(mem, s), _known(vm.after_sys(s, x, y2)))
+            else:
+                x = None
+            if x is not None:
+                path = _known(vm.after_env(here, x))
+                for w in path:
+                    mem = st.advance(mem, w)
+                return st.advance(mem, _known(vm.after_sys(path[-1], x, y2)))
         vertices = self._vertices(history)
         if vertices is None:
             return None
@@ -188,11 +193,13 @@ class WorldStrategy:
         st = self.solution.strategy
         try:
             mem = self._memory_after(history, step)
-            sys_vertex = None if mem is None else self.vertices.after_env(
+            path = None if mem is None else self.vertices.after_env(
                 self._arena_vertex(mem), self._x(x_new))
-            if sys_vertex is None:
+            if path is None:
                 return ()
-            p = st.advance(mem, sys_vertex).vertex
+            for w in path:
+                mem = st.advance(mem, w)
+            p = mem.vertex
         except (KeyError, HrspecError):
             return ()
         game = self.solution.strategy.game
@@ -205,13 +212,15 @@ class WorldStrategy:
         history or move outside the solved game; sets ``realizable`` and ``cause``."""
         try:
             mem = self._memory_after(history, step)
-            sys_vertex = None if mem is None else self.vertices.after_env(
+            path = None if mem is None else self.vertices.after_env(
                 self._arena_vertex(mem), self._x(x_new))
-            if sys_vertex is None:
+            if path is None:
                 self.cause = "unrealizable"
                 return None
             self._memory, self._seen = mem, (history, len(history), step, x_new)
-            after = self.solution.strategy.advance(mem, sys_vertex)
+            after = mem
+            for w in path:
+                after = self.solution.strategy.advance(after, w)
         except (KeyError, HrspecError):  # a history outside the solved game
             self._memory, self._seen = None, ()
             self.cause = "unrealizable"
@@ -424,17 +433,22 @@ class WorldProblem:
     semantics : {"whole", "prefix"}, optional
         How a task reads a local play (:mod:`hrspec.hierarchy.specs`); default the spec's own
         (``LoadedSpec.semantics``), else ``"whole"``.
-    explicit : bool
-        Solve the explicit local games (every door state a vertex, ``2^doors`` environment
-        moves per vertex) instead of their quotient by the door states no automaton, move or
-        task tells apart (:func:`hrspec.hierarchy.arenas.reduced_arena`, default); both give
-        the same answers, the explicit games are the reference the tests compare with.
+    games : {"auto", "explicit", "reduced"}
+        How the local games of rooms and floors are built: explicitly (every door state a
+        vertex, ``2^doors`` environment moves at each; :func:`hrspec.hierarchy.arenas.local_arena`),
+        reduced (door states quotiented by what the assumption, the moves and the task tell
+        apart, one door chosen at a time; :func:`hrspec.hierarchy.arenas.reduced_arena`), or
+        (``"auto"``, default) explicitly while that game is small
+        (:data:`hrspec.hierarchy.arenas.AUTO_EXPLICIT_MOVES`). Both give the same answers; the
+        explicit games are the reference the tests compare with.
     """
 
     def __init__(self, spec: LoadedSpec, *, concept: str = "aa", open_doors=None,
                  share: bool = True, semantics: str | None = None,
-                 explicit: bool = False) -> None:
-        self.explicit = explicit
+                 games: str = "auto") -> None:
+        if games not in GAMES:
+            raise HrspecError(f"games must be one of {', '.join(GAMES)}, not {games!r}")
+        self.games = games
         self.spec = spec
         self.semantics = check_semantics(semantics or spec.semantics)
         self.world = spec.world
@@ -517,9 +531,12 @@ class WorldProblem:
                     return True
         return False
 
-    def _reduces(self, layer: int) -> bool:
-        """Whether the local games of ``layer`` are solved reduced (doors are set there)."""
-        return not self.explicit and layer < TOP
+    def _reduces(self, layer: int, ctx: str) -> bool:
+        """Whether the local game of ``ctx`` is solved reduced (see ``games``)."""
+        if self.games == "explicit" or layer >= TOP:
+            return False
+        return (self.games == "reduced"
+                or explicit_moves(self.world, layer, ctx) > AUTO_EXPLICIT_MOVES)
 
     def _arena(self, layer: int, ctx: str, held: frozenset[str] | None = None) -> tuple:
         """``(arena, vertices, g, states, exits, starts)`` of G^layer_ctx (the part reached
@@ -527,7 +544,7 @@ class WorldProblem:
         (:meth:`_reduces`) or explicit."""
         data = self._arenas.get((layer, ctx, held))
         if data is None:
-            if self._reduces(layer):
+            if self._reduces(layer, ctx):
                 task_atoms = frozenset(atoms_of(self.spec.task(ctx)))
                 arena, vertices, g = reduced_arena(self.world, layer, ctx,
                                                    self._assumption(layer, ctx), task_atoms,
@@ -563,13 +580,14 @@ class WorldProblem:
             spec_dfa = ignoring(spec_dfa, STAY_ATOM)
         dba = self._assumption(layer, ctx)
         concept = self.concept if dba else "winning"
-        if dba is not None and self._reduces(layer):  # the arena's letters say where it accepts
+        if dba is not None and self._reduces(layer, ctx):  # the arena's letters say where it accepts
             dba = accept_dba()
+        read = vertices.read
         solution = solve(arena, spec_dfa, dba, concept=concept, initial=starts, exits=exits,
-                         prune_done=True, merge=True)
+                         prune_done=True, merge=True, read=read)
         if not solution.realizable:  # the reason names the vertices as they are
             solution = solve(arena, spec_dfa, dba, concept=concept, initial=starts, exits=exits,
-                             prune_done=True)
+                             prune_done=True, read=read)
         return WorldStrategy(layer, ctx, target, solution, vertices.ids, states, g, task,
                              solution.realizable, solution.reason, self.semantics, "",
                              frozenset(g.env_atoms), vertices=vertices)

@@ -12,7 +12,9 @@ import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from hrspec.automata.bdd import manager
 from hrspec.errors import LimitExceededError
+from hrspec.games.arena import Arena, csr_from_lists
 from hrspec.hierarchy.envclasses import DoorClasses, signature
 from hrspec.hierarchy.specs import context_atom
 from hrspec.logic.ast import Formula, atoms_of
@@ -30,7 +32,7 @@ from hrspec.world import (
 
 __all__ = ["TOP", "STAY_ATOM", "ACCEPT_ATOM", "Stay", "held_atoms", "local_arena",
            "local_assumptions", "reduced_arena", "accept_dba", "ExplicitVertices",
-           "ReducedVertices"]
+           "ReducedVertices", "explicit_moves", "GAMES", "AUTO_EXPLICIT_MOVES"]
 
 TOP = 2
 
@@ -238,19 +240,23 @@ class ExplicitVertices:
     """The vertex map of an explicit arena (:func:`local_arena`): a letter's vertex is
     ``ids[(kind, x, y)]`` whatever came before."""
 
-    __slots__ = ("ids", "states")
+    __slots__ = ("ids", "states", "read", "starts")
 
     def __init__(self, ids: dict) -> None:
         self.ids = ids
         self.states = {v: k for k, v in ids.items()}
+        self.read: object = "env"
+        self.starts: frozenset[int] = frozenset()
 
     def start(self, x: frozenset[str], y) -> int | None:
         """The environment vertex of a local history's first letter (None outside)."""
         return self.ids.get(("env", x, y))
 
-    def after_env(self, v: int, x: frozenset[str]) -> int | None:
-        """The system vertex after environment vertex ``v`` when the environment sets ``x``."""
-        return self.ids.get(("sys", x, self.states[v][2]))
+    def after_env(self, v: int, x: frozenset[str]) -> tuple[int, ...] | None:
+        """The vertices the play passes when the environment sets ``x`` at environment
+        vertex ``v``, ending at the system's vertex (None outside the arena)."""
+        w = self.ids.get(("sys", x, self.states[v][2]))
+        return None if w is None else (w,)
 
     def after_sys(self, v: int, x: frozenset[str], y) -> int | None:
         """The environment vertex after system vertex ``v`` (whose env state is ``x``) when
@@ -260,23 +266,62 @@ class ExplicitVertices:
 
 class ReducedVertices(ExplicitVertices):
     """The vertex map of a reduced arena (:func:`reduced_arena`): a vertex stands for a
-    class of letters, which depends on the assumption automaton's state before it."""
+    class of letters, which depends on the assumption automaton's state before it, and an
+    environment move is a path of door choices."""
 
-    __slots__ = ("_classify", "starts")
+    __slots__ = ("_start", "_roots", "_tests", "_hold", "_keep")
 
-    def __init__(self, ids: dict, classify) -> None:
+    def __init__(self, ids: dict, start, roots: dict, tests: dict, hold: frozenset[str],
+                 keep: frozenset[str], read: frozenset[int], starts: frozenset[int]) -> None:
         ExplicitVertices.__init__(self, ids)
-        self._classify = classify
+        self._start, self._roots, self._tests, self._hold = start, roots, tests, hold
+        self._keep = keep
+        self.read, self.starts = read, starts
 
     def start(self, x: frozenset[str], y) -> int | None:
-        return self.ids.get(("env", self._classify(None, x, y), y))
+        return self.ids.get(("env", self._start(x), y))
 
-    def after_env(self, v: int, x: frozenset[str]) -> int | None:
-        _, key, y = self.states[v]
-        return self.ids.get(("sys", self._classify(key, x, y), y))
+    def after_env(self, v: int, x: frozenset[str]) -> tuple[int, ...] | None:
+        cur = self._roots.get((v, x & self._hold))
+        path = []
+        while cur is not None:
+            path.append(cur)
+            test = self._tests.get(cur)
+            if test is None:
+                return tuple(path)
+            atom, closed, opened = test
+            cur = opened if atom is not None and atom in x else closed
+        return None
 
     def after_sys(self, v: int, x: frozenset[str], y) -> int | None:
-        return self.ids.get(("env", self.states[v][1], y))
+        t, rep, j = self.states[v][1]
+        return self.ids.get(("env", (t, rep & self._keep, j), y))
+
+
+#: :data:`GAMES` ``"auto"`` solves a local game explicitly up to this many environment moves
+#: (:func:`explicit_moves`), where the explicit arena is the smaller one.
+AUTO_EXPLICIT_MOVES = 20_000
+
+#: How local games of layers 0 and 1 are built: ``"explicit"`` (:func:`local_arena`),
+#: ``"reduced"`` (:func:`reduced_arena`) or ``"auto"`` (explicit when small).
+GAMES = ("auto", "explicit", "reduced")
+
+
+def explicit_moves(world: World, layer: int, ctx: str) -> int:
+    """About how many environment moves the explicit arena of G^layer_ctx has (inside
+    states × env states × env moves, counted without building them)."""
+    g = local_game(world, layer, ctx)
+    if layer == 0:
+        return len(g.inside) << (2 * len(world.room_doors(ctx)))
+    if layer > 1:
+        return len(g.inside) << (2 * len(g.env_atoms))
+    held = sum(1 for a in g.env_atoms if a.startswith("holding_"))
+    total = 0
+    for room in g.inside:
+        seen = 1 << len(world.room_doors(room))
+        seen += sum(1 << len(world.room_doors(r)) for r in _neighbour_rooms(world, room))
+        total += (seen << len(world.room_doors(room))) << (2 * held)
+    return total
 
 
 @functools.cache
@@ -293,28 +338,25 @@ def accept_dba():
 def reduced_arena(world: World, layer: int, ctx: str, dba, task_atoms: frozenset[str], *,
                   max_vertices: int = 1_000_000, held: frozenset[str] | None = None,
                   stays: bool = False):
-    """``(arena, vertices, g)``: :func:`local_arena` with the environment's moves quotiented
-    by :func:`hrspec.hierarchy.envclasses.env_classes` (layers 0 and 1).
+    """``(arena, vertices, g)``: the local game of :func:`local_arena` (layers 0 and 1) with
+    the environment's moves quotiented and taken one door at a time.
 
-    A vertex's environment state is ``(q, x)``: the state of the assumption DBA ``dba`` (None:
-    no assumption) after the letter and a member ``x`` of its class; letters whose DBA state is
-    accepting carry :data:`ACCEPT_ATOM`, so solving the arena under :func:`accept_dba` instead
-    of ``dba`` gives the values, strategies and AA solution of the explicit arena on the
-    vertices standing for its vertices (``task_atoms``: the atoms a task may read; they are
-    kept in the letters). The starts are the classes of the explicit arena's starts (every
-    environment vertex of an inside state that is no stay copy); ``vertices`` maps letters to
-    vertices (:class:`ReducedVertices`).
+    A letter's vertex keeps ``(q, x)``: the state of the assumption DBA ``dba`` (None: no
+    assumption) after the letter, and a member ``x`` of its class; letters whose DBA state
+    is accepting carry :data:`ACCEPT_ATOM`. An environment move is a path through unread
+    environment vertices that set the context's doors one at a time, in a decision diagram
+    of the move's class (:mod:`hrspec.hierarchy.envclasses`) shared by every vertex of the
+    same robot state; it ends at the system's vertex of the class (one of two when the path
+    stands for more than one door state). Solved under :func:`accept_dba` instead of
+    ``dba`` and reading ``vertices.read``, the arena gives the explicit arena's values,
+    AA solution and strategies (``task_atoms``: the atoms a task may read, kept in the
+    letters). ``vertices.starts`` are the classes of the explicit arena's starts (every
+    environment vertex of an inside state that is no stay copy); ``vertices`` maps letters
+    to vertices (:class:`ReducedVertices`).
     """
-    from hrspec.games.arena import arena_from_game_graph
-
     b = _Reduced(world, layer, ctx, dba, task_atoms, held)
-    arena, coded = arena_from_game_graph(
-        b.initial(stays), b.env_moves, b.sys_moves(stays), b.label, dead_ends="loop",
-        max_vertices=max_vertices, name=b.name, distinct=True)
-    ids = {(kind, b.xs[xi], b.ys[yi]): v for (kind, xi, yi), v in coded.items()}
-    vertices = ReducedVertices(ids, b.classify)
-    vertices.starts = frozenset(coded[("env", xi, yi)] for xi, yi in b.starts)
-    return arena, vertices, b.g
+    arena = b.build(stays, max_vertices)
+    return arena, b.vertices(), b.g
 
 
 class _Reduced:
@@ -338,6 +380,14 @@ class _Reduced:
         self.base_of: list = []
         self.exit_at: list[bool] = []
         self.memo: dict = {}
+        self.abstract: dict = {}
+        self.group_memo: dict = {}
+        self.door_memo: dict = {}
+        self.leaf_memo: dict = {}
+        self.door_atoms: dict = {}
+        self.supports: dict = {}
+        self.cofactors: dict = {}
+        self.anodes: list = []
         self.door_classes = DoorClasses(dba, layer == 1)
         self.open_of = {d: open_atom(d) for d in world.doors}
         self.closed_of = {d: closed_atom(d) for d in world.doors}
@@ -365,11 +415,20 @@ class _Reduced:
     def doors(self, y) -> tuple[str, ...]:
         """The doors an environment move at ``y`` sets."""
         room = self.ctx if self.layer == 0 else str(y)
-        return tuple(sorted(self.world.room_doors(room)))
+        out = self.door_memo.get(room)
+        if out is None:
+            out = self.door_memo[room] = tuple(sorted(self.world.room_doors(room)))
+        return out
 
     def groups(self, y) -> tuple[tuple[str, ...], ...]:
         """The door groups whose 'one of them is open' the system's moves and the task
         read at ``y``: the doors at the cell, or per neighbouring room the doors into it."""
+        out = self.group_memo.get(y)
+        if out is None:
+            out = self.group_memo[y] = self._groups(y)
+        return out
+
+    def _groups(self, y) -> tuple[tuple[str, ...], ...]:
         w, doors = self.world, self.doors(y)
         if self.layer == 0:
             own = set(w.doors_at(y.cell)) & set(doors)
@@ -413,23 +472,6 @@ class _Reduced:
         return [held_now | frozenset(c) for k in range(len(new) + 1)
                 for c in itertools.combinations(new, k)]
 
-    def env_moves(self, xi: int, yi: int):
-        if self.exit_at[yi]:
-            return (xi,)
-        p, bits = self.xs[xi]
-        r0 = bits & self.hold
-        key = (p, r0, yi)
-        out = self.memo.get(key)
-        if out is None:
-            y = self.base_of[yi]
-            doors, groups = self.doors(y), self.groups(y)
-            out = []
-            for r in self.rests(y, r0):
-                for (t, _), reps in self.classes(p, doors, groups, r).items():
-                    out.extend(self.x_of((t, x)) for x in reps)
-            out = self.memo[key] = tuple(out)
-        return out
-
     def sys_moves(self, stays: bool):
         g, layer, memo = self.g, self.layer, {}
 
@@ -458,11 +500,11 @@ class _Reduced:
             ctx_y = self.ctx if self.layer >= TOP else context_of(self.world, self.layer, y)
             base = self.g.label(frozenset(), y) | {context_atom(ctx_y)}
             base = self.memo[key] = base | {STAY_ATOM} if y is not self.ys[yi] else base
-        p, bits = self.xs[xi]
+        p, bits, _ = self.xs[xi]
         return bits | base | ({ACCEPT_ATOM} if p in self.accepting else frozenset())
 
     def name(self, kind: str, xi: int, yi: int) -> str:
-        p, bits = self.xs[xi]
+        p, bits, _ = self.xs[xi]
         y = self.base_of[yi]
         stayed = ", stayed" if y is not self.ys[yi] else ""
         return f"{kind}({','.join(sorted(bits))}|{self.g.name(y)}{stayed}; assumption {p})"
@@ -475,7 +517,7 @@ class _Reduced:
         for y, doors, rest, require in letters:
             groups = tuple((d,) for d in sorted(self.tdoors & set(doors)))
             for (t, _), reps in self.classes(self.init, doors, groups, rest, require).items():
-                x = (t, (reps[0] & self.tatoms) | rest)
+                x = (t, (reps[0] & self.tatoms) | rest, 0)
                 out[(self.x_of(x), self.y_of(y))] = None
         self.starts = list(out)
         return self.starts
@@ -534,21 +576,209 @@ class _Reduced:
                         todo.append(state)
         return list(dict.fromkeys(letters))
 
-    def classify(self, key, x: frozenset[str], y):
-        """The coded environment state of the letter (x, y) after the environment vertex
-        whose environment state is ``key`` (None: a start)."""
-        dba = self.dba
-        if key is None:
-            t = dba.step(self.init, x) if dba is not None else 0
-            return (t, x & (self.tatoms | self.hold))
-        p, _ = key
-        t = dba.step(p, x) if dba is not None else 0
-        base = y.state if isinstance(y, Stay) else y
-        doors, groups = self.doors(base), self.groups(base)
-        opened = frozenset(d for d in doors if open_atom(d) in x)
-        rest = x & self.hold
-        reps = self.classes(p, doors, groups, rest).get((t, signature(groups, opened)))
-        return None if reps is None else (t, reps[0])
+    def classify_start(self, x: frozenset[str]):
+        """The environment state of a start vertex whose letter's env part is ``x``."""
+        t = self.dba.step(self.init, x) if self.dba is not None else 0
+        return (t, x & (self.tatoms | self.hold), 0)
+
+    # -- the door diagrams ---------------------------------------------------------
+    def _cofactors(self, res: tuple, atom: str) -> tuple[tuple, tuple]:
+        """``res`` with ``atom`` false and true (classes with no door state left dropped)."""
+        bdd = manager()
+        out = []
+        for value in (False, True):
+            part = []
+            for c, f in res:
+                f2 = bdd.let({atom: value}, f)
+                if f2 != bdd.false:
+                    part.append((c, f2))
+            out.append(tuple(part))
+        return out[0], out[1]
+
+    def root(self, p: int, by: int, rest: frozenset[str]):
+        """The vertex key of the diagram of the environment's moves from DBA state ``p`` at
+        the state coded ``by`` that lead to held set ``rest``."""
+        y = self.base_of[by]
+        doors, groups = self.doors(y), self.groups(y)
+        key = ("root", p, doors, groups, rest)
+        ref = self.memo.get(key)
+        if ref is None:
+            dc = self.door_classes
+            bdd = manager()
+            res = tuple(((t, sig), g & cell) for t, g in dc.targets(p, doors, rest)
+                        for sig, cell in dc.cells(groups))
+            res = tuple((c, f) for c, f in res if f != bdd.false)
+            ref = self.memo[key] = self.node_of(res, 0, False, doors, rest)
+        return self.instance(ref, by)
+
+    def node_of(self, res: tuple, i: int, skipped: bool, doors: tuple[str, ...],
+                rest: frozenset[str]) -> tuple:
+        """The diagram node of ``res`` from door ``i`` on, as ``("node", id)`` (a choice of
+        the first door ``res`` depends on) or ``("leaf", class, n, rest)``: the class's
+        system vertex (``n`` = 1) or a choice of its two system vertices (``n`` = 2: the
+        path stands for several door states, as a door was left free)."""
+        bdd = manager()
+        supports = self.supports
+        support: set = set()
+        for _, f in res:
+            sf = supports.get(f)
+            if sf is None:
+                sf = supports[f] = bdd.support(f)
+            support |= sf
+        atoms = self.atoms_of(doors)
+        j = i
+        while j < len(atoms) and atoms[j] not in support:
+            j += 1
+        skipped = skipped or j > i
+        if j == len(atoms):
+            if len(res) != 1:  # pragma: no cover - the classes partition the door states
+                raise RuntimeError("door diagram: classes overlap")
+            return ("leaf", res[0][0], 2 if skipped else 1, rest)
+        key = (res, j, skipped, doors, rest)
+        aid = self.abstract.get(key)
+        if aid is None:
+            a = atoms[j]
+            lo, hi = self._cofactor(res, a, False), self._cofactor(res, a, True)
+            aid = self.abstract[key] = len(self.anodes)
+            self.anodes.append(None)
+            self.anodes[aid] = (a, self.node_of(lo, j + 1, skipped, doors, rest) if lo else None,
+                                self.node_of(hi, j + 1, skipped, doors, rest) if hi else None)
+        return ("node", aid)
+
+    def _cofactor(self, res: tuple, atom: str, value: bool) -> tuple:
+        """``res`` with ``atom`` set to ``value`` (classes left empty dropped), memoised."""
+        bdd, memo, out = manager(), self.cofactors, []
+        false = bdd.false
+        for c, f in res:
+            key = (f, atom, value)
+            f2 = memo.get(key)
+            if f2 is None:
+                f2 = memo[key] = bdd.let({atom: value}, f)
+            if f2 != false:
+                out.append((c, f2))
+        return tuple(out)
+
+    def atoms_of(self, doors: tuple[str, ...]) -> tuple[str, ...]:
+        """The ``open_*`` atoms of ``doors``."""
+        out = self.door_atoms.get(doors)
+        if out is None:
+            out = self.door_atoms[doors] = tuple(self.open_of[d] for d in doors)
+        return out
+
+    def instance(self, ref: tuple | None, by: int):
+        """The vertex key of diagram node ``ref`` at the state coded ``by``."""
+        if ref is None:
+            return None
+        if ref[0] == "node":
+            return ("node", ref[1], by)
+        _, c, n, rest = ref
+        leaves = self.leaves(c, by, rest, n)
+        return leaves[0] if len(leaves) == 1 else ("split", c, by, rest)
+
+    def leaves(self, c: tuple, by: int, rest: frozenset[str], n: int) -> list:
+        """The keys of up to ``n`` system vertices of class ``c`` = (DBA state, signature):
+        each with one of the least door states of the signature."""
+        key = (c, by, rest, n)
+        out = self.leaf_memo.get(key)
+        if out is None:
+            out = self.leaf_memo[key] = self._leaves(c, by, rest, n)
+        return out
+
+    def _leaves(self, c: tuple, by: int, rest: frozenset[str], n: int) -> list:
+        y = self.base_of[by]
+        doors, groups = self.doors(y), self.groups(y)
+        key = ("cell", c[1], doors, groups)
+        reps = self.memo.get(key)
+        if reps is None:
+            reps = self.memo[key] = self.door_classes.members(doors, groups, c[1])
+        return [("sys", self.x_of((c[0], self.config(doors, r) | rest, j)), by)
+                for j, r in enumerate(reps[:n])]
+
+    # -- building ------------------------------------------------------------------
+    def build(self, stays: bool, max_vertices: int) -> Arena:
+        """The arena, from the starts (see :func:`reduced_arena`)."""
+        keys: list = []
+        index: dict = {}
+
+        def add(key) -> int:
+            v = index.get(key)
+            if v is None:
+                if len(keys) >= max_vertices:
+                    raise LimitExceededError(f"local game of {self.ctx}: more than "
+                                             f"{max_vertices} vertices reachable")
+                v = index[key] = len(keys)
+                keys.append(key)
+            return v
+
+        for xi, yi in self.initial(stays):
+            add(("env", xi, yi))
+        sys_moves = self.sys_moves(stays)
+        keep = self.tatoms | self.hold
+        succs: list[list[int]] = []
+        self.roots, self.tests = {}, {}
+        head = 0
+        while head < len(keys):
+            key = keys[head]
+            kind = key[0]
+            if kind == "env":
+                xi, yi = key[1], key[2]
+                if self.exit_at[yi]:
+                    out = [add(("sys", xi, yi))]
+                else:
+                    p, bits, _ = self.xs[xi]
+                    by = self.y_of(self.base_of[yi])
+                    out = []
+                    for rest in self.rests(self.base_of[yi], bits & self.hold):
+                        w = add(self.root(p, by, rest))
+                        self.roots[(head, rest)] = w
+                        out.append(w)
+            elif kind == "sys":
+                t, rep, j = self.xs[key[1]]
+                xi = self.x_of((t, rep & keep, j))
+                out = [add(("env", xi, y2)) for y2 in sys_moves(key[1], key[2])] or [head]
+            else:
+                if kind == "node":
+                    atom, closed, opened = self.anodes[key[1]]
+                    closed, opened = self.instance(closed, key[2]), self.instance(opened, key[2])
+                else:  # a class's two system vertices
+                    atom, (closed, opened) = None, self.leaves(key[1], key[2], key[3], 2)
+                cv = None if closed is None else add(closed)
+                ov = None if opened is None else add(opened)
+                self.tests[head] = (atom, cv, ov)
+                out = [w for w in (cv, ov) if w is not None]
+            succs.append(out)
+            head += 1
+        self.keys, self.index = keys, index
+        return self._arena(keys, succs)
+
+    def _arena(self, keys: list, succs: list) -> Arena:
+        owners = bytes(0 if k[0] == "sys" else 1 for k in keys)
+        names, labels = [], []
+        empty: frozenset[str] = frozenset()
+        for v, k in enumerate(keys):
+            if k[0] in ("env", "sys"):
+                names.append(self.name(k[0], k[1], k[2]))
+                labels.append(self.label(k[1], k[2]))
+            else:
+                names.append(f"doors#{v}({self.g.name(self.base_of[k[2]])})")
+                labels.append(empty)
+        off, tgt = csr_from_lists(succs)
+        return Arena.trusted(owners, off, tgt, names, labels)
+
+    def vertices(self) -> ReducedVertices:
+        """The vertex map of the built arena (plain data only: no BDD is kept)."""
+        ids = {(k[0], self.xs[k[1]], self.ys[k[2]]): v for v, k in enumerate(self.keys)
+               if k[0] in ("env", "sys")}
+        read = frozenset(v for v, k in enumerate(self.keys) if k[0] == "env")
+        starts = frozenset(self.index[("env", xi, yi)] for xi, yi in self.starts)
+        out = ReducedVertices(ids, self.classify_start, self.roots, self.tests, self.hold,
+                              self.tatoms | self.hold, read, starts)
+        self.abstract.clear()
+        self.memo.clear()
+        self.supports.clear()
+        self.cofactors.clear()
+        self.door_classes = None
+        return out
 
 
 def _neighbour_rooms(world: World, room: str) -> tuple[str, ...]:

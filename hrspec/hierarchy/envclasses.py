@@ -29,18 +29,23 @@ def signature(groups: Sequence[Sequence[str]], opened: frozenset[str]) -> tuple[
     return tuple(any(d in opened for d in grp) for grp in groups)
 
 
-def _guard_on_doors(guard, atoms: Sequence[str], doors: Sequence[str], rest: frozenset[str],
-                    observed: bool):
-    """The guard as a function of the doors' ``open_*`` variables: an atom that is no atom
-    of ``doors`` is true iff it is in ``rest``; with ``observed``, ``closed_d`` is ``¬open_d``
-    for a door of ``doors`` (an unobserved door has neither atom)."""
-    bdd = manager()
+def _restriction(atoms: Sequence[str], doors: Sequence[str], rest: frozenset[str],
+                 observed: bool) -> tuple[dict, dict]:
+    """The substitutions that read an automaton's guard over ``atoms`` as a function of the
+    doors' ``open_*`` variables: an atom that is no atom of ``doors`` is true iff it is in
+    ``rest``; with ``observed``, ``closed_d`` is ``¬open_d`` for a door of ``doors`` (an
+    unobserved door has neither atom)."""
     own = {open_atom(d) for d in doors}
     closed = {closed_atom(d): open_atom(d) for d in doors} if observed else {}
-    support = bdd.support(guard)
-    consts = {a: (a in rest) for a in support if a not in own and a not in closed}
+    consts = {a: (a in rest) for a in atoms if a not in own and a not in closed}
+    renames = {a: ~var(b) for a, b in closed.items() if a in atoms}
+    return consts, renames
+
+
+def _restrict(guard, subs: tuple[dict, dict]):
+    bdd = manager()
+    consts, renames = subs
     g = bdd.let(consts, guard) if consts else guard
-    renames = {a: ~var(closed[a]) for a in bdd.support(g) if a in closed}
     return bdd.let(renames, g) if renames else g
 
 
@@ -63,13 +68,14 @@ class DoorClasses:
     """:func:`env_classes` for one automaton, with the guards' restrictions to a set of doors
     and the signatures' cells memoised (BDDs of the shared manager, held here only)."""
 
-    __slots__ = ("dba", "observed", "_targets", "_cells", "_vars")
+    __slots__ = ("dba", "observed", "_targets", "_cells", "_vars", "_subs")
 
     def __init__(self, dba, observed: bool = False) -> None:
         self.dba, self.observed = dba, observed
         self._targets: dict = {}
         self._cells: dict = {}
         self._vars: dict = {}
+        self._subs: dict = {}
 
     def _var(self, atom: str):
         v = self._vars.get(atom)
@@ -92,10 +98,13 @@ class DoorClasses:
             if dba is None:
                 out = ((0, manager().true),)
             else:
-                out = tuple(sorted(
-                    ((t, _guard_on_doors(dba.guard(state, t), dba.atoms, doors, rest,
-                                         self.observed)) for t in dba.successors(state)),
-                    key=lambda tg: tg[0]))
+                sub_key = (doors, rest)
+                subs = self._subs.get(sub_key)
+                if subs is None:
+                    subs = self._subs[sub_key] = _restriction(dba.atoms, doors, rest,
+                                                              self.observed)
+                out = tuple(sorted(((t, _restrict(dba.guard(state, t), subs))
+                                    for t in dba.successors(state)), key=lambda tg: tg[0]))
             self._targets[key] = out
         return out
 
@@ -114,6 +123,26 @@ class DoorClasses:
                     found.append((sig, cell))
             out = self._cells[groups] = tuple(found)
         return out
+
+    def members(self, doors: Sequence[str], groups: Sequence[Sequence[str]],
+                sig: tuple[bool, ...]) -> tuple[frozenset[str], ...]:
+        """The least and the second least sets of open doors of ``doors`` with signature
+        ``sig`` over ``groups`` (fewer when there are fewer)."""
+        bdd = manager()
+        doors = tuple(sorted(doors))
+        atoms = tuple(open_atom(d) for d in doors)
+        f = dict(self.cells(tuple(tuple(grp) for grp in groups))).get(tuple(sig), bdd.false)
+        out = []
+        for _ in range(2):
+            found = self._least(f, atoms)
+            if found is None:
+                break
+            out.append(frozenset(d for d, v in zip(doors, found) if v))
+            cube = bdd.true
+            for a, v in zip(atoms, found):
+                cube &= self._var(a) if v else ~self._var(a)
+            f = f & ~cube
+        return tuple(out)
 
     def _least(self, f, atoms: tuple[str, ...]) -> tuple[bool, ...] | None:
         """:func:`hrspec.automata.bdd.pick_letter`, skipping atoms ``f`` does not read."""
