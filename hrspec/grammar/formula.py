@@ -1,8 +1,13 @@
-"""Parsing LTL and LTLf formulas (docs/syntax.md).
+"""Parsing LTL and LTLf formulas (docs/syntax.md): hrspec's syntax, which reads Spot's infix
+syntax as Spot does (the default), or Lydia's (``syntax="lydia"``).
 
 >>> from hrspec.grammar.formula import parse_formula
 >>> str(parse_formula("G (req -> F grant)"))
 'G (req -> F grant)'
+>>> str(parse_formula("[] (Req -> <> grant)"))
+'G ("Req" -> F grant)'
+>>> str(parse_formula("a & b U c", syntax="lydia"))
+'(a & b) U c'
 """
 
 from __future__ import annotations

@@ -52,7 +52,8 @@ SPOT_SPELLINGS = [
     ("FGXa", F(G(A.next_(a)))), ("F1", at("F1")), ("X0a", at("X0a")), ("Ua", at("Ua")),
     ("Wait U Room", U(at("Wait"), at("Room"))), ("a Ub", U(a, b)), ("a Wb", W(a, b)),
     ("(a)Mb", M(a, b)), ("a Vb", R(a, b)), ("N", at("N")), ("N & a", AND(at("N"), a)),
-    ("WX | a", OR(at("WX"), a)), ("Na", at("Na")), ("N Ub", U(at("N"), b)), ("WXa", at("WXa")), ("N a", WX(a)),
+    ("WX | a", OR(at("WX"), a)), ("Na", at("Na")), ("N Ub", U(at("N"), b)),
+    ("WXa", at("WXa")), ("N a", WX(a)),
     ("X [!] a", X(a)), ("TRUEx", at("TRUEx")), ('"a\\"b"', at('a"b')),
     ('"a\\\\b"', at("a\\b")), ('"a\\b"', at("ab")),
     ("a -> b <-> c", IMP(a, IFF(b, c))), ("a <-> b -> c", IFF(a, IMP(b, c))),
@@ -121,8 +122,10 @@ BETWEEN = [
 def test_difference_rows(text, options, hrspec_reads, other_reads):
     assert read(text, **options) == hrspec_reads
     assert hrspec_reads != other_reads
-    if options.get("syntax") is None and other_reads is not ERROR and text == "X a":
-        assert read(text, next_mode="weak") == other_reads  # Spot's LTLf X is weak next
+
+
+def test_spot_reading_of_bare_x_is_next_mode_weak():
+    assert read("X a", next_mode="weak") == WX(a)
 
 
 @pytest.mark.parametrize("text, spot, lydia", BETWEEN, ids=[r[0] for r in BETWEEN])
