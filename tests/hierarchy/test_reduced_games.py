@@ -1,0 +1,189 @@
+"""Reduced local games (door states quotiented, one door chosen at a time) against the explicit
+ones: the same realizability, winning starts, AA values, moves and options, on the reference
+spec, random worlds and generated buildings with several doors per wall; door classes against
+brute-force enumeration."""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import random
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from hrspec.controller.world_problem import WorldProblem
+from hrspec.errors import HrspecError
+from hrspec.hierarchy.arenas import (Stay, explicit_moves, local_arena, local_assumptions,
+                                     reduced_arena)
+from hrspec.hierarchy.envclasses import env_classes, signature
+from hrspec.logic.ast import and_
+from hrspec.translators.ltl2dba import ltl_to_dba
+from hrspec.world import contexts, load_reference_spec, load_spec, local_game, open_atom, post
+from hrspec.world.generate import BuildingParams, building_spec
+from hrspec.world.model import closed_atom
+from tests.controller.random_worlds import random_world
+
+SETTINGS = settings(max_examples=12, deadline=None,
+                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+
+
+def _kept(s, history, x):
+    found = s._after_env(history, x, -1)
+    if found is None:
+        return None
+    _, after = found
+    return [y for y, q in s._successors(after) if s._keeps(after, q)]
+
+
+def _same_step(se, sr, history, x, where, step=-1) -> object:
+    """Both strategies answer the environment's ``x`` after ``history`` (at ``step``) alike;
+    returns the explicit strategy's move."""
+    a, b = se.move(history, x, step), sr.move(history, x, step)
+    assert (a is None) == (b is None), (where, history, x, a, b)
+    assert (se.cause, se.realizable) == (sr.cause, sr.realizable), (where, history, x)
+    # the other answers from fresh copies (the strategies' memories replay stays by step)
+    se, sr = (dataclasses.replace(s, _memory=None, _seen=(), _read=()) for s in (se, sr))
+    assert se.options(history, x) == sr.options(history, x), (where, history, x)
+    assert se.alternatives(history, x) == sr.alternatives(history, x), (where, history, x)
+    kept = _kept(se, history, x)
+    assert kept == _kept(sr, history, x), (where, history, x)
+    if a != b and step <= 0:  # two AA-winning moves of equal value, each kept by both
+        assert a in kept and b in kept, (where, history, x, a, b, kept)
+    return a
+
+
+def compare(spec, rng: random.Random, plays: int = 2, length: int = 4) -> int:
+    """Every local game of layers 0 and 1, every target: explicit and reduced solutions
+    agree; returns the number of compared answers."""
+    w = spec.world
+    explicit = WorldProblem(spec, games="explicit", share=False)
+    reduced = WorldProblem(spec, games="reduced", share=False)
+    n = 0
+    for layer in (0, 1):
+        for ctx in contexts(w, layer):
+            g = local_game(w, layer, ctx)
+            for target in [None, ctx, *post(w, layer, ctx)]:
+                where = (layer, ctx, target)
+                se, sr = explicit._solve(layer, ctx, target), reduced._solve(layer, ctx, target)
+                assert se.realizable == sr.realizable, where
+                ste, strr = se.solution.strategy, sr.solution.strategy
+                starts = [(x, y) for (kind, x, y) in se.ids
+                          if kind == "env" and not isinstance(y, Stay) and not g.is_exit(y)]
+                for x, y in starts:
+                    pe = ste.game.initial[se.ids[("env", x, y)]]
+                    vr = sr.vertices.start(x, y)
+                    assert vr is not None, (where, x, y)
+                    pr = strr.game.initial[vr]
+                    assert (ste._at(pe, 0) in se.solution.env_region) == \
+                        (strr._at(pr, 0) in sr.solution.env_region), (where, x, y)
+                    assert ste.sys_value[pe] == strr.sys_value[pr], (where, x, y)
+                for _ in range(plays):
+                    x, y = rng.choice(starts)
+                    history = [(x, y)]
+                    for step in range(length):
+                        x2 = rng.choice(list(g.env_moves(x, y)))
+                        a = _same_step(se, sr, history, x2, where, step)
+                        n += 1
+                        if a is None or g.is_exit(a):
+                            break
+                        if layer == 0 or a != y:  # above layer 0 a stay adds no letter
+                            history = history + [(x2, a)]
+                        x, y = x2, a
+    return n
+
+
+def test_the_reference_spec_solves_alike_reduced_and_explicit():
+    assert compare(load_reference_spec(), random.Random(0), plays=4) > 100
+
+
+@pytest.mark.slow
+@SETTINGS
+@given(st.integers(0, 2**32 - 1))
+def test_random_worlds_solve_alike_reduced_and_explicit(seed):
+    spec = load_spec(random_world(random.Random(seed)).text, "<random world>")
+    compare(spec, random.Random(seed))
+
+
+@pytest.mark.slow
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.sampled_from([(1, 2, 2, 2), (1, 2, 3, 3), (1, 3, 3, 2), (2, 2, 3, 2), (1, 4, 3, 2),
+                        (2, 2, 2, 2)]),
+       st.sampled_from(["reach", "patrol"]), st.integers(0, 3))
+def test_buildings_with_several_doors_per_wall_solve_alike(size, mission, seed):
+    f, r, c, k = size
+    spec = building_spec(BuildingParams(f, r, c, doors_per_wall=k, seed=seed, mission=mission))
+    compare(spec, random.Random(seed), plays=1)
+
+
+def _brute_classes(dba, state, doors, rest, groups, observed, require):
+    """``{(target, signature): [door sets]}`` by enumerating every door state."""
+    out: dict = {}
+    for n in range(len(doors) + 1):
+        for opened in itertools.combinations(sorted(doors), n):
+            opened = frozenset(opened)
+            if require is not None and not opened & set(require):
+                continue
+            x = frozenset(open_atom(d) for d in opened)
+            if observed:
+                x |= {closed_atom(d) for d in doors if d not in opened}
+            key = (dba.step(state, x | rest), signature(groups, opened))
+            out.setdefault(key, []).append(opened)
+    return out
+
+
+def _order(opened: frozenset, doors) -> tuple:
+    """pick_letter's order: doors sorted, closed (False) before open (True)."""
+    return tuple(d in opened for d in sorted(doors))
+
+
+@SETTINGS
+@given(st.integers(0, 2**32 - 1))
+def test_door_classes_are_those_of_brute_force_enumeration(seed):
+    rng = random.Random(seed)
+    spec = load_spec(random_world(rng).text, "<random world>")
+    w = spec.world
+    layer = rng.choice((0, 1))
+    ctx = rng.choice(contexts(w, layer))
+    conjuncts = local_assumptions(spec, layer, ctx)
+    if not conjuncts:
+        return
+    dba = ltl_to_dba(and_(*conjuncts))
+    rooms = [ctx] if layer == 0 else list(w.floor(ctx).rooms)
+    doors = tuple(sorted(w.room_doors(rng.choice(rooms))))
+    if not doors:
+        return
+    groups = tuple((d,) for d in doors if rng.random() < 0.4)
+    if len(doors) > 1 and rng.random() < 0.5:
+        groups += (doors[:2],)
+    require = doors[:1] if rng.random() < 0.3 else None
+    held = [a for a in local_game(w, layer, ctx).env_atoms if a.startswith("holding_")]
+    rest = frozenset(a for a in held if rng.random() < 0.5)
+    state = rng.randrange(dba.num_states)
+    got = env_classes(dba, state, doors, rest, groups, observed=layer == 1, require=require)
+    want = _brute_classes(dba, state, doors, rest, groups, layer == 1, require)
+    assert {(t, sig) for t, sig, _ in got} == set(want)
+    for t, sig, members in got:
+        everyone = sorted(want[(t, sig)], key=lambda m: _order(m, doors))
+        assert list(members) == everyone[:2]
+
+
+def test_a_room_with_many_doors_is_small_reduced():
+    spec = building_spec(BuildingParams(1, 4, 5, doors_per_wall=4))
+    w = spec.world
+    room = max(contexts(w, 0), key=lambda r: len(w.room_doors(r)))
+    assert len(w.room_doors(room)) == 8
+    conjuncts = local_assumptions(spec, 0, room)
+    dba = ltl_to_dba(and_(*conjuncts))
+    arena, vertices, g = reduced_arena(w, 0, room, dba, frozenset(), stays=True)
+    assert explicit_moves(w, 0, room) == len(g.inside) << 16
+    # two env states at most per DBA state and signature, a door diagram per DBA state
+    assert arena.num_vertices < 40 * len(g.inside) * dba.num_states
+    with pytest.raises(HrspecError):
+        local_arena(w, 0, room, max_env_moves=explicit_moves(w, 0, room) // 2)
+
+
+def test_games_must_be_a_known_kind():
+    with pytest.raises(HrspecError, match="games must be one of"):
+        WorldProblem(load_reference_spec(), games="symbolic")
