@@ -11,13 +11,16 @@ successors a help state counts (a vertex with two successors of value ≥ 0).
 
 from __future__ import annotations
 
-import itertools
 from collections.abc import Sequence
 
 from hrspec.automata.bdd import manager, var
+from hrspec.errors import LimitExceededError
 from hrspec.world.model import closed_atom, open_atom
 
-__all__ = ["EnvClass", "DoorClasses", "env_classes", "signature"]
+__all__ = ["EnvClass", "DoorClasses", "env_classes", "signature", "MAX_GROUPS"]
+
+#: Most door groups a signature reads (it has up to 2^MAX_GROUPS values).
+MAX_GROUPS = 16
 
 #: A class: the automaton state after the move, the signature (per group of doors, whether
 #: one of them is open) and one or two canonical door configurations (sets of open doors).
@@ -109,18 +112,25 @@ class DoorClasses:
         return out
 
     def cells(self, groups: tuple) -> tuple:
-        """``((signature, its door configurations), ...)``, the satisfiable ones."""
+        """``((signature, its door configurations), ...)``, the satisfiable ones.
+
+        Raises
+        ------
+        LimitExceededError
+            With more than :data:`MAX_GROUPS` groups.
+        """
         out = self._cells.get(groups)
         if out is None:
+            if len(groups) > MAX_GROUPS:
+                raise LimitExceededError(
+                    f"a local game's moves and task read {len(groups)} groups of doors, more "
+                    f"than {MAX_GROUPS}: let the task mention fewer doors")
             bdd = manager()
-            found = []
-            for sig in itertools.product((False, True), repeat=len(groups)):
-                cell = bdd.true
-                for on, grp in zip(sig, groups):
-                    anyopen = self._any_open(grp)
-                    cell &= anyopen if on else ~anyopen
-                if cell != bdd.false:
-                    found.append((sig, cell))
+            found = [((), bdd.true)]
+            for grp in groups:
+                anyopen = self._any_open(grp)
+                found = [(sig + (on,), c2) for sig, cell in found for on in (False, True)
+                         if (c2 := cell & (anyopen if on else ~anyopen)) != bdd.false]
             out = self._cells[groups] = tuple(found)
         return out
 
