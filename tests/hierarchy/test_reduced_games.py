@@ -187,3 +187,13 @@ def test_a_room_with_many_doors_is_small_reduced():
 def test_games_must_be_a_known_kind():
     with pytest.raises(HrspecError, match="games must be one of"):
         WorldProblem(load_reference_spec(), games="symbolic")
+
+
+def test_a_signature_over_too_many_door_groups_fails_with_a_message():
+    from hrspec.errors import LimitExceededError
+    from hrspec.hierarchy.envclasses import MAX_GROUPS, DoorClasses
+
+    groups = tuple((f"g{i}",) for i in range(MAX_GROUPS + 1))
+    with pytest.raises(LimitExceededError, match="groups of doors"):
+        DoorClasses(None).cells(groups)
+    assert len(DoorClasses(None).cells(groups[:3])) == 8
