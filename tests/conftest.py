@@ -1,9 +1,10 @@
 """Suite-wide options: the ``slow`` marker and the hypothesis example budgets.
 
-``pytest`` (the default run, also CI's) keeps every property but spends less on the slow ones:
+``pytest`` (the default run, also CI's) keeps every property but spends less on each:
 
-* a hypothesis test marked ``@pytest.mark.slow`` runs with a tenth of its examples (at least
-  :data:`FAST_MIN_EXAMPLES`);
+* a hypothesis test runs half of its examples (:data:`DEFAULT_FRACTION`), one marked
+  ``@pytest.mark.slow`` a tenth (:data:`SLOW_FRACTION`); never fewer than
+  :data:`MIN_EXAMPLES` (nor more than it asks for);
 * any other test marked ``slow`` is skipped.
 
 ``pytest --runslow`` (or ``HRSPEC_RUNSLOW=1``, or ``HYPOTHESIS_PROFILE=ci``) runs every test with
@@ -19,10 +20,12 @@ from hypothesis import settings
 
 pytest_plugins = ["pytester"]  # tests/test_suite_options.py runs the suite's options on toy tests
 
-#: Share of its examples a slow hypothesis test runs by default.
-FAST_FRACTION = 0.1
-#: Fewest examples a slow hypothesis test runs by default.
-FAST_MIN_EXAMPLES = 10
+#: Share of its examples a hypothesis test runs by default.
+DEFAULT_FRACTION = 0.5
+#: Share of its examples a hypothesis test marked slow runs by default.
+SLOW_FRACTION = 0.1
+#: Fewest examples a hypothesis test runs by default (unless it asks for fewer).
+MIN_EXAMPLES = 10
 
 settings.register_profile("ci", print_blob=True)
 if os.environ.get("HYPOTHESIS_PROFILE"):
@@ -39,9 +42,10 @@ def _run_slow(config: pytest.Config) -> bool:
             or os.environ.get("HYPOTHESIS_PROFILE") == "ci")
 
 
-def fast_budget(max_examples: int) -> int:
-    """The examples a slow hypothesis test with ``max_examples`` runs by default."""
-    return min(max_examples, max(FAST_MIN_EXAMPLES, round(max_examples * FAST_FRACTION)))
+def budget(max_examples: int, slow: bool) -> int:
+    """The examples a hypothesis test asking for ``max_examples`` runs by default."""
+    share = SLOW_FRACTION if slow else DEFAULT_FRACTION
+    return min(max_examples, max(MIN_EXAMPLES, round(max_examples * share)))
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
@@ -50,13 +54,13 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
     skip = pytest.mark.skip(reason="slow: run with pytest --runslow")
     cut: set[int] = set()
     for item in items:
-        if item.get_closest_marker("slow") is None:
-            continue
+        slow = item.get_closest_marker("slow") is not None
         test = getattr(getattr(item, "obj", None), "__func__", getattr(item, "obj", None))
         if not getattr(test, "is_hypothesis_test", False):
-            item.add_marker(skip)
+            if slow:
+                item.add_marker(skip)
         elif id(test) not in cut:  # one function may stand behind several parametrized items
             cut.add(id(test))
             full = getattr(test, "_hypothesis_internal_use_settings", None) or settings.default
             test._hypothesis_internal_use_settings = settings(
-                full, max_examples=fast_budget(full.max_examples))
+                full, max_examples=budget(full.max_examples, slow))

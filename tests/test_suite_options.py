@@ -6,13 +6,19 @@ from pathlib import Path
 
 import pytest
 
-from tests.conftest import FAST_MIN_EXAMPLES, fast_budget
+from tests.conftest import MIN_EXAMPLES, budget
 
 TOY = '''
 import pytest
 from hypothesis import given, settings, strategies as st
 
-CALLS = {"big": 0, "small": 0}
+CALLS = {"big": 0, "small": 0, "plain": 0}
+
+
+@settings(max_examples=100, database=None)
+@given(st.integers())
+def test_unmarked(n):
+    CALLS["plain"] += 1
 
 
 @pytest.mark.slow
@@ -35,21 +41,22 @@ def test_plain():
 
 
 def test_zz_counts(request):
-    print("COUNTS", CALLS["big"], CALLS["small"])
+    print("COUNTS", CALLS["big"], CALLS["small"], CALLS["plain"])
 '''
 
 
-def test_fast_budget_is_a_tenth_with_a_floor():
-    assert fast_budget(1000) == 100 and fast_budget(300) == 30
-    assert fast_budget(60) == FAST_MIN_EXAMPLES and fast_budget(4) == 4
+def test_budget_is_a_share_with_a_floor():
+    assert budget(1000, slow=True) == 100 and budget(300, slow=True) == 30
+    assert budget(60, slow=True) == MIN_EXAMPLES and budget(4, slow=True) == 4
+    assert budget(300, slow=False) == 150 and budget(15, slow=False) == MIN_EXAMPLES
 
 
 @pytest.mark.parametrize("args, counts, outcome", [
-    ((), "COUNTS 30 4", {"passed": 3, "skipped": 1}),
-    (("--runslow",), "COUNTS 300 4", {"passed": 4}),
+    ((), "COUNTS 30 4 50", {"passed": 4, "skipped": 1}),
+    (("--runslow",), "COUNTS 300 4 100", {"passed": 5}),
 ])
-def test_default_run_cuts_slow_hypothesis_tests_and_skips_other_slow_ones(pytester, monkeypatch,
-                                                                         args, counts, outcome):
+def test_default_run_cuts_hypothesis_budgets_and_skips_other_slow_tests(pytester, monkeypatch,
+                                                                        args, counts, outcome):
     monkeypatch.delenv("HRSPEC_RUNSLOW", raising=False)
     monkeypatch.delenv("HYPOTHESIS_PROFILE", raising=False)
     pytester.makeconftest((Path(__file__).parent / "conftest.py").read_text(encoding="utf-8"))

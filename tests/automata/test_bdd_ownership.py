@@ -186,6 +186,7 @@ def exports():
     return out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("formula", [F8, RESPONSE6], ids=["conj_F8", "response6"])
 @pytest.mark.parametrize("fmt", sorted(READERS))
 def test_medium_dfa_exports_and_reads_back_the_same_language(exports, formula, fmt):

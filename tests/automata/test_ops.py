@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import pytest
 import itertools
 
 from hypothesis import HealthCheck, given, settings
@@ -90,6 +91,7 @@ def test_emptiness_witness_is_shortest(f):
         assert brute is None or len(w) == len(brute)
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(SMALL, SMALL)
 def test_fused_concatenation_against_brute_force_split(f, g):

@@ -225,6 +225,7 @@ def test_random_missions_keep_every_guarantee(plan, env, seed, replan, semantics
     assert not problems, "\n".join(problems) + "\n" + plan.text
 
 
+@pytest.mark.slow
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(replan_worlds(), st.sampled_from(ENV_KINDS), st.integers(0, 50),
        st.sampled_from(["whole", "prefix"]))

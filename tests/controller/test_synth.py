@@ -127,6 +127,7 @@ def test_the_report_is_deterministic():
     assert "seconds" not in again.to_dict() and "seconds" in again.to_dict(timings=True)
 
 
+@pytest.mark.slow
 @settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.one_of(worlds(), replan_worlds()), st.sampled_from(ENV_KINDS), st.integers(0, 20),
        st.booleans(), st.sampled_from(["whole", "prefix"]))

@@ -64,6 +64,7 @@ def test_default_zielonka_on_a_large_game_equals_reference(seed):
         assert verify(arena, auto.strategy(player), auto.region(player), Parity(tuple(prios), player))
 
 
+@pytest.mark.slow
 @FAST
 @given(g=games(max_vertices=150, max_degree=5, max_priority=150))
 def test_priority_promotion_regions_equal_zielonka(g):

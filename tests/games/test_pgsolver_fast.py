@@ -3,6 +3,7 @@ game on well-formed files, and (by handing over) the same error on every other t
 
 from __future__ import annotations
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -59,6 +60,7 @@ def pg_texts(draw):
     return "\n".join(pre + out) + end
 
 
+@pytest.mark.slow
 @FAST
 @given(text=pg_texts())
 def test_fast_reader_equals_reference_on_well_formed_text(text):
@@ -86,6 +88,7 @@ def damaged_texts(draw):
     return text
 
 
+@pytest.mark.slow
 @settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(text=damaged_texts())
 def test_fast_reader_equals_reference_on_damaged_text(text):

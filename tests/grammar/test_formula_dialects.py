@@ -316,6 +316,7 @@ NAMES = ("a", "Hall", "N", "WX", "xor", "tt", "end", "U", "F", "F1", "Ua", 'q"uo
          "back\\slash", "Room 1", "at(x)", "X[!]")
 
 
+@pytest.mark.slow
 @given(formulas(atoms=NAMES, max_depth=4, logic="ltlf"))
 @settings(max_examples=300, deadline=None)
 def test_printer_round_trip_with_odd_names(f):

@@ -149,6 +149,7 @@ PIECES = ["a", "b", "at(x)", '"q q"', "true", "last", "lastx", "(", ")", "!", "&
           "TRUE", "'", "'q'", "tt", "end", "Ua", "V"]
 
 
+@pytest.mark.slow
 @given(st.lists(st.sampled_from(PIECES), max_size=12).map("".join),
        st.sampled_from(["ltlf", "ltl"]), st.sampled_from([None, "strong", "weak"]),
        st.sampled_from(["spot", "lydia"]))

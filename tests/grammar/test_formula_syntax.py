@@ -233,6 +233,7 @@ def test_printer_ltl_next():
 NAMES = ("a", "b", "x.y", "_p", "lastx", "trueish", "true", "last", "Room 1", "at(f1.hall)", "F")
 
 
+@pytest.mark.slow
 @given(formulas(atoms=NAMES, max_depth=5, logic="ltlf"))
 @settings(max_examples=300, deadline=None)
 def test_round_trip_ltlf(f):

@@ -145,6 +145,7 @@ def own_context_pieces(layering, play, layer):
     return out
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(game_and_play())
 def test_local_projected_plays_are_plays_of_the_local_game_graphs(case):

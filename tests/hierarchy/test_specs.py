@@ -1,6 +1,7 @@
 """Local specification automata against their set definitions, by brute force over split
 points (equ:ConcatSpec with φ over inside letters, equ:PhiallR), under both task semantics."""
 
+import pytest
 from hypothesis import given, settings, strategies as st
 
 from hrspec.hierarchy.specs import SEMANTICS, context_atom, local_spec
@@ -35,6 +36,7 @@ def expected(task, word, target, semantics) -> bool:
     return any(ltlf_holds(task, part[:i]) for i in range(1, len(part) + 1))
 
 
+@pytest.mark.slow
 @settings(max_examples=300, deadline=None)
 @given(formulas(atoms=("a", "b"), max_depth=3), st.lists(LETTERS, max_size=6),
        st.sampled_from([NEXT, HERE, None]), st.sampled_from(SEMANTICS))

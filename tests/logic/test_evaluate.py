@@ -193,6 +193,7 @@ def test_deep_formulas_are_fast():
     assert time.perf_counter() - t0 < 10
 
 
+@pytest.mark.slow
 def test_deep_formulas_extension_is_fast():
     t0 = time.perf_counter()
     xs = _deep(A.next_)

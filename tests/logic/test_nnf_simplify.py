@@ -48,6 +48,7 @@ def test_simplify_preserves_ltlf(f, w):
     assert tree_size(g) <= tree_size(f)
 
 
+@pytest.mark.slow
 @given(formulas(max_depth=4))
 @settings(max_examples=300, deadline=None)
 def test_empty_trace_value_matches_oracle(f):

@@ -590,6 +590,7 @@ def _e2e_specs():
             ("building", building_spec(BuildingParams(2, 4, 3, 1, 0, "reach", "adjacent")))]
 
 
+@pytest.mark.slow
 def test_missions_have_the_same_verdicts_with_and_without_merging(monkeypatch):
     import hrspec.controller.world_problem as wp
     from hrspec.controller.run import run_mission

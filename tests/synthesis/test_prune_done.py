@@ -208,6 +208,7 @@ def _solve(arena, task, dbas, concept, exits, read, prune, initial=0, blocking=T
 # --------------------------------------------------------------------------- (a)
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(games, st.one_of(assumptions(), st.sampled_from(LIVE_ASSUMPTIONS)),
        st.one_of(st.sampled_from(["all", "env", "sys"]), st.sets(st.integers(0, 7))),
