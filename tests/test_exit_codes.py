@@ -177,7 +177,7 @@ def test_check_solve_is_1_when_a_task_is_unenforceable(tmp_path, capsys):
     status, out, err = run_cli(capsys, "check", "--solve", "-q", write(tmp_path, LINE))
     assert status == 1 and out[0].startswith("line: 2 floors")
     assert (f"{tmp_path / 's.hrs'}:33:1: error: task `G !at(beta)` of f1 (layer 1) cannot be "
-            f"enforced from every state of its context: no play from f1.beta satisfies") in err
+            f"enforced from every state of its context: no play from f1.beta") in err
 
 
 def test_strict_and_w_error_make_warnings_errors(tmp_path, capsys):
