@@ -45,12 +45,18 @@ def test_check_missing_file(tmp_path, capsys):
 
 def test_layers(tmp_path, capsys):
     path = write(tmp_path, "rb.hrs", REF)
-    assert main(["layers", path]) == 0
+    assert main(["layers", path, "-v"]) == 0
     out = capsys.readouterr().out
     assert "layer 0" in out and "layer 1" in out and "layer 2" in out
     assert "  context f1.kitchen\n    env: open_d1, open_d2\n    inside: 8 cells" in out
     assert "  context f1\n    env: closed_d1, closed_d2, holding_bottle, open_d1, open_d2\n" in out
     assert "exits: f2.office" in out
+    assert main(["layers", path]) == 0  # without -v, in the DSL's words
+    out = capsys.readouterr().out
+    assert "  context f1.kitchen\n    env: open(d1), open(d2)\n    inside: 8 cells" in out
+    assert ("  context f1\n    env: open(d1), open(d2) (each seen open, seen closed or not "
+            "seen); holding(bottle) (observed)\n") in out
+    assert "  context building\n    env: holding(bottle) (observed)\n" in out
 
 
 def test_crlf_and_no_final_newline_and_tabs_outside_maps(tmp_path, capsys):
