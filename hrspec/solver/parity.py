@@ -14,7 +14,7 @@ from collections.abc import Sequence
 from hrspec.errors import GameError
 from hrspec.games.arena import Arena
 from hrspec.solver.attractor import AttractorWorkspace
-from hrspec.solver.priority_promotion import priority_promotion
+from hrspec.solver.priority_promotion import priority_promotion, priority_promotion_reference
 from hrspec.solver.solution import Solution
 
 __all__ = ["solve_parity", "zielonka", "zielonka_reference", "zielonka_numpy", "small_progress_measures",
@@ -329,7 +329,7 @@ def zielonka_numpy(arena: Arena, priorities: Sequence[int]) -> Solution:
 
 PARITY_ALGORITHMS = {"zielonka": zielonka, "zielonka-ref": zielonka_reference,
                      "zielonka-numpy": zielonka_numpy, "pp": priority_promotion,
-                     "spm": small_progress_measures}
+                     "pp-ref": priority_promotion_reference, "spm": small_progress_measures}
 
 
 def solve_parity(arena: Arena, priorities: Sequence[int], algorithm: str = "zielonka") -> Solution:
@@ -339,10 +339,11 @@ def solve_parity(arena: Arena, priorities: Sequence[int], algorithm: str = "ziel
     ----------
     arena : Arena
     priorities : sequence of int
-    algorithm : {"zielonka", "zielonka-ref", "zielonka-numpy", "pp", "spm"}
+    algorithm : {"zielonka", "zielonka-ref", "zielonka-numpy", "pp", "pp-ref", "spm"}
         ``zielonka`` (the numpy kernel on large games, else pure Python), ``zielonka-ref``
         (always pure Python), ``zielonka-numpy`` (always numpy) -- all three give the same
-        solution --, ``pp`` (priority promotion, :mod:`hrspec.solver.priority_promotion`)
+        solution --, ``pp`` (priority promotion on numpy arrays,
+        :mod:`hrspec.solver.priority_promotion`), ``pp-ref`` (the same search in pure Python)
         or ``spm``.
     """
     try:

@@ -30,7 +30,7 @@ import numpy as np
 from hrspec.games.arena import Arena
 from hrspec.solver.solution import Solution
 
-__all__ = ["zielonka_numpy", "compress_priorities_numpy", "SMALL_LAYER"]
+__all__ = ["zielonka_numpy", "compress_priorities_numpy", "PromotionSearch", "SMALL_LAYER"]
 
 #: Attractor layers with fewer predecessor edges than this use the plain loop.
 SMALL_LAYER = 48
@@ -313,3 +313,168 @@ def compress_priorities_numpy(priorities: Sequence[int]) -> np.ndarray:
     steps = np.r_[0, (parity[1:] != parity[:-1]).astype(np.int64)]
     remap = parity[0] + np.cumsum(steps)
     return remap[inverse]
+
+
+def _first_per_vertex(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The distinct values of ``u`` and the position of each one's first occurrence, in
+    order of that position."""
+    m = u.size
+    keys = np.sort(u * m + np.arange(m))
+    us = keys // m
+    head = np.flatnonzero(np.concatenate(([True], us[1:] != us[:-1])))
+    pos = keys[head] - us[head] * m
+    order = np.argsort(pos)
+    return us[head][order], pos[order]
+
+
+class PromotionSearch:
+    """Priority promotion (:func:`hrspec.solver.priority_promotion.priority_promotion`) on
+    numpy arrays: regions, layered region attractors, promotions and dominions."""
+
+    def __init__(self, arena: Arena, prio: np.ndarray) -> None:
+        n = arena.num_vertices
+        self.n = n
+        self.prio = prio
+        self.maxp = int(prio.max()) if n else -1
+        self.byp = np.argsort(prio, kind="stable")
+        self.bstart = np.concatenate(([0], np.cumsum(np.bincount(prio, minlength=self.maxp + 1))))
+        self.region = prio.copy()
+        self.strategy = np.full(n, -1, dtype=np.int64)
+        self.solved = np.zeros(n, dtype=bool)
+        self.winner = np.zeros(n, dtype=np.uint8)
+        self.choice = np.full(n, -1, dtype=np.int64)
+        self.regions: list[list[np.ndarray]] = [[] for _ in range(self.maxp + 1)]
+        self.att = _Attractors(arena, np.ones(n, dtype=bool), SMALL_LAYER)
+        self.owner = self.att.owner
+        self.promotions = 0
+        self.dominions = 0
+
+    def bucket(self, p: int) -> np.ndarray:
+        b = self.byp[self.bstart[p]:self.bstart[p + 1]]
+        return b[~self.solved[b] & (self.region[b] == p)]
+
+    def members(self, p: int) -> np.ndarray:
+        chunks = self.regions[p]
+        vs = chunks[0] if len(chunks) == 1 else np.concatenate(chunks) if chunks else _EMPTY
+        return vs[~self.solved[vs] & (self.region[vs] == p)]
+
+    def escapes(self, vs: np.ndarray, p: int) -> np.ndarray:
+        """Per vertex of ``vs``: whether it has an unsolved successor in a region below ``p``."""
+        a = self.att
+        s0 = a.soff[vs]
+        lens = a.soff[vs + 1] - s0
+        w = a.stgt[_segments(s0, lens)]
+        low = (~self.solved[w] & (self.region[w] < p)).astype(np.int64)
+        return np.add.reduceat(low, np.cumsum(lens) - lens) > 0 if vs.size else np.zeros(0, bool)
+
+    def attract(self, p: int, layer: np.ndarray) -> None:
+        """Grow region ``p`` from ``layer`` inside the subgame of regions ``<= p``."""
+        pl = p & 1
+        a, region, strategy = self.att, self.region, self.strategy
+        while layer.size:
+            lens = a.poff[layer + 1] - a.poff[layer]
+            eidx = _segments(a.poff[layer], lens)
+            u = a.psrc[eidx]
+            ok = np.flatnonzero(~self.solved[u] & (region[u] <= p))
+            if ok.size == 0:
+                return
+            gu, first = _first_per_vertex(u[ok])
+            src = np.repeat(layer, lens)[ok[first]]
+            ru = region[gu]
+            mine = self.owner[gu] == pl
+            keep = (ru == p) & mine
+            keep &= strategy[gu] == -1
+            strategy[gu[keep]] = src[keep]
+            grab = (ru < p) & mine
+            region[gu[grab]] = p
+            strategy[gu[grab]] = src[grab]
+            opp = np.flatnonzero((ru < p) & ~mine)
+            if opp.size:
+                forced = opp[~self.escapes(gu[opp], p)]
+                region[gu[forced]] = p
+                strategy[gu[forced]] = -1
+                grab[forced] = True
+            layer = gu[grab]
+            if layer.size:
+                self.regions[p].append(layer)
+
+    def reset(self, p: int) -> None:
+        chunks = self.regions[p]
+        if chunks:
+            vs = np.concatenate(chunks)
+            vs = vs[~self.solved[vs] & (self.region[vs] == p)]
+            self.region[vs] = self.prio[vs]
+            self.strategy[vs] = -1
+        self.regions[p] = []
+
+    def setup(self, p: int) -> bool:
+        self.reset(p)
+        seeds = self.bucket(p)
+        if seeds.size == 0:
+            return False
+        self.strategy[seeds] = -1
+        self.regions[p] = [seeds]
+        self.attract(p, seeds)
+        return True
+
+    def status(self, p: int) -> int:
+        """-2 if region ``p`` is open, -1 if it is a dominion, else the region to promote to."""
+        pl = p & 1
+        top = self.bucket(p)
+        mine = self.owner[top] == pl
+        if np.any(self.strategy[top[mine]] == -1) or np.any(self.escapes(top[~mine], p)):
+            return -2
+        vs = self.members(p)
+        theirs = vs[self.owner[vs] != pl]
+        a = self.att
+        s0 = a.soff[theirs]
+        w = a.stgt[_segments(s0, a.soff[theirs + 1] - s0)]
+        r = self.region[w[~self.solved[w]]]
+        higher = r[r > p]
+        return int(higher.min()) if higher.size else -1
+
+    def promote(self, low: int, high: int) -> None:
+        moved = self.members(low)
+        self.region[moved] = high
+        self.regions[high].append(moved)
+        self.regions[low] = []
+        self.attract(high, moved)
+        self.promotions += 1
+
+    def dominion(self, p: int) -> None:
+        """Solve region ``p`` for its player, then its attractor in the unsolved game."""
+        pl = p & 1
+        dom = self.members(p)
+        mine = dom[self.owner[dom] == pl]
+        self.choice[mine] = self.strategy[mine]
+        self.att.alive[:] = ~self.solved
+        won = self.att.attract(pl, dom, self.choice)
+        self.solved[won] = True
+        self.winner[won] = pl
+        self.dominions += 1
+
+    def run(self) -> None:
+        p = self.maxp
+        while p >= 0:
+            if not self.setup(p):
+                p -= 1
+                continue
+            while True:
+                res = self.status(p)
+                if res == -2:
+                    p -= 1
+                    break
+                if res == -1:
+                    self.dominion(p)
+                    p = self.maxp
+                    break
+                self.promote(p, res)
+                p = res
+        if not self.solved.all():
+            raise RuntimeError("priority promotion left vertices unsolved")
+
+    def solution(self, stats: dict) -> Solution:
+        self.choice[self.owner != self.winner] = -1
+        out = array("i")
+        out.frombytes(self.choice.astype(np.int32).tobytes())
+        return Solution(self.winner.tobytes(), out, self.owner.tobytes(), stats)

@@ -18,7 +18,7 @@ from collections.abc import Sequence
 from hrspec.games.arena import Arena
 from hrspec.solver.solution import Solution
 
-__all__ = ["priority_promotion"]
+__all__ = ["priority_promotion", "priority_promotion_reference"]
 
 _OUT = -2  # region of a solved (removed) vertex
 
@@ -203,8 +203,9 @@ class _PP:
         return i
 
 
-def priority_promotion(arena: Arena, priorities: Sequence[int]) -> Solution:
-    """Solve a max-parity game with priority promotion.
+def priority_promotion_reference(arena: Arena, priorities: Sequence[int]) -> Solution:
+    """Solve a max-parity game with priority promotion, in pure Python (attractors as stacks,
+    as oink's PP).
 
     Parameters
     ----------
@@ -230,6 +231,37 @@ def priority_promotion(arena: Arena, priorities: Sequence[int]) -> Solution:
     for v in range(arena.num_vertices):
         if arena.owner[v] != pp.winner[v]:
             choice[v] = -1
-    stats = {"algorithm": "pp", "promotions": pp.promotions, "dominions": pp.dominions,
+    stats = {"algorithm": "pp-ref", "promotions": pp.promotions, "dominions": pp.dominions,
              "seconds": time.perf_counter() - t0}
     return Solution(bytes(pp.winner), choice, bytes(arena.owner), stats)
+
+
+def priority_promotion(arena: Arena, priorities: Sequence[int]) -> Solution:
+    """Solve a max-parity game with priority promotion on numpy arrays.
+
+    The search is that of :func:`priority_promotion_reference`; attractors grow layer by
+    layer (breadth first), so a vertex's strategy is the first successor, in predecessor-list
+    order of the previous layer, that attracted it.
+
+    Parameters
+    ----------
+    arena : Arena
+    priorities : sequence of int
+        Non-negative priority per vertex.
+
+    Returns
+    -------
+    Solution
+        Both winning regions and positional winning strategies (the regions are those of
+        every other parity solver; the strategies may differ from Zielonka's).
+    """
+    from hrspec.solver import parity_fast
+    from hrspec.solver.parity import _check
+
+    _check(arena, priorities)
+    t0 = time.perf_counter()
+    run = parity_fast.PromotionSearch(arena, parity_fast.compress_priorities_numpy(priorities))
+    run.run()
+    stats = {"algorithm": "pp", "promotions": run.promotions, "dominions": run.dominions,
+             "seconds": time.perf_counter() - t0}
+    return run.solution(stats)

@@ -13,7 +13,7 @@ from hrspec.solver.objectives import Parity
 from hrspec.solver.parity import (NUMPY_MIN_VERTICES, compress_priorities, solve_parity, zielonka,
                                   zielonka_reference)
 from hrspec.solver.parity_fast import compress_priorities_numpy, zielonka_numpy
-from hrspec.solver.priority_promotion import priority_promotion
+from hrspec.solver.priority_promotion import priority_promotion, priority_promotion_reference
 from hrspec.solver.verify import verify
 
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -69,13 +69,16 @@ def test_default_zielonka_on_a_large_game_equals_reference(seed):
 @given(g=games(max_vertices=150, max_degree=5, max_priority=150))
 def test_priority_promotion_regions_equal_zielonka(g):
     arena, prios = g
-    assert priority_promotion(arena, prios).winner == zielonka_reference(arena, prios).winner
+    expected = zielonka_reference(arena, prios).winner
+    assert priority_promotion(arena, prios).winner == expected
+    assert priority_promotion_reference(arena, prios).winner == expected
 
 
 @pytest.mark.parametrize("seed", [3, 4])
-def test_priority_promotion_on_a_large_game(seed):
+@pytest.mark.parametrize("algorithm", ["pp", "pp-ref"])
+def test_priority_promotion_on_a_large_game(seed, algorithm):
     arena, prios = _random_arena(3000, seed)
-    pp = solve_parity(arena, prios, "pp")
+    pp = solve_parity(arena, prios, algorithm)
     assert pp.winner == zielonka_reference(arena, prios).winner
     for player in (0, 1):
         assert verify(arena, pp.strategy(player), pp.region(player), Parity(tuple(prios), player))
@@ -83,7 +86,7 @@ def test_priority_promotion_on_a_large_game(seed):
 
 @pytest.mark.parametrize("n", [7, 40])
 def test_solvers_on_the_ladder_ring(n):
-    # ring with self-loops and distinct priorities (many promotions / Zielonka calls);
+    # ring with self-loops and distinct priorities (quadratically many Zielonka calls);
     # the highest vertex n-1 wins for its player by staying put, and so on downwards
     arena = Arena.from_csr([v % 2 for v in range(n)], list(range(0, 2 * n + 1, 2)),
                            [t for v in range(n) for t in ((v + 1) % n, v)])
@@ -91,6 +94,6 @@ def test_solvers_on_the_ladder_ring(n):
     ref = zielonka_reference(arena, prios)
     assert ref.winner == bytes(v % 2 for v in range(n))
     assert zielonka_numpy(arena, prios, small=0).choice == ref.choice
-    pp = priority_promotion(arena, prios)
-    assert pp.winner == ref.winner
-    assert verify(arena, pp.strategy(0), pp.win0, Parity(tuple(prios), 0))
+    for pp in (priority_promotion(arena, prios), priority_promotion_reference(arena, prios)):
+        assert pp.winner == ref.winner
+        assert verify(arena, pp.strategy(0), pp.win0, Parity(tuple(prios), 0))
