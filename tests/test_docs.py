@@ -12,9 +12,11 @@ Rules (also in docs/index.md, "Writing docs"):
   chained with ``&&`` run one after the other.
 * ``python`` blocks are executed with ``exec`` in a fresh namespace.
 * A ``text`` block that follows a tested ``sh`` block with only blank lines between is the output
-  of that block's last command (standard output, then standard error), compared line by line
-  after :func:`normalise` (times in seconds become ``N s``, trailing blanks go); a line ``...``
-  in it stands for any number of lines. Mark sample output that cannot match ``<!-- no-test -->``.
+  of that block's last command: its standard output and standard error, one after the other or
+  interleaved line by line as a terminal shows them (:func:`output_matches`), compared after
+  :func:`normalise` (times in seconds become ``N``, the hidden Graphviz counts as found,
+  trailing blanks go); a line ``...`` stands for any number of lines. Mark sample output that
+  cannot match ``<!-- no-test -->``.
 * Graphviz is hidden (``shutil.which("dot")`` returns None) so that ``hrspec compile`` does not
   spend its time drawing; everything else behaves as documented.
 """
