@@ -42,7 +42,7 @@ SIZES = [(1, 2, 2), (1, 4, 3), (2, 4, 3), (2, 4, 5), (4, 4, 5), (2, 8, 5), (4, 8
          (6, 8, 5)]
 QUICK = [(1, 2, 2), (1, 4, 3), (2, 4, 3)]
 METHODS = ("synth", "online", "omega", "slugs")
-TIMEOUT = {"synth": 120.0, "online": 120.0, "omega": 300.0, "slugs": 300.0}
+TIMEOUT = {"synth": 120.0, "online": 120.0, "omega": 600.0, "slugs": 600.0}
 
 
 def _count_solve_cpu() -> list[float]:
@@ -104,7 +104,10 @@ def measure(which: str, p: BuildingParams) -> dict:
         return {"status": "missing", "cpu": None}
     cmd = [sys.executable, str(Path(__file__).resolve()), "--child", which, "--size",
            f"{p.floors}x{p.rooms}x{p.cells}", "--mission", p.mission]
-    return run_child(cmd, TIMEOUT[which])
+    result = run_child(cmd, TIMEOUT[which])
+    if result.get("status") == "error":  # once more: a tree edited while the child started
+        result = {**run_child(cmd, TIMEOUT[which]), "first_error": result.get("error")}
+    return result
 
 
 def _dominates(a: tuple, b: tuple) -> bool:

@@ -11,15 +11,19 @@ Each repetition runs, interleaved, fresh child processes of:
   (``WorldProblem.strategy``; its imports are not part of the figure).
 
 CPU seconds are the child's user + system time (``RUSAGE_CHILDREN``); the table shows the
-median over the repetitions and the ratio process / solving::
+median over the repetitions and the ratio process / solving. ``--tree NAME=DIR`` (repeatable)
+measures the source trees ``DIR`` (``PYTHONPATH``) side by side, interleaved — e.g. two ``git
+archive`` exports before and after a change::
 
     python benchmarks/hierarchy/process_time.py --floors 6 --rooms 8 --cells 5 --repeat 5
+    python benchmarks/hierarchy/process_time.py --tree before=/tmp/a --tree after=/tmp/b
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import resource
 import statistics
 import subprocess
@@ -56,32 +60,41 @@ print(json.dumps({"solve_cpu": total[0]}))
 """
 
 
-def child_cpu(cmd: list[str]) -> tuple[float, str]:
-    """``(CPU seconds, stdout)`` of one child process."""
+def child_cpu(cmd: list[str], tree: Path = ROOT) -> tuple[float, str]:
+    """``(CPU seconds, stdout)`` of one child process importing hrspec from ``tree``."""
+    env = {**os.environ, "PYTHONPATH": str(tree)}
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    done = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, check=True)
+    done = subprocess.run(cmd, capture_output=True, text=True, cwd=tree, check=True, env=env)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime), done.stdout
 
 
-def measure(spec: str, repeat: int) -> dict:
-    """Median CPU seconds of every stage, the whole run and its solving."""
+def measure(spec: str, repeat: int, trees: dict[str, Path]) -> dict:
+    """Per tree, the median CPU seconds of every stage, the whole run and its solving."""
     py = sys.executable
-    samples: dict[str, list[float]] = {k: [] for k in (*STAGES, "hrspec run", "solving")}
+    names = (*STAGES, "hrspec run", "solving")
+    samples = {t: {k: [] for k in names} for t in trees}
     for _ in range(repeat):
-        for name, code in STAGES.items():
-            samples[name].append(child_cpu([py, "-c", code])[0])
-        samples["hrspec run"].append(child_cpu([py, "-m", "hrspec", "run", spec])[0])
-        _, out = child_cpu([py, "-c", WRAPPER, spec])
-        samples["solving"].append(json.loads(out.strip().splitlines()[-1])["solve_cpu"])
-    return {k: {"median": statistics.median(v), "runs": v} for k, v in samples.items()}
+        for t, tree in trees.items():
+            for name, code in STAGES.items():
+                samples[t][name].append(child_cpu([py, "-c", code], tree)[0])
+            samples[t]["hrspec run"].append(child_cpu([py, "-m", "hrspec", "run", spec], tree)[0])
+            _, out = child_cpu([py, "-c", WRAPPER, spec], tree)
+            samples[t]["solving"].append(json.loads(out.strip().splitlines()[-1])["solve_cpu"])
+    return {t: {k: {"median": statistics.median(v), "runs": v} for k, v in per.items()}
+            for t, per in samples.items()}
 
 
 def table(result: dict) -> str:
-    run, solve = result["hrspec run"]["median"], result["solving"]["median"]
-    lines = ["| stage | CPU s (median) |", "|---|---|"]
-    lines += [f"| {k} | {v['median']:.3f} |" for k, v in result.items()]
-    lines.append(f"| **process / solving** | **{run / solve:.1f}×** |")
+    trees = list(result)
+    lines = ["| stage | " + " | ".join(f"{t} CPU s" for t in trees) + " |",
+             "|---|" + "---|" * len(trees)]
+    for k in next(iter(result.values())):
+        lines.append(f"| {k} | " + " | ".join(f"{result[t][k]['median']:.3f}" for t in trees)
+                     + " |")
+    ratios = [result[t]["hrspec run"]["median"] / result[t]["solving"]["median"] for t in trees]
+    lines.append("| **process / solving** | " + " | ".join(f"**{r:.1f}×**" for r in ratios)
+                 + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -91,14 +104,17 @@ def main(argv=None) -> int:
     ap.add_argument("--rooms", type=int, default=8)
     ap.add_argument("--cells", type=int, default=5)
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--tree", action="append", metavar="NAME=DIR",
+                    help="a source tree to measure (default: this checkout)")
     ap.add_argument("--json", metavar="OUT", help="also write the samples as JSON")
     args = ap.parse_args(argv)
     with tempfile.TemporaryDirectory() as tmp:
         spec = str(Path(tmp) / "building.hrs")
         subprocess.run([sys.executable, "-m", "hrspec", "generate", "building", "--floors",
                         str(args.floors), "--rooms", str(args.rooms), "--cells", str(args.cells),
-                        "-O", spec], check=True, cwd=ROOT)
-        result = measure(spec, args.repeat)
+                        "-O", spec], check=True, cwd=ROOT, stderr=subprocess.DEVNULL)
+        trees = dict((t.split("=", 1)[0], Path(t.split("=", 1)[1])) for t in args.tree or ())
+        result = measure(spec, args.repeat, trees or {"this tree": ROOT})
     print(table(result), end="")
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=1, sort_keys=True) + "\n")
