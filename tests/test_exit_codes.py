@@ -236,3 +236,11 @@ def test_status_tables_are_sorted_and_name_real_commands():
     for command, rows in EXIT_STATUS.items():
         codes = [code for code, _ in rows]
         assert codes == sorted(set(codes)) and 0 in codes and 2 in codes, command
+
+
+def test_every_command_has_an_exit_status_table():
+    from hrspec.cli import build_parser
+
+    names = set(next(a for a in build_parser()._actions if hasattr(a, "choices")
+                     and isinstance(a.choices, dict)).choices)
+    assert names == set(EXIT_STATUS), "add the new command's rows to hrspec.cli._status"
