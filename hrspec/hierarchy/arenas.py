@@ -289,8 +289,8 @@ class ReducedVertices(ExplicitVertices):
             test = self._tests.get(cur)
             if test is None:
                 return tuple(path)
-            atom, closed, opened = test
-            cur = opened if atom is not None and atom in x else closed
+            atom, if_false, if_true = test
+            cur = if_true if atom is not None and atom in x else if_false
         return None
 
     def after_sys(self, v: int, x: frozenset[str], y) -> int | None:
@@ -604,10 +604,7 @@ class _Reduced:
         ref = self.memo.get(key)
         if ref is None:
             dc = self.door_classes
-            bdd = manager()
-            res = tuple(((t, sig), g & cell) for t, g in dc.targets(p, doors, rest)
-                        for sig, cell in dc.cells(groups))
-            res = tuple((c, f) for c, f in res if f != bdd.false)
+            res = (dc.targets(p, doors, rest), dc.cells(groups))
             ref = self.memo[key] = self.node_of(res, 0, False, doors, rest)
         return self.instance(ref, by)
 
@@ -616,33 +613,38 @@ class _Reduced:
         """The diagram node of ``res`` from door ``i`` on, as ``("node", id)`` (a choice of
         the first door ``res`` depends on) or ``("leaf", class, n, rest)``: the class's
         system vertex (``n`` = 1) or a choice of its two system vertices (``n`` = 2: the
-        path stands for several door states, as a door was left free)."""
+        path stands for several door states, as a door was left free). ``res`` is two
+        partitions of the door states left: by DBA target and by signature (a class is one
+        part of each)."""
         bdd = manager()
         supports = self.supports
         support: set = set()
-        for _, f in res:
-            sf = supports.get(f)
-            if sf is None:
-                sf = supports[f] = bdd.support(f)
-            support |= sf
+        for part in res:
+            for _, f in part:
+                sf = supports.get(f)
+                if sf is None:
+                    sf = supports[f] = bdd.support(f)
+                support |= sf
         atoms = self.atoms_of(doors)
         j = i
         while j < len(atoms) and atoms[j] not in support:
             j += 1
         skipped = skipped or j > i
         if j == len(atoms):
-            if len(res) != 1:  # pragma: no cover - the classes partition the door states
+            targets, sigs = res
+            if len(targets) != 1 or len(sigs) != 1:  # pragma: no cover - partitions
                 raise RuntimeError("door diagram: classes overlap")
-            return ("leaf", res[0][0], 2 if skipped else 1, rest)
+            return ("leaf", (targets[0][0], sigs[0][0]), 2 if skipped else 1, rest)
         key = (res, j, skipped, doors, rest)
         aid = self.abstract.get(key)
         if aid is None:
             a = atoms[j]
-            lo, hi = self._cofactor(res, a, False), self._cofactor(res, a, True)
+            lo = tuple(self._cofactor(part, a, False) for part in res)
+            hi = tuple(self._cofactor(part, a, True) for part in res)
             aid = self.abstract[key] = len(self.anodes)
             self.anodes.append(None)
-            self.anodes[aid] = (a, self.node_of(lo, j + 1, skipped, doors, rest) if lo else None,
-                                self.node_of(hi, j + 1, skipped, doors, rest) if hi else None)
+            self.anodes[aid] = (a, self.node_of(lo, j + 1, skipped, doors, rest),
+                                self.node_of(hi, j + 1, skipped, doors, rest))
         return ("node", aid)
 
     def _cofactor(self, res: tuple, atom: str, value: bool) -> tuple:
@@ -659,10 +661,10 @@ class _Reduced:
         return tuple(out)
 
     def atoms_of(self, doors: tuple[str, ...]) -> tuple[str, ...]:
-        """The ``open_*`` atoms of ``doors``."""
+        """The BDD variables of ``doors`` (:meth:`~hrspec.hierarchy.envclasses.DoorClasses.atom`)."""
         out = self.door_atoms.get(doors)
         if out is None:
-            out = self.door_atoms[doors] = tuple(self.open_of[d] for d in doors)
+            out = self.door_atoms[doors] = tuple(self.door_classes.atom(d) for d in doors)
         return out
 
     def instance(self, ref: tuple | None, by: int):
@@ -737,15 +739,15 @@ class _Reduced:
                 xi = self.x_of((t, rep & keep, j))
                 out = [add(("env", xi, y2)) for y2 in sys_moves(key[1], key[2])] or [head]
             else:
-                if kind == "node":
-                    atom, closed, opened = self.anodes[key[1]]
-                    closed, opened = self.instance(closed, key[2]), self.instance(opened, key[2])
+                if kind == "node":  # a choice of the door of BDD variable atom
+                    atom, if_false, if_true = self.anodes[key[1]]
+                    if_false = self.instance(if_false, key[2])
+                    if_true = self.instance(if_true, key[2])
                 else:  # a class's two system vertices
-                    atom, (closed, opened) = None, self.leaves(key[1], key[2], key[3], 2)
-                cv = None if closed is None else add(closed)
-                ov = None if opened is None else add(opened)
-                self.tests[head] = (atom, cv, ov)
-                out = [w for w in (cv, ov) if w is not None]
+                    atom, (if_false, if_true) = None, self.leaves(key[1], key[2], key[3], 2)
+                fv, tv = add(if_false), add(if_true)
+                self.tests[head] = (atom, fv, tv)
+                out = [fv, tv]
             succs.append(out)
             head += 1
         self.keys, self.index = keys, index

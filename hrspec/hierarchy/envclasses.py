@@ -35,13 +35,17 @@ def signature(groups: Sequence[Sequence[str]], opened: frozenset[str]) -> tuple[
 def _restriction(atoms: Sequence[str], doors: Sequence[str], rest: frozenset[str],
                  observed: bool) -> tuple[dict, dict]:
     """The substitutions that read an automaton's guard over ``atoms`` as a function of the
-    doors' ``open_*`` variables: an atom that is no atom of ``doors`` is true iff it is in
-    ``rest``; with ``observed``, ``closed_d`` is ``¬open_d`` for a door of ``doors`` (an
-    unobserved door has neither atom)."""
-    own = {open_atom(d) for d in doors}
-    closed = {closed_atom(d): open_atom(d) for d in doors} if observed else {}
-    consts = {a: (a in rest) for a in atoms if a not in own and a not in closed}
-    renames = {a: ~var(b) for a, b in closed.items() if a in atoms}
+    doors' variables (:meth:`DoorClasses.atom`): an atom that is no atom of ``doors`` is
+    true iff it is in ``rest``; with ``observed`` a door's variable is ``closed_d`` and
+    ``open_d`` is ``¬closed_d`` (an unobserved door has neither atom)."""
+    if observed:
+        own = {closed_atom(d) for d in doors}
+        other = {open_atom(d): closed_atom(d) for d in doors}
+    else:
+        own = {open_atom(d) for d in doors}
+        other = {}
+    consts = {a: (a in rest) for a in atoms if a not in own and a not in other}
+    renames = {a: ~var(b) for a, b in other.items() if a in atoms}
     return consts, renames
 
 
@@ -61,8 +65,8 @@ def env_classes(dba, state: int, doors: Sequence[str], rest: frozenset[str],
     :func:`signature` of ``S`` over ``groups``; ``dba`` None counts as one state.
 
     Returns the classes sorted by (target state, signature); each lists its least
-    configuration (doors in sorted order, closed before open) and, when there is another,
-    the least of the others.
+    configuration (doors in sorted order, each door's variable false before true:
+    :meth:`DoorClasses.atom`) and, when there is another, the least of the others.
     """
     return DoorClasses(dba, observed).classes(state, doors, rest, groups, require)
 
@@ -86,14 +90,27 @@ class DoorClasses:
             v = self._vars[atom] = var(atom)
         return v
 
+    def atom(self, door: str) -> str:
+        """The BDD variable of ``door``: ``open_d``, or ``closed_d`` with ``observed``."""
+        return closed_atom(door) if self.observed else open_atom(door)
+
+    def _open(self, door: str):
+        v = self._var(self.atom(door))
+        return ~v if self.observed else v
+
+    def _opened(self, doors: Sequence[str], bits: Sequence[bool]) -> frozenset[str]:
+        """The open doors of an assignment of the doors' variables."""
+        return frozenset(d for d, v in zip(doors, bits) if v != self.observed)
+
     def _any_open(self, doors: Sequence[str]):
         f = manager().false
         for d in doors:
-            f |= self._var(open_atom(d))
+            f |= self._open(d)
         return f
 
     def targets(self, state: int, doors: tuple[str, ...], rest: frozenset[str]) -> tuple:
-        """``((target, guard on the doors), ...)`` from ``state``, sorted by target."""
+        """``((target, guard on the doors), ...)`` from ``state``, sorted by target, the
+        satisfiable guards only."""
         key = (state, doors, rest)
         out = self._targets.get(key)
         if out is None:
@@ -106,8 +123,10 @@ class DoorClasses:
                 if subs is None:
                     subs = self._subs[sub_key] = _restriction(dba.atoms, doors, rest,
                                                               self.observed)
-                out = tuple(sorted(((t, _restrict(dba.guard(state, t), subs))
-                                    for t in dba.successors(state)), key=lambda tg: tg[0]))
+                false = manager().false
+                out = tuple(sorted((tg for t in dba.successors(state)
+                                    if (tg := (t, _restrict(dba.guard(state, t), subs)))[1]
+                                    != false), key=lambda tg: tg[0]))
             self._targets[key] = out
         return out
 
@@ -137,17 +156,18 @@ class DoorClasses:
     def members(self, doors: Sequence[str], groups: Sequence[Sequence[str]],
                 sig: tuple[bool, ...]) -> tuple[frozenset[str], ...]:
         """The least and the second least sets of open doors of ``doors`` with signature
-        ``sig`` over ``groups`` (fewer when there are fewer)."""
+        ``sig`` over ``groups``, in the order of :func:`env_classes` (fewer when there are
+        fewer)."""
         bdd = manager()
         doors = tuple(sorted(doors))
-        atoms = tuple(open_atom(d) for d in doors)
+        atoms = tuple(self.atom(d) for d in doors)
         f = dict(self.cells(tuple(tuple(grp) for grp in groups))).get(tuple(sig), bdd.false)
         out = []
         for _ in range(2):
             found = self._least(f, atoms)
             if found is None:
                 break
-            out.append(frozenset(d for d, v in zip(doors, found) if v))
+            out.append(self._opened(doors, found))
             cube = bdd.true
             for a, v in zip(atoms, found):
                 cube &= self._var(a) if v else ~self._var(a)
@@ -181,7 +201,7 @@ class DoorClasses:
         """See :func:`env_classes`."""
         bdd = manager()
         doors = tuple(sorted(doors))
-        atoms = tuple(open_atom(d) for d in doors)
+        atoms = tuple(self.atom(d) for d in doors)
         domain = bdd.true if require is None else self._any_open(require)
         out: list[EnvClass] = []
         for t, g in self.targets(state, doors, frozenset(rest)):
@@ -200,6 +220,5 @@ class DoorClasses:
                 second = self._least(f & ~cube, atoms)
                 if second is not None:
                     reps.append(second)
-                out.append((t, sig, tuple(frozenset(d for d, v in zip(doors, r) if v)
-                                          for r in reps)))
+                out.append((t, sig, tuple(self._opened(doors, r) for r in reps)))
         return tuple(out)

@@ -133,9 +133,10 @@ def _brute_classes(dba, state, doors, rest, groups, observed, require):
     return out
 
 
-def _order(opened: frozenset, doors) -> tuple:
-    """pick_letter's order: doors sorted, closed (False) before open (True)."""
-    return tuple(d in opened for d in sorted(doors))
+def _order(opened: frozenset, doors, observed: bool) -> tuple:
+    """The members' order: doors sorted, each door's variable (``open_d``, or ``closed_d``
+    when observed) false before true."""
+    return tuple((d in opened) != observed for d in sorted(doors))
 
 
 @SETTINGS
@@ -165,7 +166,7 @@ def test_door_classes_are_those_of_brute_force_enumeration(seed):
     want = _brute_classes(dba, state, doors, rest, groups, layer == 1, require)
     assert {(t, sig) for t, sig, _ in got} == set(want)
     for t, sig, members in got:
-        everyone = sorted(want[(t, sig)], key=lambda m: _order(m, doors))
+        everyone = sorted(want[(t, sig)], key=lambda m: _order(m, doors, layer == 1))
         assert list(members) == everyone[:2]
 
 
