@@ -8,8 +8,8 @@ cell initially; reach: ``G F (pos = target cell)``, patrol: one ``G F`` goal per
 patrol room) plus ``G F`` the start cell. Realizable from the start cell for every initial input.
 
 The game is written in slugs' structured format, compiled to ``slugsin`` with slugs' own
-``tools/StructuredSlugsParser/compiler.py`` and solved with ``slugs --onlyRealizability``.
-slugs is not a dependency of hrspec: build it from github.com/VerifiableRobotics/slugs (``cd src;
+``tools/StructuredSlugsParser/compiler.py`` and solved with ``slugs`` (no strategy option:
+realizability only). slugs is not a dependency of hrspec: build it from github.com/VerifiableRobotics/slugs (``cd src;
 make``; it bundles CUDD) and pass its checkout with ``--slugs DIR`` or ``$SLUGS_DIR`` (default
 ``/work/peers/slugs``)::
 
@@ -122,7 +122,7 @@ def solve_flat_slugs(p: BuildingParams, timeout: float = TIMEOUT, slugs: Path | 
         out["compile_cpu"] = cpu
         if status != "ok":
             return {**out, "status": status, "cpu": None, "error": err.strip()[-300:]}
-        status, cpu, err = _run_timed([str(binary), "--onlyRealizability", str(target)], timeout)
+        status, cpu, err = _run_timed([str(binary), str(target)], timeout)
     out.update(status=status, cpu=cpu if status != "timeout" else None)
     if status == "timeout":
         out["wall"] = cpu
