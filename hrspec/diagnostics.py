@@ -117,5 +117,6 @@ class WarningPolicy:
 
 def flag_help(known: Mapping[str, str]) -> str:
     """The help text of ``-W`` for the categories ``known``."""
-    return ("-W no-NAME silences the warnings NAME, -W error=NAME makes them errors (exit 2), "
-            "-W error makes every warning an error; NAME is one of " + ", ".join(known))
+    return ("NAME is " + ", ".join(known) + " (the warning's category): -W no-NAME silences "
+            "those warnings, -W error=NAME makes them errors (exit 2), -W error makes every "
+            "warning an error")
