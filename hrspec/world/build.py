@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import functools
 import re
 from collections import deque
 from dataclasses import dataclass
@@ -877,23 +878,25 @@ class _Resolver:
 
     def supported_assumption(self, a: AssumeDecl) -> bool:
         """Whether the assumption has a deterministic Büchi automaton (what every run needs);
-        reported at the ``assume`` line, in the user's formula, when not."""
+        reported at the ``assume`` line, in the user's formula, when not. Decided conjunct by
+        conjunct (the class is closed under conjunction), each up to the names of its atoms."""
         from hrspec.errors import UnsupportedFormulaError
         from hrspec.translators.ltl2dba import ltl_to_dba
 
         assert a.formula is not None
-        try:
-            ltl_to_dba(a.formula)
-        except UnsupportedFormulaError as exc:
-            why = _QUOTED_ATOM.sub(r"\1", str(exc))
-            text = f"forall {a.variable.text} in doors: {a.text}" if a.variable else a.text
-            self.err(f"assumption `{text}` is not supported: {why}", a.line, a.column,
-                     "an assumption needs a deterministic Büchi automaton: use recurrence "
-                     "formulas such as G F open(d), G (p -> F q), G safe, F goal and "
-                     "conjunctions of them")
-            return False
-        except HrspecError:  # a size limit: the run meets it in a context's own conjuncts
-            pass
+        for c in _conjuncts(a.formula):
+            if _recurrence(_canonical(c)):
+                continue
+            try:
+                ltl_to_dba(c)
+            except UnsupportedFormulaError as exc:  # the same verdict, naming the user's atoms
+                why = _QUOTED_ATOM.sub(r"\1", str(exc))
+                text = f"forall {a.variable.text} in doors: {a.text}" if a.variable else a.text
+                self.err(f"assumption `{text}` is not supported: {why}", a.line, a.column,
+                         "an assumption needs a deterministic Büchi automaton: use recurrence "
+                         "formulas such as G F open(d), G (p -> F q), G safe, F goal and "
+                         "conjunctions of them")
+                return False
         return True
 
     def resolve_assumption(self, a: AssumeDecl) -> ResolvedAssumption | None:
@@ -1035,6 +1038,27 @@ def _rename(f: A.Formula, mapping: dict[str, str]) -> A.Formula:
         return A.make(node.op, args, node.name)
 
     return A.fold(f, fn)
+
+
+def _canonical(f: A.Formula) -> A.Formula:
+    """``f`` with its atoms renamed ``a0``, ``a1``, ... in name order."""
+    return _rename(f, {x: f"a{i}" for i, x in enumerate(sorted(A.atoms_of(f)))})
+
+
+@functools.lru_cache(maxsize=1024)
+def _recurrence(f: A.Formula) -> bool:
+    """Whether :func:`hrspec.translators.ltl2dba.ltl_to_dba` accepts ``f`` (a size limit
+    counts as accepted: a run meets it in the contexts' own conjuncts, with its message)."""
+    from hrspec.errors import UnsupportedFormulaError
+    from hrspec.translators.ltl2dba import ltl_to_dba
+
+    try:
+        ltl_to_dba(f)
+    except UnsupportedFormulaError:
+        return False
+    except HrspecError:
+        return True
+    return True
 
 
 def _conjuncts(f: A.Formula) -> tuple[A.Formula, ...]:
