@@ -87,7 +87,7 @@ def _child(which: str, p: BuildingParams) -> dict:
     elif which == "online":
         solving = _count_solve_cpu()
         result = run_mission(building_spec(p), env="random", seed=0, steps=3000)
-        out = {"verdict": str(result.verdict), "steps": result.steps,
+        out = {"verdict": result.verdict_line, "steps": result.steps,
                "solves": result.problem.solves, "shared": result.problem.reused,
                "solve_seconds": solving[0]}
     else:

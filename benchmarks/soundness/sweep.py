@@ -75,14 +75,14 @@ def run_one(plan, spec, env: str, seed: int, replan: bool, semantics: str, steps
     if result is None:
         row.update(verdict="ERROR", cause=None, steps=0, monitors=error, checker=[], env_broke=None)
         return row
-    verdict = result.verdict.removeprefix("verdict: ")
+    verdict = result.verdict_line.removeprefix("verdict: ")
     kind = verdict.split(" (", 1)[0]
     stuck = result.controller.stuck_at
     cause = stuck[3] if kind == "STUCK" and stuck is not None and len(stuck) > 3 else None
     if kind == "STUCK" and not verdict.rstrip(")").split(": ", 1)[-1].strip():
         kind = "STUCK-without-reason"
     play = result.controller.play
-    violations = check_tasks(spec, play, result.verdict, semantics=semantics,
+    violations = check_tasks(spec, play, result.verdict_line, semantics=semantics,
                              geometry=geometry_of_plan(plan))
     row.update(verdict=kind, detail=verdict if kind != "DONE" else "", cause=cause,
                steps=result.steps, replans=getattr(result.controller, "replans", 0),
