@@ -9,11 +9,11 @@ patrol room) plus ``G F`` the start cell. Realizable from the start cell for eve
 
 The game is written in slugs' structured format, compiled to ``slugsin`` with slugs' own
 ``tools/StructuredSlugsParser/compiler.py`` and solved with ``slugs`` (no strategy option:
-realizability only). slugs is not a dependency of hrspec: build it from github.com/VerifiableRobotics/slugs (``cd src;
-make``; it bundles CUDD) and pass its checkout with ``--slugs DIR`` or ``$SLUGS_DIR`` (default
-``/work/peers/slugs``)::
+realizability only). slugs is not a dependency of hrspec: build it from
+github.com/VerifiableRobotics/slugs (``cd src; make``; it bundles CUDD) and pass its checkout
+with ``--slugs DIR`` or ``$SLUGS_DIR`` (without either, the result is ``missing``)::
 
-    python benchmarks/hierarchy/flat_slugs.py --floors 6 --rooms 8 --cells 5 --mission reach
+    SLUGS_DIR=~/src/slugs python benchmarks/hierarchy/flat_slugs.py --floors 6 --rooms 8 --cells 5
 
 prints one JSON line: ``status`` (``ok`` | ``timeout`` | ``missing`` | ``error``),
 ``realizable``, ``cpu`` (CPU seconds of the slugs process), ``compile_cpu`` (of slugs' compiler)
@@ -45,9 +45,10 @@ __all__ = ["structured_spec", "slugs_dir", "solve_flat_slugs"]
 TIMEOUT = 300.0
 
 
-def slugs_dir() -> Path:
-    """The slugs checkout (``$SLUGS_DIR``, default ``/work/peers/slugs``)."""
-    return Path(os.environ.get("SLUGS_DIR", "/work/peers/slugs"))
+def slugs_dir() -> Path | None:
+    """The slugs checkout (``$SLUGS_DIR``), or None."""
+    home = os.environ.get("SLUGS_DIR")
+    return Path(home) if home else None
 
 
 def structured_spec(p: BuildingParams) -> tuple[str, dict]:
@@ -108,6 +109,8 @@ def solve_flat_slugs(p: BuildingParams, timeout: float = TIMEOUT, slugs: Path | 
                      ) -> dict:
     """Translate, compile and solve building ``p`` with slugs; CPU seconds of each stage."""
     home = slugs or slugs_dir()
+    if home is None:
+        return {"status": "missing", "cpu": None}
     binary = home / "src" / "slugs"
     compiler = home / "tools" / "StructuredSlugsParser" / "compiler.py"
     if not binary.is_file() or not compiler.is_file():

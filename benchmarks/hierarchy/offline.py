@@ -15,8 +15,8 @@ methods interleaved (their order rotates from row to row), each in a fresh child
 A method that times out on a size is skipped on every larger size (no fewer floors, rooms and
 cells). Ratios are GR(1) CPU / synth CPU. Results go to ``results_offline.json``::
 
-    python benchmarks/hierarchy/offline.py                 # reach rows up to 6×8×5
-    python benchmarks/hierarchy/offline.py --quick         # three small rows
+    SLUGS_DIR=~/src/slugs python benchmarks/hierarchy/offline.py   # reach rows up to 6×8×5
+    python benchmarks/hierarchy/offline.py --quick                 # three small rows, no slugs
 """
 
 from __future__ import annotations
