@@ -33,6 +33,16 @@ def test_unrealizable_games_are_named_and_exit_1(tmp_path, capsys):
     assert "holding_bottle" in out
 
 
+def test_an_unrealizable_room_game_names_the_items_in_hand(tmp_path, capsys):
+    path = tmp_path / "no_d3.hrs"
+    path.write_text(reference_spec_text().replace("assume forall d in doors: G F open(d)",
+                                                  "assume G F open(d1) & G F open(d2)"))
+    assert main(["synth", str(path)]) == 1
+    out = capsys.readouterr().out
+    assert "  room f2.storage, target f2.office, holding bottle: " in out
+    assert "  room f2.storage, target f2.office: " in out
+
+
 def test_json_and_output_file_agree_and_are_deterministic(tmp_path, capsys):
     out_file = tmp_path / "report.json"
     assert main(["synth", "--json", "-o", str(out_file)]) == 0

@@ -55,6 +55,21 @@ def test_a_run_of_the_reference_spec_needs_no_new_solve(env, seed):
     _assert_covers(REFERENCE_REPORT, result)
 
 
+NO_D3 = load_spec(reference_spec_text().replace("assume forall d in doors: G F open(d)",
+                                                "assume G F open(d1) & G F open(d2)"), "no_d3.hrs")
+NO_D3_REPORT = synthesize(NO_D3)
+
+
+@pytest.mark.parametrize("env", ["random", "admissible", "spiteful"])
+@pytest.mark.parametrize("seed", range(3))
+@pytest.mark.parametrize("replan", [False, True])
+def test_a_run_with_unrealizable_games_asks_for_none_outside_the_report(env, seed, replan):
+    assert not NO_D3_REPORT.ok
+    result = run_mission(NO_D3, env=env, seed=seed, replan=replan, steps=200)
+    _assert_covers(NO_D3_REPORT, result)
+    _assert_task_answers(NO_D3, NO_D3_REPORT)
+
+
 def test_solving_into_a_problem_leaves_nothing_for_a_run_to_solve():
     problem = WorldProblem(REFERENCE)
     synthesize(REFERENCE, problem=problem)
