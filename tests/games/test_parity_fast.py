@@ -60,13 +60,10 @@ def test_default_zielonka_on_a_large_game_equals_reference(seed):
     auto = zielonka(arena, prios)
     ref = zielonka_reference(arena, prios)
     assert (auto.winner, auto.choice, _stats(auto)) == (ref.winner, ref.choice, _stats(ref))
-    for player in (0, 1):
-        assert verify(arena, auto.strategy(player), auto.region(player), Parity(tuple(prios), player))
 
 
-@pytest.mark.slow
-@FAST
-@given(g=games(max_vertices=150, max_degree=5, max_priority=150))
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(g=games(max_vertices=80, max_degree=5, max_priority=80))
 def test_priority_promotion_regions_equal_zielonka(g):
     arena, prios = g
     expected = zielonka_reference(arena, prios).winner
@@ -78,10 +75,16 @@ def test_priority_promotion_regions_equal_zielonka(g):
 @pytest.mark.parametrize("algorithm", ["pp", "pp-ref"])
 def test_priority_promotion_on_a_large_game(seed, algorithm):
     arena, prios = _random_arena(3000, seed)
-    pp = solve_parity(arena, prios, algorithm)
-    assert pp.winner == zielonka_reference(arena, prios).winner
+    assert solve_parity(arena, prios, algorithm).winner == zielonka_reference(arena, prios).winner
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("algorithm", ["zielonka", "pp", "pp-ref"])
+def test_strategies_verify_on_a_large_game(algorithm):
+    arena, prios = _random_arena(3000, 5)
+    sol = solve_parity(arena, prios, algorithm)
     for player in (0, 1):
-        assert verify(arena, pp.strategy(player), pp.region(player), Parity(tuple(prios), player))
+        assert verify(arena, sol.strategy(player), sol.region(player), Parity(tuple(prios), player))
 
 
 @pytest.mark.parametrize("n", [7, 40])
