@@ -147,6 +147,7 @@ _CLASS = np.full(256, _X, dtype=np.uint8)
 _CLASS[np.frombuffer(b"0123456789", np.uint8)] = _D
 _CLASS[[ord(" "), ord("\t")]] = _S
 _CLASS[ord(",")], _CLASS[ord(";")], _CLASS[ord("\n")] = _C, _E, _N
+_BLANKED = bytes.maketrans(b",;", b"  ")
 _HEAD7 = np.array([_D, _S, _D, _S, _D, _S, _D], dtype=np.uint8)
 
 
@@ -209,9 +210,7 @@ def _columns_numpy(body: str):
     own = buf[own_at] - 48
     if np.any(own > 1) or np.any(cls[own_at + 1] == _D):
         return None
-    clean = buf.copy()
-    clean[(cls == _C) | (cls == _E)] = ord(" ")
-    tok = np.fromstring(clean.tobytes(), dtype=np.int64, sep=" ")
+    tok = np.fromstring(raw.translate(_BLANKED), dtype=np.int64, sep=" ")
     tstart = np.cumsum(degs + 3) - (degs + 3)
     rest = np.ones(tok.size, dtype=bool)
     rest[tstart] = rest[tstart + 1] = rest[tstart + 2] = False
@@ -249,8 +248,10 @@ def _game(cls, sids, perm, prio, own, degs, tgt, cname):
     offsets = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(degs, out=offsets[1:])
     src = np.repeat(np.arange(n, dtype=np.int32), degs)
+    m = tgt.size
+    # distinct keys: sorting them orders edges by target, then by source, whatever the algorithm
+    order = np.sort(tgt.astype(np.int64) * m + np.arange(m)) % m
     tgt = tgt.astype(np.int32)
-    order = np.argsort(tgt, kind="stable")
     poff = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(np.bincount(tgt, minlength=n), out=poff[1:])
     arena = Arena.trusted(own.astype(np.uint8).tobytes(), _i32(offsets), _i32(tgt), names,
