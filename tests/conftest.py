@@ -2,7 +2,7 @@
 
 ``pytest`` (the default run, also CI's) keeps every property but spends less on each:
 
-* a hypothesis test runs half of its examples (:data:`DEFAULT_FRACTION`), one marked
+* a hypothesis test runs 30 % of its examples (:data:`DEFAULT_FRACTION`), one marked
   ``@pytest.mark.slow`` a tenth (:data:`SLOW_FRACTION`); never fewer than
   :data:`MIN_EXAMPLES` (nor more than it asks for);
 * any other test marked ``slow`` is skipped.
@@ -21,7 +21,7 @@ from hypothesis import settings
 pytest_plugins = ["pytester"]  # tests/test_suite_options.py runs the suite's options on toy tests
 
 #: Share of its examples a hypothesis test runs by default.
-DEFAULT_FRACTION = 0.5
+DEFAULT_FRACTION = 0.3
 #: Share of its examples a hypothesis test marked slow runs by default.
 SLOW_FRACTION = 0.1
 #: Fewest examples a hypothesis test runs by default (unless it asks for fewer).

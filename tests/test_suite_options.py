@@ -48,11 +48,11 @@ def test_zz_counts(request):
 def test_budget_is_a_share_with_a_floor():
     assert budget(1000, slow=True) == 100 and budget(300, slow=True) == 30
     assert budget(60, slow=True) == MIN_EXAMPLES and budget(4, slow=True) == 4
-    assert budget(300, slow=False) == 150 and budget(15, slow=False) == MIN_EXAMPLES
+    assert budget(300, slow=False) == 90 and budget(15, slow=False) == MIN_EXAMPLES
 
 
 @pytest.mark.parametrize("args, counts, outcome", [
-    ((), "COUNTS 30 4 50", {"passed": 4, "skipped": 1}),
+    ((), "COUNTS 30 4 30", {"passed": 4, "skipped": 1}),
     (("--runslow",), "COUNTS 300 4 100", {"passed": 5}),
 ])
 def test_default_run_cuts_hypothesis_budgets_and_skips_other_slow_tests(pytester, monkeypatch,

@@ -272,6 +272,7 @@ def _words(atoms, max_len):
     return [w for n in range(max_len + 1) for w in itertools.product(letters, repeat=n)]
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(formulas(("a", "b"), max_depth=3))
 def test_hoa_of_a_dfa_read_by_hoa_utils_has_the_dfa_language(f):

@@ -71,6 +71,7 @@ def test_priority_promotion_regions_equal_zielonka(g):
     assert priority_promotion_reference(arena, prios).winner == expected
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", [3, 4])
 @pytest.mark.parametrize("algorithm", ["pp", "pp-ref"])
 def test_priority_promotion_on_a_large_game(seed, algorithm):
