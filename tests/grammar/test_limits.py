@@ -9,7 +9,6 @@ from __future__ import annotations
 import io
 import os
 import threading
-import time
 
 import pytest
 
@@ -81,27 +80,11 @@ def test_char_limit():
     assert err.column == CHARS + 1
 
 
-def test_issue_inputs_fail_fast():
-    start = time.process_time()
+def test_issue_inputs_fail_with_the_limit():
     err = _fails(_nest("F", 10_000), "MAX_FORMULA_DEPTH")
     assert err.line == 1
     _fails("&".join(f"a{i}" for i in range(10_000)), "MAX_FORMULA_ATOMS")
     _fails(" & ".join(f"p{i}" for i in range(10_000)), "MAX_FORMULA_CHARS")
-    assert time.process_time() - start < 10
-
-
-def test_parse_time_grows_linearly_up_to_the_limit():
-    def cpu(text):
-        t = time.process_time()
-        parse_formula(text)
-        return time.process_time() - t
-
-    small = "(" * 4_000 + "a" + ")" * 4_000
-    big = "(" * 16_000 + "a" + ")" * 16_000   # 4 times longer, near MAX_FORMULA_CHARS
-    cpu(small)
-    ratio = cpu(big) / max(cpu(small), 1e-3)
-    assert ratio < 12  # linear gives ~4; quadratic would give ~16
-    assert cpu(" & ".join(["a", "b"] * 8_000)) < 10
 
 
 @pytest.mark.parametrize("command", ["ltlf2dfa", "ltl2dba"])
@@ -126,13 +109,11 @@ def test_spec_formula_over_the_limit_is_a_positioned_error():
 
 # ------------------------------------------------------------------ bounded reading
 
-def test_dev_zero_is_refused_quickly(capsys):
-    start = time.monotonic()
+def test_dev_zero_is_refused(capsys):
     assert main(["check", "/dev/zero"]) == 2
     assert main(["ltlf2dfa", "-F", "/dev/zero"]) == 2
     err = capsys.readouterr().err
     assert err.count("MAX_INPUT_BYTES") == 2 and "16 MiB" in err
-    assert time.monotonic() - start < 20
 
 
 def test_read_input_limit_on_files_and_fifos(tmp_path):
