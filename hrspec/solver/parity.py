@@ -63,9 +63,9 @@ def zielonka(arena: Arena, priorities: Sequence[int]) -> Solution:
     """Solve a max-parity game with Zielonka's recursive algorithm.
 
     Games of at least :data:`NUMPY_MIN_VERTICES` vertices go to the numpy kernel
-    (:func:`hrspec.solver.parity_fast.zielonka_numpy`), smaller ones to
-    :func:`zielonka_reference`; both return the same solution (the tie-breaking is
-    described in :mod:`hrspec.solver.parity_fast`).
+    (:func:`hrspec.solver.parity_fast.zielonka_numpy`), smaller ones -- and games the kernel
+    finds to consist of many small subproblems -- to :func:`zielonka_reference`; both return
+    the same solution (the tie-breaking is described in :mod:`hrspec.solver.parity_fast`).
 
     Parameters
     ----------
@@ -78,9 +78,15 @@ def zielonka(arena: Arena, priorities: Sequence[int]) -> Solution:
     Solution
         Both winning regions and positional winning strategies.
     """
-    if arena.num_vertices < NUMPY_MIN_VERTICES:
-        return zielonka_reference(arena, priorities)
-    return zielonka_numpy(arena, priorities)
+    if arena.num_vertices >= NUMPY_MIN_VERTICES:
+        _check(arena, priorities)
+        from hrspec.solver import parity_fast
+
+        prio = parity_fast.compress_priorities_numpy(priorities)
+        sol = parity_fast.zielonka_numpy(arena, prio, bail=True)
+        if sol is not None:
+            return sol
+    return zielonka_reference(arena, priorities)
 
 
 def zielonka_reference(arena: Arena, priorities: Sequence[int]) -> Solution:

@@ -195,7 +195,15 @@ def _flat(w: tuple[list, int]) -> np.ndarray:
     return w[0][0] if len(w[0]) == 1 else np.concatenate(w[0])
 
 
-def zielonka_numpy(arena: Arena, prio: Sequence[int], *, small: int = SMALL_LAYER) -> Solution:
+#: With ``bail=True``, :func:`zielonka_numpy` gives up after this many recursive calls if
+#: their attractors average fewer predecessor edges than :data:`BAIL_EDGES` (a game of many
+#: small subproblems, where the plain loops are faster).
+BAIL_CALLS = 256
+BAIL_EDGES = 2048
+
+
+def zielonka_numpy(arena: Arena, prio: Sequence[int], *, small: int = SMALL_LAYER,
+                   bail: bool = False) -> Solution | None:
     """Zielonka's algorithm on numpy arrays; the same result as the reference.
 
     Parameters
@@ -207,10 +215,12 @@ def zielonka_numpy(arena: Arena, prio: Sequence[int], *, small: int = SMALL_LAYE
     small : int
         Attractor layers with fewer predecessor edges use a plain loop (any value gives the
         same result).
+    bail : bool
+        Return None on a game of many small subproblems (see :data:`BAIL_CALLS`).
 
     Returns
     -------
-    Solution
+    Solution or None
         As :func:`hrspec.solver.parity.zielonka_reference` returns it.
     """
     t0 = time.perf_counter()
@@ -242,6 +252,8 @@ def zielonka_numpy(arena: Arena, prio: Sequence[int], *, small: int = SMALL_LAYE
         fr = stack[-1]
         if fr[0] == 0:
             frames += 1
+            if bail and frames == BAIL_CALLS and ws.edges < BAIL_EDGES * ws.calls:
+                return None
             p = _top(cnt, fr[1])
             if p < 0:
                 ret = (([], 0), ([], 0))

@@ -12,7 +12,7 @@ from hrspec.games.arena import Arena
 from hrspec.solver.objectives import Parity
 from hrspec.solver.parity import (NUMPY_MIN_VERTICES, compress_priorities, solve_parity, zielonka,
                                   zielonka_reference)
-from hrspec.solver.parity_fast import compress_priorities_numpy, zielonka_numpy
+from hrspec.solver.parity_fast import BAIL_CALLS, compress_priorities_numpy, zielonka_numpy
 from hrspec.solver.priority_promotion import priority_promotion, priority_promotion_reference
 from hrspec.solver.verify import verify
 
@@ -98,6 +98,12 @@ def test_solvers_on_the_ladder_ring(n):
     ref = zielonka_reference(arena, prios)
     assert ref.winner == bytes(v % 2 for v in range(n))
     assert zielonka_numpy(arena, prios, small=0).choice == ref.choice
+    # many tiny subproblems: with bail=True the kernel hands the game back (to the reference)
+    bailed = zielonka_numpy(arena, prios, bail=True)
+    if ref.stats["calls"] >= BAIL_CALLS:
+        assert bailed is None
+    else:
+        assert bailed.choice == ref.choice
     for pp in (priority_promotion(arena, prios), priority_promotion_reference(arena, prios)):
         assert pp.winner == ref.winner
         assert verify(arena, pp.strategy(0), pp.win0, Parity(tuple(prios), 0))
