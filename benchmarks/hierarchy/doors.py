@@ -11,7 +11,8 @@ fresh child process:
   (``games="explicit"``, every door state a vertex), which stops at its size limit from 3
   doors per wall;
 * **gr1** — the flat GR(1) game with omega over dd.cudd (``flat.solve_flat_gr1``): CPU
-  seconds of building and solving, killed after ``--timeout`` seconds of wall time.
+  seconds of building and solving, killed after ``--timeout`` seconds of wall time (the
+  table then gives the CPU seconds it had used: a lower bound).
 
     python benchmarks/hierarchy/doors.py                      # k = 1..4, 6x8x5 reach
     python benchmarks/hierarchy/doors.py --floors 1 --doors 1,2,3 --timeout 60
@@ -21,6 +22,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -31,7 +34,7 @@ for p in (str(ROOT), str(HERE)):
     if p not in sys.path:
         sys.path.insert(0, p)
 
-from flat import gr1_available, run_child  # noqa: E402
+from flat import gr1_available  # noqa: E402
 
 from hrspec.world.generate import BuildingParams, building_spec  # noqa: E402
 
@@ -81,13 +84,46 @@ def _child(arg: str) -> int:
     return 0
 
 
+def _cpu_of(pid: int) -> float | None:
+    """CPU seconds (user + system) of a running process, from /proc."""
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            fields = fh.read().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError, IndexError):
+        return None
+
+
 def run(which: str, p: BuildingParams, timeout: float) -> dict:
+    """One child; a child killed at ``timeout`` wall seconds reports the CPU seconds it had
+    used (``cpu_at_kill``)."""
     fields = [p.floors, p.rooms, p.cells, p.doors_per_wall, p.seed, p.mission, p.doors]
     cmd = [sys.executable, str(Path(__file__).resolve()), "--child", json.dumps([which, fields])]
-    return run_child(cmd, timeout)
+    start = time.perf_counter()
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env={**os.environ, "PYTHONHASHSEED": "0"})
+    cpu = None
+    while True:
+        try:
+            stdout, stderr = proc.communicate(timeout=0.5)
+            break
+        except subprocess.TimeoutExpired:
+            cpu = _cpu_of(proc.pid)
+            if time.perf_counter() - start > timeout:
+                proc.kill()
+                proc.communicate()
+                return {"status": "timeout", "wall": time.perf_counter() - start,
+                        "cpu_at_kill": cpu}
+    lines = [ln for ln in stdout.splitlines() if ln.startswith("{")]
+    out = json.loads(lines[-1]) if lines else {"status": "error",
+                                               "error": (stderr.strip().splitlines() or ["?"])[-1]}
+    out["wall"] = time.perf_counter() - start
+    return out
 
 
 def _cpu(res: dict) -> str:
+    if res.get("status") == "timeout" and res.get("cpu_at_kill") is not None:
+        return f"> {res['cpu_at_kill']:.0f} (killed after {res['wall']:.0f} s wall)"
     if res.get("status") != "ok":
         return f"{res.get('status')} ({res.get('wall', 0):.0f} s wall)"
     return f"{res['cpu']:.2f}"
@@ -127,7 +163,8 @@ def main(argv=None) -> int:
         if ok and base is None:
             base = h["cpu"]
         ratio = (f"1/{g['cpu'] / h['cpu']:.0f}" if ok and g.get("status") == "ok" else
-                 f"< 1/{g['wall'] / h['cpu']:.0f}" if ok and g.get("status") == "timeout" else "")
+                 f"< 1/{g['cpu_at_kill'] / h['cpu']:.0f}"
+                 if ok and g.get("status") == "timeout" and g.get("cpu_at_kill") else "")
         print(f"| {k} | {h.get('doors', '')} | {h.get('verdict', '')} "
               f"({h.get('solves', '')}+{h.get('shared', '')}) | {_cpu(h)} | "
               + (f"{_cpu(e)} | " if e is not None else "")
