@@ -53,7 +53,7 @@ from collections.abc import Iterable
 from typing import Any
 
 __all__ = ["manager", "var", "declare", "Guard", "BACKEND", "guard_key", "pick_letter",
-           "letter_to_guard", "evaluate", "cube_literals"]
+           "letter_to_guard", "evaluate", "cube_literals", "cudd_module"]
 
 # dd imports networkx (0.15-0.25 s of every start) only for graph exports hrspec does not use:
 # dd is imported with networkx hidden, and later imports of networkx work as usual
@@ -73,6 +73,13 @@ finally:
         del sys.modules["networkx"]
 
 Guard = Any  # a dd Function of the manager
+
+
+def cudd_module() -> Any:
+    """``dd.cudd``, imported as above (for translators that need CUDD's own operations)."""
+    if BACKEND != "cudd":  # pragma: no cover - depends on the wheel
+        raise ImportError("dd.cudd is not available")
+    return _backend
 
 
 @functools.cache

@@ -32,8 +32,9 @@ def add_semantics_option(parser: argparse.ArgumentParser) -> None:
              "some non-empty prefix must). Default: the spec's `semantics` line, else whole")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of every subcommand (also used to generate the CLI reference)."""
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser of every subcommand (also used to generate the CLI reference), or,
+    with ``only``, of that subcommand alone (a run imports no other command's module)."""
     parser = argparse.ArgumentParser(
         prog="hrspec",
         description="Hierarchical reactive controller synthesis.",
@@ -43,7 +44,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"hrspec {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for info in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
-        if info.name.startswith("_"):
+        if info.name.startswith("_") or (only is not None and info.name != only):
             continue
         module = importlib.import_module(f"{__name__}.{info.name}")
         register = getattr(module, "register", None)
@@ -56,10 +57,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``hrspec`` command; returns the exit status."""
     from hrspec.output import Terminated, handle_termination
 
-    name = _command_name(sys.argv[1:] if argv is None else list(argv))
+    words = sys.argv[1:] if argv is None else list(argv)
+    name = _command_name(words)
     try:
         with handle_termination():  # from the start: a signal while importing is clean too
-            parser = build_parser()
+            parser = build_parser(words[0] if name != "hrspec" else None)
             args = parser.parse_args(argv)
             if getattr(args, "func", None) is None:
                 parser.print_help(sys.stderr)

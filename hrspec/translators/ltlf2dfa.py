@@ -21,23 +21,22 @@ No step enumerates the ``2^|AP|`` letters: the work is proportional to diagram s
 
 from __future__ import annotations
 
-import heapq
 from dataclasses import dataclass
 from typing import Any
 
-from dd import cudd as _cudd
-
-from hrspec.automata import bdd as _shared
-from hrspec.automata import ops
+from hrspec.automata import bdd as _shared  # first: it imports dd without networkx
+from hrspec.automata.bdd import cudd_module
 from hrspec.automata.dfa import DFA
 from hrspec.automata.diagram import Diagram, DiagramEdges, NodeTable, minimize_diagram
-from hrspec.automata.minimize import build_unchecked
+from hrspec.automata.minimize import build_unchecked, minimize_unnumbered, product_pruned
 from hrspec.errors import LimitExceededError
 from hrspec.grammar.formula import NextMode, parse_formula
 from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula, Op
 
 __all__ = ["ltlf_to_dfa", "TranslationStats"]
+
+_cudd = cudd_module()
 
 _LEAF_LEVEL = 2 ** 31 - 1  # level CUDD reports for the constants
 
@@ -69,10 +68,13 @@ def last_stats() -> TranslationStats | None:
 
 
 class _Manager:
-    def __init__(self, atoms: list[str], state_order: list[int] | None = None) -> None:
+    def __init__(self, atoms: list[str], state_order: list[int] | None = None,
+                 small: bool = False) -> None:
         # a small initial cache (CUDD grows it on demand): creating a manager with the
-        # default 256k-slot cache costs ~8 ms, more than translating a typical formula
-        self.bdd = _cudd.BDD(memory_estimate=2 ** 26, initial_cache_size=2 ** 12)
+        # default 256k-slot cache costs ~8 ms, more than translating a typical formula; a
+        # small memory estimate (for small formulas) saves another 0.1 ms
+        self.bdd = _cudd.BDD(memory_estimate=2 ** 22 if small else 2 ** 26,
+                             initial_cache_size=2 ** 10 if small else 2 ** 12)
         self.bdd.configure(reordering=False)
         self.atoms = list(atoms)
         if atoms:
@@ -150,8 +152,13 @@ class _Encoder:
     over state variables) and ``cur(χ)`` (χ holds on ``a·ξ``, over the atoms of ``a`` and
     state variables speaking of ``ξ``)."""
 
-    def __init__(self, mgr: _Manager, plan: bool = False) -> None:
+    def __init__(self, mgr: _Manager, plan: bool = False,
+                 leaves: dict[str, _Aut] | None = None) -> None:
         self.mgr = mgr
+        # placeholder atom -> the minimal automaton of the subformula it stands for; its
+        # states become state variables (see :meth:`_leaf`)
+        self.leaves = leaves or {}
+        self.leaf_vars: list[Any] = []
         # plan mode: only enc() and the creation order / dependencies of state variables
         # (no expansions, no facts), used to choose the state variable order
         self.plan = plan
@@ -217,6 +224,8 @@ class _Encoder:
                 e = c = bdd.true
             elif op is Op.FALSE:
                 e = c = bdd.false
+            elif op is Op.ATOM and node.name in self.leaves:
+                e, c = self._leaf(node.name)
             elif op is Op.ATOM:
                 e = self._atom(node.name)
                 c = bdd.true if self.plan else bdd.var(node.name)
@@ -258,6 +267,39 @@ class _Encoder:
             enc[node] = e
             cur[node] = c
         return enc[root]
+
+    def _leaf(self, name: str) -> tuple[Any, Any]:
+        """``(enc, cur)`` of a subformula given by its minimal automaton: one state variable
+        per state that is not a sink, meaning "the rest of the word is accepted from it"
+        (rejecting states) or "... rejected from it" (accepting ones), so that every state
+        variable is false on the empty word."""
+        d, acc = self.leaves[name]
+        bdd = self.bdd
+        lit: list[Any] = []
+        names: list[tuple[int, str]] = []
+        for q, r in enumerate(d.roots):
+            if r == ~q:  # a sink: the same state on every letter
+                lit.append(bdd.true if q in acc else bdd.false)
+                continue
+            v = self._fresh()
+            names.append((q, self._name))
+            self.leaf_vars.append(v)
+            lit.append(~v if q in acc else v)
+            if self.plan:
+                self.deps[self.nvars - 1] = []
+                self.subst[self._name] = bdd.true
+        if self.plan:
+            return lit[0], bdd.true
+        node_bdd: list[Any] = []
+        for lev, lo, hi in d.nodes:  # children first
+            x = bdd.var(d.atoms[lev])
+            low = lit[~lo] if lo < 0 else node_bdd[lo]
+            high = lit[~hi] if hi < 0 else node_bdd[hi]
+            node_bdd.append(bdd.ite(x, high, low))
+        cur = [lit[~r] if r < 0 else node_bdd[r] for r in d.roots]
+        for q, var_name in names:
+            self.subst[var_name] = (~cur[q] if q in acc else cur[q]) & self.care
+        return lit[0], cur[0]
 
     def variable_order(self) -> list[int]:
         """State variables in creation order, except that each next-atom variable comes
@@ -366,123 +408,296 @@ def ltlf_to_dfa(formula: Formula | str, *, next_mode: NextMode = None,
         from hrspec.logic.printer import to_str
 
         label = to_str(formula)
+    _stats.clear()
+    order = _atom_order(formula)
     if minimal and compositional:
-        dfa = _compositional(formula, max_states)
-        return build_unchecked(DFA, dfa.atoms, dfa.initial, dfa.accepting, dfa.edges, label)
-    return _monolithic(formula, max_states, label, minimal, _atom_order(formula))
+        final, accepting = _compositional(formula, max_states, order)
+    else:
+        raw, acc_list = _explore(formula, max_states, order)
+        final, accepting = minimize_diagram(raw, 0, acc_list.__getitem__, merge=minimal)
+    _shared.declare(final.atoms)  # new atoms enter the shared manager in level order
+    dfa = build_unchecked(DFA, tuple(sorted(final.atoms)), 0, accepting, DiagramEdges(final),
+                          label)
+    _last_stats.clear()
+    _last_stats.append(TranslationStats(sum(n for n, _ in _stats), dfa.num_states,
+                                        max((v for _, v in _stats), default=0)))
+    return dfa
 
+
+# (explored states, state variables) of each progression of the current translation
+_stats: list[tuple[int, int]] = []
 
 _BOOL = (Op.NOT, Op.AND, Op.OR, Op.IMPLIES, Op.IFF)
 
-
-_SORTED_LEVELS_MAX_ATOMS = 24
+_Aut = tuple[Diagram, frozenset[int]]  # a minimal automaton (initial state 0), not numbered
 
 
 def _atom_order(root: Formula) -> list[str]:
-    """The order of the atoms in the BDDs and diagrams of a translation: sorted (the order
-    of the canonical numbering, which is then a plain walk of the diagram) for formulas
-    with few atoms; for more, the order of first occurrence, left to right (it keeps
-    related atoms together, which matters for many atoms: ``G (p0 -> q0) & G (p1 -> q1)
-    & …`` is exponential in the sorted order)."""
+    """The order of the atoms in the BDDs and diagrams of a translation: the order of first
+    occurrence, left to right, unless the sorted order (that of the canonical numbering,
+    which is then a plain walk of the diagram) keeps the atoms of each small subformula as
+    close together (see :func:`_spread`): related atoms next to each other keep diagrams
+    small (``G (p0 -> q0) & G (p1 -> q1) & …`` is exponential when all ``p`` come first)."""
     seen: dict[str, None] = {}
     for node in A.postorder(root):
         if node.op is Op.ATOM:
             seen.setdefault(node.name, None)  # type: ignore[arg-type]
-    return sorted(seen) if len(seen) <= _SORTED_LEVELS_MAX_ATOMS else list(seen)
+    first = list(seen)
+    ordered = sorted(first)
+    if first == ordered or len(first) > _SIFT_MAX_ATOMS:
+        return first
+    if len(first) <= _SORTED_MAX_ATOMS:  # few atoms: any order gives small diagrams
+        return ordered
+    groups = _atom_groups(root)
+    base = _spread(ordered, groups)
+    best = min((_spread(o, groups), k, o) for k, o in enumerate((first, _sift(first, groups))))
+    # the sorted order unless another one is much tighter (the canonical numbering costs
+    # more in another order, and the static measure is only a guess)
+    return best[2] if _SPREAD_GAIN * best[0] <= base else ordered
 
 
-def _compositional(formula: Formula, max_states: int) -> DFA:
-    order = _atom_order(formula)
+_SPREAD_GAIN = 4
+
+
+_SIFT_MAX_ATOMS = 64
+_SORTED_MAX_ATOMS = 6
+
+
+def _sift(order: list[str], groups: list[frozenset[str]]) -> list[str]:
+    """``order`` improved by moving one atom at a time to the place of least spread."""
+    out = list(order)
+    cost = _spread(out, groups)
+    for _ in range(2):
+        moved = False
+        for a in order:
+            rest = [x for x in out if x != a]
+            for i in range(len(rest) + 1):
+                cand = rest[:i] + [a] + rest[i:]
+                c = _spread(cand, groups)
+                if c < cost:
+                    out, cost, moved = cand, c, True
+        if not moved:
+            break
+    return out
+
+
+_GROUP_MAX_ATOMS = 8
+
+
+def _atom_groups(root: Formula) -> list[frozenset[str]]:
+    """The atom sets of the subformulas with 2 to ``_GROUP_MAX_ATOMS`` atoms."""
+    sets: dict[Formula, frozenset[str]] = {}
+    out: set[frozenset[str]] = set()
+    for node in A.postorder(root):
+        if node.op is Op.ATOM:
+            sets[node] = frozenset((node.name,))  # type: ignore[arg-type]
+            continue
+        u = frozenset().union(*(sets[k] for k in node.args))
+        sets[node] = u
+        if 2 <= len(u) <= _GROUP_MAX_ATOMS:
+            out.add(u)
+    return sorted(out, key=sorted)
+
+
+def _spread(order: list[str], groups: list[frozenset[str]]) -> int:
+    """How far apart ``order`` puts the atoms of each group (sum of the spans)."""
+    pos = {a: i for i, a in enumerate(order)}
+    return sum(max(pos[a] for a in g) - min(pos[a] for a in g) for g in groups)
+
+
+def _temporal_flags(formula: Formula) -> tuple[dict[Formula, bool], dict[Formula, int]]:
     temporal: dict[Formula, bool] = {}
     size: dict[Formula, int] = {}
     for node in A.postorder(formula):
         temporal[node] = node.op in A.TEMPORAL_OPS or any(temporal[k] for k in node.args)
         size[node] = 1 + sum(size[k] for k in node.args)
-    done: dict[Formula, DFA] = {}
+    return temporal, size
+
+
+def _compositional(formula: Formula, max_states: int, order: list[str]) -> _Aut:
+    """The minimal automaton of ``formula``, built part by part: small parts by one
+    progression (with a state budget), Boolean combinations by products, temporal
+    operators over the automata of their operands when the budget runs out."""
+    temporal, size = _temporal_flags(formula)
+    done: dict[Formula, _Aut] = {}
     stack: list[tuple[Formula, bool]] = [(formula, False)]
     while stack:
         node, expanded = stack.pop()
         if node in done:
             continue
-        if node.op not in _BOOL or not temporal[node]:
-            done[node] = _monolithic(node, max_states, "", True, order)
+        canon = node is formula  # the result: numbered canonically
+        if not temporal[node] or (len(node.args) == 1 and node.op not in _BOOL
+                                  and size[node] > _CHAIN_MIN_SIZE):
+            # propositional; or a long chain of unary operators, where one automaton per
+            # level would cost quadratic time: one progression
+            done[node] = _minimal(node, max_states, order, canon=canon)
             continue
         if not expanded:
-            # small automata of small formulas are cheaper to build in one go than as
-            # products: try that first with a small exploration budget, split only when it
-            # runs out (for a large formula, the attempt alone costs more than the products)
-            if size[node] > _TRY_MAX_SIZE:
-                stack.append((node, True))
-                stack.extend((k, False) for k in node.args)
-                continue
-            try:
-                done[node] = _monolithic(node, max_states, "", True, order, budget=_TRY_BUDGET)
-                continue
-            except _OverBudget:
-                pass
+            # a small formula is cheaper to translate in one go than in parts: try that first
+            # with a small exploration budget, split only when it runs out (for a large
+            # Boolean combination, the attempt alone costs more than the parts)
+            if size[node] <= _TRY_MAX_SIZE or node.op not in _BOOL:
+                try:
+                    done[node] = _minimal(node, max_states, order, budget=_TRY_BUDGET,
+                                          canon=canon)
+                    continue
+                except _OverBudget:
+                    pass
             stack.append((node, True))
-            stack.extend((k, False) for k in node.args)
+            stack.extend((k, False) for k in _operands(node, temporal))
             continue
-        kids = [done[k] for k in node.args]
-        if node.op is Op.NOT:
-            res = ops.complement(kids[0])
-        elif node.op in (Op.AND, Op.OR):
-            # the two smallest first, as in a Huffman code (deterministic: ties by position)
-            how = "and" if node.op is Op.AND else "or"
-            heap = [(d.num_states, i, d) for i, d in enumerate(kids)]
-            heapq.heapify(heap)
-            serial = len(heap)
-            while len(heap) > 1:
-                _, _, x = heapq.heappop(heap)
-                _, _, y = heapq.heappop(heap)
-                z = ops.product(x, y, how, levels=order)
-                heapq.heappush(heap, (z.num_states, serial, z))
-                serial += 1
-            res = heap[0][2]
-        elif node.op is Op.IMPLIES:
-            res = ops.product(ops.complement(kids[0]), kids[1], "or", levels=order)
+        if node.op in _BOOL:
+            res = _combine(node, [done[k] for k in _operands(node, temporal)], order,
+                           max_states, canon)
         else:
-            res = ops.complement(ops.product(kids[0], kids[1], "xor", levels=order))
-        if res.num_states > max_states:
-            raise LimitExceededError(f"LTLf to DFA: more than {max_states} states; raise "
-                                     f"max_states (--max-states) to go further")
+            res = _over_operands(node, done, temporal, max_states, order, canon)
         done[node] = res
     return done[formula]
 
 
+def _operands(node: Formula, temporal: dict[Formula, bool]) -> list[Formula]:
+    """The parts of ``node`` translated on their own: the temporal operands of a temporal
+    operator; all operands of a Boolean one, its propositional operands of ``&``/``|`` as
+    one part."""
+    if node.op not in _BOOL:
+        return [k for k in node.args if temporal[k]]
+    if node.op not in (Op.AND, Op.OR):
+        return list(node.args)
+    plain = [k for k in node.args if not temporal[k]]
+    rest = [k for k in node.args if temporal[k]]
+    if len(plain) > 1:
+        joined = A.make(node.op, tuple(plain))
+        temporal.setdefault(joined, False)
+        plain = [joined]
+    return plain + rest
+
+
+def _over_operands(node: Formula, done: dict[Formula, _Aut], temporal: dict[Formula, bool],
+                   max_states: int, order: list[str], canon: bool) -> _Aut:
+    """The automaton of a temporal operator whose temporal operands are given by their
+    minimal automata (each a placeholder atom during the progression)."""
+    leaves: dict[str, _Aut] = {}
+    args = []
+    for k in node.args:
+        if temporal[k]:
+            name = f"#L{len(leaves)}"
+            leaves[name] = done[k]
+            args.append(A.atom(name))
+        else:
+            args.append(k)
+    return _minimal(A.make(node.op, tuple(args)), max_states, order, leaves=leaves,
+                    canon=canon)
+
+
+def _combine(node: Formula, kids: list[_Aut], order: list[str], max_states: int,
+             canon: bool) -> _Aut:
+    """The minimal automaton of a Boolean operator over the minimal automata of its
+    operands (products; ``and``/``or`` the two smallest first, as in a Huffman code)."""
+    if node.op is Op.NOT:  # the complement keeps the numbering, canonical or not
+        return _complement(kids[0])
+    if node.op in (Op.AND, Op.OR):
+        how = "and" if node.op is Op.AND else "or"
+        parts = list(kids)
+        while len(parts) > 1:
+            i, j = _next_pair(parts)
+            z = _product(parts[i], parts[j], how, order, max_states, canon and len(parts) == 2)
+            parts[i] = z
+            del parts[j]
+        return parts[0]
+    if node.op is Op.IMPLIES:
+        return _product(_complement(kids[0]), kids[1], "or", order, max_states, canon)
+    return _complement(_product(kids[0], kids[1], "xor", order, max_states, canon))
+
+
+_PAIRING_MAX_PARTS = 64
+
+
+def _next_pair(parts: list[_Aut]) -> tuple[int, int]:
+    """Which two parts to combine next (``i < j``): the pair with the smallest product of
+    sizes among those sharing an atom (parts that constrain each other stay small
+    together; unrelated ones multiply), else among all; beyond ``_PAIRING_MAX_PARTS``
+    parts, the two smallest."""
+    sizes = [len(d.roots) for d, _ in parts]
+    if len(parts) > _PAIRING_MAX_PARTS:
+        i, j = sorted(sorted(range(len(parts)), key=sizes.__getitem__)[:2])
+        return i, j
+    atoms = [set(d.atoms) for d, _ in parts]
+    best = None
+    for i in range(len(parts)):
+        for j in range(i + 1, len(parts)):
+            key = (atoms[i].isdisjoint(atoms[j]), sizes[i] * sizes[j], i, j)
+            if best is None or key < best:
+                best = key
+    return best[2], best[3]  # type: ignore[index]
+
+
+def _complement(x: _Aut) -> _Aut:
+    d, acc = x
+    return d, frozenset(range(len(d.roots))) - acc
+
+
+def _product(x: _Aut, y: _Aut, how: str, order: list[str], max_states: int,
+             canon: bool = False) -> _Aut:
+    (a, acc_a), (b, acc_b) = x, y
+    d, accepting = product_pruned(a, acc_a, b, acc_b, how, levels=order)
+    res = _minimize(d, accepting, canon)
+    if len(res[0].roots) > max_states:
+        raise LimitExceededError(f"LTLf to DFA: more than {max_states} states; raise "
+                                 f"max_states (--max-states) to go further")
+    return res
+
+
+def _minimize(d: Diagram, accepting: list[bool], canon: bool) -> _Aut:
+    if canon:
+        return minimize_diagram(d, 0, accepting.__getitem__)
+    return minimize_unnumbered(d, 0, accepting.__getitem__)
+
+
 _TRY_BUDGET = 64
+_SMALL_VARS = 16  # state variables of a translation with a small manager
 _TRY_MAX_SIZE = 60
+_CHAIN_MIN_SIZE = 500
 
 
 class _OverBudget(Exception):
     pass
 
 
-def _monolithic(formula: Formula, max_states: int, label: str, minimal: bool,
-                atom_order: list[str], budget: int | None = None) -> DFA:
+def _minimal(formula: Formula, max_states: int, order: list[str], budget: int | None = None,
+             leaves: dict[str, _Aut] | None = None, canon: bool = False) -> _Aut:
+    raw, accepting = _explore(formula, max_states, order, budget, leaves)
+    return _minimize(raw, accepting, canon)
+
+
+def _explore(formula: Formula, max_states: int, atom_order: list[str],
+             budget: int | None = None,
+             leaves: dict[str, _Aut] | None = None) -> tuple[Diagram, list[bool]]:
+    """The progression automaton of ``formula`` (its states numbered as explored) and
+    which states accept."""
+    leaves = leaves or {}
     core = A.fold(formula, _core)
-    present = A.atoms_of(core)
-    atoms = tuple(sorted(present))
-    natoms = len(atoms)
+    present = set(A.atoms_of(core)) - leaves.keys()
+    for d, _ in leaves.values():
+        present.update(d.atoms)
+    natoms = len(present)
     # the diagram's levels: ``atom_order`` restricted to the formula's atoms
     levels = [a for a in atom_order if a in present]
-    plan = _Encoder(_plan_manager(), plan=True)
+    plan = _Encoder(_plan_manager(), plan=True, leaves=leaves)
     plan.encode(core)
-    mgr = _Manager(levels, plan.variable_order())
+    mgr = _Manager(levels, plan.variable_order(), small=plan.nvars <= _SMALL_VARS)
     bdd = mgr.bdd
-    enc = _Encoder(mgr)
+    enc = _Encoder(mgr, leaves=leaves)
     init = enc.encode(core)
     if enc.nvars != plan.nvars:  # pragma: no cover - both passes create the same variables
         raise RuntimeError("the planning and the encoding pass disagree")
     ne = enc._nonempty()
     care = enc.care
-    for v in enc._atom_vars:
+    for v in enc._atom_vars + enc.leaf_vars:
         care &= ~v | ne
     # substitutes agreeing with the expansions on the care set suffice (successors are
     # conjoined with it); CUDD's restrict makes them small
     subst = {k: v & care for k, v in enc.subst.items()}
 
-    # exploration ------------------------------------------------------------------------
     ids: dict[Any, int] = {}  # state BDD (modulo the facts) -> state (the keys hold their nodes)
     states: list[Any] = []
 
@@ -514,19 +729,12 @@ def _monolithic(formula: Formula, max_states: int, label: str, minimal: bool,
         succ = (bdd.let(subst, s) & care) if s.level != _LEAF_LEVEL else s
         roots.append(splitter.split(succ))
         q += 1
-    n = len(states)
     diagram = Diagram.unchecked(tuple(levels), splitter.build.nodes, roots)
+    _stats.append((len(states), enc.nvars))
     del splitter, subst
     states.clear()
     ids.clear()
-
-    # minimisation and canonical numbering ------------------------------------------------
-    final, acc = minimize_diagram(diagram, 0, accepting.__getitem__, merge=minimal)
-    _shared.declare(levels)  # new atoms enter the shared manager (for guards) in this order
-    dfa = build_unchecked(DFA, atoms, 0, acc, DiagramEdges(final), label)
-    _last_stats.clear()
-    _last_stats.append(TranslationStats(n, dfa.num_states, enc.nvars))
-    return dfa
+    return diagram, accepting
 
 
 def _eval_zero(u: Any, bdd: Any) -> bool:

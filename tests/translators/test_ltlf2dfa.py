@@ -196,3 +196,62 @@ def test_translation_after_other_atoms_were_declared():
     assert dfa.accepts([{"zz"}]) and dfa.accepts([{"aa"}, {"zz"}])
     assert not dfa.accepts([{"aa"}]) and not dfa.accepts([set(), {"zz"}])
     assert evaluate(dfa.guard(0, dfa.step(0, {"zz"})), {"zz"}, dfa.atoms)
+
+
+# A random formula whose minimal DFA has 3 states (MONA, via LTLf2DFA, finds 3 as well) but
+# whose progression automaton, with obligations identified only up to propositional
+# equivalence, has hundreds of states; its temporal operands are now translated on their
+# own and enter the progression as minimal automata.
+PATHOLOGICAL = (
+    "((((((p5) U (p3)) -> (WX(p3))) W (((false) <-> (p3)) W (!(p1)))) -> ((p3) <-> (G(p4)))) "
+    "U ((F(((p2) -> (p1)) <-> (G(p0)))) & (p3))) W ((((((p0) M (false)) <-> (WX(p5))) M "
+    "((p2) W (N(last)))) M (p4)) W (!(F(((p5) -> (p1)) W (p5)))))")
+
+
+def test_pathological_formula_has_three_states_and_the_reference_language():
+    import random
+
+    f = parse_formula(PATHOLOGICAL, logic="ltlf", next_mode="strong")
+    dfa = ltlf_to_dfa(f)
+    assert dfa.num_states == 3
+    assert len(set(explicit_moore_classes(dfa))) == 3
+    letters = all_letters(dfa.atoms)
+    words = [()] + [(a,) for a in letters]
+    rng = random.Random(7)
+    words += [tuple(rng.choice(letters) for _ in range(rng.randint(2, 6))) for _ in range(400)]
+    for w in words:
+        assert dfa.accepts(w) == ltlf_holds(f, w), w
+
+
+@SETTINGS
+@given(formulas(ATOMS, max_depth=4), st.lists(traces(ATOMS, max_len=6), min_size=1, max_size=8))
+def test_operands_as_automata_give_the_reference_language(f, words):
+    """With no exploration budget, every temporal operator is built over the minimal
+    automata of its temporal operands (and Boolean ones by products)."""
+    from hrspec.translators import ltlf2dfa as L
+
+    old = L._TRY_BUDGET
+    try:
+        L._TRY_BUDGET = 0
+        dfa = ltlf_to_dfa(f)
+    finally:
+        L._TRY_BUDGET = old
+    assert dfa.num_states == ltlf_to_dfa(f, compositional=False).num_states
+    assert dfa.accepts([]) == ltlf_holds(f, ())
+    for w in words:
+        assert dfa.accepts(w) == ltlf_holds(f, w), (str(f), w)
+
+
+@pytest.mark.parametrize("n", [2, 3, 5])
+def test_pick_deliver_chain_sizes(n):
+    """Picks and deliveries in order: 2n + 1 stages of progress plus a rejecting sink."""
+    parts = [f"F(d{n})"] + [f"(!d{i} U p{i})" for i in range(1, n + 1)]
+    parts += [f"(!p{i + 1} U d{i})" for i in range(1, n)]
+    f = parse_formula(" & ".join(parts), logic="ltlf")
+    dfa = ltlf_to_dfa(f)
+    assert dfa.num_states == 2 * n + 2
+    word = []
+    for i in range(1, n + 1):
+        word += [frozenset({f"p{i}"}), frozenset({f"d{i}"})]
+    assert dfa.accepts(word) and ltlf_holds(f, tuple(word))
+    assert not dfa.accepts(word[:-1]) and not ltlf_holds(f, tuple(word[:-1]))
