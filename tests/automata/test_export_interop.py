@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import json
 
 import pytest
@@ -202,13 +203,18 @@ def test_automata_lib_agrees_on_minimisation(f):
 
 # --- HOA read by an independent parser (hoa-utils) ------------------------------------------
 
+@functools.cache
+def _hoa_parser():
+    from hoa.parsers import HOAParser
+
+    return HOAParser()
+
+
 def _hoa_read(text):
     """The automaton of a HOA file as parsed by hoa-utils: (AP names, initial state,
     {state: (state accepting, [(label, target, edge accepting)])}), checked to be
     deterministic Büchi."""
-    from hoa.parsers import HOAParser
-
-    parsed = HOAParser()(text)
+    parsed = _hoa_parser()(text)
     head, body = parsed.header, parsed.body
     cond = head.acceptance.condition
     assert head.acceptance.name == "Buchi"
@@ -284,6 +290,17 @@ def test_hoa_of_a_dfa_read_by_hoa_utils_has_the_dfa_language(f):
         with_alive = [set(x) | {"alive"} for x in w]
         assert _hoa_lasso_accepts(aut, with_alive, [set()]) == dfa.accepts(w), w
         assert dfa.accepts(w) == ltlf_holds(f, w)
+
+
+@pytest.mark.parametrize("text", ["a U (b & WX a)", "G !a", "F a & G (a -> WX b)", "last",
+                                  "X[!] true", "true", "false"])
+def test_hoa_of_fixed_dfas_read_by_hoa_utils(text):
+    dfa = ltlf_to_dfa(text)
+    aut = _hoa_read(to_hoa(dfa))
+    for w in _words(("a", "b"), 3):
+        w = tuple(frozenset(x & set(dfa.atoms)) for x in w)
+        with_alive = [set(x) | {"alive"} for x in w]
+        assert _hoa_lasso_accepts(aut, with_alive, [set()]) == dfa.accepts(w), w
 
 
 def test_hoa_alive_is_renamed_and_read_back():
