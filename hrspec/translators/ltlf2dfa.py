@@ -610,25 +610,30 @@ def _combine(node: Formula, kids: list[_Aut], order: list[str], max_states: int,
 
 
 _PAIRING_MAX_PARTS = 64
+_UNRELATED_GAIN = 4  # a pair sharing no atom goes first only when this much smaller
 
 
 def _next_pair(parts: list[_Aut]) -> tuple[int, int]:
     """Which two parts to combine next (``i < j``): the pair with the smallest product of
     sizes among those sharing an atom (parts that constrain each other stay small
-    together; unrelated ones multiply), else among all; beyond ``_PAIRING_MAX_PARTS``
-    parts, the two smallest."""
+    together; unrelated ones multiply), unless a pair sharing none is much smaller (which
+    keeps the products balanced); beyond ``_PAIRING_MAX_PARTS`` parts, the two smallest."""
     sizes = [len(d.roots) for d, _ in parts]
     if len(parts) > _PAIRING_MAX_PARTS:
         i, j = sorted(sorted(range(len(parts)), key=sizes.__getitem__)[:2])
         return i, j
     atoms = [set(d.atoms) for d, _ in parts]
-    best = None
+    best: dict[bool, tuple[int, int, int]] = {}
     for i in range(len(parts)):
         for j in range(i + 1, len(parts)):
-            key = (atoms[i].isdisjoint(atoms[j]), sizes[i] * sizes[j], i, j)
-            if best is None or key < best:
-                best = key
-    return best[2], best[3]  # type: ignore[index]
+            key = (sizes[i] * sizes[j], i, j)
+            apart = atoms[i].isdisjoint(atoms[j])
+            if apart not in best or key < best[apart]:
+                best[apart] = key
+    near, far = best.get(False), best.get(True)
+    pick = far if near is None or (far is not None
+                                   and _UNRELATED_GAIN * far[0] <= near[0]) else near
+    return pick[1], pick[2]
 
 
 def _complement(x: _Aut) -> _Aut:
