@@ -25,6 +25,8 @@ from hrspec.grammar._load import lalr, make_error
 from hrspec.grammar.formula import parse_formula
 from hrspec.logic.ast import Formula
 
+MAX_STEP_DIGITS = 18  # as door scripts read them
+
 __all__ = [
     "Name", "MapBlock", "LegendEntry", "FloorDecl", "WorldDecl", "AssumeDecl", "TaskDecl",
     "SemanticsDecl", "NextDecl", "EnvStmt", "ExpectStmt", "DoneStmt", "ScenarioDecl", "Spec", "parse_spec",
@@ -704,8 +706,8 @@ class _Builder:
                 start = end = None
                 if rng:
                     nums = rng[0].children
-                    start = int(nums[0])
-                    end = int(nums[-1])
+                    start = self.step(nums[0])
+                    end = self.step(nums[-1])
                     if end < start:
                         self.error(f"empty step range {start}..{end}", nums[0].line,
                                    nums[0].column, "write A..B with A <= B")
@@ -717,8 +719,16 @@ class _Builder:
                 out.append(ExpectStmt(str(kind), text, f, pos, kw.line, kw.column))
             else:
                 kw, n = st.children
-                out.append(DoneStmt(int(n), kw.line, kw.column))
+                out.append(DoneStmt(self.step(n), kw.line, kw.column))
         return ScenarioDecl(self.name(tok), tuple(out), tok.line, tok.column)
+
+    def step(self, tok: Token) -> int:
+        """A step number of a scenario (an error beyond :data:`MAX_STEP_DIGITS` digits)."""
+        if len(str(tok)) > MAX_STEP_DIGITS:
+            self.error(f"a step number has at most {MAX_STEP_DIGITS} digits", tok.line,
+                       tok.column)
+            return 0
+        return int(tok)
 
 
 def _reserved_hint() -> str:

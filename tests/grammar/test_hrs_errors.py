@@ -192,6 +192,14 @@ GOLDEN[24] = (
     "door twice",
     spec({6: "      #a@1bb1c#", 14: "      // no d2"}),
     "glyph '1' (door d1) appears 2 times in the map; it marks one cell (first at 6:10)", 6, 13)
+# step numbers beyond 18 digits (int() refuses 4,300 digits with a traceback)
+GOLDEN += [
+    ("long step range", spec(append=["scenario s {", "  env close d1 during 0.." + "9" * 5000,
+                                     "}"]),
+     "a step number has at most 18 digits", 21, 26),
+    ("long done bound", spec(append=["scenario s {", "  expect done within 1" + "0" * 18, "}"]),
+     "a step number has at most 18 digits", 21, 22),
+]
 
 
 def _errors(text: str):
