@@ -85,9 +85,9 @@ def generate(kind: str, rng: random.Random, spec: str) -> tuple[list[str], str, 
         else:
             text = mutate(rng, rng.choice(FORMULAS), TOKENS)
         if rng.random() < 0.5:
-            return [rng.choice(["ltlf2dfa", "ltl2dba"]), "-f", text, "-o",
-                    rng.choice(["stats", "json", "hoa", "dot"]), "--max-states", "200"], "", ""
-        return [rng.choice(["ltlf2dfa", "ltl2dba"]), "-F", "{FILE}", "-o", "stats",
+            return [rng.choice(["ltlf2dfa", "ltl2dba"]), "-f", text,
+                    rng.choice(["--stats", "--json", "-H", "-d"]), "--max-states", "200"], "", ""
+        return [rng.choice(["ltlf2dfa", "ltl2dba"]), "-F", "{FILE}", "--stats",
                 "--max-states", "200"], "f.ltlf", text.replace(" ", "\n", rng.randint(0, 2))
     if kind == "hrs":
         return ["check", "{FILE}"], "s.hrs", mutate(rng, spec, ["floor", "room", "door", "{", "}",
