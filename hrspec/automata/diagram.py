@@ -23,7 +23,8 @@ from typing import Any
 from hrspec.automata.bdd import Guard, guard_key, manager, var
 from hrspec.errors import LimitExceededError
 
-__all__ = ["Diagram", "DiagramEdges", "NodeTable", "from_rows", "product", "minimize_diagram"]
+__all__ = ["Diagram", "DiagramEdges", "NodeTable", "from_rows", "product", "product_pruned",
+           "minimize_diagram"]
 
 Node = tuple[int, int, int]
 
@@ -264,59 +265,106 @@ def product(a: Diagram, a_init: int, b: Diagram, b_init: int, max_states: int = 
     merge the operands' orders; when those disagree on their common atoms, ``b`` is first
     rebuilt in ``a``'s order.
     """
-    atoms = None
-    if levels is not None:
-        union = set(a.atoms) | set(b.atoms)
-        pref = tuple(x for x in levels if x in union)
-        if len(pref) == len(union) and all(
-                [x for x in pref if x in d.atoms] == list(d.atoms) for d in (a, b)):
-            atoms = pref
-    if atoms is None:
-        atoms = _merge_orders(a.atoms, b.atoms)
-    if atoms is None:
-        common = set(a.atoms) & set(b.atoms)
-        ranks = iter([x for x in a.atoms if x in common])
-        b = from_rows(tuple(next(ranks) if x in common else x for x in b.atoms),
-                      [b.row(q) for q in range(b.num_states)])
-        atoms = _merge_orders(a.atoms, b.atoms)
-        assert atoms is not None
-    pos = {x: i for i, x in enumerate(atoms)}
-    big = len(atoms)
-    # node u of a (or leaf, u < 0) as level / children lists; a leaf's level is ``big``
-    alev = [pos[a.atoms[lev]] for lev, _, _ in a.nodes]
-    alo = [lo for _, lo, _ in a.nodes]
-    ahi = [hi for _, _, hi in a.nodes]
-    blev = [pos[b.atoms[lev]] for lev, _, _ in b.nodes]
-    blo = [lo for _, lo, _ in b.nodes]
-    bhi = [hi for _, _, hi in b.nodes]
-    out = NodeTable()
-    table, nodes = out.table, out.nodes
-    pairs: list[tuple[int, int]] = [(a_init, b_init)]
-    pair_id: dict[tuple[int, int], int] = {(a_init, b_init): 0}
-    memo: dict[tuple[int, int], int] = {}
-    roots: list[int] = []
-    i = 0
-    while i < len(pairs):
-        p, q = pairs[i]
-        i += 1
-        top = (a.roots[p], b.roots[q])
+    atoms, b = _product_levels(a, b, levels)
+    states = _PairStates(max_states)
+    states.number((a_init, b_init))
+
+    def leaf(u: int, v: int) -> int | None:
+        return ~states.number((~u, ~v)) if u < 0 and v < 0 else None
+
+    walk = _PairWalk(a, b, atoms)
+    roots = [walk.root((a.roots[p], b.roots[q]), leaf) for p, q in states]
+    return Diagram.unchecked(atoms, walk.out.nodes, roots), states.pairs
+
+
+def product_pruned(a: Diagram, acc_a: frozenset[int], b: Diagram, acc_b: frozenset[int],
+                   op: str, levels: Sequence[str] | None = None,
+                   max_states: int = 10 ** 6) -> tuple[Diagram, list[bool]]:
+    """The synchronous product of two automata (initial states 0) for ``op`` in
+    ``{"and", "or", "xor"}``: reachable pairs, numbered as found (0 initial), and which
+    accept.  A pair with a sink of either side that decides ``op`` (a rejecting sink for
+    ``and``, an accepting one for ``or``) is one sink state: the product is not explored
+    below it."""
+    atoms, b = _product_levels(a, b, levels)
+    f = {"and": lambda x, y: x and y, "or": lambda x, y: x or y,
+         "xor": lambda x, y: x != y}[op]
+    decided = {"and": False, "or": True}.get(op)
+    dom_a = _absorbing(a, acc_a, decided)
+    dom_b = _absorbing(b, acc_b, decided)
+    states: _PairStates = _PairStates(max_states)
+    states.number(None if (0 in dom_a or 0 in dom_b) else (0, 0))
+
+    def leaf(u: int, v: int) -> int | None:
+        if (u < 0 and ~u in dom_a) or (v < 0 and ~v in dom_b):
+            return ~states.number(None)
+        return ~states.number((~u, ~v)) if u < 0 and v < 0 else None
+
+    walk = _PairWalk(a, b, atoms)
+    roots = [~states.ids[None] if pq is None else walk.root((a.roots[pq[0]], b.roots[pq[1]]), leaf)
+             for pq in states]
+    accepting = [bool(decided) if pq is None else f(pq[0] in acc_a, pq[1] in acc_b)
+                 for pq in states.pairs]
+    return Diagram.unchecked(atoms, walk.out.nodes, roots), accepting
+
+
+class _PairStates:
+    """The states of a product, numbered as found; iterating visits states added meanwhile."""
+
+    def __init__(self, max_states: int) -> None:
+        self.pairs: list = []
+        self.ids: dict = {}
+        self.max_states = max_states
+
+    def number(self, pair) -> int:
+        j = self.ids.get(pair)
+        if j is None:
+            if len(self.pairs) >= self.max_states:
+                raise LimitExceededError(
+                    f"automaton construction exceeded {self.max_states} states")
+            j = self.ids[pair] = len(self.pairs)
+            self.pairs.append(pair)
+        return j
+
+    def __iter__(self):
+        i = 0
+        while i < len(self.pairs):
+            yield self.pairs[i]
+            i += 1
+
+
+class _PairWalk:
+    """The nodes of pairs of nodes of two diagrams over one level order ``atoms`` (an apply
+    walk, memoised across roots); ``leaf(u, v)`` names the node of a pair with a leaf side,
+    or None to split it further."""
+
+    def __init__(self, a: Diagram, b: Diagram, atoms: tuple[str, ...]) -> None:
+        pos = {x: i for i, x in enumerate(atoms)}
+        self.big = len(atoms)  # a leaf's level
+        self.alev = [pos[a.atoms[lev]] for lev, _, _ in a.nodes]
+        self.alo = [lo for _, lo, _ in a.nodes]
+        self.ahi = [hi for _, _, hi in a.nodes]
+        self.blev = [pos[b.atoms[lev]] for lev, _, _ in b.nodes]
+        self.blo = [lo for _, lo, _ in b.nodes]
+        self.bhi = [hi for _, _, hi in b.nodes]
+        self.out = NodeTable()
+        self.memo: dict[tuple[int, int], int] = {}
+
+    def root(self, top: tuple[int, int], leaf: Callable[[int, int], int | None]) -> int:
+        """The node of the pair ``top``."""
+        alev, alo, ahi, blev, blo, bhi = (self.alev, self.alo, self.ahi, self.blev, self.blo,
+                                          self.bhi)
+        big, memo, mk = self.big, self.memo, self.out.mk
         stack = [top]
         while stack:
             key = stack.pop()
             if key in memo:
                 continue
             u, v = key
-            if u < 0 and v < 0:
-                leaf = (~u, ~v)
-                j = pair_id.get(leaf)
-                if j is None:
-                    if len(pairs) >= max_states:
-                        raise LimitExceededError(
-                            f"automaton construction exceeded {max_states} states")
-                    j = pair_id[leaf] = len(pairs)
-                    pairs.append(leaf)
-                memo[key] = ~j
-                continue
+            if u < 0 or v < 0:
+                r = leaf(u, v)
+                if r is not None:
+                    memo[key] = r
+                    continue
             lu = alev[u] if u >= 0 else big
             lv = blev[v] if v >= 0 else big
             if lu < lv:
@@ -334,17 +382,39 @@ def product(a: Diagram, a_init: int, b: Diagram, b_init: int, max_states: int = 
                 if r0 is None:
                     stack.append(k0)
                 continue
-            if r0 == r1:
-                memo[key] = r0
-                continue
-            t = (lev, r0, r1)
-            r = table.get(t)
-            if r is None:
-                r = table[t] = len(nodes)
-                nodes.append(t)
-            memo[key] = r
-        roots.append(memo[top])
-    return Diagram.unchecked(atoms, out.nodes, roots), pairs
+            memo[key] = mk(lev, r0, r1)
+        return memo[top]
+
+
+def _product_levels(a: Diagram, b: Diagram, levels: Sequence[str] | None
+                    ) -> tuple[tuple[str, ...], Diagram]:
+    """The levels of the product of ``a`` and ``b`` (as in
+    :func:`hrspec.automata.diagram.product`) and ``b``, rebuilt in ``a``'s order of their
+    common atoms when the two disagree."""
+    if levels is not None:
+        union = set(a.atoms) | set(b.atoms)
+        pref = tuple(x for x in levels if x in union)
+        if len(pref) == len(union) and all(
+                [x for x in pref if x in d.atoms] == list(d.atoms) for d in (a, b)):
+            return pref, b
+    atoms = _merge_orders(a.atoms, b.atoms)
+    if atoms is None:
+        common = set(a.atoms) & set(b.atoms)
+        ranks = iter([x for x in a.atoms if x in common])
+        b = from_rows(tuple(next(ranks) if x in common else x for x in b.atoms),
+                      [b.row(q) for q in range(b.num_states)])
+        atoms = _merge_orders(a.atoms, b.atoms)
+        if atoms is None:  # pragma: no cover - b now follows a's order
+            raise AssertionError("orders still disagree")
+    return atoms, b
+
+
+def _absorbing(d: Diagram, accepting: frozenset[int], value: bool | None) -> set[int]:
+    """The sinks of ``d`` (a state that every letter leads back to) whose acceptance is
+    ``value`` (none when ``value`` is None)."""
+    if value is None:
+        return set()
+    return {q for q, r in enumerate(d.roots) if r == ~q and (q in accepting) == value}
 
 
 def _merge_orders(x: tuple[str, ...], y: tuple[str, ...]) -> tuple[str, ...] | None:

@@ -18,12 +18,10 @@ from typing import TypeVar
 from hrspec.automata.bdd import Guard, guard_key, manager
 from hrspec.automata.dfa import DBA, DFA, SymbolicAutomaton
 from hrspec.automata.diagram import (Diagram, DiagramEdges, _canonical_nodes, _fresh_dfs,
-                                     _merge_orders, _refine, _relabel, from_rows,
-                                     minimize_diagram, split_blocks)
-from hrspec.errors import LimitExceededError
+                                     _refine, _relabel, minimize_diagram, split_blocks)
 
 __all__ = ["minimize", "reachable", "canonical", "partition_refinement", "build_unchecked",
-           "minimize_unnumbered", "product_pruned"]
+           "minimize_unnumbered"]
 
 Aut = TypeVar("Aut", bound=SymbolicAutomaton)
 
@@ -206,123 +204,3 @@ def minimize_unnumbered(d: Diagram, initial: int,
     return out, frozenset(new_id[b] for b in order if acc[rep[b]])
 
 
-def _product_levels(a: Diagram, b: Diagram, levels: Sequence[str] | None
-                    ) -> tuple[tuple[str, ...], Diagram]:
-    """The levels of the product of ``a`` and ``b`` (as in
-    :func:`hrspec.automata.diagram.product`) and ``b``, rebuilt in ``a``'s order of their
-    common atoms when the two disagree."""
-    if levels is not None:
-        union = set(a.atoms) | set(b.atoms)
-        pref = tuple(x for x in levels if x in union)
-        if len(pref) == len(union) and all(
-                [x for x in pref if x in d.atoms] == list(d.atoms) for d in (a, b)):
-            return pref, b
-    atoms = _merge_orders(a.atoms, b.atoms)
-    if atoms is None:
-        common = set(a.atoms) & set(b.atoms)
-        ranks = iter([x for x in a.atoms if x in common])
-        b = from_rows(tuple(next(ranks) if x in common else x for x in b.atoms),
-                      [b.row(q) for q in range(b.num_states)])
-        atoms = _merge_orders(a.atoms, b.atoms)
-        if atoms is None:  # pragma: no cover - b now follows a's order
-            raise AssertionError("orders still disagree")
-    return atoms, b
-
-
-def _absorbing(d: Diagram, accepting: frozenset[int], value: bool | None) -> set[int]:
-    """The sinks of ``d`` (a state that every letter leads back to) whose acceptance is
-    ``value`` (none when ``value`` is None)."""
-    if value is None:
-        return set()
-    return {q for q, r in enumerate(d.roots) if r == ~q and (q in accepting) == value}
-
-
-def product_pruned(a: Diagram, acc_a: frozenset[int], b: Diagram, acc_b: frozenset[int],
-                   op: str, levels: Sequence[str] | None = None,
-                   max_states: int = 10 ** 6) -> tuple[Diagram, list[bool]]:
-    """The synchronous product of two automata (initial states 0) for ``op`` in
-    ``{"and", "or", "xor"}``: reachable pairs, numbered as found (0 initial), and which
-    accept.  A pair with a sink of either side that decides ``op`` (a rejecting sink for
-    ``and``, an accepting one for ``or``) is one sink state: the product is not explored
-    below it."""
-    atoms, b = _product_levels(a, b, levels)
-    f = {"and": lambda x, y: x and y, "or": lambda x, y: x or y,
-         "xor": lambda x, y: x != y}[op]
-    decided = {"and": False, "or": True}.get(op)
-    dom_a = _absorbing(a, acc_a, decided)
-    dom_b = _absorbing(b, acc_b, decided)
-    pos = {x: i for i, x in enumerate(atoms)}
-    big = len(atoms)
-    alev = [pos[a.atoms[lev]] for lev, _, _ in a.nodes]
-    alo = [lo for _, lo, _ in a.nodes]
-    ahi = [hi for _, _, hi in a.nodes]
-    blev = [pos[b.atoms[lev]] for lev, _, _ in b.nodes]
-    blo = [lo for _, lo, _ in b.nodes]
-    bhi = [hi for _, _, hi in b.nodes]
-    table: dict[tuple[int, int, int], int] = {}
-    nodes: list[tuple[int, int, int]] = []
-    pairs: list[tuple[int, int] | None] = []
-    pair_id: dict[tuple[int, int] | None, int] = {}
-    memo: dict[tuple[int, int], int] = {}
-
-    def state(key: tuple[int, int] | None) -> int:
-        j = pair_id.get(key)
-        if j is None:
-            if len(pairs) >= max_states:
-                raise LimitExceededError(f"automaton construction exceeded {max_states} states")
-            j = pair_id[key] = len(pairs)
-            pairs.append(key)
-        return j
-
-    state(None if (0 in dom_a or 0 in dom_b) else (0, 0))
-    roots: list[int] = []
-    i = 0
-    while i < len(pairs):
-        pq = pairs[i]
-        i += 1
-        if pq is None:
-            roots.append(~pair_id[None])
-            continue
-        top = (a.roots[pq[0]], b.roots[pq[1]])
-        stack = [top]
-        while stack:
-            key = stack.pop()
-            if key in memo:
-                continue
-            u, v = key
-            if (u < 0 and ~u in dom_a) or (v < 0 and ~v in dom_b):
-                memo[key] = ~state(None)
-                continue
-            if u < 0 and v < 0:
-                memo[key] = ~state((~u, ~v))
-                continue
-            lu = alev[u] if u >= 0 else big
-            lv = blev[v] if v >= 0 else big
-            if lu < lv:
-                k0, k1, lev = (alo[u], v), (ahi[u], v), lu
-            elif lv < lu:
-                k0, k1, lev = (u, blo[v]), (u, bhi[v]), lv
-            else:
-                k0, k1, lev = (alo[u], blo[v]), (ahi[u], bhi[v]), lu
-            r0 = memo.get(k0)
-            r1 = memo.get(k1)
-            if r0 is None or r1 is None:
-                stack.append(key)
-                if r1 is None:
-                    stack.append(k1)
-                if r0 is None:
-                    stack.append(k0)
-                continue
-            if r0 == r1:
-                memo[key] = r0
-                continue
-            t = (lev, r0, r1)
-            r = table.get(t)
-            if r is None:
-                r = table[t] = len(nodes)
-                nodes.append(t)
-            memo[key] = r
-        roots.append(memo[top])
-    accepting = [bool(decided) if pq is None else f(pq[0] in acc_a, pq[1] in acc_b)
-                 for pq in pairs]
-    return Diagram.unchecked(atoms, nodes, roots), accepting

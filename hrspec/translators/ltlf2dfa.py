@@ -27,8 +27,9 @@ from typing import Any
 from hrspec.automata import bdd as _shared  # first: it imports dd without networkx
 from hrspec.automata.bdd import cudd_module
 from hrspec.automata.dfa import DFA
-from hrspec.automata.diagram import Diagram, DiagramEdges, NodeTable, minimize_diagram
-from hrspec.automata.minimize import build_unchecked, minimize_unnumbered, product_pruned
+from hrspec.automata.diagram import (Diagram, DiagramEdges, NodeTable, minimize_diagram,
+                                     product_pruned)
+from hrspec.automata.minimize import build_unchecked, minimize_unnumbered
 from hrspec.errors import LimitExceededError
 from hrspec.grammar.formula import NextMode, parse_formula
 from hrspec.logic import ast as A
