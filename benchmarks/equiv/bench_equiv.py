@@ -92,8 +92,8 @@ def main() -> None:
         if not same:
             differ += 1
             shorter += sum(map(len, w2)) < sum(map(len, w1))
-    print(f"| pairs | differ | shorter than the cycle witness | cycle only (CPU s) | "
-          f"shortest (CPU s) | ratio | slowest pair, shortest (CPU ms) |")
+    print("| pairs | differ | shorter than the cycle witness | cycle only (CPU s) | "
+          "shortest (CPU s) | ratio | slowest pair, shortest (CPU ms) |")
     print("|---:|---:|---:|---:|---:|---:|---:|")
     print(f"| {len(pairs)} | {differ} | {shorter} | {cpu['cycle']:.3f} | "
           f"{cpu['shortest']:.3f} | {cpu['shortest'] / max(cpu['cycle'], 1e-9):.2f} | "

@@ -122,7 +122,7 @@ class SymbolicAutomaton:
         if cached is not None:
             return cached
         true = key[1]
-        for target, pos, neg, guard in self._row(state):
+        for target, pos, neg, guard in self._row(state):  # noqa: B007 - read after break
             if guard is None:
                 if pos <= true and not neg & true:
                     break

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from hrspec.automata.bdd import manager
 from hrspec.errors import LimitExceededError
 from hrspec.games.arena import Arena, csr_from_lists
-from hrspec.hierarchy.envclasses import DoorClasses, signature
+from hrspec.hierarchy.envclasses import DoorClasses
 from hrspec.hierarchy.specs import context_atom
 from hrspec.logic.ast import Formula, atoms_of
 from hrspec.world import (

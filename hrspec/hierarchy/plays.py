@@ -15,9 +15,9 @@ context restrictions r^l_ν. Equation labels refer to the paper:
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Sequence
+from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Callable, Protocol
+from typing import Any, Protocol
 
 __all__ = [
     "Layering",
@@ -157,7 +157,7 @@ def local_projected_plays(layering: Layering, play: Sequence[Letter], layer: int
     upper = abstract_play(layering, play, layer + 1)
     kappa_up = timescale(upper, layer + 1)
     local: list[Letter] = []
-    for m, k in enumerate(kappa):
+    for _m, k in enumerate(kappa):
         context = upper[k - 1][1] if k > 0 else upper[0][1]
         x, y = abstract[k]
         local.append((layering.restrict(layer, context, x), y))

@@ -38,9 +38,9 @@ environment move seen while y^l never changes again is still a transition of δe
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Callable, Protocol
+from typing import Protocol
 
 from hrspec.errors import LimitExceededError
 from hrspec.hierarchy.plays import Layering, alpha_e_up, alpha_s_up
@@ -328,7 +328,7 @@ def abstract_game_graph(game: GameGraph, layering: Layering, layer: int, *,
 
     seeds: list[tuple] = [(x, y, a_e[(x, y)]) for x in xs for y in ys]
     if trigger_starts:
-        for (x0, y0), env in flat.delta_e.items():
+        for (_x0, y0), env in flat.delta_e.items():
             for x1 in env:
                 for y1 in flat.sys_moves(x1, y0):
                     if a_s[y1] != a_s[y0]:

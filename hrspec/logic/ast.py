@@ -79,7 +79,7 @@ ARITY = {
 TEMPORAL_OPS = frozenset({Op.NEXT, Op.WNEXT, Op.EVENTUALLY, Op.ALWAYS, Op.UNTIL,
                           Op.RELEASE, Op.WUNTIL, Op.SRELEASE, Op.LAST})
 
-_TABLE: dict[tuple, "Formula"] = {}
+_TABLE: dict[tuple, Formula] = {}
 _LOCK = threading.Lock()
 
 
@@ -92,10 +92,10 @@ class Formula:
     __slots__ = ("op", "args", "name", "_hash", "_id", "__weakref__")
 
     op: Op
-    args: tuple["Formula", ...]
+    args: tuple[Formula, ...]
     name: str | None
 
-    def __new__(cls, op: Op, args: tuple["Formula", ...] = (), name: str | None = None) -> "Formula":
+    def __new__(cls, op: Op, args: tuple[Formula, ...] = (), name: str | None = None) -> Formula:
         key = (op, tuple(id(a) for a in args), name)
         node = _TABLE.get(key)
         if node is not None:
@@ -125,10 +125,10 @@ class Formula:
     def __reduce__(self):
         return (Formula, (self.op, self.args, self.name))
 
-    def __copy__(self) -> "Formula":
+    def __copy__(self) -> Formula:
         return self
 
-    def __deepcopy__(self, memo: dict) -> "Formula":
+    def __deepcopy__(self, memo: dict) -> Formula:
         return self
 
     @property
@@ -150,16 +150,16 @@ class Formula:
         return to_str(self)
 
     # Python operators build formulas, for API convenience.
-    def __and__(self, other: "Formula") -> "Formula":
+    def __and__(self, other: Formula) -> Formula:
         return and_(self, other)
 
-    def __or__(self, other: "Formula") -> "Formula":
+    def __or__(self, other: Formula) -> Formula:
         return or_(self, other)
 
-    def __invert__(self) -> "Formula":
+    def __invert__(self) -> Formula:
         return not_(self)
 
-    def __rshift__(self, other: "Formula") -> "Formula":
+    def __rshift__(self, other: Formula) -> Formula:
         return implies(self, other)
 
 

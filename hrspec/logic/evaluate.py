@@ -551,7 +551,7 @@ def witness(formula: Formula, trace: Sequence[Iterable[str]], *,
                 path.append(letter)
                 step = parent[node]
             return path[::-1]
-        for pos, _neg_, succ in search.successors(node):
+        for pos, _neg, succ in search.successors(node):
             if succ not in parent:
                 parent[succ] = (node, pos)
                 search._limit("states in the search", len(parent))

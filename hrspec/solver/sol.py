@@ -460,7 +460,7 @@ def solve(arena: Arena, task, assumption=None, *, concept: str | None = None, in
     hists = _histories(arena, initial)
     exit_ids = frozenset(arena.index(x) if isinstance(x, str) else x for x in exits)
     for h in hists:
-        for i, v in enumerate(h[:-1]):
+        for v in h[:-1]:
             if v in exit_ids:
                 raise GameError(f"initial history continues after exit {arena.names[v]!r}")
     starts = [h[0] for h in hists]

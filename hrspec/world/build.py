@@ -542,7 +542,7 @@ class _Resolver:
                 for rc in occurrences.get(e.glyph, ()):
                     grid_room[rc] = short
             special_cells: dict[str, tuple[int, int]] = {}
-            for g, short in special_room.items():
+            for g in special_room:
                 if g in occurrences:
                     special_cells[g] = occurrences[g][0]
             bad_special: set[tuple[int, int]] = set()
@@ -680,7 +680,7 @@ class _Resolver:
                      "add `@ = start in ROOM` to a floor's legend and put '@' in its map")
             self.geometry_ok = False
         else:
-            for fname, e, cell in starts[1:]:
+            for _fname, e, _cell in starts[1:]:
                 f0 = starts[0][1]
                 self.err(f"a second start cell (the first is at {f0.line}:{f0.column})", e.line,
                          e.column, "the robot has one initial cell")

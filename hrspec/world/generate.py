@@ -168,7 +168,7 @@ def generate_building(p: BuildingParams) -> str:
                     grid[r0 + dr][c0 + dc] = letters[i]
         legend: list[str] = [f"{letters[i]} = room r{i + 1}" for i in range(R)]
         n = 0
-        for (a, b, orient), offs in zip(walls, offsets):
+        for (a, _b, orient), offs in zip(walls, offsets):
             r0, c0 = origin(a)
             for off in offs:
                 g = door_glyph_pool[n]

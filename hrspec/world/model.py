@@ -89,7 +89,7 @@ class Pose:
     def __reduce__(self):
         return (Pose, (self.cell, self.held))
 
-    def __lt__(self, other: "Pose") -> bool:
+    def __lt__(self, other: Pose) -> bool:
         return self.order_key() < other.order_key()
 
     def order_key(self) -> tuple:

@@ -56,7 +56,7 @@ def test_guard_text_round_trips_and_is_irredundant(f):
                     if j != i:
                         rest |= d
                 assert (c & ~rest) != bdd.false
-                for a, pos in cubes[i]:  # no literal can be dropped
+                for a, _pos in cubes[i]:  # no literal can be dropped
                     bigger = bdd.exist([a], c)
                     assert (bigger & ~g) != bdd.false
 

@@ -140,7 +140,7 @@ def _floor(rng: random.Random, fi: int, door_names: Iterable[str], square: bool 
     for a, b in chosen:
         d = next(names_iter)
         digit = d[1:]
-        (i, j), (i2, j2) = a, b
+        (i, j), (i2, _) = a, b
         if i == i2:  # side by side: the wall column between them
             col = (j + 1) * (w + 1)
             row = 1 + i * (h + 1) + rng.randrange(h)

@@ -418,7 +418,7 @@ def random_plays(draw):
 def test_random_plays_are_judged_like_the_oracle(play, room_task, floor_task, semantics, done):
     s = spec(f"task alpha: {room_task}", f"task f1: {floor_task}")
     wrong = False
-    for layer, context, letters, finished in _oracle_pieces(play):
+    for _layer, context, letters, finished in _oracle_pieces(play):
         f = s.task(context)
         if finished:
             wrong |= not _met(f, letters[:-1], semantics)

@@ -41,7 +41,7 @@ def pg_texts(draw):
     if draw(st.booleans()):
         rows = draw(st.permutations(rows))
     out = []
-    for i, row in enumerate(rows):
+    for _i, row in enumerate(rows):
         if draw(st.booleans()):
             row = row.replace(" ", draw(st.sampled_from([" ", "  ", "\t", " \t"])))
         if draw(st.integers(0, 3)) == 0:
@@ -97,7 +97,7 @@ def test_fast_reader_equals_reference_on_damaged_text(text):
 
 def test_fast_reader_reads_a_large_file_itself():
     n = 3000
-    text = "parity %d;\n" % (n - 1) + "".join(
+    text = f"parity {n - 1};\n" + "".join(
         f"{v} {v % 7} {v % 2} {(v + 1) % n},{(v * 7 + 3) % n};\n" for v in range(n))
     fast = parse_well_formed(text)
     assert fast is not None

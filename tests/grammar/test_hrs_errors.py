@@ -244,7 +244,7 @@ def test_bare_x_gives_both_fixes():
 
 
 def test_only_the_expected_error_for_simple_cases():
-    for case, text, message, line, column in GOLDEN:
+    for case, text, _message, _line, _column in GOLDEN:
         if case in ("ragged", "tab", "unterminated", "unknown glyph", "unused glyph",
                     "undefined context", "bare X", "outside context", "start in wall",
                     "scenario door", "duplicate room", "mangle alike"):

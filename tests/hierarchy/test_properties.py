@@ -64,7 +64,7 @@ def layered_games(draw):
     alpha_s = [lambda y, t=tuple(rooms): t[y], lambda r, f=floors: f[r]][:top]
     alpha_e = [lambda x, y, t=e1: t[(x, y)], lambda x, r, t=e2: t[(x, r)]][:top]
     restrict = []
-    for layer in range(top):
+    for _layer in range(top):
         if draw(st.booleans()):
             restrict.append(lambda nu, x: x)
         else:
@@ -102,7 +102,7 @@ def game_and_play(draw):
     return game, layering, play
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def psi_automaton(context: str, target: str):
     return ltlf_to_dfa(psi_formula(context, target))
 

@@ -157,7 +157,7 @@ def _holds_empty(f: Any) -> bool:
         if name in _EMPTY:
             val[id(node)] = _EMPTY[name]
         else:
-            kids = [(lambda _p, b=val[id(c)]: b) for c in node.args]
+            kids = [(lambda _p, b=val[id(c)]: b) for c in node.args]  # noqa: B008
             val[id(node)] = _boolean(name, node, kids, lambda _p: (), 0)
     return val[id(f)]
 

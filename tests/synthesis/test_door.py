@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+from hrspec.errors import GameError
 from hrspec.games.jsongame import load_game
 from hrspec.solver.sol import Memory, solve
 from tests.synthesis import automata as AU
@@ -143,7 +144,7 @@ def test_move_api_histories_and_done():
     m = sol.strategy.advance(m, "e")
     assert sol.move(m, "so") == a.index("g")
     assert sol.move(["s0", "e"]) is None                        # e is the environment's
-    with pytest.raises(Exception):
+    with pytest.raises(GameError):
         sol.move(["s0", "g"])                                   # not an edge
     # several initial histories: realizable iff every one is
     sol2 = solve(a, F_G, GF_SO, initial={"s0", ("s0", "lk")}, read="all")

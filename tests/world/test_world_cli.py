@@ -85,7 +85,7 @@ def test_tab_in_map_rejected_with_position(tmp_path, capsys):
 def _big_floor(name: str, size: int, stair: str | None, start: bool) -> str:
     rows = ["#" * size]
     inner = size - 2
-    for r in range(1, size - 1):
+    for _r in range(1, size - 1):
         row = "#" + "a" * inner + "#"
         rows.append(row)
     rows.append("#" * size)

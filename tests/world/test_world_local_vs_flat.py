@@ -26,7 +26,7 @@ def small_worlds(draw):
     n_floors = draw(st.integers(1, 2))
     door_budget = 4
     floors = []
-    for fi in range(n_floors):
+    for _fi in range(n_floors):
         nr, nc = draw(st.sampled_from([(1, 1), (1, 2), (1, 3), (2, 1), (2, 2)]))
         h, w = draw(st.integers(1, 2)), draw(st.integers(1, 2))
         H, W = nr * (h + 1) + 1, nc * (w + 1) + 1
