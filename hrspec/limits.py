@@ -9,6 +9,7 @@ bound.  The limits are far above what real inputs need (the largest benchmark fo
 limit                      value                applies to
 =========================  ===================  ==============================================
 ``MAX_INPUT_BYTES``        16 MiB               every file and standard input that is read
+``MAX_PGSOLVER_BYTES``     128 MiB              a PGSolver game file (≈ 3·10\\ :sup:`6` vertices)
 ``MAX_FORMULA_CHARS``      65,536 characters    the text of one formula
 ``MAX_FORMULA_DEPTH``      256 levels           operator nesting of one formula
 ``MAX_FORMULA_ATOMS``      512 atoms            distinct atoms of one formula
@@ -31,6 +32,7 @@ from hrspec.errors import InputError
 
 __all__ = [
     "MAX_INPUT_BYTES",
+    "MAX_PGSOLVER_BYTES",
     "MAX_FORMULA_CHARS",
     "MAX_FORMULA_DEPTH",
     "MAX_FORMULA_ATOMS",
@@ -43,6 +45,8 @@ __all__ = [
 
 #: Largest input (file or standard input) read, in bytes.
 MAX_INPUT_BYTES = 16 * 1024 * 1024
+#: Largest PGSolver game file read, in bytes (a game of 10**6 vertices takes about 40 MB).
+MAX_PGSOLVER_BYTES = 128 * 1024 * 1024
 #: Longest formula text, in characters.
 MAX_FORMULA_CHARS = 65_536
 #: Deepest operator nesting of a formula (an atom has depth 1, ``F a`` depth 2; a chain
@@ -63,7 +67,7 @@ def _mib(n: int) -> str:
 
 
 def read_input(path: str | os.PathLike, *, source: str | None = None,
-               limit: int = MAX_INPUT_BYTES) -> str:
+               limit: int = MAX_INPUT_BYTES, limit_name: str = "MAX_INPUT_BYTES") -> str:
     """The text of a file, or of standard input for ``"-"``, read up to ``limit`` bytes.
 
     The bytes are decoded as UTF-8 (a leading byte-order mark is dropped) and CRLF and lone CR
@@ -78,6 +82,8 @@ def read_input(path: str | os.PathLike, *, source: str | None = None,
         The name used in messages (default: the path, ``<stdin>`` for ``"-"``).
     limit : int
         Most bytes accepted (default :data:`MAX_INPUT_BYTES`).
+    limit_name : str
+        The name of that limit in ``hrspec.limits``, for the message.
 
     Raises
     ------
@@ -94,7 +100,7 @@ def read_input(path: str | os.PathLike, *, source: str | None = None,
             if buffer is None:  # a text stream put in place of stdin (tests, embedding)
                 text = sys.stdin.read(limit + 1)
                 if len(text) > limit:
-                    raise _too_large(source, limit)
+                    raise _too_large(source, limit, limit_name)
                 return _clean(text)
             data = _read_bounded(buffer, limit + 1)
         else:
@@ -106,7 +112,7 @@ def read_input(path: str | os.PathLike, *, source: str | None = None,
         raise InputError(source, f"cannot read {'standard input' if stdin else 'file'}: "
                                  f"{exc.strerror or exc}") from None
     if len(data) > limit:
-        raise _too_large(source, limit)
+        raise _too_large(source, limit, limit_name)
     return decode_input(data, source)
 
 
@@ -142,6 +148,5 @@ def _clean(text: str) -> str:
     return text
 
 
-def _too_large(source: str, limit: int) -> InputError:
-    return InputError(source, f"input larger than {_mib(limit)} "
-                              f"(the limit hrspec.limits.MAX_INPUT_BYTES)")
+def _too_large(source: str, limit: int, name: str) -> InputError:
+    return InputError(source, f"input larger than {_mib(limit)} (the limit hrspec.limits.{name})")

@@ -9,7 +9,7 @@ optional ``start I;`` line, then one vertex per line::
 optional.  Ids need not be contiguous; they are kept for output.  The header, when given,
 must name the largest id, and ``start`` a vertex of the file.  Ids and priorities are at most
 :data:`hrspec.limits.MAX_PGSOLVER_INT` (2**31 - 1); a file is read up to
-:data:`hrspec.limits.MAX_INPUT_BYTES`.
+:data:`hrspec.limits.MAX_PGSOLVER_BYTES` (128 MiB).
 
 :func:`parse_pgsolver` reads well-formed files in a few whole-text passes (regular
 expressions and numpy); on anything it does not accept as well-formed it hands over to
@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 from hrspec.errors import GameError, InputError
 from hrspec.games.arena import Arena
-from hrspec.limits import MAX_PGSOLVER_INT, read_input
+from hrspec.limits import MAX_PGSOLVER_BYTES, MAX_PGSOLVER_INT, read_input
 
 __all__ = ["ParityGame", "parse_pgsolver", "parse_pgsolver_reference", "read_pgsolver",
            "write_pgsolver", "format_solution"]
@@ -218,10 +218,11 @@ def parse_pgsolver_reference(text: str, source: str = "<input>") -> ParityGame:
 
 def read_pgsolver(path: str) -> ParityGame:
     """Read a PGSolver file (``"-"``: standard input), at most
-    :data:`hrspec.limits.MAX_INPUT_BYTES`; GameError if it cannot be read or parsed."""
+    :data:`hrspec.limits.MAX_PGSOLVER_BYTES`; GameError if it cannot be read or parsed."""
     source = "<stdin>" if path == "-" else path
     try:
-        text = read_input(path, source=source)
+        text = read_input(path, source=source, limit=MAX_PGSOLVER_BYTES,
+                          limit_name="MAX_PGSOLVER_BYTES")
     except InputError as exc:
         raise GameError(str(exc)) from None
     return parse_pgsolver(text, source)

@@ -69,8 +69,18 @@ def test_pgsolver_file_reading(tmp_path):
     bad.write_bytes(b"parity 0;\n0 1 0 0 \"\xff\";\n")
     with pytest.raises(GameError, match=r"bad\.pg:2: not UTF-8"):
         read_pgsolver(str(bad))
-    with pytest.raises(GameError, match="MAX_INPUT_BYTES"):
+    with pytest.raises(GameError, match="MAX_PGSOLVER_BYTES"):
         read_pgsolver("/dev/zero")
+
+
+def test_pgsolver_files_have_their_own_limit(tmp_path):
+    from hrspec.limits import MAX_INPUT_BYTES, MAX_PGSOLVER_BYTES
+
+    # one vertex whose name makes the file larger than the general input limit
+    f = tmp_path / "big.pg"
+    f.write_text('parity 0;\n0 1 0 0 "' + "n" * (MAX_INPUT_BYTES + 1) + '";\n')
+    assert MAX_INPUT_BYTES < f.stat().st_size <= MAX_PGSOLVER_BYTES
+    assert read_pgsolver(str(f)).ids == (0,)
 
 
 def test_cli_solve_bad_files_exit_2(tmp_path, capsys):
