@@ -17,11 +17,11 @@ from collections.abc import Hashable
 from dataclasses import dataclass
 
 from hrspec.errors import LimitExceededError
-from hrspec.world import LoadedSpec, Pose, contexts, holding_atom, local_game, post
+from hrspec.world import (TOP_LAYER, LoadedSpec, Pose, contexts, holding_atom, local_game,
+                          post)
 
 __all__ = ["MAX_GAMES", "GameResult", "SynthesisReport", "needed_games", "synthesize"]
 
-TOP = 2
 
 #: Most local games :func:`synthesize` enumerates before it gives up with a message.
 MAX_GAMES = 100_000
@@ -144,7 +144,7 @@ class SynthesisReport:
                "share": self.share, "games": len(self.games), "solves": self.solves,
                "shared": self.shared, "realizable": len(self.games) - len(self.unrealizable),
                "unrealizable": len(self.unrealizable),
-               "layers": [self._layer_dict(l) for l in range(TOP, -1, -1)],
+               "layers": [self._layer_dict(l) for l in range(TOP_LAYER, -1, -1)],
                "results": [_game_dict(g) for g in self.games]}
         if timings:
             out["seconds"] = round(self.seconds, 6)
@@ -190,7 +190,7 @@ def needed_games(spec: LoadedSpec, max_games: int = MAX_GAMES
             f"{spec.name}: offline synthesis needs {total:,} local games ({len(held_sets):,} "
             f"held item sets per target); limit {max_games:,}: use `hrspec run`, which solves "
             f"only the games its play visits")
-    out: list = [(TOP, w.name, None, ())]
+    out: list = [(TOP_LAYER, w.name, None, ())]
     for layer in (1, 0):
         for ctx in contexts(w, layer):
             for target in (None, ctx, *post(w, layer, ctx)):

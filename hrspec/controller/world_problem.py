@@ -41,6 +41,7 @@ from hrspec.solver.sol import Memory, solve
 from hrspec.translators.ltl2dba import ltl_to_dba
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 from hrspec.world import (
+    TOP_LAYER,
     LoadedSpec,
     Pose,
     World,
@@ -56,7 +57,6 @@ from hrspec.world import (
 
 __all__ = ["CongruentStrategy", "WorldLayering", "WorldProblem", "WorldStrategy"]
 
-TOP = 2
 
 
 @dataclass(frozen=True, slots=True)
@@ -67,7 +67,7 @@ class WorldLayering:
 
     @property
     def top(self) -> int:
-        return TOP
+        return TOP_LAYER
 
     def alpha_s(self, layer: int, y: Hashable) -> Hashable:
         return alpha_s(self.world, layer, y)
@@ -76,7 +76,7 @@ class WorldLayering:
         return alpha_e(self.world, layer, x, y)  # type: ignore[arg-type]
 
     def restrict(self, layer: int, context: Hashable, x: Hashable) -> Hashable:
-        if layer >= TOP:
+        if layer >= TOP_LAYER:
             return x
         return restrict(self.world, layer, str(context), x)  # type: ignore[arg-type]
 
@@ -154,7 +154,9 @@ class WorldStrategy:
         return met if self.semantics == "prefix" else q in self.task.accepting
 
     def _context_of(self, y: Hashable) -> str:
-        return self.context if self.layer >= TOP else context_of(self.graph.world, self.layer, y)
+        if self.layer >= TOP_LAYER:
+            return self.context
+        return context_of(self.graph.world, self.layer, y)
 
     def _at(self, mem) -> Hashable:
         """The system state of the arena vertex of ``mem`` (a :class:`Stay` after a stay)."""
@@ -467,7 +469,7 @@ class WorldProblem:
         self.reused = 0
 
     def _context_name(self, layer: int, context: Hashable) -> str:
-        return self.world.name if layer >= TOP else str(context)
+        return self.world.name if layer >= TOP_LAYER else str(context)
 
     def strategy(self, layer: int, context: Hashable, target: Hashable | None,
                  start: tuple | None = None) -> WorldStrategy | CongruentStrategy:
@@ -533,7 +535,7 @@ class WorldProblem:
 
     def _reduces(self, layer: int, ctx: str) -> bool:
         """Whether the local game of ``ctx`` is solved reduced (see ``games``)."""
-        if self.games == "explicit" or layer >= TOP:
+        if self.games == "explicit" or layer >= TOP_LAYER:
             return False
         return (self.games == "reduced"
                 or explicit_moves(self.world, layer, ctx) > AUTO_EXPLICIT_MOVES)

@@ -19,6 +19,7 @@ from hrspec.hierarchy.envclasses import DoorClasses
 from hrspec.hierarchy.specs import context_atom
 from hrspec.logic.ast import Formula, atoms_of
 from hrspec.world import (
+    TOP_LAYER,
     LoadedSpec,
     World,
     closed_atom,
@@ -30,11 +31,10 @@ from hrspec.world import (
     pose_moves,
 )
 
-__all__ = ["TOP", "STAY_ATOM", "ACCEPT_ATOM", "Stay", "held_atoms", "local_arena",
+__all__ = ["STAY_ATOM", "ACCEPT_ATOM", "Stay", "held_atoms", "local_arena",
            "local_assumptions", "reduced_arena", "accept_dba", "ExplicitVertices",
            "ReducedVertices", "explicit_moves", "GAMES", "AUTO_EXPLICIT_MOVES"]
 
-TOP = 2
 
 #: The atom of the letters a stay move enters (above layer 0, with ``stays=True``): a stay is
 #: no event of the layer's projected play, so its task ignores these letters, while the
@@ -161,7 +161,7 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
         base = base_memo.get(yi)
         if base is None:
             y = base_of[yi]
-            ctx_y = ctx if layer >= TOP else context_of(world, layer, y)
+            ctx_y = ctx if layer >= TOP_LAYER else context_of(world, layer, y)
             base = g.label(frozenset(), y) | {context_atom(ctx_y)}
             base = base_memo[yi] = base | {STAY_ATOM} if y is not ys[yi] else base
         return xs[xi] | base
@@ -497,7 +497,7 @@ class _Reduced:
         base = self.memo.get(key)
         if base is None:
             y = self.base_of[yi]
-            ctx_y = self.ctx if self.layer >= TOP else context_of(self.world, self.layer, y)
+            ctx_y = self.ctx if self.layer >= TOP_LAYER else context_of(self.world, self.layer, y)
             base = self.g.label(frozenset(), y) | {context_atom(ctx_y)}
             base = self.memo[key] = base | {STAY_ATOM} if y is not self.ys[yi] else base
         p, bits, _ = self.xs[xi]
