@@ -445,9 +445,12 @@ def _merge_orders(x: tuple[str, ...], y: tuple[str, ...]) -> tuple[str, ...] | N
 
 
 def minimize_diagram(d: Diagram, initial: int, accepting: Callable[[int], bool],
-                     merge: bool = True) -> tuple[Diagram, frozenset[int]]:
+                     merge: bool = True, canonical: bool = True
+                     ) -> tuple[Diagram, frozenset[int]]:
     """The minimal automaton of ``(d, initial, accepting)``, canonically numbered (with
-    ``merge=False``: its reachable part, canonically numbered, no states merged).
+    ``merge=False``: its reachable part, canonically numbered, no states merged; with
+    ``canonical=False``: initial state 0, the others numbered in an order that depends on
+    the diagram's level order -- for intermediate automata, whose numbering nobody sees).
 
     Partition refinement on the shared diagram (a state's signature is its root after the
     leaves are relabelled by blocks, hash-consed across states), then breadth-first
@@ -477,7 +480,8 @@ def minimize_diagram(d: Diagram, initial: int, accepting: Callable[[int], bool],
     new_id = {block[initial]: 0}
     order = [block[initial]]
     done: set[int] = set()
-    fresh_of = _fresh_dfs if list(d.atoms) == sorted(d.atoms) else _fresh_by_guards
+    in_letter_order = not canonical or list(d.atoms) == sorted(d.atoms)
+    fresh_of = _fresh_dfs if in_letter_order else _fresh_by_guards
     i = 0
     while i < len(order):
         for b in fresh_of(d.atoms, qnodes, rootkey[rep[order[i]]], new_id, done):

@@ -17,11 +17,9 @@ from typing import TypeVar
 
 from hrspec.automata.bdd import Guard, guard_key, manager
 from hrspec.automata.dfa import DBA, DFA, SymbolicAutomaton
-from hrspec.automata.diagram import (Diagram, DiagramEdges, _canonical_nodes, _fresh_dfs,
-                                     _refine, _relabel, minimize_diagram, split_blocks)
+from hrspec.automata.diagram import DiagramEdges, minimize_diagram, split_blocks
 
-__all__ = ["minimize", "reachable", "canonical", "partition_refinement", "build_unchecked",
-           "minimize_unnumbered"]
+__all__ = ["minimize", "reachable", "canonical", "partition_refinement", "build_unchecked"]
 
 Aut = TypeVar("Aut", bound=SymbolicAutomaton)
 
@@ -165,42 +163,5 @@ def minimize(aut: DFA) -> DFA:
         raise TypeError("minimize works on DFAs (Büchi minimisation is not partition refinement)")
     d, accepting = minimize_diagram(aut.diagram, aut.initial, aut.accepting.__contains__)
     return build_unchecked(type(aut), aut.atoms, 0, accepting, DiagramEdges(d), aut.label)
-
-
-def minimize_unnumbered(d: Diagram, initial: int,
-                        accepting: Callable[[int], bool]) -> tuple[Diagram, frozenset[int]]:
-    """The minimal automaton of ``(d, initial, accepting)`` with its initial state 0, the
-    others numbered in an order that depends on the diagram's level order (not canonical:
-    for intermediate automata, whose numbering nobody sees).
-
-    Returns
-    -------
-    (Diagram, frozenset of int)
-        The reachable, minimal diagram (same levels) and its accepting states.
-    """
-    n = len(d.roots)
-    nodes, roots = d.nodes, d.roots
-    acc = [bool(accepting(q)) for q in range(n)]
-    block = [int(x) for x in acc]
-    keys = [0] * len(nodes)
-    table: dict = {}
-    _relabel(nodes, block, keys, table)
-    _refine(nodes, roots, block, keys, table)
-    qnodes = list(table)
-    rootkey = [keys[r] if r >= 0 else ~block[~r] for r in roots]
-    rep: dict[int, int] = {}
-    for q in range(n):
-        rep.setdefault(block[q], q)
-    new_id = {block[initial]: 0}
-    order = [block[initial]]
-    done: set[int] = set()
-    i = 0
-    while i < len(order):
-        for b in _fresh_dfs(d.atoms, qnodes, rootkey[rep[order[i]]], new_id, done):
-            new_id[b] = len(order)
-            order.append(b)
-        i += 1
-    out = _canonical_nodes(d.atoms, qnodes, [rootkey[rep[b]] for b in order], new_id)
-    return out, frozenset(new_id[b] for b in order if acc[rep[b]])
 
 

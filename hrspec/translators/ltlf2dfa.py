@@ -29,7 +29,7 @@ from hrspec.automata.bdd import cudd_module
 from hrspec.automata.dfa import DFA
 from hrspec.automata.diagram import (Diagram, DiagramEdges, NodeTable, minimize_diagram,
                                      product_pruned)
-from hrspec.automata.minimize import build_unchecked, minimize_unnumbered
+from hrspec.automata.minimize import build_unchecked
 from hrspec.errors import LimitExceededError
 from hrspec.grammar.formula import NextMode, parse_formula
 from hrspec.logic import ast as A
@@ -656,7 +656,7 @@ def _product(x: _Aut, y: _Aut, how: str, order: list[str], max_states: int,
 def _minimize(d: Diagram, accepting: list[bool], canon: bool) -> _Aut:
     if canon:
         return minimize_diagram(d, 0, accepting.__getitem__)
-    return minimize_unnumbered(d, 0, accepting.__getitem__)
+    return minimize_diagram(d, 0, accepting.__getitem__, canonical=False)
 
 
 _TRY_BUDGET = 64
