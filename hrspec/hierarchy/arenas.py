@@ -26,8 +26,10 @@ from hrspec.world import (
     context_of,
     holding_atom,
     local_game,
-    open_atom,
+    neighbour_rooms,
     observed_assumption,
+    open_atom,
+    other_room,
     pose_moves,
 )
 
@@ -319,7 +321,7 @@ def explicit_moves(world: World, layer: int, ctx: str) -> int:
     total = 0
     for room in g.inside:
         seen = 1 << len(world.room_doors(room))
-        seen += sum(1 << len(world.room_doors(r)) for r in _neighbour_rooms(world, room))
+        seen += sum(1 << len(world.room_doors(r)) for r in neighbour_rooms(world, room))
         total += (seen << len(world.room_doors(room))) << (2 * held)
     return total
 
@@ -436,7 +438,7 @@ class _Reduced:
         else:
             by_room: dict[str, list[str]] = {}
             for d in doors:
-                by_room.setdefault(_other_room(w.doors[d].rooms, str(y)), []).append(d)
+                by_room.setdefault(other_room(w.doors[d].rooms, str(y)), []).append(d)
             out = [tuple(v) for _, v in sorted(by_room.items())]
             out += [(d,) for d in sorted(self.tdoors & set(doors))]
         return tuple(out)
@@ -542,7 +544,7 @@ class _Reduced:
         (:func:`hrspec.world.local.LocalGameGraph.env_states_at`)."""
         w = self.world
         out = [(self.doors(room), None)]
-        for r in _neighbour_rooms(w, room):
+        for r in neighbour_rooms(w, room):
             if w.floor_of_room(r) != w.floor_of_room(room):
                 out.append(((), None))
             else:
@@ -781,17 +783,6 @@ class _Reduced:
         self.cofactors.clear()
         self.door_classes = None
         return out
-
-
-def _neighbour_rooms(world: World, room: str) -> tuple[str, ...]:
-    out = {_other_room(world.doors[d].rooms, room) for d in world.room_doors(room)}
-    out.update(_other_room(world.stairs[s].rooms, room) for s in world.room_stairs(room))
-    out.discard(room)
-    return tuple(sorted(out))
-
-
-def _other_room(pair: tuple[str, str], room: str) -> str:
-    return pair[1] if pair[0] == room else pair[0]
 
 
 def _joins(world: World, a: str, b: str) -> tuple[str, ...] | None:

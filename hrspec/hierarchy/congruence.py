@@ -27,7 +27,7 @@ from hrspec.hierarchy.specs import context_atom
 from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula, Op
 from hrspec.world import LoadedSpec, at_atom, closed_atom, local_game, open_atom
-from hrspec.world.local import _other, _room_neighbours
+from hrspec.world.local import neighbour_rooms, other_room
 from hrspec.world.model import Cell
 
 __all__ = ["Congruence", "congruence", "state_map"]
@@ -159,7 +159,7 @@ def _floor(spec: LoadedSpec, floor: str, target: str | None) -> Congruence:
     atoms.update({at_atom(r): f"@at_{k}" for r, k in keys.items()})
     desc = []
     for r in inside:
-        through = sorted((atoms[open_atom(d)], keys[_other(w.doors[d].rooms, r)])
+        through = sorted((atoms[open_atom(d)], keys[other_room(w.doors[d].rooms, r)])
                          for d in w.room_doors(r))
         up = sorted(keys[o] for s in w.room_stairs(r) for o in w.stairs[s].rooms if o != r)
         desc.append((keys[r], tuple(through), tuple(up), tuple(sorted(w.room_items(r))),
@@ -178,7 +178,7 @@ def _sources(w, room: str, atoms: Mapping[str, str]) -> tuple:
         return tuple(sorted(atoms[open_atom(d)] for d in doors))
 
     out = {(names(w.room_doors(room)), None)}
-    for r in _room_neighbours(w, room):
+    for r in neighbour_rooms(w, room):
         if w.floor_of_room(r) != w.floor_of_room(room):
             out.add(((), None))
         elif any(r in w.stairs[s].rooms for s in w.room_stairs(room)):
@@ -202,14 +202,14 @@ def _room_order(spec: LoadedSpec, floor: str, target: str | None, rooms: list[st
     def stair_kind(r: str) -> tuple:
         ends = []
         for s in w.room_stairs(r):
-            o = _other(w.stairs[s].rooms, r)
+            o = other_room(w.stairs[s].rooms, r)
             f = w.floor_of_room(o)
             ends.append((f == floor, f == target, o in here))
         return tuple(sorted(ends))
 
     colour = {r: (len(w.room_doors(r)), stair_kind(r), w.room_items(r), at_atom(r) in mentioned)
               for r in rooms}
-    near = {r: [_other(w.doors[d].rooms, r) for d in w.room_doors(r)] for r in rooms}
+    near = {r: [other_room(w.doors[d].rooms, r) for d in w.room_doors(r)] for r in rooms}
     ranks = _ranks(colour)
     for _ in range(len(rooms)):
         colour = {r: (ranks[r], tuple(sorted(ranks.get(o, -1) for o in near[r]))) for r in rooms}

@@ -16,8 +16,8 @@ from hrspec.world.build import (LAYER_OF_KIND, LoadedSpec, ResolvedAssumption, R
                                 resolve_spec)
 from hrspec.world.local import (LAYERS, TOP_LAYER, FlatGame, LocalGameGraph, PoseSpace, State,
                                 alpha_e, alpha_s, context_of, contexts, flat_game, initial_state,
-                                local_game, observed_assumption, pose_moves, post, restrict,
-                                visible_atoms)
+                                local_game, neighbour_rooms, observed_assumption, other_room,
+                                pose_moves, post, restrict, visible_atoms)
 from hrspec.world.model import (Cell, Door, Floor, Item, Pose, Room, Stair, World, at_atom,
                                 closed_atom, holding_atom, mangle, open_atom)
 
@@ -29,7 +29,7 @@ __all__ = [
     "load_spec_file", "resolve_spec", "prefix_warnings", "entry_states",
     "LAYERS", "TOP_LAYER", "FlatGame", "LocalGameGraph", "PoseSpace", "State", "alpha_e",
     "alpha_s", "context_of", "contexts", "flat_game", "initial_state", "local_game",
-    "observed_assumption", "pose_moves", "post", "restrict", "visible_atoms", "reference_spec_text",
+    "neighbour_rooms", "observed_assumption", "other_room", "pose_moves", "post", "restrict", "visible_atoms", "reference_spec_text",
     "load_reference_spec",
 ]
 

@@ -40,7 +40,7 @@ from hrspec.world.model import Cell, Pose, World, at_atom, closed_atom, holding_
 __all__ = [
     "State", "PoseSpace", "LocalGameGraph", "FlatGame", "local_game", "contexts", "context_of",
     "post", "initial_state", "visible_atoms", "flat_game", "alpha_s", "alpha_e", "restrict",
-    "pose_moves", "observed_assumption", "LAYERS", "TOP_LAYER",
+    "pose_moves", "observed_assumption", "neighbour_rooms", "other_room", "LAYERS", "TOP_LAYER",
 ]
 
 State = Pose | str
@@ -200,14 +200,16 @@ def _check_context(world: World, layer: int, context: str) -> None:
                          + ", ".join(contexts(world, layer)))
 
 
-def _room_neighbours(world: World, room: str) -> tuple[str, ...]:
-    out = {_other(world.doors[d].rooms, room) for d in world.room_doors(room)}
-    out.update(_other(world.stairs[s].rooms, room) for s in world.room_stairs(room))
+def neighbour_rooms(world: World, room: str) -> tuple[str, ...]:
+    """The rooms one door or stair away from ``room``, sorted."""
+    out = {other_room(world.doors[d].rooms, room) for d in world.room_doors(room)}
+    out.update(other_room(world.stairs[s].rooms, room) for s in world.room_stairs(room))
     out.discard(room)
     return tuple(sorted(out))
 
 
-def _other(pair: tuple[str, str], room: str) -> str:
+def other_room(pair: tuple[str, str], room: str) -> str:
+    """The room of a door's or stair's ``pair`` that is not ``room``."""
     return pair[1] if pair[0] == room else pair[0]
 
 
@@ -217,7 +219,7 @@ def _floor_neighbours(world: World, floor: str) -> tuple[str, ...]:
         s = world.stairs[name]
         fl = (s.cells[0].floor, s.cells[1].floor)
         if floor in fl:
-            out.add(_other(fl, floor))
+            out.add(other_room(fl, floor))
     out.discard(floor)
     return tuple(sorted(out))
 
@@ -226,7 +228,7 @@ def post(world: World, layer: int, context: str) -> tuple[str, ...]:
     """Post^{layer+1}(context): neighbouring contexts (rooms for layer 0, floors for layer 1)."""
     _check_context(world, layer, context)
     if layer == 0:
-        return _room_neighbours(world, context)
+        return neighbour_rooms(world, context)
     if layer == 1:
         return _floor_neighbours(world, context)
     return ()
@@ -306,7 +308,7 @@ def _observations_at(w: World, room: str) -> tuple[frozenset[str], ...]:
     a stair on this floor, or (by a stair from another floor) no door at all."""
     floor = w.floor_of_room(room)
     out = set(_observations(_room_doors(w, room)))
-    for r in _room_neighbours(w, room):
+    for r in neighbour_rooms(w, room):
         if w.floor_of_room(r) != floor:
             out.add(frozenset())
             continue
@@ -444,9 +446,9 @@ class LocalGameGraph:
             return pose_moves(w, x_new, y)
         if self.layer == 1:
             room = str(y)
-            out = {_other(w.doors[d].rooms, room) for d in w.room_doors(room)
+            out = {other_room(w.doors[d].rooms, room) for d in w.room_doors(room)
                    if open_atom(d) in x_new}
-            out.update(_other(w.stairs[s].rooms, room) for s in w.room_stairs(room))
+            out.update(other_room(w.stairs[s].rooms, room) for s in w.room_stairs(room))
             out.discard(room)
             return tuple(sorted(out))
         return _floor_neighbours(w, str(y))
@@ -511,7 +513,7 @@ def local_game(world: World, layer: int, context: str) -> LocalGameGraph:
             s = world.stairs[name]
             for c, r in zip(s.cells, s.rooms):
                 if c.floor == context:
-                    ex.add(_other(s.rooms, r))
+                    ex.add(other_room(s.rooms, r))
         exits = tuple(sorted(ex))
     else:
         inside = tuple(sorted(world.floor_names))
