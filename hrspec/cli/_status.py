@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from enum import IntEnum
 
+from hrspec.controller.status import RunStatus, run_status
+
 __all__ = ["Status", "RunStatus", "GameStatus", "EXIT_STATUS", "run_status"]
 
 
@@ -23,40 +25,12 @@ class Status(IntEnum):
     TERMINATED = 143
 
 
-class RunStatus(IntEnum):
-    """``hrspec run``: one status per verdict (names match :class:`hrspec.controller.run.Verdict`)."""
-
-    DONE = 0
-    MONITORS_FAILED = 1
-    ERROR = 2
-    STUCK = 3
-    RUNNING = 4
-    ASSUMPTION_BROKEN = 5
-
-
 class GameStatus(IntEnum):
     """``hrspec game``, as ltlsynt."""
 
     REALIZABLE = 0
     UNREALIZABLE = 1
     ERROR = 2
-
-
-def run_status(verdict: str, monitors_ok: bool) -> RunStatus:
-    """The status of a run from its verdict's name (``"DONE"``, ``"STUCK"``, ``"RUNNING"``,
-    ``"ASSUMPTION_BROKEN"``) and its monitors: a failed monitor outranks every verdict (the
-    controller broke a guarantee, whatever the play's end).
-
-    Raises
-    ------
-    KeyError
-        For a name that is not a verdict.
-    """
-    if not monitors_ok:
-        return RunStatus.MONITORS_FAILED
-    if verdict in ("MONITORS_FAILED", "ERROR"):
-        raise KeyError(verdict)
-    return RunStatus[verdict]
 
 
 _ERROR = (int(Status.ERROR), "bad input (`FILE:line:col: message` on standard error), an "

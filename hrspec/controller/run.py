@@ -29,8 +29,8 @@ class Verdict(Enum):
     @property
     def status(self) -> int:
         """The exit status of ``hrspec run`` for this verdict when the monitors hold
-        (:func:`hrspec.cli._status.run_status`)."""
-        from hrspec.cli._status import run_status
+        (:func:`hrspec.controller.status.run_status`)."""
+        from hrspec.controller.status import run_status
 
         return int(run_status(self.name, True))
 
@@ -68,8 +68,8 @@ class RunResult:
 
     @property
     def status(self) -> int:
-        """The exit status of ``hrspec run`` (:func:`hrspec.cli._status.run_status`)."""
-        from hrspec.cli._status import run_status
+        """The exit status of ``hrspec run`` (:func:`hrspec.controller.status.run_status`)."""
+        from hrspec.controller.status import run_status
 
         return int(run_status(self.verdict.name, self.monitors.ok))
 
