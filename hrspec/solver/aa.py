@@ -47,7 +47,7 @@ from hrspec.games.arena import ENVIRONMENT, SYSTEM, Arena, csr_from_lists
 from hrspec.games.product import read_mask
 from hrspec.solver.attractor import AttractorWorkspace, vertex_mask
 from hrspec.solver.buchi import _buchi
-from hrspec.solver.objectives import Buchi, Objective, Reach, solve, solve_cooperative
+from hrspec.solver.objectives import Buchi, Objective, Reach, solve_cooperative, solve_zero_sum
 
 __all__ = [
     "ProductGame",
@@ -697,7 +697,7 @@ def values(arena: Arena, objective: Objective) -> array:
     if isinstance(objective, (Reach, Buchi)):
         win, coop = _regions(arena, objective, p)
         return array("b", [1 if w else (0 if c else -1) for w, c in zip(win, coop)])
-    win = solve(arena, objective).winner
+    win = solve_zero_sum(arena, objective).winner
     coop = solve_cooperative(arena, objective).winner
     return array("b", (1 if win[v] == p else (0 if coop[v] == p else -1)
                        for v in range(arena.num_vertices)))

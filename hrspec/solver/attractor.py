@@ -8,7 +8,7 @@ from collections.abc import Iterable
 
 from hrspec.errors import GameError
 from hrspec.games.arena import Arena
-from hrspec.solver.solution import Solution
+from hrspec.solver.zero_sum import ZeroSumSolution
 
 __all__ = ["AttractorWorkspace", "attractor", "solve_reachability", "solve_safety", "vertex_mask"]
 
@@ -190,7 +190,7 @@ def _first_in(arena: Arena, v: int, mask) -> int:
     return -1
 
 
-def solve_reachability(arena: Arena, target: Iterable[int], player: int = 0) -> Solution:
+def solve_reachability(arena: Arena, target: Iterable[int], player: int = 0) -> ZeroSumSolution:
     """Reachability game: ``player`` wins plays that visit ``target``.
 
     The opponent's strategy (a safety strategy) stays outside the attractor; the
@@ -216,7 +216,7 @@ def solve_reachability(arena: Arena, target: Iterable[int], player: int = 0) -> 
             choice[v] = _first_in(arena, v, _WinnerIs(winner, opp))
     stats = {"algorithm": "attractor", "attractor_calls": ws.calls, "edges_visited": ws.edges,
              "seconds": time.perf_counter() - t0}
-    return Solution(bytes(winner), choice, owner, stats)
+    return ZeroSumSolution(bytes(winner), choice, owner, stats)
 
 
 class _WinnerIs:
@@ -232,11 +232,11 @@ class _WinnerIs:
         return self.w[v] == self.p
 
 
-def solve_safety(arena: Arena, safe: Iterable[int], player: int = 0) -> Solution:
+def solve_safety(arena: Arena, safe: Iterable[int], player: int = 0) -> ZeroSumSolution:
     """Safety game: ``player`` wins plays that stay in ``safe`` forever."""
     mask = vertex_mask(arena, safe)
     unsafe = [v for v in range(arena.num_vertices) if not mask[v]]
     sol = solve_reachability(arena, unsafe, 1 - player)
     stats = dict(sol.stats)
     stats["algorithm"] = "attractor (safety)"
-    return Solution(sol.winner, sol.choice, sol.owner, stats)
+    return ZeroSumSolution(sol.winner, sol.choice, sol.owner, stats)

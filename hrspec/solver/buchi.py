@@ -9,12 +9,12 @@ from collections.abc import Iterable, Sequence
 from hrspec.errors import GameError
 from hrspec.games.arena import Arena, csr_from_lists
 from hrspec.solver.attractor import AttractorWorkspace, vertex_mask
-from hrspec.solver.solution import Solution
+from hrspec.solver.zero_sum import ZeroSumSolution
 
 __all__ = ["solve_buchi", "solve_cobuchi", "solve_generalized_buchi", "degeneralize"]
 
 
-def _buchi(arena: Arena, mask: bytearray, player: int, algorithm: str) -> Solution:
+def _buchi(arena: Arena, mask: bytearray, player: int, algorithm: str) -> ZeroSumSolution:
     """``player`` wins iff the play visits ``mask`` infinitely often."""
     t0 = time.perf_counter()
     n = arena.num_vertices
@@ -58,17 +58,17 @@ def _buchi(arena: Arena, mask: bytearray, player: int, algorithm: str) -> Soluti
             choice[v] = -1
     stats = {"algorithm": algorithm, "rounds": rounds, "attractor_calls": ws.calls,
              "edges_visited": ws.edges, "seconds": time.perf_counter() - t0}
-    return Solution(bytes(winner), choice, owner, stats)
+    return ZeroSumSolution(bytes(winner), choice, owner, stats)
 
 
-def solve_buchi(arena: Arena, target: Iterable[int], player: int = 0) -> Solution:
+def solve_buchi(arena: Arena, target: Iterable[int], player: int = 0) -> ZeroSumSolution:
     """Büchi game: ``player`` wins plays visiting ``target`` infinitely often."""
     if player not in (0, 1):
         raise GameError(f"player must be 0 or 1, not {player!r}")
     return _buchi(arena, vertex_mask(arena, target), player, "buchi")
 
 
-def solve_cobuchi(arena: Arena, target: Iterable[int], player: int = 0) -> Solution:
+def solve_cobuchi(arena: Arena, target: Iterable[int], player: int = 0) -> ZeroSumSolution:
     """Co-Büchi game: ``player`` wins plays that eventually stay in ``target`` forever.
 
     Solved as the opponent's Büchi game on the complement of ``target``.
@@ -116,7 +116,7 @@ def degeneralize(arena: Arena, sets: Sequence[Iterable[int]]) -> tuple[Arena, li
 
 
 def solve_generalized_buchi(arena: Arena, sets: Sequence[Iterable[int]], player: int = 0
-                            ) -> tuple[Solution, Arena, Solution]:
+                            ) -> tuple[ZeroSumSolution, Arena, ZeroSumSolution]:
     """Generalised Büchi game: ``player`` wins plays visiting every set infinitely often.
 
     Winning strategies need memory (a counter), so the game is solved on the
@@ -124,7 +124,7 @@ def solve_generalized_buchi(arena: Arena, sets: Sequence[Iterable[int]], player:
 
     Returns
     -------
-    (Solution, Arena, Solution)
+    (ZeroSumSolution, Arena, ZeroSumSolution)
         Regions on ``arena`` (vertex ``v`` is won iff ``(v, 0)`` is won; ``choice`` is
         -1 everywhere), the product arena, and the product's full solution.
     """
@@ -134,4 +134,4 @@ def solve_generalized_buchi(arena: Arena, sets: Sequence[Iterable[int]], player:
     winner = bytes(psol.winner[v * k] for v in range(n))
     stats = dict(psol.stats)
     stats["sets"] = k
-    return Solution(winner, array("i", [-1]) * n, arena.owner, stats), prod, psol
+    return ZeroSumSolution(winner, array("i", [-1]) * n, arena.owner, stats), prod, psol

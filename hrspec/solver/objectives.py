@@ -1,4 +1,4 @@
-"""Objectives as values, one dispatching ``solve``, parity encodings and cooperative games."""
+"""Objectives as values, one dispatching zero-sum solve, parity encodings and cooperative games."""
 
 from __future__ import annotations
 
@@ -10,10 +10,10 @@ from hrspec.games.arena import Arena
 from hrspec.solver.attractor import solve_reachability, solve_safety, vertex_mask
 from hrspec.solver.buchi import solve_buchi, solve_cobuchi
 from hrspec.solver.parity import solve_parity
-from hrspec.solver.solution import Solution
+from hrspec.solver.zero_sum import ZeroSumSolution
 
-__all__ = ["Reach", "Safety", "Buchi", "CoBuchi", "Parity", "Objective", "solve", "as_parity",
-           "solve_cooperative"]
+__all__ = ["Reach", "Safety", "Buchi", "CoBuchi", "Parity", "Objective", "solve_zero_sum",
+           "as_parity", "solve_cooperative"]
 
 
 def _player(p: int) -> None:
@@ -88,7 +88,8 @@ class Parity:
 Objective = Reach | Safety | Buchi | CoBuchi | Parity
 
 
-def solve(arena: Arena, objective: Objective, algorithm: str = "zielonka") -> Solution:
+def solve_zero_sum(arena: Arena, objective: Objective, algorithm: str = "zielonka"
+                   ) -> ZeroSumSolution:
     """Solve the zero-sum game of ``objective`` on ``arena``.
 
     ``algorithm`` selects the parity algorithm for :class:`Parity` objectives.
@@ -148,15 +149,16 @@ def as_parity(arena: Arena, objective: Objective) -> tuple[Arena, list[int]]:
     raise GameError(f"unknown objective {objective!r}")
 
 
-def solve_cooperative(arena: Arena, objective: Objective, algorithm: str = "zielonka") -> Solution:
+def solve_cooperative(arena: Arena, objective: Objective, algorithm: str = "zielonka"
+                      ) -> ZeroSumSolution:
     """The cooperative game: both players help ``objective.player``.
 
-    Returns a :class:`Solution` of the one-player game where ``objective.player``
+    Returns a :class:`ZeroSumSolution` of the one-player game where ``objective.player``
     owns every vertex: ``winner[v] == player`` iff some play from ``v`` satisfies
     the objective, and ``choice`` gives a witness move at every such vertex.
     """
     one = arena.with_owner(bytes([objective.player]) * arena.num_vertices)
-    sol = solve(one, objective, algorithm)
+    sol = solve_zero_sum(one, objective, algorithm)
     stats = dict(sol.stats)
     stats["cooperative"] = True
-    return Solution(sol.winner, sol.choice, sol.owner, stats)
+    return ZeroSumSolution(sol.winner, sol.choice, sol.owner, stats)

@@ -15,7 +15,7 @@ from hrspec.errors import GameError
 from hrspec.games.arena import Arena
 from hrspec.solver.attractor import AttractorWorkspace
 from hrspec.solver.priority_promotion import priority_promotion, priority_promotion_reference
-from hrspec.solver.solution import Solution
+from hrspec.solver.zero_sum import ZeroSumSolution as Solution
 
 __all__ = ["solve_parity", "zielonka", "zielonka_reference", "zielonka_numpy", "small_progress_measures",
            "compress_priorities", "PARITY_ALGORITHMS", "NUMPY_MIN_VERTICES"]

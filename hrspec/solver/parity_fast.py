@@ -28,7 +28,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from hrspec.games.arena import Arena
-from hrspec.solver.solution import Solution
+from hrspec.solver.zero_sum import ZeroSumSolution as Solution
 
 __all__ = ["zielonka_numpy", "compress_priorities_numpy", "PromotionSearch", "SMALL_LAYER"]
 

@@ -16,7 +16,7 @@ import time
 from collections.abc import Sequence
 
 from hrspec.games.arena import Arena
-from hrspec.solver.solution import Solution
+from hrspec.solver.zero_sum import ZeroSumSolution as Solution
 
 __all__ = ["priority_promotion", "priority_promotion_reference"]
 

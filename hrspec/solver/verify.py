@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 from hrspec.games.arena import Arena
 from hrspec.solver.objectives import Objective, as_parity
-from hrspec.solver.solution import PositionalStrategy
+from hrspec.solver.zero_sum import PositionalStrategy
 
 __all__ = ["Verdict", "verify", "bad_cycle_reachable"]
 

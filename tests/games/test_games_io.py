@@ -9,10 +9,10 @@ from games_strategies import games
 from hrspec.cli import main
 from hrspec.errors import GameError, LimitExceededError
 from hrspec.games.arena import Arena, arena_from_game_graph
-from hrspec.games.pgsolver import parse_pgsolver, write_pgsolver
+from hrspec.formats.pgsolver import parse_pgsolver, write_pgsolver
 from hrspec.games.product import history_state, product
 from hrspec.solver.objectives import Buchi, Reach
-from hrspec.solver.objectives import solve as solve_objective
+from hrspec.solver.objectives import solve_zero_sum as solve_objective
 from hrspec.solver.parity import zielonka
 
 GAME = 'parity 3;\n0 2 0 1,2 "a";\n1 1 1 0;\n2 3 1 2,0;\n3 0 0 3;\n'

@@ -8,7 +8,8 @@ from hypothesis import strategies as st
 
 from games_strategies import games, oracle_winner
 from hrspec.solver.buchi import solve_generalized_buchi
-from hrspec.solver.objectives import Buchi, CoBuchi, Parity, Reach, Safety, as_parity, solve, solve_cooperative
+from hrspec.solver.objectives import (Buchi, CoBuchi, Parity, Reach, Safety, as_parity, solve_cooperative,
+                                      solve_zero_sum as solve)
 from hrspec.solver.parity import PARITY_ALGORITHMS, compress_priorities, solve_parity, zielonka
 from hrspec.solver.verify import verify
 

@@ -103,13 +103,13 @@ def test_aa_parity_game_matches_its_definition(game, dfa, dbas, read):
 @SETTINGS
 @given(arenas(exits=False), st.data(), st.sampled_from(["reach", "buchi"]), st.integers(0, 1))
 def test_values_equal_solver_and_cooperative_regions(game, data, kind, player):
-    from hrspec.solver.objectives import Buchi, Reach, solve, solve_cooperative
+    from hrspec.solver.objectives import Buchi, Reach, solve_cooperative, solve_zero_sum
 
     arena, _ = game
     n = arena.num_vertices
     target = frozenset(data.draw(st.sets(st.integers(0, n - 1))))
     obj = (Reach if kind == "reach" else Buchi)(target, player)
-    win = solve(arena, obj).winner
+    win = solve_zero_sum(arena, obj).winner
     coop = solve_cooperative(arena, obj).winner
     expected = [1 if win[v] == player else 0 if coop[v] == player else -1 for v in range(n)]
     assert list(aa.values(arena, obj)) == expected
