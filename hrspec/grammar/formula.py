@@ -13,13 +13,15 @@ syntax as Spot does (the default), or Lydia's (``syntax="lydia"``).
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from typing import Literal
 
-from lark import Token, Transformer
+from lark import Transformer
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from hrspec import limits
 from hrspec.errors import SpecSyntaxError
+from hrspec.grammar._lark import Token, char_offset
 from hrspec.grammar._load import lalr, make_error
 from hrspec.logic import ast as A
 
@@ -33,11 +35,13 @@ _GRAMMARS = {"spot": "formula", "lydia": "formula_lydia"}
 _ESCAPE = re.compile(r"\\(.)")
 
 _CONSTANTS = {"TRUE": A.TRUE, "TT": A.TRUE, "FALSE": A.FALSE, "FF": A.FALSE, "LAST": A.LAST}
-_BINARY = {"IFF": A.iff, "IMPLIES": A.implies, "OR": A.or_, "AND": A.and_, "UNTIL": A.until,
-           "RELEASE": A.release, "WUNTIL": A.wuntil, "SRELEASE": A.srelease,
-           "XOR": lambda x, y: A.not_(A.iff(x, y))}  # Spot's xor: exactly one of the two
-_UNARY = {"NOT": A.not_, "SNEXT": A.next_, "WNEXT": A.wnext, "EVENTUALLY": A.eventually,
-          "ALWAYS": A.always}
+_BINARY: dict[str, Callable[[A.Formula, A.Formula], A.Formula]] = {
+    "IFF": A.iff, "IMPLIES": A.implies, "OR": A.or_, "AND": A.and_, "UNTIL": A.until,
+    "RELEASE": A.release, "WUNTIL": A.wuntil, "SRELEASE": A.srelease,
+    "XOR": lambda x, y: A.not_(A.iff(x, y))}  # Spot's xor: exactly one of the two
+_UNARY: dict[str, Callable[[A.Formula], A.Formula]] = {
+    "NOT": A.not_, "SNEXT": A.next_, "WNEXT": A.wnext, "EVENTUALLY": A.eventually,
+    "ALWAYS": A.always}
 
 # Tokens that start an operand ('(' alone after an atom only starts a predicate's arguments).
 _OPERAND = {"NAME", "QNAME", "SQNAME", "TRUE", "TT", "FALSE", "FF", "LAST", "END", "NOT",
@@ -305,15 +309,18 @@ def _describe(exc: UnexpectedInput, text: str, syntax: Syntax) -> SpecSyntaxErro
     line = getattr(exc, "line", 1) or 1
     column = getattr(exc, "column", 1) or 1
     if isinstance(exc, UnexpectedCharacters):
-        return _describe_character(exc.pos_in_stream, text, line, column, syntax)
+        return _describe_character(char_offset(exc), text, line, column, syntax)
     if isinstance(exc, (UnexpectedToken, UnexpectedEOF)):
-        token = getattr(exc, "token", None)
+        found_token = getattr(exc, "token", None)
         expected = set(getattr(exc, "expected", ()) or ())
-        at_end = token is None or token.type == "$END"
-        if at_end:
+        token: Token | None = None  # None at the end of the input
+        if found_token is not None and found_token.type != "$END":
+            token = found_token
+        at_end = token is None
+        if token is None:
             line, column = _end_position(text)
-        found = "end of input" if at_end else _describe_token(token)
-        before = text if at_end else text[:token.start_pos]
+        found = "end of input" if token is None else _describe_token(token)
+        before = text if token is None else text[:token.start_pos]
         opened = _unclosed_paren(before)
         if at_end and "RPAR" in expected and not (expected & _OPERAND):
             msg = "missing ')'"
@@ -329,12 +336,12 @@ def _describe(exc: UnexpectedInput, text: str, syntax: Syntax) -> SpecSyntaxErro
             return make_error(f"unexpected {found}; expected a predicate argument (a name or "
                               "\"quoted\" text)", text, "", line, column,
                               "predicates look like at(f1.hall) or at(robot, \"Room 1\")")
-        if not at_end and token.type == "RPAR" and not opened and not (expected & _OPERAND):
+        if token is not None and token.type == "RPAR" and not opened and not (expected & _OPERAND):
             return make_error("unmatched ')'", text, "", line, column,
                               "remove it or add a '(' before")
         if expected & _OPERAND:
             wanted = "a formula (an atom, a constant, a unary operator or '(')"
-            if at_end:
+            if token is None:
                 hint = "the formula is incomplete: an operand is missing at the end"
             elif token.type in _BINOPS:
                 hint = (f"'{token.value}' joins two formulas; an operand is missing before it")

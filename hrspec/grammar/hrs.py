@@ -15,14 +15,14 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, cast
 
-from lark import Token, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from hrspec.errors import SpecError, SpecSyntaxError
+from hrspec.grammar._lark import Token, Tree, char_offset, parsed
 from hrspec.grammar._load import lalr, make_error
-from hrspec.grammar.formula import parse_formula
+from hrspec.grammar.formula import Logic, NextMode, parse_formula
 from hrspec.logic.ast import Formula
 
 MAX_STEP_DIGITS = 18  # as door scripts read them
@@ -54,6 +54,9 @@ BARE_X_HINT = ("write X[!] for strong next (a next position must exist) or WX (a
                "--next weak on hrspec check, run, compile and test")
 
 LegendKind = Literal["room", "door", "stair", "item", "start"]
+EnvAction = Literal["open", "close"]
+ExpectKind = Literal["eventually", "always", "never"]
+NextWord = Literal["strong", "weak"]
 
 
 def _check_pos(line: int, column: int) -> None:
@@ -248,16 +251,16 @@ class NextDecl:
         _check_pos(self.line, self.column)
 
     @property
-    def mode(self) -> str:
+    def mode(self) -> NextWord:
         """``"strong"`` or ``"weak"``."""
-        return self.word.text
+        return cast(NextWord, self.word.text)  # checked in __post_init__
 
 
 @dataclass(frozen=True, slots=True)
 class EnvStmt:
     """``env open|close DOOR [during A..B | at K]`` (no range: for the whole run)."""
 
-    action: Literal["open", "close"]
+    action: EnvAction
     door: Name
     start: int | None
     end: int | None
@@ -276,7 +279,7 @@ class EnvStmt:
 class ExpectStmt:
     """``expect eventually|always|never LTLf-state-formula``."""
 
-    kind: Literal["eventually", "always", "never"]
+    kind: ExpectKind
     text: str
     formula: Formula | None
     atom_positions: tuple[tuple[str, int, int], ...]
@@ -390,8 +393,8 @@ def parse_spec_collect(text: str, source: str = "<spec>", *, next_mode: str | No
     if next_mode not in (None,) + NEXT_WORDS:
         raise ValueError(f"next_mode must be one of {', '.join(NEXT_WORDS)} or None, not "
                          f"{next_mode!r}")
-    builder = _Builder(text, source, next_mode)
-    spec = builder.spec(tree)
+    builder = _Builder(text, source, cast(NextMode, next_mode))  # checked just above
+    spec = builder.spec(parsed(tree))
     return spec, builder.errors
 
 
@@ -406,7 +409,7 @@ def _structure_error(exc: UnexpectedInput, text: str, source: str) -> SpecSyntax
     line = getattr(exc, "line", 1) or 1
     column = getattr(exc, "column", 1) or 1
     if isinstance(exc, UnexpectedCharacters):
-        pos = exc.pos_in_stream
+        pos = char_offset(exc)
         if text.startswith('"""', pos) or (text.startswith('"', pos)
                                             and text.rfind('"""', 0, pos + 3) >= pos - 2):
             return make_error('unterminated """ (the map has no closing """)', text, source,
@@ -482,12 +485,16 @@ def _expected_hint(expected) -> str:
 
 # --------------------------------------------------------------------------- tree → AST
 
+# what _Builder.formula reads from a formula's line: (text, formula or None when it does not
+# parse, atom positions, line, column)
+_ParsedFormula = tuple[str, Formula | None, tuple[tuple[str, int, int], ...], int, int]
+
 _FORALL = re.compile(r"forall\s+([A-Za-z_][A-Za-z0-9_]*)\s+in\s+([A-Za-z_][A-Za-z0-9_]*)\s*:\s*")
 _FORALL_START = re.compile(r"forall\b")
 
 
 class _Builder:
-    def __init__(self, text: str, source: str, next_mode: str | None = None) -> None:
+    def __init__(self, text: str, source: str, next_mode: NextMode = None) -> None:
         self.text = text
         self.source = source
         self.errors: list[SpecSyntaxError] = []
@@ -642,7 +649,7 @@ class _Builder:
             return None
         return MapBlock(rows, tuple(row_lines), indent, tok.line, tok.column)
 
-    def formula(self, tok: Token, logic: str, skip: int = 0):
+    def formula(self, tok: Token, logic: Logic, skip: int = 0) -> _ParsedFormula:
         """Parse RAWLINE ``tok`` from character ``skip`` on; (text, formula, positions, line, col)."""
         raw = tok.value.rstrip()
         text = raw[skip:]
@@ -712,11 +719,13 @@ class _Builder:
                         self.error(f"empty step range {start}..{end}", nums[0].line,
                                    nums[0].column, "write A..B with A <= B")
                         start, end = end, start
-                out.append(EnvStmt(str(action), self.name(door), start, end, kw.line, kw.column))
+                act = cast(EnvAction, str(action))  # the grammar's ACTION terminal
+                out.append(EnvStmt(act, self.name(door), start, end, kw.line, kw.column))
             elif st.data == "expect_stmt":
                 kw, kind, raw = st.children
                 text, f, pos, _, _ = self.formula(raw, "ltlf")
-                out.append(ExpectStmt(str(kind), text, f, pos, kw.line, kw.column))
+                expect = cast(ExpectKind, str(kind))  # the grammar's EXPECT_KIND, but done
+                out.append(ExpectStmt(expect, text, f, pos, kw.line, kw.column))
             else:
                 kw, n = st.children
                 out.append(DoneStmt(self.step(n), kw.line, kw.column))
