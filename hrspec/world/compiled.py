@@ -1,0 +1,254 @@
+"""The compile stage: every automaton of a loaded spec, translated once.
+
+:func:`compile_spec` turns a :class:`~hrspec.world.LoadedSpec` into a :class:`CompiledSpec`,
+the one place where the spec's formulas become automata:
+
+* the task DFA φ^l_ν of every context (``true`` for a context without a task line);
+* the DBA of every assumption conjunct (:attr:`LoadedSpec.assumption_conjuncts`), and the one
+  DBA of the conjunction of the conjuncts a local game is solved under
+  (:func:`hrspec.hierarchy.arenas.local_assumptions`: those over the context's own variables,
+  read on observed doors on a floor);
+* the local specification φ·ψ^l_ν(ν') of every (layer, context, target) under either task
+  semantics (:func:`hrspec.hierarchy.specs.local_spec`), as written by ``hrspec compile`` or,
+  with ``stays=True``, as the world problem solves it (stay letters read as no letter);
+* the DFA of every scenario expectation (:func:`expectation_formula`).
+
+Entries are built on first request and kept by the :class:`CompiledSpec` they belong to (no
+module-level cache); :meth:`CompiledSpec.build_all` (or ``compile_spec(spec, eager=True)``)
+builds every one. Each distinct formula is translated once per :class:`CompiledSpec`: contexts
+with the same task (most rooms have ``true``) share one DFA, and contexts with the same local
+assumptions one DBA. The translators' size limits apply (``max_states``); a formula beyond them
+raises their :class:`~hrspec.errors.LimitExceededError` when its automaton is first asked for.
+
+>>> from hrspec.world import load_reference_spec
+>>> from hrspec.world.compiled import compile_spec
+>>> compiled = compile_spec(load_reference_spec())
+>>> compiled.task_dfa(0, "f1.kitchen") is compiled.task_dfa(0, "f1.lab")  # both ``true``
+True
+>>> compiled.local_spec(0, "f1.kitchen", "f1.hall").accepts(
+...     [{"ctx:f1.kitchen"}, {"ctx:f1.hall"}])
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from hrspec.automata.dfa import DBA, DFA
+from hrspec.automata.ops import ignoring
+from hrspec.hierarchy.arenas import STAY_ATOM, local_assumptions
+from hrspec.hierarchy.specs import check_semantics, local_spec
+from hrspec.logic import ast as A
+from hrspec.translators.ltl2dba import ltl_to_dba
+from hrspec.translators.ltlf2dfa import ltlf_to_dfa
+from hrspec.world import LAYERS, TOP_LAYER, LoadedSpec, ResolvedExpectation, contexts, post
+
+__all__ = ["CompiledSpec", "compile_spec", "expectation_formula", "EXPECTATION_KINDS"]
+
+#: The kinds of a scenario's ``expect`` line, in the DSL's words.
+EXPECTATION_KINDS = ("eventually", "always", "never")
+
+
+def expectation_formula(expectation: ResolvedExpectation) -> A.Formula:
+    """The LTLf formula a scenario expectation stands for on the whole play:
+    ``eventually f`` is ``F f``, ``always f`` is ``G f``, ``never f`` is ``G !f``.
+
+    Raises
+    ------
+    ValueError
+        For a kind not in :data:`EXPECTATION_KINDS`.
+    """
+    f = expectation.formula
+    if expectation.kind == "eventually":
+        return A.eventually(f)
+    if expectation.kind == "always":
+        return A.always(f)
+    if expectation.kind == "never":
+        return A.always(A.not_(f))
+    raise ValueError(f"expectation kind must be one of {', '.join(EXPECTATION_KINDS)}, not "
+                     f"{expectation.kind!r}")
+
+
+class _Built:
+    """The automata a :class:`CompiledSpec` has built so far (owned by that object alone)."""
+
+    __slots__ = ("dfas", "dbas", "local_dbas", "specs", "translations")
+
+    def __init__(self) -> None:
+        self.dfas: dict[A.Formula, DFA] = {}  # LTLf formula -> minimal DFA
+        self.dbas: dict[A.Formula, DBA] = {}  # LTL formula -> DBA
+        self.local_dbas: dict[tuple[int, str], DBA | None] = {}
+        self.specs: dict[tuple[int, str, str, str, bool], DFA] = {}
+        self.translations = 0
+
+
+@dataclass(frozen=True, slots=True, repr=False)
+class CompiledSpec:
+    """Every automaton of ``spec``, each built once (see the module docstring).
+
+    Parameters
+    ----------
+    spec : LoadedSpec
+        The checked spec; its ``semantics`` is the default task reading of :meth:`local_spec`.
+    max_states : int or None
+        The translators' state limit (None: their default).
+
+    Contexts are named as in :func:`hrspec.world.contexts` (the top layer's one context is the
+    world's name); targets as in :func:`hrspec.world.post`, the context itself for "stay", or
+    None for ``h^l`` (the same automaton as "stay").
+    """
+
+    spec: LoadedSpec
+    max_states: int | None = None
+    _built: _Built = field(default_factory=_Built, init=False, repr=False, compare=False,
+                           hash=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.spec, LoadedSpec):
+            raise TypeError(f"spec must be a LoadedSpec, not {type(self.spec).__name__}")
+        if self.max_states is not None and (not isinstance(self.max_states, int)
+                                            or isinstance(self.max_states, bool)
+                                            or self.max_states < 1):
+            raise ValueError(f"max_states must be a positive int or None, not {self.max_states!r}")
+
+    def __repr__(self) -> str:
+        built = self._built
+        return (f"CompiledSpec({self.spec.name!r}: {built.translations} formulas translated, "
+                f"{len(built.specs)} local specifications built)")
+
+    # ------------------------------------------------------------------ translation
+    def _dfa(self, formula: A.Formula) -> DFA:
+        built = self._built
+        dfa = built.dfas.get(formula)
+        if dfa is None:
+            dfa = built.dfas[formula] = (ltlf_to_dfa(formula) if self.max_states is None else
+                                         ltlf_to_dfa(formula, max_states=self.max_states))
+            built.translations += 1
+        return dfa
+
+    def _dba(self, formula: A.Formula) -> DBA:
+        built = self._built
+        dba = built.dbas.get(formula)
+        if dba is None:
+            dba = built.dbas[formula] = (ltl_to_dba(formula) if self.max_states is None else
+                                         ltl_to_dba(formula, max_states=self.max_states))
+            built.translations += 1
+        return dba
+
+    @property
+    def translations(self) -> int:
+        """How many formulas were translated so far (each distinct formula once)."""
+        return self._built.translations
+
+    def matches(self, spec: LoadedSpec) -> bool:
+        """Whether this compiles ``spec`` up to its task semantics (the automata are the same;
+        only the default of :meth:`local_spec` differs)."""
+        return spec is self.spec or spec.with_semantics(self.spec.semantics) == self.spec
+
+    # ------------------------------------------------------------------ contexts
+    def _context(self, layer: int, context: str) -> str:
+        if layer not in LAYERS:
+            raise ValueError(f"layer must be one of {', '.join(map(str, LAYERS))}, not {layer!r}")
+        if context not in contexts(self.spec.world, layer):
+            raise ValueError(f"{context!r} is not a context of layer {layer}")
+        return context
+
+    def targets(self, layer: int, context: str) -> tuple[str, ...]:
+        """The targets of ``context``: its neighbours (``Post``) and the context itself
+        (stay); at the top layer the context only."""
+        self._context(layer, context)
+        if layer >= TOP_LAYER:
+            return (context,)
+        return (*post(self.spec.world, layer, context), context)
+
+    # ------------------------------------------------------------------ automata
+    def task_formula(self, layer: int, context: str) -> A.Formula:
+        """φ^layer_context as a formula (``true`` without a task line)."""
+        return self.spec.task(self._context(layer, context))
+
+    def task_dfa(self, layer: int, context: str) -> DFA:
+        """The minimal DFA of the task of ``context``."""
+        return self._dfa(self.task_formula(layer, context))
+
+    def conjunct_dbas(self) -> tuple[DBA, ...]:
+        """The DBA of every assumption conjunct, in the order of
+        :attr:`LoadedSpec.assumption_conjuncts`."""
+        return tuple(self._dba(c) for c in self.spec.assumption_conjuncts)
+
+    def local_assumptions(self, layer: int, context: str) -> tuple[A.Formula, ...]:
+        """The assumption conjuncts the local game of ``context`` is solved under."""
+        return local_assumptions(self.spec, layer, self._context(layer, context))
+
+    def assumption_dba(self, layer: int, context: str) -> DBA | None:
+        """One DBA of the conjunction of :meth:`local_assumptions` (None without any): for
+        ``G F`` conjunctions it has k + 1 states, where separate DBAs would give a product of
+        2^k states times a counter."""
+        key = (layer, context)
+        built = self._built
+        if key not in built.local_dbas:
+            conjuncts = self.local_assumptions(layer, context)
+            built.local_dbas[key] = self._dba(A.and_(*conjuncts)) if conjuncts else None
+        return built.local_dbas[key]
+
+    def local_spec(self, layer: int, context: str, target: str | None,
+                   semantics: str | None = None, *, stays: bool = False) -> DFA:
+        """φ·ψ^layer_context(target) (:func:`hrspec.hierarchy.specs.local_spec`).
+
+        Parameters
+        ----------
+        layer, context
+            The local game.
+        target : str or None
+            One of :meth:`targets`, or None (``h^l``: the task inside, never leaving).
+        semantics : {"whole", "prefix"}, optional
+            The task reading; default the spec's own.
+        stays : bool
+            Read a letter carrying :data:`hrspec.hierarchy.arenas.STAY_ATOM` as no letter
+            (the arenas above layer 0 let the system stay; a stay adds no letter to the
+            projected play).
+        """
+        semantics = check_semantics(semantics or self.spec.semantics)
+        target = context if target is None else target
+        if target not in self.targets(layer, context):
+            raise ValueError(f"{target!r} is not a target of {context!r} at layer {layer}")
+        key = (layer, context, target, semantics, bool(stays))
+        built = self._built
+        aut = built.specs.get(key)
+        if aut is None:
+            if stays:
+                aut = ignoring(self.local_spec(layer, context, target, semantics), STAY_ATOM)
+            else:
+                aut = local_spec(self.task_dfa(layer, context), context, target, semantics)
+            built.specs[key] = aut
+        return aut
+
+    def expectation_dfa(self, expectation: ResolvedExpectation) -> DFA:
+        """The DFA of :func:`expectation_formula` of a scenario expectation."""
+        return self._dfa(expectation_formula(expectation))
+
+    def build_all(self, semantics: str | None = None) -> CompiledSpec:
+        """Build every automaton now: tasks, conjunct and local assumption DBAs, the local
+        specifications of every (layer, context, target) under ``semantics`` (default the
+        spec's own; with ``stays`` above layer 0 as well) and the scenario expectations.
+        Returns ``self``."""
+        self.conjunct_dbas()
+        for layer in LAYERS:
+            for context in contexts(self.spec.world, layer):
+                self.task_dfa(layer, context)
+                self.assumption_dba(layer, context)
+                for target in self.targets(layer, context):
+                    self.local_spec(layer, context, target, semantics)
+                    if layer > 0:
+                        self.local_spec(layer, context, target, semantics, stays=True)
+        for scenario in self.spec.scenarios:
+            for expectation in scenario.expectations:
+                self.expectation_dfa(expectation)
+        return self
+
+
+def compile_spec(spec: LoadedSpec, *, eager: bool = False,
+                 max_states: int | None = None) -> CompiledSpec:
+    """The :class:`CompiledSpec` of ``spec``; with ``eager``, every automaton built now
+    (:meth:`CompiledSpec.build_all`, under the spec's semantics)."""
+    compiled = CompiledSpec(spec, max_states)
+    return compiled.build_all() if eager else compiled
