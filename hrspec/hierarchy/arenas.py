@@ -541,7 +541,7 @@ class _Reduced:
 
     def _sources(self, room: str) -> list[tuple]:
         """``(doors, require)`` of the observations a letter at ``room`` may carry
-        (:func:`hrspec.world.local.LocalGameGraph.env_states_at`)."""
+        (:meth:`hrspec.world.local_games.FloorGame.env_states_at`)."""
         w = self.world
         out = [(self.doors(room), None)]
         for r in neighbour_rooms(w, room):

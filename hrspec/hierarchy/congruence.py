@@ -27,7 +27,7 @@ from hrspec.hierarchy.specs import context_atom
 from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula, Op
 from hrspec.world import LoadedSpec, at_atom, closed_atom, local_game, open_atom
-from hrspec.world.local import neighbour_rooms, other_room
+from hrspec.world import neighbour_rooms, other_room
 from hrspec.world.model import Cell
 
 __all__ = ["Congruence", "congruence", "state_map"]

@@ -3,7 +3,7 @@
 This is the generic, exhaustive construction of the paper's Defs. ``def:Gl`` and ``def:Gly``
 for a finite layer-0 game graph G = (X, Y, δe, δs) and a :class:`~hrspec.hierarchy.plays.Layering`.
 It is meant for tests and small examples: worlds build their local games lazily
-(:mod:`hrspec.world.local`) and are checked against this module.
+(:mod:`hrspec.world.local_games`) and are checked against this module.
 
 * :func:`abstract_game_graph` — G^l (``equ:Gl:TrE``, ``equ:Gl:TrS``); :func:`abstract_game_graphs`
   gives G^0 … G^L;

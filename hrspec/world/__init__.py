@@ -14,10 +14,12 @@ from hrspec.world.build import (LAYER_OF_KIND, LoadedSpec, ResolvedAssumption, R
                                 ResolvedExpectation, ResolvedScenario, ResolvedTask, SpecWarning,
                                 entry_states, load_spec, load_spec_file, prefix_warnings,
                                 resolve_spec)
-from hrspec.world.local import (LAYERS, TOP_LAYER, FlatGame, LocalGameGraph, PoseSpace, State,
-                                alpha_e, alpha_s, context_of, contexts, flat_game, initial_state,
-                                local_game, neighbour_rooms, observed_assumption, other_room,
-                                pose_moves, post, restrict, visible_atoms)
+from hrspec.world.layering import (LAYERS, TOP_LAYER, State, WorldLayering, alpha_e, alpha_s,
+                                   context_of, contexts, initial_state, neighbour_rooms,
+                                   observed_assumption, other_room, post, restrict)
+from hrspec.world.local_games import (BuildingGame, FlatGame, FloorGame, PoseSpace, RoomGame,
+                                      WorldLocalGame, flat_game, local_game, pose_moves,
+                                      visible_atoms)
 from hrspec.world.model import (Cell, Door, Floor, Item, Pose, Room, Stair, World, at_atom,
                                 closed_atom, holding_atom, mangle, open_atom)
 
@@ -27,10 +29,12 @@ __all__ = [
     "LAYER_OF_KIND", "LoadedSpec", "ResolvedAssumption", "ResolvedEnvAction",
     "ResolvedExpectation", "ResolvedScenario", "ResolvedTask", "SpecWarning", "load_spec",
     "load_spec_file", "resolve_spec", "prefix_warnings", "entry_states",
-    "LAYERS", "TOP_LAYER", "FlatGame", "LocalGameGraph", "PoseSpace", "State", "alpha_e",
-    "alpha_s", "context_of", "contexts", "flat_game", "initial_state", "local_game",
-    "neighbour_rooms", "observed_assumption", "other_room", "pose_moves", "post", "restrict", "visible_atoms", "reference_spec_text",
-    "load_reference_spec",
+    "LAYERS", "TOP_LAYER", "State", "WorldLayering", "alpha_e", "alpha_s", "context_of",
+    "contexts", "initial_state", "neighbour_rooms", "observed_assumption", "other_room", "post",
+    "restrict",
+    "BuildingGame", "FlatGame", "FloorGame", "PoseSpace", "RoomGame", "WorldLocalGame",
+    "flat_game", "local_game", "pose_moves", "visible_atoms",
+    "reference_spec_text", "load_reference_spec",
 ]
 
 

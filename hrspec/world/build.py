@@ -27,7 +27,8 @@ from hrspec.world.model import (Cell, Door, Floor, Item, Pose, Room, Stair, Worl
                                 holding_atom, open_atom)
 
 if TYPE_CHECKING:
-    from hrspec.world.local import LocalGameGraph, State
+    from hrspec.world.layering import State
+    from hrspec.world.local_games import WorldLocalGame
 
 __all__ = [
     "ResolvedTask", "ResolvedAssumption", "ResolvedEnvAction", "ResolvedExpectation",
@@ -245,7 +246,8 @@ def entry_states(world: World, layer: int, context: str) -> tuple[State, ...]:
     ValueError
         If ``context`` is not a context of ``layer``.
     """
-    from hrspec.world.local import context_of, local_game, post
+    from hrspec.world.layering import context_of, post
+    from hrspec.world.local_games import local_game
 
     local_game(world, layer, context)  # checks the context
     pose = Pose(world.start, frozenset())
@@ -281,7 +283,7 @@ def prefix_warnings(spec: LoadedSpec) -> tuple[SpecWarning, ...]:
         One per such task, at the task's position, in file order.
     """
     from hrspec.logic.evaluate import holds
-    from hrspec.world.local import local_game
+    from hrspec.world.local_games import local_game
 
     world = spec.world
     out = []
@@ -309,7 +311,7 @@ def prefix_warnings(spec: LoadedSpec) -> tuple[SpecWarning, ...]:
     return tuple(out)
 
 
-def _letters(g: LocalGameGraph, states) -> list[tuple[str, frozenset[str]]]:
+def _letters(g: WorldLocalGame, states) -> list[tuple[str, frozenset[str]]]:
     """(state name, label) of each state with every door open or closed, holding nothing or
     everything (distinct labels, in order)."""
     env = g.env_atoms
@@ -794,7 +796,7 @@ class _Resolver:
 
     # ------------------------------------------------------------------ tasks
     def resolve_tasks(self, world: World | None) -> list[ResolvedTask]:
-        from hrspec.world.local import visible_atoms
+        from hrspec.world.local_games import visible_atoms
 
         out: list[ResolvedTask] = []
         seen: dict[str, Name] = {}

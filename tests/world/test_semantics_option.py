@@ -19,7 +19,7 @@ from hrspec.world import (LoadedSpec, ResolvedTask, entry_states, initial_state,
                           open_atom, pose_moves, prefix_warnings, reference_spec_text)
 from hrspec.world.build import load_spec_file
 from hrspec.world.generate import BuildingParams, generate_building
-from hrspec.world.local import contexts, local_game
+from hrspec.world import contexts, local_game
 from hrspec.world.model import Cell, Pose
 from tests.oracles.semantics import ltlf_holds
 from tests.oracles.strategies import formulas
