@@ -69,7 +69,7 @@ def _warm_steps(spec, seed: int, steps: int = STEPS) -> list[float]:
     a first run solved every strategy it needs (the replay plays the same play)."""
     from hrspec.controller.algorithm import Controller
     from hrspec.controller.environments import make_environment
-    from hrspec.controller.world_problem import WorldProblem
+    from hrspec.world.problem import WorldProblem
     from hrspec.world import open_atom
 
     doors = tuple(spec.world.doors)
@@ -90,7 +90,7 @@ def _warm_steps(spec, seed: int, steps: int = STEPS) -> list[float]:
 def hier_measure(p: BuildingParams, steps: int = STEPS) -> dict:
     from hrspec.controller.algorithm import Controller
     from hrspec.controller.run import run_mission
-    from hrspec.controller.world_problem import WorldProblem
+    from hrspec.world.problem import WorldProblem
     from hrspec.world import open_atom
 
     spec = building_spec(p)

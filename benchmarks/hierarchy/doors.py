@@ -41,10 +41,10 @@ from hrspec.world.generate import BuildingParams, building_spec  # noqa: E402
 
 def _hier(p: BuildingParams, games: str) -> dict:
     """The online run of ``run_mission(env="random", seed=0)``, with the local games built as
-    ``games`` says (:class:`hrspec.controller.world_problem.WorldProblem`)."""
+    ``games`` says (:class:`hrspec.world.problem.WorldProblem`)."""
     from hrspec.controller.algorithm import Controller
     from hrspec.controller.environments import make_environment
-    from hrspec.controller.world_problem import WorldProblem
+    from hrspec.world.problem import WorldProblem
     from hrspec.errors import LimitExceededError
     from hrspec.world import open_atom
 

@@ -48,7 +48,7 @@ TIMEOUT = {"synth": 120.0, "online": 120.0, "omega": 600.0, "slugs": 600.0}
 def _count_solve_cpu() -> list[float]:
     """Count the CPU seconds of every ``WorldProblem.strategy`` call (in this child only) into
     the returned one-element list."""
-    from hrspec.controller.world_problem import WorldProblem
+    from hrspec.world.problem import WorldProblem
 
     total = [0.0]
     strategy = WorldProblem.strategy

@@ -42,7 +42,7 @@ STAGES = {
 
 WRAPPER = """
 import sys, time, json
-from hrspec.controller.world_problem import WorldProblem
+from hrspec.world.problem import WorldProblem
 total = [0.0]
 strategy = WorldProblem.strategy
 def timed(self, *a, **k):

@@ -84,7 +84,7 @@ def _unrealizable(loaded, source: str, verbose: bool) -> bool:
     """Print every task above the cell layer that its local game cannot enforce, in the
     spec's terms; whether there was one."""
     from hrspec.controller.wording import Wording
-    from hrspec.controller.world_problem import task_realizability
+    from hrspec.world.problem import task_realizability
 
     words = Wording(loaded)
     found = task_realizability(loaded)

@@ -11,7 +11,7 @@ from hrspec.controller.algorithm import Controller, StepRecord
 from hrspec.controller.assumptions import AssumptionReport, check_assumptions
 from hrspec.controller.environments import Environment, ScriptEvent, make_environment
 from hrspec.controller.monitors import MonitorReport, check_play
-from hrspec.controller.world_problem import WorldProblem
+from hrspec.world.problem import WorldProblem
 from hrspec.world import LoadedSpec, Pose, open_atom
 
 __all__ = ["Verdict", "RunResult", "run_mission", "solves_text", "trace_of", "trace_json",

@@ -1,7 +1,7 @@
 """Offline synthesis of a whole spec: every local game a run of the controller could ask for.
 
 A ``hrspec run`` solves only the local games its play visits. :func:`synthesize` solves all of
-them up front, through the same :class:`~hrspec.controller.world_problem.WorldProblem` (so
+them up front, through the same :class:`~hrspec.world.problem.WorldProblem` (so
 congruent contexts share one solve): for every layer, every context of that layer, every
 target the layer above can request (the context's own task, staying inside, or moving to a
 neighbouring context) and every set of items the robot can hold when a local play of the
@@ -230,7 +230,7 @@ def synthesize(spec: LoadedSpec, *, concept: str = "aa", semantics: str | None =
     LimitExceededError
         When there are too many games or a local game is too large to build.
     """
-    from hrspec.controller.world_problem import WorldProblem
+    from hrspec.world.problem import WorldProblem
 
     if problem is None:
         problem = WorldProblem(spec, concept=concept, share=share, semantics=semantics)

@@ -7,7 +7,7 @@
 * ``assumptions/<n>.dot|json`` — the DBA of the n-th assumption conjunct (0-based, in the
   order of :attr:`LoadedSpec.assumption_conjuncts`);
 * ``games/l<layer>_<context>.dot|json`` — the local game G^l_ν as the turn-based arena the
-  controller solves (:mod:`hrspec.controller.world_problem`): env vertices are the play's
+  controller solves (:mod:`hrspec.world.problem`): env vertices are the play's
   letters ``(x, y)``, sys vertices ``(x', y)``; exits are absorbing sinks; above layer 0 the
   system may also stay; letters carry the context atom ``ctx:NAME``; ``assumptions`` lists
   the conjuncts the game uses and ``assumptions_solved`` the formulas it is solved under (a
@@ -43,7 +43,7 @@ from pathlib import Path
 from hrspec.automata.dfa import SymbolicAutomaton
 from hrspec.automata.export import to_dot, to_json_dict
 from hrspec.errors import HrspecError, LimitExceededError
-from hrspec.hierarchy.arenas import local_arena, local_assumptions
+from hrspec.world.arenas import local_arena, local_assumptions
 from hrspec.hierarchy.specs import check_semantics, local_spec, psi_formula
 from hrspec.logic.ast import atoms_of
 from hrspec.logic.printer import to_str
@@ -102,7 +102,7 @@ class CompiledItem:
 
 def game_arena(spec: LoadedSpec, layer: int, ctx: str, max_vertices: int = MAX_GAME_VERTICES):
     """The arena of G^layer_ctx exactly as the controller solves it (see
-    :func:`hrspec.hierarchy.arenas.local_arena`), its vertex map and the local game graph."""
+    :func:`hrspec.world.arenas.local_arena`), its vertex map and the local game graph."""
     return local_arena(spec.world, layer, ctx, max_vertices)
 
 

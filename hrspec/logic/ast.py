@@ -79,7 +79,7 @@ ARITY = {
 TEMPORAL_OPS = frozenset({Op.NEXT, Op.WNEXT, Op.EVENTUALLY, Op.ALWAYS, Op.UNTIL,
                           Op.RELEASE, Op.WUNTIL, Op.SRELEASE, Op.LAST})
 
-_TABLE: dict[tuple, Formula] = {}
+_TABLE: dict[tuple[Op, tuple[int, ...], str | None], Formula] = {}
 _LOCK = threading.Lock()
 
 
@@ -94,6 +94,8 @@ class Formula:
     op: Op
     args: tuple[Formula, ...]
     name: str | None
+    _hash: int
+    _id: int
 
     def __new__(cls, op: Op, args: tuple[Formula, ...] = (), name: str | None = None) -> Formula:
         key = (op, tuple(id(a) for a in args), name)
@@ -122,13 +124,13 @@ class Formula:
     def __eq__(self, other: object) -> bool:
         return self is other
 
-    def __reduce__(self):
+    def __reduce__(self) -> tuple[type[Formula], tuple[Op, tuple[Formula, ...], str | None]]:
         return (Formula, (self.op, self.args, self.name))
 
     def __copy__(self) -> Formula:
         return self
 
-    def __deepcopy__(self, memo: dict) -> Formula:
+    def __deepcopy__(self, memo: dict[int, object]) -> Formula:
         return self
 
     @property

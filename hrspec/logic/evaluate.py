@@ -30,6 +30,7 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Iterable, Sequence
+from typing import Any
 
 from hrspec.errors import LimitExceededError
 from hrspec.logic import ast as A
@@ -205,13 +206,27 @@ def holds_lasso(formula: Formula, prefix: Sequence[Iterable[str]],
     u, v = _letters(prefix), _letters(loop)
     if not v:
         raise ValueError("the loop of a lasso word must be non-empty")
-    letters = u + v
-    n, start = len(letters), len(u)
-    succ = list(range(1, n)) + [start]
+    word = _Lasso(u + v, len(u))
+    val: dict[Formula, list[bool]] = {}
+    for node in A.postorder(formula):
+        val[node] = word.values(node, [val[c] for c in node.args])
+    return val[formula][0]
 
-    def until(a: list[bool], b: list[bool]) -> list[bool]:
+
+class _Lasso:
+    """The positions of a lasso word ``letters[:start] · letters[start:]^ω``."""
+
+    def __init__(self, letters: list[Letter], start: int) -> None:
+        self.letters = letters
+        self.n = n = len(letters)
+        self.start = start
+        self.succ = list(range(1, n)) + [start]
+        self.true = [True] * n
+
+    def until(self, a: list[bool], b: list[bool]) -> list[bool]:
         # Least fixpoint of r = b | (a & X r): two backward laps around the loop, then the
         # prefix (a lap that starts from "false" only under-approximates; the second is exact).
+        n, start, succ = self.n, self.start, self.succ
         r = [False] * n
         for _ in range(2):
             for p in range(n - 1, start - 1, -1):
@@ -220,49 +235,45 @@ def holds_lasso(formula: Formula, prefix: Sequence[Iterable[str]],
             r[p] = b[p] or (a[p] and r[p + 1])
         return r
 
-    def neg(a: list[bool]) -> list[bool]:
-        return [not x for x in a]
-
-    true = [True] * n
-    val: dict[Formula, list[bool]] = {}
-    for node in A.postorder(formula):
-        op = node.op
-        k = [val[c] for c in node.args]
+    def values(self, node: Formula, k: list[list[bool]]) -> list[bool]:
+        """The truth of ``node`` at each position, given those of its children ``k``."""
+        op, n, true, until = node.op, self.n, self.true, self.until
         if op is Op.TRUE:
-            r = true
-        elif op in (Op.FALSE, Op.LAST):
-            r = [False] * n
-        elif op is Op.ATOM:
-            r = [node.name in letter for letter in letters]
-        elif op is Op.NOT:
-            r = neg(k[0])
-        elif op is Op.AND:
-            r = [all(vs) for vs in zip(*k)]
-        elif op is Op.OR:
-            r = [any(vs) for vs in zip(*k)]
-        elif op is Op.IMPLIES:
-            r = [(not x) or y for x, y in zip(k[0], k[1])]
-        elif op is Op.IFF:
-            r = [x == y for x, y in zip(k[0], k[1])]
-        elif op in (Op.NEXT, Op.WNEXT):
-            r = [k[0][succ[p]] for p in range(n)]
-        elif op is Op.EVENTUALLY:
-            r = until(true, k[0])
-        elif op is Op.ALWAYS:
-            r = neg(until(true, neg(k[0])))
-        elif op is Op.UNTIL:
-            r = until(k[0], k[1])
-        elif op is Op.RELEASE:
-            r = neg(until(neg(k[0]), neg(k[1])))
-        elif op is Op.WUNTIL:
-            g = neg(until(true, neg(k[0])))
-            r = [x or y for x, y in zip(until(k[0], k[1]), g)]
-        elif op is Op.SRELEASE:
-            r = until(k[1], [x and y for x, y in zip(k[0], k[1])])
-        else:  # pragma: no cover
-            raise AssertionError(op)
-        val[node] = r
-    return val[formula][0]
+            return true
+        if op in (Op.FALSE, Op.LAST):
+            return [False] * n
+        if op is Op.ATOM:
+            return [node.name in letter for letter in self.letters]
+        if op is Op.NOT:
+            return _neg_bits(k[0])
+        if op is Op.AND:
+            return [all(vs) for vs in zip(*k)]
+        if op is Op.OR:
+            return [any(vs) for vs in zip(*k)]
+        if op is Op.IMPLIES:
+            return [(not x) or y for x, y in zip(k[0], k[1])]
+        if op is Op.IFF:
+            return [x == y for x, y in zip(k[0], k[1])]
+        if op in (Op.NEXT, Op.WNEXT):
+            return [k[0][self.succ[p]] for p in range(n)]
+        if op is Op.EVENTUALLY:
+            return until(true, k[0])
+        if op is Op.ALWAYS:
+            return _neg_bits(until(true, _neg_bits(k[0])))
+        if op is Op.UNTIL:
+            return until(k[0], k[1])
+        if op is Op.RELEASE:
+            return _neg_bits(until(_neg_bits(k[0]), _neg_bits(k[1])))
+        if op is Op.WUNTIL:
+            g = _neg_bits(until(true, _neg_bits(k[0])))
+            return [x or y for x, y in zip(until(k[0], k[1]), g)]
+        if op is Op.SRELEASE:
+            return until(k[1], [x and y for x, y in zip(k[0], k[1])])
+        raise AssertionError(op)  # pragma: no cover
+
+
+def _neg_bits(a: list[bool]) -> list[bool]:
+    return [not x for x in a]
 
 
 # ----------------------------------------------------------------------------- extension
@@ -276,8 +287,9 @@ def holds_lasso(formula: Formula, prefix: Sequence[Iterable[str]],
 # not strong.  Nodes are canonical (frozensets of interned formulas) and come from a finite
 # set (subformulas, their negations and their X/WX wrappers), so the search is finite.
 
-_Term = tuple[frozenset, frozenset, bool, frozenset]   # (positive, negative, strong, gs)
-_Node = tuple[bool, frozenset]
+_Term = tuple[frozenset[str], frozenset[str], bool, frozenset[Formula]]  # (pos, neg, strong, gs)
+_Node = tuple[bool, frozenset[Formula]]
+_Expansion = tuple[Any, ...]  # see _expand
 _TRUE_TERM: _Term = (frozenset(), frozenset(), False, frozenset())
 
 
@@ -285,7 +297,7 @@ def _neg(f: Formula) -> Formula:
     return f.args[0] if f.op is Op.NOT else A.not_(f)
 
 
-def _expand(f: Formula) -> tuple:
+def _expand(f: Formula) -> _Expansion:
     """The meaning of ``f`` at an existing position, one unfolding step deep.
 
     One of ``("const", b)``, ``("lit", name, positive)``, ``("and", kids)``, ``("or", kids)``,
@@ -293,6 +305,11 @@ def _expand(f: Formula) -> tuple:
     """
     while f.op is Op.NOT and f.args[0].op is Op.NOT:
         f = f.args[0].args[0]
+    return _expand_negation(f) if f.op is Op.NOT else _expand_positive(f)
+
+
+def _expand_positive(f: Formula) -> _Expansion:
+    """:func:`_expand` of a formula that is not a negation."""
     op = f.op
     if op is Op.TRUE:
         return ("const", True)
@@ -331,8 +348,11 @@ def _expand(f: Formula) -> tuple:
     if op is Op.SRELEASE:
         x, y = f.args
         return ("and", (y, A.or_(x, A.next_(f))))
-    if op is not Op.NOT:  # pragma: no cover
-        raise AssertionError(op)
+    raise AssertionError(op)  # pragma: no cover
+
+
+def _expand_negation(f: Formula) -> _Expansion:
+    """:func:`_expand` of ``f = !g`` where ``g`` is not a negation."""
     g = f.args[0]
     op = g.op
     if op is Op.TRUE:

@@ -14,6 +14,7 @@ iterative (:func:`hrspec.logic.ast.fold`), so formulas of any depth are fine.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Literal
 
 from hrspec.errors import UnsupportedFormulaError
@@ -234,123 +235,134 @@ class _Simplifier:
             return _EMPTY
         return None
 
-    def step(self, f: Formula) -> Formula:  # noqa: C901 - a flat table of rules
-        op, args, ltl = f.op, f.args, self.ltl
-        if op is Op.NOT:
-            (x,) = args
-            if x is TRUE:
-                return FALSE
-            if x is FALSE:
-                return TRUE
-            if x.op is Op.NOT:
-                return x.args[0]
-            return f
-        if op in (Op.AND, Op.OR):
-            return self.junction(f)
-        if op is Op.IMPLIES:
-            x, y = args
-            if x is TRUE:
-                return y
-            if x is FALSE or y is TRUE or x is y:
-                return TRUE
-            if y is FALSE:
-                return A.not_(x)
-            return f
-        if op is Op.IFF:
-            x, y = args
-            if x is y:
-                return TRUE
-            for p, q in ((x, y), (y, x)):
-                if p is TRUE:
-                    return q
-                if p is FALSE:
-                    return A.not_(q)
-            return f
+    def step(self, f: Formula) -> Formula:
+        """One rewrite at the top of ``f`` (``f`` itself when no rule applies)."""
+        rule = _RULES.get(f.op)
+        return f if rule is None else rule(self, f)
+
+    def negation(self, f: Formula) -> Formula:
+        (x,) = f.args
+        if x is TRUE:
+            return FALSE
+        if x is FALSE:
+            return TRUE
+        if x.op is Op.NOT:
+            return x.args[0]
+        return f
+
+    def implication(self, f: Formula) -> Formula:
+        x, y = f.args
+        if x is TRUE:
+            return y
+        if x is FALSE or y is TRUE or x is y:
+            return TRUE
+        if y is FALSE:
+            return A.not_(x)
+        return f
+
+    def equivalence(self, f: Formula) -> Formula:
+        x, y = f.args
+        if x is y:
+            return TRUE
+        for p, q in ((x, y), (y, x)):
+            if p is TRUE:
+                return q
+            if p is FALSE:
+                return A.not_(q)
+        return f
+
+    def next_(self, f: Formula) -> Formula:
+        """``X[!]`` and ``WX``."""
+        op, ltl = f.op, self.ltl
         if ltl and op is Op.WNEXT:
-            return A.next_(args[0])
-        if op is Op.NEXT or op is Op.WNEXT:
-            (x,) = args
-            if x is FALSE and op is Op.NEXT:
-                return FALSE
-            if x is TRUE and op is Op.WNEXT:
-                return TRUE
-            if x is TRUE and ltl:          # X true on infinite words
-                return TRUE
-            if x is FALSE and ltl:         # X false on infinite words
-                return FALSE
-            if x is FALSE:                 # WX false is last (LTLf)
-                return LAST
-            return f
-        if op is Op.EVENTUALLY:
-            (x,) = args
-            if x is FALSE:
-                return FALSE
-            if x is TRUE and ltl:
-                return TRUE
-            if x.op is Op.EVENTUALLY:                       # F F a = F a
-                return x
-            if x.op in (Op.UNTIL, Op.SRELEASE):             # F (a U b) = F b, F (a M b) = F (a & b)
-                inner = x.args[1] if x.op is Op.UNTIL else self.close(A.and_(*x.args))
-                return A.eventually(inner)
-            return f
-        if op is Op.ALWAYS:
-            (x,) = args
-            if x is TRUE:
-                return TRUE
-            if x is FALSE and ltl:
-                return FALSE
-            if x.op is Op.ALWAYS:                           # G G a = G a
-                return x
-            if x.op in (Op.RELEASE, Op.WUNTIL):             # G (a R b) = G b, G (a W b) = G (a | b)
-                inner = x.args[1] if x.op is Op.RELEASE else self.close(A.or_(*x.args))
-                return A.always(inner)
-            return f
-        if op is Op.UNTIL:
-            x, y = args
-            if y is FALSE:
-                return FALSE
-            if x is TRUE:
-                return A.eventually(y)
-            if y is TRUE or x is FALSE or x is y:            # = y on non-empty traces
-                return self.fix(False, y) or f
-            if y.op is Op.UNTIL and y.args[0] is x:          # a U (a U b) = a U b
-                return y
-            if x.op is Op.UNTIL and x.args[1] is y:          # (a U b) U b = a U b
-                return x
-            if y.op is Op.EVENTUALLY and (x is TRUE or x is y.args[0]):
-                return y
-            return f
-        if op is Op.RELEASE:
-            x, y = args
-            if y is TRUE:
-                return TRUE
-            if x is FALSE:
-                return A.always(y)
-            if y is FALSE or x is TRUE or x is y:             # = y on non-empty traces
-                return self.fix(True, y) or f
-            if y.op is Op.RELEASE and y.args[0] is x:         # a R (a R b) = a R b
-                return y
-            if x.op is Op.RELEASE and x.args[1] is y:         # (a R b) R b = a R b
-                return x
-            return f
-        if op is Op.WUNTIL:
-            x, y = args
-            if y is TRUE or x is TRUE:
-                return TRUE
-            if y is FALSE:
-                return A.always(x)
-            if x is FALSE or x is y:                          # = y on non-empty traces
-                return self.fix(True, y) or f
-            return f
-        if op is Op.SRELEASE:
-            x, y = args
-            if y is FALSE or x is FALSE:
-                return FALSE
-            if y is TRUE:
-                return A.eventually(x)
-            if x is TRUE or x is y:                           # = y on non-empty traces
-                return self.fix(False, y) or f
-            return f
+            return A.next_(f.args[0])
+        (x,) = f.args
+        if x is FALSE and op is Op.NEXT:
+            return FALSE
+        if x is TRUE and op is Op.WNEXT:
+            return TRUE
+        if x is TRUE and ltl:          # X true on infinite words
+            return TRUE
+        if x is FALSE and ltl:         # X false on infinite words
+            return FALSE
+        if x is FALSE:                 # WX false is last (LTLf)
+            return LAST
+        return f
+
+    def eventually(self, f: Formula) -> Formula:
+        (x,) = f.args
+        if x is FALSE:
+            return FALSE
+        if x is TRUE and self.ltl:
+            return TRUE
+        if x.op is Op.EVENTUALLY:                       # F F a = F a
+            return x
+        if x.op in (Op.UNTIL, Op.SRELEASE):             # F (a U b) = F b, F (a M b) = F (a & b)
+            inner = x.args[1] if x.op is Op.UNTIL else self.close(A.and_(*x.args))
+            return A.eventually(inner)
+        return f
+
+    def always(self, f: Formula) -> Formula:
+        (x,) = f.args
+        if x is TRUE:
+            return TRUE
+        if x is FALSE and self.ltl:
+            return FALSE
+        if x.op is Op.ALWAYS:                           # G G a = G a
+            return x
+        if x.op in (Op.RELEASE, Op.WUNTIL):             # G (a R b) = G b, G (a W b) = G (a | b)
+            inner = x.args[1] if x.op is Op.RELEASE else self.close(A.or_(*x.args))
+            return A.always(inner)
+        return f
+
+    def until(self, f: Formula) -> Formula:
+        x, y = f.args
+        if y is FALSE:
+            return FALSE
+        if x is TRUE:
+            return A.eventually(y)
+        if y is TRUE or x is FALSE or x is y:            # = y on non-empty traces
+            return self.fix(False, y) or f
+        if y.op is Op.UNTIL and y.args[0] is x:          # a U (a U b) = a U b
+            return y
+        if x.op is Op.UNTIL and x.args[1] is y:          # (a U b) U b = a U b
+            return x
+        if y.op is Op.EVENTUALLY and (x is TRUE or x is y.args[0]):
+            return y
+        return f
+
+    def release(self, f: Formula) -> Formula:
+        x, y = f.args
+        if y is TRUE:
+            return TRUE
+        if x is FALSE:
+            return A.always(y)
+        if y is FALSE or x is TRUE or x is y:             # = y on non-empty traces
+            return self.fix(True, y) or f
+        if y.op is Op.RELEASE and y.args[0] is x:         # a R (a R b) = a R b
+            return y
+        if x.op is Op.RELEASE and x.args[1] is y:         # (a R b) R b = a R b
+            return x
+        return f
+
+    def weak_until(self, f: Formula) -> Formula:
+        x, y = f.args
+        if y is TRUE or x is TRUE:
+            return TRUE
+        if y is FALSE:
+            return A.always(x)
+        if x is FALSE or x is y:                          # = y on non-empty traces
+            return self.fix(True, y) or f
+        return f
+
+    def strong_release(self, f: Formula) -> Formula:
+        x, y = f.args
+        if y is FALSE or x is FALSE:
+            return FALSE
+        if y is TRUE:
+            return A.eventually(x)
+        if x is TRUE or x is y:                           # = y on non-empty traces
+            return self.fix(False, y) or f
         return f
 
     def junction(self, f: Formula) -> Formula:
@@ -373,3 +385,14 @@ class _Simplifier:
         kept = [x for x in out if not (x.op is other and any(y in seen for y in x.args))]
         result = A.and_(*kept) if conj else A.or_(*kept)
         return result
+
+
+# The rewrite rules of each operator (atoms, constants and last have none).
+_RULES: dict[Op, Callable[[_Simplifier, Formula], Formula]] = {
+    Op.NOT: _Simplifier.negation, Op.AND: _Simplifier.junction, Op.OR: _Simplifier.junction,
+    Op.IMPLIES: _Simplifier.implication, Op.IFF: _Simplifier.equivalence,
+    Op.NEXT: _Simplifier.next_, Op.WNEXT: _Simplifier.next_,
+    Op.EVENTUALLY: _Simplifier.eventually, Op.ALWAYS: _Simplifier.always,
+    Op.UNTIL: _Simplifier.until, Op.RELEASE: _Simplifier.release,
+    Op.WUNTIL: _Simplifier.weak_until, Op.SRELEASE: _Simplifier.strong_release,
+}

@@ -6,7 +6,7 @@ the one place where the spec's formulas become automata:
 * the task DFA φ^l_ν of every context (``true`` for a context without a task line);
 * the DBA of every assumption conjunct (:attr:`LoadedSpec.assumption_conjuncts`), and the one
   DBA of the conjunction of the conjuncts a local game is solved under
-  (:func:`hrspec.hierarchy.arenas.local_assumptions`: those over the context's own variables,
+  (:func:`hrspec.world.arenas.local_assumptions`: those over the context's own variables,
   read on observed doors on a floor);
 * the local specification φ·ψ^l_ν(ν') of every (layer, context, target) under either task
   semantics (:func:`hrspec.hierarchy.specs.local_spec`), as written by ``hrspec compile`` or,
@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 
 from hrspec.automata.dfa import DBA, DFA
 from hrspec.automata.ops import ignoring
-from hrspec.hierarchy.arenas import STAY_ATOM, local_assumptions
+from hrspec.world.arenas import STAY_ATOM, local_assumptions
 from hrspec.hierarchy.specs import check_semantics, local_spec
 from hrspec.logic import ast as A
 from hrspec.translators.ltl2dba import ltl_to_dba
@@ -203,7 +203,7 @@ class CompiledSpec:
         semantics : {"whole", "prefix"}, optional
             The task reading; default the spec's own.
         stays : bool
-            Read a letter carrying :data:`hrspec.hierarchy.arenas.STAY_ATOM` as no letter
+            Read a letter carrying :data:`hrspec.world.arenas.STAY_ATOM` as no letter
             (the arenas above layer 0 let the system stay; a stay adds no letter to the
             projected play).
         """

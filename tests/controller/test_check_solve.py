@@ -1,7 +1,7 @@
 """hrspec check --solve: tasks that demand observed holding(...) above layer 0."""
 
 from hrspec.cli import main
-from hrspec.controller.world_problem import task_realizability
+from hrspec.world.problem import task_realizability
 from hrspec.world import load_reference_spec, load_spec, reference_spec_text
 
 

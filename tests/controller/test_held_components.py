@@ -23,9 +23,9 @@ from collections import deque
 import pytest
 
 import hrspec.controller.run as run_module
-from hrspec.hierarchy.arenas import Stay
+from hrspec.world.arenas import Stay
 from hrspec.controller.run import run_mission
-from hrspec.controller.world_problem import WorldProblem
+from hrspec.world.problem import WorldProblem
 from hrspec.world import load_reference_spec, post
 from hrspec.world.generate import BuildingParams, building_spec
 from hrspec.world.model import holding_atom

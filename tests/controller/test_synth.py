@@ -14,7 +14,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 from hrspec.controller.run import run_mission
 from hrspec.controller.synth import GameResult, needed_games, synthesize
-from hrspec.controller.world_problem import WorldProblem, task_realizability
+from hrspec.world.problem import WorldProblem, task_realizability
 from hrspec.errors import LimitExceededError
 from hrspec.world import Pose, holding_atom, load_reference_spec, load_spec, reference_spec_text
 from hrspec.world.generate import BuildingParams, building_spec

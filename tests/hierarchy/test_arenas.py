@@ -3,7 +3,7 @@
 import pytest
 
 from hrspec.errors import LimitExceededError
-from hrspec.hierarchy.arenas import local_arena
+from hrspec.world.arenas import local_arena
 from hrspec.world import load_reference_spec, local_game
 
 WORLD = load_reference_spec().world

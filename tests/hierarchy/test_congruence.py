@@ -1,4 +1,4 @@
-"""Congruent local games (:mod:`hrspec.hierarchy.congruence`) and their shared solves.
+"""Congruent local games (:mod:`hrspec.world.congruence`) and their shared solves.
 
 Equal signatures must mean isomorphic local games: the maps of ``state_map`` are checked
 here, independently of how the signature is computed, to be a bijection of the arenas'
@@ -17,9 +17,9 @@ import pytest
 from hrspec.controller.algorithm import Controller
 from hrspec.controller.environments import make_environment
 from hrspec.controller.run import verdict_line
-from hrspec.controller.world_problem import CongruentStrategy, WorldProblem
-from hrspec.hierarchy.arenas import local_arena, local_assumptions
-from hrspec.hierarchy.congruence import congruence, state_map
+from hrspec.world.problem import CongruentStrategy, WorldProblem
+from hrspec.world.arenas import local_arena, local_assumptions
+from hrspec.world.congruence import congruence, state_map
 from hrspec.hierarchy.specs import context_atom
 from hrspec.logic import ast as A
 from hrspec.world import (

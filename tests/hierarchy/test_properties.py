@@ -24,7 +24,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from hrspec.controller.world_problem import WorldLayering
+from hrspec.world.problem import WorldLayering
 from hrspec.hierarchy.plays import (ExplicitLayering, abstract_play, kappa_between,
                                     local_projected_plays, projected_play, timescale)
 from hrspec.hierarchy.reference import (ExplicitGameGraph, abstract_game_graphs, is_play,

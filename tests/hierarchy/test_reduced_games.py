@@ -13,11 +13,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from hrspec.controller.world_problem import WorldProblem
+from hrspec.world.problem import WorldProblem
 from hrspec.errors import HrspecError
-from hrspec.hierarchy.arenas import (Stay, explicit_moves, local_arena, local_assumptions,
+from hrspec.world.arenas import (Stay, explicit_moves, local_arena, local_assumptions,
                                      reduced_arena)
-from hrspec.hierarchy.envclasses import env_classes, signature
+from hrspec.world.envclasses import env_classes, signature
 from hrspec.logic.ast import and_
 from hrspec.translators.ltl2dba import ltl_to_dba
 from hrspec.world import contexts, load_reference_spec, load_spec, local_game, open_atom, post
@@ -192,7 +192,7 @@ def test_games_must_be_a_known_kind():
 
 def test_a_signature_over_too_many_door_groups_fails_with_a_message():
     from hrspec.errors import LimitExceededError
-    from hrspec.hierarchy.envclasses import MAX_GROUPS, DoorClasses
+    from hrspec.world.envclasses import MAX_GROUPS, DoorClasses
 
     groups = tuple((f"g{i}",) for i in range(MAX_GROUPS + 1))
     with pytest.raises(LimitExceededError, match="groups of doors"):

@@ -592,7 +592,7 @@ def _e2e_specs():
 
 @pytest.mark.slow
 def test_missions_have_the_same_verdicts_with_and_without_merging(monkeypatch):
-    import hrspec.controller.world_problem as wp
+    import hrspec.world.problem as wp
     from hrspec.controller.run import run_mission
 
     real = wp.solve

@@ -538,7 +538,7 @@ def _e2e_specs():
 
 
 def test_missions_reach_done_with_and_without_pruning(monkeypatch):
-    import hrspec.controller.world_problem as wp
+    import hrspec.world.problem as wp
     from hrspec.controller.run import run_mission
 
     real = wp.solve

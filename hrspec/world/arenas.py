@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from hrspec.automata.bdd import manager
 from hrspec.errors import LimitExceededError
 from hrspec.games.arena import Arena, csr_from_lists
-from hrspec.hierarchy.envclasses import DoorClasses
+from hrspec.world.envclasses import DoorClasses
 from hrspec.hierarchy.specs import context_atom
 from hrspec.logic.ast import Formula, atoms_of
 from hrspec.world import (
@@ -347,7 +347,7 @@ def reduced_arena(world: World, layer: int, ctx: str, dba, task_atoms: frozenset
     assumption) after the letter, and a member ``x`` of its class; letters whose DBA state
     is accepting carry :data:`ACCEPT_ATOM`. An environment move is a path through unread
     environment vertices that set the context's doors one at a time, in a decision diagram
-    of the move's class (:mod:`hrspec.hierarchy.envclasses`) shared by every vertex of the
+    of the move's class (:mod:`hrspec.world.envclasses`) shared by every vertex of the
     same robot state; it ends at the system's vertex of the class (one of two when the path
     stands for more than one door state). Solved under :func:`accept_dba` instead of
     ``dba`` and reading ``vertices.read``, the arena gives the explicit arena's values,
@@ -663,7 +663,7 @@ class _Reduced:
         return tuple(out)
 
     def atoms_of(self, doors: tuple[str, ...]) -> tuple[str, ...]:
-        """The BDD variables of ``doors`` (:meth:`~hrspec.hierarchy.envclasses.DoorClasses.atom`)."""
+        """The BDD variables of ``doors`` (:meth:`~hrspec.world.envclasses.DoorClasses.atom`)."""
         out = self.door_atoms.get(doors)
         if out is None:
             out = self.door_atoms[doors] = tuple(self.door_classes.atom(d) for d in doors)

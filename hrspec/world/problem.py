@@ -30,10 +30,10 @@ from dataclasses import dataclass, field
 
 from hrspec.automata.ops import co_reachable, ignoring
 from hrspec.errors import HrspecError
-from hrspec.hierarchy.arenas import (AUTO_EXPLICIT_MOVES, GAMES, STAY_ATOM, ExplicitVertices,
+from hrspec.world.arenas import (AUTO_EXPLICIT_MOVES, GAMES, STAY_ATOM, ExplicitVertices,
                                      Stay, accept_dba, explicit_moves, held_atoms, local_arena,
                                      local_assumptions, reduced_arena)
-from hrspec.hierarchy.congruence import congruence, state_map
+from hrspec.world.congruence import congruence, state_map
 from hrspec.hierarchy.plays import Layering
 from hrspec.hierarchy.specs import check_semantics, context_atom, local_spec
 from hrspec.logic.ast import and_, atoms_of
@@ -324,7 +324,7 @@ class CongruentStrategy:
         This context and target.
     states, atoms : dict
         This context's local states (cells at layer 0, rooms at layer 1) and atoms -> the
-        solved context's (:func:`hrspec.hierarchy.congruence.state_map`).
+        solved context's (:func:`hrspec.world.congruence.state_map`).
     env_atoms : frozenset of str
         This context's env variables: an env state is read restricted to them (a local
         history's first letter still carries the previous context's doors).
@@ -437,11 +437,11 @@ class WorldProblem:
         (``LoadedSpec.semantics``), else ``"whole"``.
     games : {"auto", "explicit", "reduced"}
         How the local games of rooms and floors are built: explicitly (every door state a
-        vertex, ``2^doors`` environment moves at each; :func:`hrspec.hierarchy.arenas.local_arena`),
+        vertex, ``2^doors`` environment moves at each; :func:`hrspec.world.arenas.local_arena`),
         reduced (door states quotiented by what the assumption, the moves and the task tell
-        apart, one door chosen at a time; :func:`hrspec.hierarchy.arenas.reduced_arena`), or
+        apart, one door chosen at a time; :func:`hrspec.world.arenas.reduced_arena`), or
         (``"auto"``, default) explicitly while that game is small
-        (:data:`hrspec.hierarchy.arenas.AUTO_EXPLICIT_MOVES`). Both give the same answers; the
+        (:data:`hrspec.world.arenas.AUTO_EXPLICIT_MOVES`). Both give the same answers; the
         explicit games are the reference the tests compare with.
     """
 
@@ -479,7 +479,7 @@ class WorldProblem:
         of the local game those plays never reach (solved when such a history comes).
 
         A context congruent to one already solved with a realizable result
-        (:mod:`hrspec.hierarchy.congruence`) reuses that solution through the isomorphism."""
+        (:mod:`hrspec.world.congruence`) reuses that solution through the isomorphism."""
         ctx = self._context_name(layer, context)
         held = None if start is None else held_atoms(layer, *start)
         key = (layer, ctx, target, held)
