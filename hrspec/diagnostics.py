@@ -39,7 +39,7 @@ _GAME_PATTERNS = (("unknown field ignored", "unknown-field"),
 
 
 def game_warning_category(text: str) -> str:
-    """The :data:`GAME_WARNINGS` category of a warning of :func:`hrspec.games.jsongame.load_game`.
+    """The :data:`GAME_WARNINGS` category of a warning of :func:`hrspec.formats.jsongame.load_game`.
 
     Raises
     ------

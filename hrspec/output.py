@@ -1,4 +1,4 @@
-"""Writing output that is never half-written, and running Graphviz.
+"""Writing output that is never half-written.
 
 Every file a command writes goes through :func:`write_text` / :func:`write_bytes`: the data is
 written to a temporary file in the destination's directory, flushed to disk and renamed over
@@ -12,8 +12,7 @@ one-line message naming the file, so the command line reports them with exit sta
 
 :func:`deferred_signals` holds SIGINT and SIGTERM back while a short critical section (the
 renames that swap an output tree into place) runs; :class:`Terminated` is what SIGTERM raises
-once :func:`handle_termination` is installed. :func:`find_dot` and :func:`run_dot` are the one
-place hrspec runs Graphviz's ``dot``.
+once :func:`handle_termination` is installed. Graphviz is run by :mod:`hrspec.render.graphviz`.
 """
 
 from __future__ import annotations
@@ -22,45 +21,23 @@ import contextlib
 import errno
 import json
 import os
-import re
 import shutil
 import signal
 import stat
-import subprocess
 import tempfile
 import threading
 from collections.abc import Iterator
+from typing import Any
 from pathlib import Path
 
 from hrspec.errors import HrspecError
 
-__all__ = ["OutputError", "GraphvizError", "GraphvizStuck", "Terminated", "AtomicFile",
-           "write_text", "write_bytes", "check_writable_path", "deferred_signals",
-           "handle_termination", "find_dot", "run_dot", "render_svgs", "DOT_SAFETY_SECONDS",
-           "DOT_MAX_VERTICES", "DOT_MAX_EDGES", "OutputTree", "MANIFEST_NAME"]
-
-#: The size rule for pictures: graphs with more vertices are not given to Graphviz (its
-#: layout time grows quickly beyond this; a 144-vertex, 504-edge game takes ~5 s).
-DOT_MAX_VERTICES = 100
-#: Graphs with more edges are not given to Graphviz either.
-DOT_MAX_EDGES = 300
-
-#: ``dot`` runs longer than this are treated as a failure of the whole command (never as a
-#: silently missing picture): what is drawn is chosen by size, so a healthy ``dot`` never
-#: comes near it.
-DOT_SAFETY_SECONDS = 600.0
-
+__all__ = ["OutputError", "Terminated", "AtomicFile", "write_text", "write_bytes",
+           "check_writable_path", "deferred_signals", "handle_termination", "OutputTree",
+           "MANIFEST_NAME"]
 
 class OutputError(HrspecError):
     """An output file or directory could not be written (the message names it)."""
-
-
-class GraphvizError(HrspecError):
-    """Graphviz's ``dot`` failed or could not be run."""
-
-
-class GraphvizStuck(GraphvizError):
-    """``dot`` ran past :data:`DOT_SAFETY_SECONDS`."""
 
 
 class Terminated(BaseException):
@@ -229,7 +206,7 @@ def deferred_signals() -> Iterator[None]:
         yield
         return
     received: list[int] = []
-    old = {}
+    old: dict[int, Any] = {}
     for s in _SIGNALS:
         old[s] = signal.signal(s, lambda signum, frame: received.append(signum))
     try:
@@ -264,109 +241,6 @@ def handle_termination() -> Iterator[None]:
         yield
     finally:
         signal.signal(signal.SIGTERM, old_term)
-
-
-# --------------------------------------------------------------------------- Graphviz
-
-
-def find_dot() -> str | None:
-    """The path of Graphviz's ``dot`` on ``PATH``, or None."""
-    return shutil.which("dot")
-
-
-def run_dot(dot_text: str, dot_exe: str, fmt: str = "svg") -> str:
-    """``dot -T<fmt>`` of ``dot_text``: the output as text.
-
-    Raises
-    ------
-    GraphvizError
-        If ``dot`` cannot be started or exits with an error; :class:`GraphvizStuck` if it
-        runs past :data:`DOT_SAFETY_SECONDS` (a fault, not a size decision).
-    """
-    try:
-        res = subprocess.run([dot_exe, f"-T{fmt}"], input=dot_text.encode("utf-8"),
-                             capture_output=True, timeout=DOT_SAFETY_SECONDS, check=False)
-    except subprocess.TimeoutExpired:
-        raise GraphvizStuck(f"{dot_exe}: still running after {DOT_SAFETY_SECONDS:g} s "
-                            "(limit DOT_SAFETY_SECONDS); Graphviz looks stuck") from None
-    except OSError as exc:
-        raise GraphvizError(f"{dot_exe}: cannot run: {_reason(exc)}") from None
-    if res.returncode != 0:
-        err = res.stderr.decode("utf-8", "replace").strip().splitlines()
-        raise GraphvizError(f"{dot_exe} -T{fmt} failed (exit {res.returncode})"
-                            + (f": {err[0]}" if err else ""))
-    return res.stdout.decode("utf-8", "replace")
-
-
-_SVG = re.compile(r"<svg\b.*?</svg>", re.DOTALL)
-_PAGE_ID = re.compile(r'<g id="page\d+,\d+_graph0"')
-#: Graphs per ``dot`` process (fixed, so that the output does not depend on the CPU count).
-_SHARE = 12
-
-
-def render_svgs(dot_texts: list[str], dot_exe: str, *, workers: int = 1,
-                progress=None) -> list[tuple[str, str]]:
-    """``(svg element, note)`` for every graph of ``dot_texts``, in order: the ``<svg>``
-    element (no XML prologue) and ``""``, or ``""`` and why ``dot`` failed on that graph.
-
-    Graphs are laid out a dozen per ``dot`` process (starting a process per graph costs more
-    than drawing a small one), ``workers`` processes at a time; a dozen that fails is drawn
-    graph by graph so that the failure is pinned on its graph. The SVG of a graph is the
-    same as ``dot`` alone would draw it, whatever ``workers``. ``progress`` (if given) is
-    called with the number of graphs drawn so far.
-
-    Raises
-    ------
-    GraphvizStuck
-        If a ``dot`` process runs past :data:`DOT_SAFETY_SECONDS`.
-    """
-    n = len(dot_texts)
-    if n == 0:
-        return []
-    shares = [list(range(a, min(a + _SHARE, n))) for a in range(0, n, _SHARE)]
-    workers = max(1, min(workers, len(shares)))
-    results: list[tuple[str, str] | None] = [None] * n
-    stop = threading.Event()  # set when the caller is interrupted: start no more dot
-
-    def draw(share: list[int]) -> None:
-        if stop.is_set():
-            return
-        try:
-            text = run_dot("".join(dot_texts[i] for i in share), dot_exe)
-            svgs = _SVG.findall(text)
-        except GraphvizStuck:
-            raise
-        except GraphvizError:
-            svgs = []
-        if len(svgs) == len(share):
-            for i, svg in zip(share, svgs):
-                # dot names the root group of the 2nd, 3rd... graph of an input "page0,1_graph0"
-                results[i] = (_PAGE_ID.sub('<g id="graph0"', svg.strip(), count=1), "")
-            return
-        for i in share:  # one at a time, to name the graph dot refuses
-            if stop.is_set():
-                return
-            try:
-                found = _SVG.findall(run_dot(dot_texts[i], dot_exe))
-                results[i] = (found[0].strip(), "") if found else ("", "dot wrote no SVG")
-            except GraphvizStuck:
-                raise
-            except GraphvizError as exc:
-                results[i] = ("", f"dot failed: {exc}")
-
-    from concurrent.futures import ThreadPoolExecutor
-
-    with ThreadPoolExecutor(max_workers=workers) as pool:
-        try:
-            for fut in [pool.submit(draw, share) for share in shares]:
-                fut.result()
-                if progress is not None:
-                    progress(sum(r is not None for r in results))
-        except BaseException:
-            stop.set()
-            pool.shutdown(wait=True, cancel_futures=True)
-            raise
-    return [r if r is not None else ("", "dot wrote no SVG") for r in results]
 
 
 # --------------------------------------------------------------------------- output trees

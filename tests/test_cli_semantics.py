@@ -13,7 +13,7 @@ import json
 
 import pytest
 
-from hrspec.automata.export import from_json
+from hrspec.formats.automaton import from_json
 from hrspec.cli import main
 from hrspec.world import Cell, load_spec
 

@@ -151,7 +151,7 @@ def test_byte_identical_across_hash_seeds(tmp_path):
 
 @pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz dot is not installed")
 def test_batched_drawing_equals_one_graph_at_a_time(tmp_path):
-    from hrspec.output import render_svgs, run_dot
+    from hrspec.render.graphviz import render_svgs, run_dot
 
     compile_spec(SPEC, tmp_path / "out")
     texts = [p.read_text(encoding="utf-8")
@@ -167,7 +167,7 @@ def test_batched_drawing_equals_one_graph_at_a_time(tmp_path):
 
 
 def test_a_graph_dot_refuses_is_named(tmp_path, monkeypatch):
-    from hrspec.output import render_svgs
+    from hrspec.render.graphviz import render_svgs
 
     script = tmp_path / "dot"  # fails on any input holding "bad", else one SVG per graph
     script.write_text("#!/bin/sh\n"

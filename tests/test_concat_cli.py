@@ -10,7 +10,7 @@ import random
 import pytest
 from hypothesis import HealthCheck, given, settings
 
-from hrspec.automata.export import from_json
+from hrspec.formats.automaton import from_json
 from hrspec.automata.words import format_word
 from hrspec.cli import main
 from hrspec.logic.printer import to_str

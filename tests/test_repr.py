@@ -1,4 +1,5 @@
-"""Notebook display: text fallbacks and SVG through Graphviz (None without ``dot``)."""
+"""Notebook display: text fallbacks, and SVG through Graphviz (:func:`hrspec.render.to_svg`,
+None without ``dot``)."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ import pytest
 
 from hrspec.games.arena import Arena
 from hrspec.grammar.formula import parse_formula
+from hrspec.render import to_svg
 from hrspec.translators.ltl2dba import ltl_to_dba
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 
@@ -56,17 +58,17 @@ def test_dba_text(monkeypatch):
     text = pretty(dba)
     assert text.startswith("DBA 'G F a': 2 states")
     no_dot(monkeypatch)
-    assert dba._repr_svg_() is None
+    assert to_svg(dba) is None
 
 
 def test_dfa_svg_none_without_dot(dfa, monkeypatch):
     no_dot(monkeypatch)
-    assert dfa._repr_svg_() is None
+    assert to_svg(dfa) is None
 
 
 @pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz not installed")
 def test_dfa_svg_with_dot(dfa):
-    svg = dfa._repr_svg_()
+    svg = to_svg(dfa)
     assert svg is not None and "<svg" in svg
 
 
@@ -76,7 +78,7 @@ def test_arena_text_and_svg(arena, monkeypatch):
     assert "  s0 [sys] {start} -> e" in text
     assert "  e [env] {} -> s0, g" in text
     no_dot(monkeypatch)
-    assert arena._repr_svg_() is None
+    assert to_svg(arena) is None
 
 
 def test_arena_text_is_truncated():
@@ -88,7 +90,7 @@ def test_arena_text_is_truncated():
 
 @pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz not installed")
 def test_arena_svg_with_dot(arena):
-    assert "<svg" in arena._repr_svg_()
+    assert "<svg" in to_svg(arena)
 
 
 def test_run_result_text_and_svg(monkeypatch):
@@ -100,5 +102,5 @@ def test_run_result_text_and_svg(monkeypatch):
     assert lines[0].startswith("robot_building: 42 steps")
     assert lines[1:] == ["verdict: DONE", "monitors: ok"]
     no_dot(monkeypatch)  # the play's picture is drawn by hrspec itself
-    svg = result._repr_svg_()
+    svg = to_svg(result)
     assert svg.startswith("<svg") and "verdict: DONE" in svg

@@ -109,7 +109,8 @@ def child(args: argparse.Namespace) -> int:
 
     from hrspec.automata import ops
     from hrspec.automata.bdd import manager
-    from hrspec.automata.export import from_json, to_dot, to_hoa, to_json
+    from hrspec.formats.automaton import from_json, to_hoa, to_json
+    from hrspec.render import to_dot
     from hrspec.errors import HrspecError, LimitExceededError
     from hrspec.grammar.formula import parse_formula
     from hrspec.logic import ast

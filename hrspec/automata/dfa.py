@@ -183,7 +183,7 @@ class SymbolicAutomaton:
     # ------------------------------------------------------------------ notebook display
     def _repr_text(self) -> str:
         """A readable listing: kind, label, atoms, then one line per edge."""
-        from hrspec.automata.export import guard_to_str
+        from hrspec.automata.guards import guard_to_str
 
         acc = ", ".join(map(str, sorted(self.accepting))) or "none"
         lines = [f"{self.kind.upper()} {self.label!r}: {self.num_states} states, "
@@ -197,25 +197,8 @@ class SymbolicAutomaton:
         return "\n".join(lines)
 
     def _repr_pretty_(self, p, cycle: bool) -> None:
-        """IPython's text display (also Jupyter's fallback when there is no SVG)."""
+        """IPython's text display (the picture is :func:`hrspec.render.to_svg`)."""
         p.text(self._repr_text())
-
-    def _repr_svg_(self) -> str | None:
-        """Jupyter's picture: the DOT export drawn by Graphviz, or None without ``dot``."""
-        import shutil
-        import subprocess
-
-        from hrspec.automata.export import to_dot
-
-        dot = shutil.which("dot")
-        if dot is None:
-            return None
-        try:
-            res = subprocess.run([dot, "-Tsvg"], input=to_dot(self).encode("utf-8"),
-                                 capture_output=True, timeout=30, check=False)
-        except (OSError, subprocess.TimeoutExpired):
-            return None
-        return res.stdout.decode("utf-8", "replace") if res.returncode == 0 else None
 
 
 @dataclass(frozen=True, slots=True)

@@ -210,7 +210,8 @@ def render(plan: OutputPlan, aut, default_stats: Callable[[object], str], *, for
     (``WORD: accepted`` or ``WORD: rejected``). With ``-F`` (``line`` given) statistics
     and word lines start ``FILE:LINE: ``. Atoms of a word the automaton does not read are
     noted on standard error."""
-    from hrspec.automata.export import to_dot, to_hoa, to_json
+    from hrspec.formats.automaton import to_hoa, to_json
+    from hrspec.render.dot import automaton_dot
 
     where = f"{source}:{line}: " if line is not None else ""
     parts = []
@@ -223,7 +224,7 @@ def render(plan: OutputPlan, aut, default_stats: Callable[[object], str], *, for
                     "cpu": cpu}
             parts.append(_stats_line(plan.stats, aut, info))
     elif plan.format == "dot":
-        parts.append(to_dot(aut))
+        parts.append(automaton_dot(aut))
     elif plan.format == "hoa":
         parts.append(to_hoa(aut))
     elif plan.format == "json":

@@ -15,7 +15,7 @@ __all__ = ["register", "run"]
 
 def register(subparsers) -> None:
     """Add the ``compile`` subcommand."""
-    from hrspec.output import DOT_MAX_EDGES, DOT_MAX_VERTICES
+    from hrspec.render.graphviz import DOT_MAX_EDGES, DOT_MAX_VERTICES
 
     p = subparsers.add_parser(
         "compile", help="write every task DFA, assumption DBA, local game and φ·ψ automaton",
@@ -47,7 +47,7 @@ def _progress(text: str) -> None:
 def run(args: argparse.Namespace) -> int:
     """Run ``hrspec compile``; returns the exit status."""
     from hrspec.hierarchy.compile import compile_spec
-    from hrspec.output import find_dot
+    from hrspec.render.graphviz import find_dot
     from hrspec.world import load_spec, load_spec_file, reference_spec_text
 
     loaded = (load_spec(reference_spec_text(), "robot_building.hrs", next_mode=args.next_mode)

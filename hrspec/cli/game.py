@@ -1,4 +1,4 @@
-"""``hrspec game FILE.json``: solve one small game (format: :mod:`hrspec.games.jsongame`).
+"""``hrspec game FILE.json``: solve one small game (format: :mod:`hrspec.formats.jsongame`).
 
 Output (``-o text``): the first line is exactly ``REALIZABLE`` or ``UNREALIZABLE``.  When
 realizable, one line per decision of the system strategy met from the initial history:
@@ -29,10 +29,10 @@ from hrspec.cli.check import add_warning_options
 from hrspec.diagnostics import GAME_WARNINGS
 from hrspec.errors import HrspecError
 from hrspec.games.arena import SYSTEM
-from hrspec.games.jsongame import JsonGame, load_game
-from hrspec.solver.sol import CONCEPTS, Memory, Solution, solve
+from hrspec.formats.jsongame import JsonGame, load_game
+from hrspec.solver.assume_admissible import CONCEPTS, AASolution, Memory, solve_assume_admissible
 
-__all__ = ["register", "run", "solve_json_game", "format_text", "format_dot"]
+__all__ = ["register", "run", "solve_json_game", "format_text"]
 
 
 _EPILOG = textwrap.dedent("""\
@@ -56,7 +56,7 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("game", help="solve one small JSON game (AA, winning, cooperative, naive)",
                               description=__doc__.split("\n\n")[0], epilog=_EPILOG,
                               formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("file", metavar="FILE.json", help="the game (see hrspec.games.jsongame)")
+    p.add_argument("file", metavar="FILE.json", help="the game (see hrspec.formats.jsongame)")
     p.add_argument("--concept", choices=CONCEPTS, default=None,
                    help="solution concept (default: aa with an assumption, else winning)")
     p.add_argument("-o", "--output", choices=("text", "dot"), default="text")
@@ -87,14 +87,14 @@ def _automata(game: JsonGame):
     return task, dba
 
 
-def solve_json_game(game: JsonGame, concept: str | None = None) -> Solution:
+def solve_json_game(game: JsonGame, concept: str | None = None) -> AASolution:
     """Solve a loaded JSON game (letters: every visited vertex)."""
     dfa, dba = _automata(game)
-    return solve(game.arena, dfa, dba, concept=concept, initial=game.initial, exits=game.exits,
-                 read="all")
+    return solve_assume_admissible(game.arena, dfa, dba, concept=concept, initial=game.initial,
+                                   exits=game.exits, read="all")
 
 
-def _grouped(sol: Solution, pairs) -> list[str]:
+def _grouped(sol: AASolution, pairs) -> list[str]:
     names = sol.game.source.names
     by_vertex: dict[int, list[tuple[Memory, int]]] = defaultdict(list)
     order: list[int] = []
@@ -115,7 +115,7 @@ def _grouped(sol: Solution, pairs) -> list[str]:
     return lines
 
 
-def _env_decisions(sol: Solution) -> list[tuple[Memory, int]]:
+def _env_decisions(sol: AASolution) -> list[tuple[Memory, int]]:
     st = sol.strategy
     g = sol.game
     seen = set(m for m in sol.initial if m in sol.env_region)
@@ -142,7 +142,7 @@ def _env_decisions(sol: Solution) -> list[tuple[Memory, int]]:
     return out
 
 
-def format_text(sol: Solution) -> str:
+def format_text(sol: AASolution) -> str:
     """The text output (see the module docstring)."""
     names = sol.game.source.names
     if sol.realizable:
@@ -156,46 +156,6 @@ def format_text(sol: Solution) -> str:
         lines = ["UNREALIZABLE", "env region: " + ", ".join(names[v] for v in region)]
         lines += ["env strategy: " + ln for ln in _grouped(sol, _env_decisions(sol))]
         lines.append(f"reason: {sol.reason}")
-    return "\n".join(lines) + "\n"
-
-
-def _q(text: str) -> str:
-    return '"' + text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
-
-
-def format_dot(sol: Solution, title: str = "game") -> str:
-    """The product game in DOT: values ``Val=(system, environment)``, the strategy in bold,
-    dominated moves dotted (system) or dashed (environment)."""
-    g = sol.game
-    names = g.source.names
-    v1 = sol.sys_adm.value
-    v2 = sol.env_adm.value if sol.env_adm is not None else None
-    chosen = {}
-    for (p, c), w in sol.strategy.table.items():
-        if c == 0:
-            chosen[p] = g.moves[p][w]
-    lines = [f"digraph {_q(title)} {{", f"  label={_q(title + ' (' + sol.concept + ')')};",
-             "  node [style=filled, fillcolor=white];"]
-    for p in range(g.num_vertices):
-        shape = "ellipse" if g.arena.owner[p] == SYSTEM else "box"
-        name = names[g.base[p]] + ("#end" if g.tail[p] else "")
-        val = f"Val=({v1[p]},{v2[p]})" if v2 is not None else f"Val={v1[p]}"
-        label = f"{name}\n{g.describe(p)}\n{val}"
-        fill = "palegreen" if g.done[p] else ("lightcoral" if Memory(p, 0) in sol.env_region else "lightblue")
-        extra = ", peripheries=2" if any(m.vertex == p for m in sol.initial) else ""
-        lines.append(f"  n{p} [shape={shape}, label={_q(label)}, fillcolor={fill}{extra}];")
-    off, tgt = g.arena.succ_offsets, g.arena.succ_targets
-    for p in range(g.num_vertices):
-        for t in tgt[off[p]:off[p + 1]]:
-            attrs = []
-            if chosen.get(p) == t:
-                attrs.append("style=bold, penwidth=2")
-            elif g.arena.owner[p] == SYSTEM and v1[t] < v1[p]:
-                attrs.append("style=dotted, color=gray")
-            elif v2 is not None and g.arena.owner[p] != SYSTEM and v2[t] < v2[p]:
-                attrs.append("style=dashed")
-            lines.append(f"  n{p} -> n{t}" + (f" [{', '.join(attrs)}]" if attrs else "") + ";")
-    lines.append("}")
     return "\n".join(lines) + "\n"
 
 
@@ -219,7 +179,9 @@ def run(args: argparse.Namespace) -> int:
         return Status.ERROR
     sol = solve_json_game(game, args.concept)
     if args.output == "dot":
-        sys.stdout.write(format_dot(sol, title=game.source))
+        from hrspec.render.dot import product_game_dot
+
+        sys.stdout.write(product_game_dot(sol, title=game.source))
     else:
         sys.stdout.write(format_text(sol))
     return GameStatus.REALIZABLE if sol.realizable else GameStatus.UNREALIZABLE

@@ -101,7 +101,7 @@ def run(args: argparse.Namespace) -> int:
     if args.trace:
         write_text(args.trace, trace_json(result))
     if args.svg or args.html:
-        from hrspec.controller.picture import render_html, render_svg
+        from hrspec.render.picture import render_html, render_svg
         from hrspec.controller.run import trace_of
 
         trace = trace_of(result)

@@ -5,10 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from hrspec.games.pgsolver import format_solution, read_pgsolver
+from hrspec.formats.pgsolver import format_solution, read_pgsolver
 from hrspec.solver.objectives import Parity
 from hrspec.solver.parity import PARITY_ALGORITHMS, solve_parity
-from hrspec.solver.solution import strategy_dot
 from hrspec.solver.verify import verify
 
 __all__ = ["register", "run"]
@@ -47,6 +46,8 @@ def run(args: argparse.Namespace) -> int:
     if args.output == "sol":
         sys.stdout.write(format_solution(game, sol.winner, sol.choice))
     elif args.output == "dot":
+        from hrspec.render.dot import strategy_dot
+
         sys.stdout.write(strategy_dot(game.arena, sol, game.priorities, title=args.file))
     else:
         st = sol.stats

@@ -83,13 +83,6 @@ class RunResult:
         """IPython's text display."""
         p.text(self._repr_text())
 
-    def _repr_svg_(self) -> str:
-        """Jupyter's picture of the play (:func:`hrspec.controller.picture.render_svg`; needs
-        no Graphviz)."""
-        from hrspec.controller.picture import render_svg
-
-        return render_svg(self.spec.world, trace_of(self))
-
 
 def solves_text(problem: WorldProblem) -> str:
     """``13 local solves`` or ``8 local solves (+5 shared)`` (congruent contexts)."""

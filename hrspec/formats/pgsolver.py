@@ -97,7 +97,7 @@ def parse_pgsolver(text: str, source: str = "<input>") -> ParityGame:
         As :func:`parse_pgsolver_reference` (which handles every input the fast reader
         does not accept).
     """
-    from hrspec.games.pgsolver_fast import parse_well_formed
+    from hrspec.formats.pgsolver_fast import parse_well_formed
 
     game = parse_well_formed(text)
     return game if game is not None else parse_pgsolver_reference(text, source)

@@ -5,7 +5,7 @@ header first, one ``start I;`` line before the vertices, or
 ``id priority owner succ,...[ "name"];`` with plain decimal numbers separated by spaces or
 tabs, ids distinct, every successor defined, no repeated successor on a line, numbers at
 most :data:`hrspec.limits.MAX_PGSOLVER_INT`, and no line break other than ``\\n``.  For
-such a file it returns what :func:`hrspec.games.pgsolver.parse_pgsolver_reference`
+such a file it returns what :func:`hrspec.formats.pgsolver.parse_pgsolver_reference`
 returns; for any other text it returns None, and the caller uses the reference reader
 (which gives the error message).
 """
@@ -83,8 +83,8 @@ def _has_repeat(rows: np.ndarray, tgt: np.ndarray, degs: np.ndarray) -> bool:
 
 
 def parse_well_formed(text: str):
-    """The :class:`~hrspec.games.pgsolver.ParityGame` of a well-formed file, else None."""
-    from hrspec.games.pgsolver import ParityGame
+    """The :class:`~hrspec.formats.pgsolver.ParityGame` of a well-formed file, else None."""
+    from hrspec.formats.pgsolver import ParityGame
 
     if not text.isascii() or any(c in text for c in _ODD):
         return None

@@ -312,36 +312,8 @@ class Arena:
         return "\n".join(lines)
 
     def _repr_pretty_(self, p, cycle: bool) -> None:
-        """IPython's text display (also Jupyter's fallback when there is no SVG)."""
+        """IPython's text display (the picture is :func:`hrspec.render.to_svg`)."""
         p.text(self._repr_text())
-
-    def _repr_svg_(self, max_vertices: int = 300) -> str | None:
-        """Jupyter's picture through Graphviz (boxes: system, ellipses: environment); None
-        without ``dot`` or above ``max_vertices`` vertices."""
-        import shutil
-        import subprocess
-
-        dot = shutil.which("dot")
-        if dot is None or self.num_vertices > max_vertices:
-            return None
-
-        def q(text: str) -> str:
-            return '"' + text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
-
-        lines = ["digraph arena {", "  rankdir=LR;", "  node [fontsize=10];"]
-        for v in range(self.num_vertices):
-            shape = "box" if self.owner[v] == 0 else "ellipse"
-            label = self.names[v] + "\n{" + ", ".join(sorted(self.labels[v])) + "}"
-            lines.append(f"  {v} [shape={shape}, label={q(label)}];")
-        for v in range(self.num_vertices):
-            lines.extend(f"  {v} -> {w};" for w in self.successors(v))
-        lines.append("}")
-        try:
-            res = subprocess.run([dot, "-Tsvg"], input="\n".join(lines).encode("utf-8"),
-                                 capture_output=True, timeout=30, check=False)
-        except (OSError, subprocess.TimeoutExpired):
-            return None
-        return res.stdout.decode("utf-8", "replace") if res.returncode == 0 else None
 
 
 def arena_from_game_graph(initial: Iterable[tuple[Hashable, Hashable]],

@@ -41,13 +41,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from hrspec.automata.dfa import SymbolicAutomaton
-from hrspec.automata.export import to_dot, to_json_dict
+from hrspec.formats.automaton import to_json_dict
 from hrspec.errors import HrspecError, LimitExceededError
 from hrspec.world.arenas import local_arena, local_assumptions
 from hrspec.hierarchy.specs import check_semantics, local_spec, psi_formula
 from hrspec.logic.ast import atoms_of
 from hrspec.logic.printer import to_str
-from hrspec.output import DOT_MAX_EDGES, DOT_MAX_VERTICES, OutputTree, find_dot, render_svgs
+from hrspec.output import OutputTree
+from hrspec.render.dot import automaton_dot as to_dot
+from hrspec.render.dot import game_summary_dot, local_game_dot
+from hrspec.render.graphviz import DOT_MAX_EDGES, DOT_MAX_VERTICES, find_dot, render_svgs
 from hrspec.world import LoadedSpec, contexts, local_game, post
 
 __all__ = ["compile_spec", "safe_name", "game_arena", "MAX_DRAWN_VERTICES",
@@ -141,79 +144,6 @@ def _game_json(spec: LoadedSpec, layer: int, ctx: str, used: list[int],
     head.update({"truncated": False, "num_vertices": n, "num_edges": len(edges),
                  "vertices": vertices, "edges": edges})
     return head, arena
-
-
-def _dot_str(text: str) -> str:
-    return '"' + text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
-
-
-def _game_dot(data: dict) -> str:
-    title = f"G^{data['layer']}_{data['context']}"
-    lines = ["digraph local_game {", "  rankdir=LR;", f"  label={_dot_str(title)};",
-             '  labelloc="t";', '  node [fontsize=10];', '  edge [arrowsize=0.6];']
-    if data.get("truncated") or data["num_vertices"] > MAX_DRAWN_VERTICES:
-        n = data.get("num_vertices")
-        why = (f"{n} vertices: too large to draw (limit {MAX_DRAWN_VERTICES}); see the JSON"
-               if n is not None else "not built: " + data.get("reason", "too large"))
-        lines.append(f"  note [shape=note, label={_dot_str(why)}];")
-        lines.append("}")
-        return "\n".join(lines) + "\n"
-    for v in data["vertices"]:
-        env = "{" + ", ".join(v["env"]) + "}"
-        if v["owner"] == "env":
-            attrs = [f"label={_dot_str(env + chr(10) + v['sys'])}", "shape=box"]
-            if v["exit"]:
-                attrs += ["style=filled", 'fillcolor="#f4cccc"']
-            elif v["initial"]:
-                attrs += ["style=filled", 'fillcolor="#d9ead3"']
-        else:
-            attrs = [f"label={_dot_str(env + chr(10) + v['sys'])}", "shape=ellipse",
-                     "fontsize=8"]
-        lines.append(f"  {v['id']} [{', '.join(attrs)}];")
-    for e in data["edges"]:
-        lines.append(f"  {e['from']} -> {e['to']};")
-    lines.append("}")
-    return "\n".join(lines) + "\n"
-
-
-def game_summary_dot(data: dict) -> tuple[str, int, int]:
-    """``(DOT, nodes, edges)`` of a local game summarised by system state: one node per
-    state ``y`` (green: where plays start, red: exits) and an edge ``y -> y'`` where some
-    system move of the game leads from ``y`` to ``y'``."""
-    by_id = {v["id"]: v for v in data["vertices"]}
-    states: list[str] = []
-    index: dict[str, int] = {}
-    start: set[str] = set()
-    exits: set[str] = set()
-    for v in data["vertices"]:
-        y = v["sys"]
-        if y not in index:
-            index[y] = len(states)
-            states.append(y)
-        if v["initial"]:
-            start.add(y)
-        if v["exit"]:
-            exits.add(y)
-    moves: set[tuple[int, int]] = set()
-    for e in data["edges"]:
-        a, b = by_id[e["from"]], by_id[e["to"]]
-        if a["owner"] == "sys":
-            moves.add((index[a["sys"]], index[b["sys"]]))
-    title = (f"G^{data['layer']}_{data['context']} by system state "
-             f"({data['num_vertices']} vertices in the game)")
-    lines = ["digraph local_game_summary {", "  rankdir=LR;", f"  label={_dot_str(title)};",
-             '  labelloc="t";', '  node [fontsize=10, shape=box];', '  edge [arrowsize=0.6];']
-    for i, y in enumerate(states):
-        attrs = [f"label={_dot_str(y)}"]
-        if y in exits:
-            attrs += ["style=filled", 'fillcolor="#f4cccc"']
-        elif y in start:
-            attrs += ["style=filled", 'fillcolor="#d9ead3"']
-        lines.append(f"  {i} [{', '.join(attrs)}];")
-    for a, b in sorted(moves):
-        lines.append(f"  {a} -> {b};")
-    lines.append("}")
-    return "\n".join(lines) + "\n", len(states), len(moves)
 
 
 # --------------------------------------------------------------------------- output
@@ -374,7 +304,7 @@ def compile_spec(spec: LoadedSpec, out_dir: Path | str, *,
             data, _ = _game_json(spec, layer, ctx, used, max_game_vertices)
             gstem = f"games/l{layer}_{safe_name(ctx)}"
             write(f"{gstem}.json", _game_json_text(data))
-            gdot = _game_dot(data)
+            gdot = local_game_dot(data, MAX_DRAWN_VERTICES)
             write(f"{gstem}.dot", gdot)
             counts["games"] += 1
             game_item = _game_item(data, gstem, layer, ctx, gdot)

@@ -22,7 +22,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from hrspec.automata.bdd import manager, var
-from hrspec.automata.export import from_json, guard_cubes, to_dot, to_hoa, to_json
+from hrspec.automata.guards import guard_cubes
+from hrspec.formats.automaton import from_json, to_hoa, to_json
+from hrspec.render import to_dot
 from hrspec.grammar.formula import parse_formula
 from hrspec.translators.ltl2dba import ltl_to_dba
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
@@ -170,7 +172,8 @@ def exports():
                                  text=True) for fmt in READERS}
     script = subprocess.Popen([sys.executable, "-c", textwrap.dedent(f"""
         import json
-        from hrspec.automata.export import to_dot, to_hoa, to_json
+        from hrspec.formats.automaton import to_hoa, to_json
+        from hrspec.render import to_dot
         from hrspec.translators.ltlf2dfa import ltlf_to_dfa
         d = ltlf_to_dfa({RESPONSE6!r})
         print(json.dumps({{"json": to_json(d), "dot": to_dot(d), "hoa": to_hoa(d)}}))
@@ -264,7 +267,7 @@ def test_guard_cubes_many_calls_with_frequent_collections_in_a_child():
         import gc, random
         gc.set_threshold(1)
         from hrspec.automata.bdd import manager, var
-        from hrspec.automata.export import guard_cubes
+        from hrspec.automata.guards import guard_cubes
         bdd = manager()
         atoms = [f"x{k}" for k in range(10)]
         rng = random.Random(3)
@@ -321,7 +324,8 @@ def test_a_long_translate_and_export_run_leaves_nothing_referenced_at_shutdown()
     res = _run("""
         import gc, random
         gc.set_threshold(50)
-        from hrspec.automata.export import from_json, to_dot, to_hoa, to_json
+        from hrspec.formats.automaton import from_json, to_hoa, to_json
+        from hrspec.render import to_dot
         from hrspec.errors import LimitExceededError
         from hrspec.translators.ltlf2dfa import ltlf_to_dfa
         rng = random.Random(15)

@@ -10,8 +10,9 @@ from hypothesis import HealthCheck, given, settings
 
 from hrspec.automata.bdd import manager, var
 from hrspec.automata.dfa import DBA
-from hrspec.automata.export import (AutomatonFormatError, from_json, guard_cubes, guard_to_str,
-                                    to_dot, to_hoa, to_json, to_json_dict)
+from hrspec.automata.guards import guard_cubes, guard_to_str
+from hrspec.formats.automaton import AutomatonFormatError, from_json, to_hoa, to_json, to_json_dict
+from hrspec.render import to_dot
 from hrspec.automata.interop import from_automata_lib, to_automata_lib
 from hrspec.errors import HrspecError
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
@@ -29,9 +30,9 @@ def same_automaton(x, y):
 
 
 def guard_of_text(text):
-    from hrspec.automata.export import _guard_from_text
+    from hrspec.formats.automaton import guard_from_text
 
-    return _guard_from_text(text, {"a", "b", "c", "d"}, "$")
+    return guard_from_text(text, {"a", "b", "c", "d"}, "$")
 
 
 @SETTINGS

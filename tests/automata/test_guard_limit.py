@@ -2,7 +2,7 @@
 
 import pytest
 
-import hrspec.automata.export as export
+import hrspec.automata.guards as export
 from hrspec.automata.bdd import var
 from hrspec.errors import LimitExceededError
 

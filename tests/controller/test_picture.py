@@ -1,4 +1,4 @@
-"""hrspec.controller.picture on a hand-written trace over the reference world."""
+"""hrspec.render.picture on a hand-written trace over the reference world."""
 
 import html
 import json
@@ -6,7 +6,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from hrspec.controller.picture import render_html, render_svg
+from hrspec.render.picture import render_html, render_svg
 from hrspec.world import load_reference_spec
 
 SVG = "{http://www.w3.org/2000/svg}"

@@ -13,8 +13,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from hrspec.errors import HrspecError
-from hrspec.games.jsongame import decode_json, parse_game
-from hrspec.games.pgsolver import parse_pgsolver
+from hrspec.formats.jsongame import decode_json, parse_game
+from hrspec.formats.pgsolver import parse_pgsolver
 from hrspec.grammar.formula import parse_formula
 from hrspec.logic.printer import to_str
 from hrspec.world import load_spec, reference_spec_text

@@ -8,8 +8,8 @@ import pytest
 
 from hrspec.cli import main
 from hrspec.errors import GameError
-from hrspec.games.jsongame import load_game, parse_game
-from hrspec.games.pgsolver import parse_pgsolver, read_pgsolver
+from hrspec.formats.jsongame import load_game, parse_game
+from hrspec.formats.pgsolver import parse_pgsolver, read_pgsolver
 
 INT_MAX = 2 ** 31 - 1
 JSON_DEPTH = 64

@@ -9,8 +9,8 @@ from hypothesis import strategies as st
 
 from games_strategies import games
 from hrspec.errors import GameError
-from hrspec.games.pgsolver import parse_pgsolver, parse_pgsolver_reference, write_pgsolver
-from hrspec.games.pgsolver_fast import parse_well_formed
+from hrspec.formats.pgsolver import parse_pgsolver, parse_pgsolver_reference, write_pgsolver
+from hrspec.formats.pgsolver_fast import parse_well_formed
 
 FAST = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 

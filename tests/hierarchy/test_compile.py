@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from hrspec.automata.export import from_json
+from hrspec.formats.automaton import from_json
 from hrspec.cli import main
 from hrspec.hierarchy import compile as C
 from hrspec.hierarchy.compile import compile_spec, safe_name

@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 
 from hrspec.errors import GameError
-from hrspec.games.jsongame import load_game
-from hrspec.solver.sol import Memory, solve
+from hrspec.formats.jsongame import load_game
+from hrspec.solver.assume_admissible import Memory, solve_assume_admissible
 from tests.synthesis import automata as AU
 from tests.synthesis import checker as CK
 
@@ -45,7 +45,7 @@ def test_fixture_is_the_door_of_the_notes():
 
 def test_aa_with_gf_open_waits_and_never_locks():
     g = door()
-    sol = solve(g.arena, F_G, GF_SO, concept="aa", initial=g.initial, read="all")
+    sol = solve_assume_admissible(g.arena, F_G, GF_SO, concept="aa", initial=g.initial, read="all")
     assert sol.realizable and sol.reason == ""
     assert sys_moves(g, sol) == {"s0": {"e"}, "so": {"g"}}
     # the value of s0 is 0 (no plain winning strategy) and locking is dominated
@@ -60,7 +60,7 @@ def test_aa_with_gf_open_waits_and_never_locks():
 
 def test_aa_with_translated_formulas_matches_hand_built_automata():
     g = door()
-    sol = solve(g.arena, g.task, g.assumption, concept="aa", initial=g.initial, read="all")
+    sol = solve_assume_admissible(g.arena, g.task, g.assumption, concept="aa", initial=g.initial, read="all")
     assert sol.realizable
     assert sys_moves(g, sol) == {"s0": {"e"}, "so": {"g"}}
 
@@ -68,7 +68,7 @@ def test_aa_with_translated_formulas_matches_hand_built_automata():
 @pytest.mark.parametrize("concept", ["aa", "winning", "naive"])
 def test_assumption_true_is_unrealizable(concept):
     g = door("door_true")
-    sol = solve(g.arena, F_G, None, concept=concept, initial=g.initial, read="all")
+    sol = solve_assume_admissible(g.arena, F_G, None, concept=concept, initial=g.initial, read="all")
     assert not sol.realizable
     assert "s0" in sol.reason and "e" in sol.reason and "forbids" in sol.reason
     # the environment keeps the door closed: e -> s0 is its counter-strategy
@@ -79,14 +79,14 @@ def test_assumption_true_is_unrealizable(concept):
 
 def test_winning_ignores_the_assumption():
     g = door()
-    sol = solve(g.arena, F_G, GF_SO, concept="winning", initial=g.initial, read="all")
+    sol = solve_assume_admissible(g.arena, F_G, GF_SO, concept="winning", initial=g.initial, read="all")
     assert not sol.realizable and "ignores the assumption" in sol.reason
 
 
 def test_cooperative_is_realizable():
     for name, ass in (("door_gf", GF_SO), ("door_true", None)):
         g = door(name)
-        sol = solve(g.arena, F_G, ass, concept="cooperative", initial=g.initial, read="all")
+        sol = solve_assume_admissible(g.arena, F_G, ass, concept="cooperative", initial=g.initial, read="all")
         assert sol.realizable
         assert sys_moves(g, sol)["s0"] == {"e"}
 
@@ -94,7 +94,7 @@ def test_cooperative_is_realizable():
 def test_naive_is_won_by_locking():
     g = door()
     a = g.arena
-    sol = solve(g.arena, F_G, GF_SO, concept="naive", initial=g.initial, read="all")
+    sol = solve_assume_admissible(g.arena, F_G, GF_SO, concept="naive", initial=g.initial, read="all")
     assert sol.realizable
     # locking wins the naive implication (it falsifies the assumption) ...
     lk = sol.game.moves[sol.initial[0].vertex][a.index("lk")]
@@ -105,12 +105,12 @@ def test_naive_is_won_by_locking():
     assert not CK.check_aa(a, F_G, GF_SO, lock, list(g.initial)).ok
     # where waiting does not win the implication, the naive strategy locks
     g2 = door("door_env_pass")
-    sol2 = solve(g2.arena, F_G, GF_SO, concept="naive", initial=g2.initial, read="all")
+    sol2 = solve_assume_admissible(g2.arena, F_G, GF_SO, concept="naive", initial=g2.initial, read="all")
     raw = dataclasses.replace(sol2.strategy, blocking=False)
     assert sol2.realizable and sys_moves(g2, sol2, raw)["s0"] == {"lk"}
     # Sol blocks the locking move: lk has system value -1
     assert sol2.move(list(g2.initial)) is None
-    aa2 = solve(g2.arena, F_G, GF_SO, concept="aa", initial=g2.initial, read="all")
+    aa2 = solve_assume_admissible(g2.arena, F_G, GF_SO, concept="aa", initial=g2.initial, read="all")
     assert not aa2.realizable and "admissible environment" in aa2.reason
 
 
@@ -133,7 +133,7 @@ def _fixed(sol, table):
 def test_move_api_histories_and_done():
     g = door()
     a = g.arena
-    sol = solve(a, F_G, GF_SO, initial="s0", read="all")
+    sol = solve_assume_admissible(a, F_G, GF_SO, initial="s0", read="all")
     assert sol.concept == "aa"
     assert sol.move(["s0"]) == a.index("e")
     assert sol.move(["s0", "e"], "so") == a.index("g")          # env opened: pass
@@ -147,7 +147,7 @@ def test_move_api_histories_and_done():
     with pytest.raises(GameError):
         sol.move(["s0", "g"])                                   # not an edge
     # several initial histories: realizable iff every one is
-    sol2 = solve(a, F_G, GF_SO, initial={"s0", ("s0", "lk")}, read="all")
+    sol2 = solve_assume_admissible(a, F_G, GF_SO, initial={"s0", ("s0", "lk")}, read="all")
     assert not sol2.realizable
     assert "no play" in sol2.reason
 
@@ -156,8 +156,8 @@ def test_exits_end_the_play():
     g = door()
     a = g.arena
     # exits at g: the task holds there (g is read), so AA still wins and stops at g
-    sol = solve(a, F_G, GF_SO, initial="s0", exits={"g"}, read="all")
+    sol = solve_assume_admissible(a, F_G, GF_SO, initial="s0", exits={"g"}, read="all")
     assert sol.realizable and sol.move(["s0", "e", "so", "g"]) is None
     # an exit without the task is a loss for the system and satisfies the assumption
-    sol2 = solve(a, AU.dfa_eventually("zz"), GF_SO, initial="s0", exits={"g"}, read="all")
+    sol2 = solve_assume_admissible(a, AU.dfa_eventually("zz"), GF_SO, initial="s0", exits={"g"}, read="all")
     assert not sol2.realizable

@@ -16,8 +16,8 @@ import pytest
 
 from hrspec.cli import main
 from hrspec.errors import GameError
-from hrspec.games.jsongame import JsonGame, load_game, parse_game
-from hrspec.solver.sol import solve
+from hrspec.formats.jsongame import JsonGame, load_game, parse_game
+from hrspec.solver.assume_admissible import solve_assume_admissible
 from hrspec.translators.ltl2dba import ltl_to_dba
 from tests.synthesis import automata as AU
 from tests.synthesis import checker as CK
@@ -51,7 +51,7 @@ def test_aa_patrol_waits_at_the_doors_and_never_locks(capsys):
 def test_aa_patrol_strategy_passes_the_independent_checker():
     g = load_game(PATROL)
     task, gf_open = AU.dba_gf2("r1", "r2"), AU.dba_gf("open")
-    sol = solve(g.arena, task, [gf_open], concept="aa", initial=g.initial, read="all")
+    sol = solve_assume_admissible(g.arena, task, [gf_open], concept="aa", initial=g.initial, read="all")
     assert sol.realizable and sol.game.infinite
     s0 = sol.initial[0].vertex
     lk = sol.game.moves[s0][g.arena.index("lk")]
@@ -60,7 +60,7 @@ def test_aa_patrol_strategy_passes_the_independent_checker():
                       list(g.initial))
     assert rep.ok, rep.reason
     # the translated objective gives the same strategy as the hand-built automaton
-    tr = solve(g.arena, ltl_to_dba(g.objective), ltl_to_dba(g.assumption), concept="aa",
+    tr = solve_assume_admissible(g.arena, ltl_to_dba(g.objective), ltl_to_dba(g.assumption), concept="aa",
                initial=g.initial, read="all")
 
     def moves(s):
@@ -97,7 +97,7 @@ def test_patrol_without_assumption_is_unrealizable(capsys):
 def test_naive_patrol_strategy_satisfies_the_implication():
     g = load_game(PATROL)
     task, gf_open = AU.dba_gf2("r1", "r2"), AU.dba_gf("open")
-    sol = solve(g.arena, task, [gf_open], concept="naive", initial=g.initial, read="all")
+    sol = solve_assume_admissible(g.arena, task, [gf_open], concept="naive", initial=g.initial, read="all")
     assert sol.realizable
     rep = CK.check_implication(g.arena, task, [gf_open], sol.strategy, list(g.initial))
     assert rep.ok, rep.reason

@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from hrspec.automata.export import from_json
+from hrspec.formats.automaton import from_json
 from hrspec.cli import main
 from hrspec.grammar.formula import parse_formula
 from tests.oracles.semantics import ltl_holds_lasso

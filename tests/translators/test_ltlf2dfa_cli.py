@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from hrspec.automata.export import from_json
+from hrspec.formats.automaton import from_json
 from hrspec.cli import main
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 
