@@ -93,9 +93,8 @@ def _formulas(args: argparse.Namespace):
 def _local(args: argparse.Namespace):
     """The automaton and label of ``SPEC --context C --target T``."""
     from hrspec.errors import HrspecError
-    from hrspec.hierarchy.specs import local_spec
-    from hrspec.translators.ltlf2dfa import ltlf_to_dfa
     from hrspec.world import contexts, load_reference_spec, load_spec_file, post
+    from hrspec.world.compiled import compile_spec
 
     if args.formula is not None or args.then is not None or args.plain:
         raise HrspecError("hrspec concat: -f/-g/--plain concatenate formulas; SPEC --context C "
@@ -115,6 +114,5 @@ def _local(args: argparse.Namespace):
     if target not in targets:
         raise HrspecError(f"hrspec concat: {target!r} is not a neighbour of {ctx!r}; targets: "
                           f"{', '.join(targets)} ({ctx} = stay)")
-    task = ltlf_to_dfa(loaded.task(ctx), max_states=args.max_states)
-    aut = local_spec(task, ctx, target, loaded.semantics)
+    aut = compile_spec(loaded, max_states=args.max_states).local_spec(layer, ctx, target)
     return aut, aut.label

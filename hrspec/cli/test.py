@@ -27,12 +27,14 @@ def run(args: argparse.Namespace) -> int:
     """Run ``hrspec test``; 0 when every scenario passes, 1 when one fails."""
     from hrspec.cli.run import load
     from hrspec.controller.scenarios import run_scenario
+    from hrspec.world.compiled import compile_spec
 
     spec = load(args.file, args.next_mode)
+    compiled = compile_spec(spec)
     failed = 0
     for scenario in spec.scenarios:
         result = run_scenario(spec, scenario, seed=args.seed, steps=args.steps,
-                              semantics=args.semantics)
+                              semantics=args.semantics, compiled=compiled)
         print(result.line())
         failed += not result.passed
     print(f"{len(spec.scenarios) - failed} passed, {failed} failed")

@@ -26,6 +26,18 @@ definitions with the direct trace evaluator :mod:`hrspec.logic.evaluate`:
 
 A failure is reported at the earliest layer-0 step at which it shows (for a local play that is
 no longer possibly winning, the step of the letter that made it so).
+
+What the monitors share with the controller, and why they stay independent of it: they take the
+tasks as *formulas* from the :class:`~hrspec.world.LoadedSpec` and the letters' labels from the
+world's local game graphs (:func:`hrspec.world.local_game`, the labelling every consumer reads
+the world's atoms with). They take nothing from the spec's
+:class:`~hrspec.world.compiled.CompiledSpec`: not the task DFAs, not the φ·ψ automata the local
+games are solved for. A finished local play is split by the definition itself (the exit letter
+must belong to the next context; the inside part, or a non-empty prefix of it, must satisfy φ),
+and each part is judged by the trace evaluator, so an error in a translator, in the fused
+concatenation or in the compile stage cannot hide itself by being checked against its own
+output. ``tests/controller/test_monitors.py`` checks that this module imports neither the
+translators nor the automata nor :mod:`hrspec.hierarchy.specs`.
 """
 
 from __future__ import annotations
