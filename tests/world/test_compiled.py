@@ -130,7 +130,8 @@ def local_spec_holds(task, context, target, semantics, stays, word) -> bool:
 def local_atoms(task, context, target, stays) -> set[str]:
     """The atoms a local specification may read: the task's, the context atoms of the context
     and the target, and the stay atom."""
-    return set(atoms_of(task)) | {ctx(context), ctx(target or context)} | ({STAY} if stays else set())
+    stay = {STAY} if stays else set()
+    return set(atoms_of(task)) | {ctx(context), ctx(target or context)} | stay
 
 
 def expected_local_assumptions(spec, layer, context):
@@ -167,7 +168,8 @@ def test_assumption_dbas_agree_with_the_lasso_semantics(spec):
     assert len(dbas) == len(spec.assumption_conjuncts)
     for dba, formula in zip(dbas, spec.assumption_conjuncts):
         for p, loop in lassos(dba.atoms):
-            assert dba.accepts_lasso(p, loop) == ltl_holds_lasso(formula, p, loop), (formula, p, loop)
+            want = ltl_holds_lasso(formula, p, loop)
+            assert dba.accepts_lasso(p, loop) == want, (formula, p, loop)
     for layer, context in every_context(spec):
         conjuncts = expected_local_assumptions(spec, layer, context)
         assert c.local_assumptions(layer, context) == conjuncts
