@@ -17,8 +17,9 @@ from pathlib import Path
 import pytest
 
 from hrspec.cli import main
-from hrspec.hierarchy import compile as C
-from hrspec.hierarchy.compile import compile_spec, game_summary_dot
+from hrspec.render import compile_page as C
+from hrspec.render.compile_page import write_compile_output
+from hrspec.render.dot import game_summary_dot
 from hrspec.world import load_reference_spec
 
 SPEC = load_reference_spec()
@@ -86,7 +87,7 @@ def test_summary_of_a_hand_made_game():
 def test_size_rule_not_timer(tmp_path, slow_dot, monkeypatch):
     # a timer of 20 ms per graph would drop every picture (the old DOT_TIMEOUT): none is dropped
     monkeypatch.setattr(C, "DOT_TIMEOUT", 0.02, raising=False)
-    compile_spec(SPEC, tmp_path / "out")
+    write_compile_output(SPEC, tmp_path / "out")
     index = (tmp_path / "out" / "index.html").read_text(encoding="utf-8")
     assert "timed out" not in index
     assert index.count("<svg") == 3 + 8 + 8 + 17 and "<?xml" not in index
@@ -102,7 +103,7 @@ def test_size_rule_not_timer(tmp_path, slow_dot, monkeypatch):
 def test_too_large_even_summarised(tmp_path, slow_dot, monkeypatch):
     monkeypatch.setattr(C, "MAX_RENDERED_VERTICES", 10)
     monkeypatch.setattr(C, "MAX_RENDERED_EDGES", 30)
-    compile_spec(SPEC, tmp_path / "out")
+    write_compile_output(SPEC, tmp_path / "out")
     index = (tmp_path / "out" / "index.html").read_text(encoding="utf-8")
     assert "game and its summary not drawn: 144 vertices, 504 edges" in index
     assert "at most 10 vertices and 30 edges" in index
@@ -113,14 +114,14 @@ def test_too_large_even_summarised(tmp_path, slow_dot, monkeypatch):
 
 
 def test_same_tree_with_a_slow_or_fast_dot(tmp_path, slow_dot):
-    compile_spec(SPEC, tmp_path / "a")
-    compile_spec(SPEC, tmp_path / "b")
+    write_compile_output(SPEC, tmp_path / "a")
+    write_compile_output(SPEC, tmp_path / "b")
     assert tree(tmp_path / "a") == tree(tmp_path / "b")
 
 
 def test_progress(tmp_path, slow_dot, capsys):
     lines: list[str] = []
-    compile_spec(SPEC, tmp_path / "out", progress=lines.append)
+    write_compile_output(SPEC, tmp_path / "out", progress=lines.append)
     assert lines[:3] == ["assumption 1/3", "assumption 2/3", "assumption 3/3"]
     assert "context 1/8: layer 0 f1.kitchen" in lines
     assert lines[-2] == "drawing: 36/36 graphs"
@@ -153,7 +154,7 @@ def test_byte_identical_across_hash_seeds(tmp_path):
 def test_batched_drawing_equals_one_graph_at_a_time(tmp_path):
     from hrspec.render.graphviz import render_svgs, run_dot
 
-    compile_spec(SPEC, tmp_path / "out")
+    write_compile_output(SPEC, tmp_path / "out")
     texts = [p.read_text(encoding="utf-8")
              for p in sorted((tmp_path / "out" / "tasks").glob("*.dot"))]
     texts += [(tmp_path / "out" / "games" / "l2_building.dot").read_text(encoding="utf-8")]

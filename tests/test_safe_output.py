@@ -23,7 +23,7 @@ import pytest
 
 import hrspec.output as output
 from hrspec.cli import main
-from hrspec.hierarchy import compile as C
+from hrspec.render import compile_page as C
 
 MANIFEST = ".hrspec-manifest.json"
 

@@ -46,7 +46,7 @@ def _progress(text: str) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``hrspec compile``; returns the exit status."""
-    from hrspec.hierarchy.compile import compile_spec
+    from hrspec.render.compile_page import write_compile_output
     from hrspec.render.graphviz import find_dot
     from hrspec.world import load_spec, load_spec_file, reference_spec_text
 
@@ -55,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
     loaded = loaded.with_semantics(args.semantics)
     live = sys.stderr.isatty()
     try:
-        paths = compile_spec(loaded, Path(args.output), force=args.force,
+        paths = write_compile_output(loaded, Path(args.output), force=args.force,
                              progress=_progress if live else None)
     finally:
         if live:

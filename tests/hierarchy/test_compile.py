@@ -11,8 +11,8 @@ import pytest
 
 from hrspec.formats.automaton import from_json
 from hrspec.cli import main
-from hrspec.hierarchy import compile as C
-from hrspec.hierarchy.compile import compile_spec, safe_name
+from hrspec.render import compile_page as C
+from hrspec.render.compile_page import safe_name, write_compile_output
 from hrspec.hierarchy.specs import local_spec
 from hrspec.translators.ltl2dba import ltl_to_dba
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
@@ -59,7 +59,7 @@ def no_dot_tree(tmp_path_factory):
     mp.setattr(shutil, "which", lambda *a, **k: None)
     try:
         root = tmp_path_factory.mktemp("nodot")
-        paths = compile_spec(SPEC, root)
+        paths = write_compile_output(SPEC, root)
     finally:
         mp.undo()
     return root, paths
@@ -184,18 +184,18 @@ def test_byte_identical(no_dot_tree, tmp_path, monkeypatch):
     root, _ = no_dot_tree
     monkeypatch.setattr(shutil, "which", lambda *a, **k: None)
     again = tmp_path / "again"
-    compile_spec(SPEC, again)
+    write_compile_output(SPEC, again)
     assert tree(again) == tree(root)
     # recompiling into a used directory gives the same tree (files hrspec did not write
     # are kept: tests/test_safe_output.py)
-    compile_spec(SPEC, again)
+    write_compile_output(SPEC, again)
     assert tree(again) == tree(root)
 
 
 def test_oversized_game_not_drawn(tmp_path, monkeypatch):
     monkeypatch.setattr(shutil, "which", lambda *a, **k: None)
     monkeypatch.setattr(C, "MAX_DRAWN_VERTICES", 50)
-    compile_spec(SPEC, tmp_path, max_game_vertices=100)
+    write_compile_output(SPEC, tmp_path, max_game_vertices=100)
     k = json.loads((tmp_path / "games" / "l0_f1-kitchen.json").read_text())  # 144 vertices
     assert k["truncated"] is True and k["vertices"] == []
     hall = json.loads((tmp_path / "games" / "l0_f1-hall.json").read_text())  # 84 vertices
@@ -208,8 +208,8 @@ def test_oversized_game_not_drawn(tmp_path, monkeypatch):
 @pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz dot is not installed")
 def test_with_dot_embeds_svg_and_is_deterministic(tmp_path):
     a, b = tmp_path / "a", tmp_path / "b"
-    compile_spec(SPEC, a)
-    compile_spec(SPEC, b)
+    write_compile_output(SPEC, a)
+    write_compile_output(SPEC, b)
     assert tree(a) == tree(b)
     text = (a / "index.html").read_text(encoding="utf-8")
     assert text.count("<svg") == 3 + 8 + 8 + 17
@@ -256,8 +256,8 @@ def test_independent_of_hash_seed(no_dot_tree, tmp_path):
     root, _ = no_dot_tree
     code = ("import shutil, sys; shutil.which = lambda *a, **k: None\n"
             "from hrspec.world import load_reference_spec\n"
-            "from hrspec.hierarchy.compile import compile_spec\n"
-            "compile_spec(load_reference_spec(), sys.argv[1])\n")
+            "from hrspec.render.compile_page import write_compile_output\n"
+            "write_compile_output(load_reference_spec(), sys.argv[1])\n")
     out = tmp_path / "seeded"
     env = dict(os.environ, PYTHONHASHSEED="12345")
     subprocess.run([sys.executable, "-c", code, str(out)], env=env, check=True, timeout=300)

@@ -1,6 +1,6 @@
 """Compile a loaded spec into every automaton and local game the controller can build.
 
-:func:`compile_spec` writes, under an output directory,
+:func:`write_compile_output` writes, under an output directory,
 
 * ``tasks/<context>.dot|json`` — the minimal DFA of each context's task φ^l_ν (``true`` for a
   context without one), for every context of every layer;
@@ -36,7 +36,7 @@ from __future__ import annotations
 import html
 import json
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -48,12 +48,11 @@ from hrspec.hierarchy.specs import check_semantics, local_spec, psi_formula
 from hrspec.logic.ast import atoms_of
 from hrspec.logic.printer import to_str
 from hrspec.output import OutputTree
-from hrspec.render.dot import automaton_dot as to_dot
-from hrspec.render.dot import game_summary_dot, local_game_dot
+from hrspec.render.dot import automaton_dot, game_summary_dot, local_game_dot
 from hrspec.render.graphviz import DOT_MAX_EDGES, DOT_MAX_VERTICES, find_dot, render_svgs
-from hrspec.world import LoadedSpec, contexts, local_game, post
+from hrspec.world import LAYERS, TOP_LAYER, LoadedSpec, contexts, local_game, post
 
-__all__ = ["compile_spec", "safe_name", "game_arena", "MAX_DRAWN_VERTICES",
+__all__ = ["write_compile_output", "safe_name", "game_arena", "MAX_DRAWN_VERTICES",
            "MAX_GAME_VERTICES", "MAX_RENDERED_VERTICES", "MAX_RENDERED_EDGES", "CompiledItem",
            "game_summary_dot"]
 
@@ -62,14 +61,13 @@ MAX_DRAWN_VERTICES = 2000
 #: Games with more vertices are not built; their JSON holds the limit and no vertices.
 MAX_GAME_VERTICES = 200_000
 #: Graphs (automata, games, game summaries) with more vertices are not given to Graphviz
-#: (:data:`hrspec.output.DOT_MAX_VERTICES`).
+#: (:data:`hrspec.render.graphviz.DOT_MAX_VERTICES`).
 MAX_RENDERED_VERTICES = DOT_MAX_VERTICES
 #: Graphs with more edges are not given to Graphviz either.
 MAX_RENDERED_EDGES = DOT_MAX_EDGES
 
 _LAYER_TITLES = {0: "Layer 0 — cells (context: a room)", 1: "Layer 1 — rooms (context: a floor)",
                  2: "Layer 2 — floors (context: the building)"}
-_TOP = 2
 
 
 def safe_name(name: str) -> str:
@@ -116,7 +114,7 @@ def _game_json(spec: LoadedSpec, layer: int, ctx: str, used: list[int],
     head = {
         "kind": "local_game", "layer": layer, "context": ctx,
         "env_atoms": list(g.env_atoms),
-        "post": list(post(world, layer, ctx)) if layer < _TOP else [],
+        "post": list(post(world, layer, ctx)) if layer < TOP_LAYER else [],
         "inside": [g.name(y) for y in g.inside],
         "exits": [{"state": g.name(y), "context": g.exit_context(y)} for y in g.exits],
         "assumptions": used,
@@ -222,10 +220,10 @@ def _aut_item(kind: str, stem: str, title: str, aut: SymbolicAutomaton, dot: str
                         _too_large(what, aut.num_states, aut.num_edges))
 
 
-def compile_spec(spec: LoadedSpec, out_dir: Path | str, *,
-                 max_game_vertices: int = MAX_GAME_VERTICES,
-                 semantics: str | None = None, force: bool = False,
-                 progress: Callable[[str], None] | None = None) -> list[Path]:
+def write_compile_output(spec: LoadedSpec, out_dir: Path | str, *,
+                         max_game_vertices: int = MAX_GAME_VERTICES,
+                         semantics: str | None = None, force: bool = False,
+                         progress: Callable[[str], None] | None = None) -> list[Path]:
     """Write every task DFA, assumption DBA, local game and φ·ψ automaton of ``spec`` under
     ``out_dir`` (see the module docstring), plus ``index.html``; return the written paths
     in a fixed order (``index.html`` last; the manifest is not listed). ``semantics`` is the
@@ -242,106 +240,118 @@ def compile_spec(spec: LoadedSpec, out_dir: Path | str, *,
         was not written by hrspec (without ``force``), cannot be written, or two contexts
         mangle to one file name.
     """
-    from hrspec.translators.ltl2dba import ltl_to_dba
-    from hrspec.translators.ltlf2dfa import ltlf_to_dfa
-
     semantics = check_semantics(semantics or spec.semantics)
-    world = spec.world
+    all_ctx = [(layer, c) for layer in LAYERS for c in contexts(spec.world, layer)]
+    _check_file_names(c for _, c in all_ctx)
     dot_exe = find_dot()
     say = progress or (lambda text: None)
-
-    # file names must be distinct
-    all_ctx = [(layer, c) for layer in (0, 1, 2) for c in contexts(world, layer)]
-    seen: dict[str, str] = {}
-    for _, c in all_ctx:
-        s = safe_name(c)
-        if s in seen and seen[s] != c:
-            raise HrspecError(f"contexts {seen[s]!r} and {c!r} map to the same file name {s!r}")
-        seen[s] = c
-
     with OutputTree(out_dir, force=force) as tree:
         written: list[Path] = []
 
         def write(rel: str, text: str) -> None:
             written.append(tree.write(rel, text))
 
-        # assumptions
-        conjuncts = spec.assumption_conjuncts
-        assumption_items: list[tuple[CompiledItem, str, list[str]]] = []
-        for n, c in enumerate(conjuncts):
-            say(f"assumption {n + 1}/{len(conjuncts)}")
-            dba = ltl_to_dba(c)
-            stem = f"assumptions/{n}"
-            text = to_str(c, "ltl")
-            write(f"{stem}.json", _aut_json(dba, {"assumption": n, "formula": text}))
-            dot = to_dot(dba, label=text)
-            write(f"{stem}.dot", dot)
-            users = [f"l{layer}:{ctx}" for layer, ctx in all_ctx
-                     if atoms_of(c) <= set(local_game(world, layer, ctx).env_atoms)]
-            assumption_items.append((_aut_item("assumption", stem, text, dba, dot, "automaton"),
-                                     text, users))
-
-        # per context: task, game, concatenations
+        assumption_items = _write_assumptions(spec, all_ctx, write, say)
         per_ctx: list[dict] = []
         counts = {"tasks": 0, "games": 0, "concat": 0}
         for number, (layer, ctx) in enumerate(all_ctx, start=1):
             say(f"context {number}/{len(all_ctx)}: layer {layer} {ctx}")
-            g = local_game(world, layer, ctx)
-            formula = spec.task(ctx)
-            ftext = to_str(formula, "ltlf")
-            task = ltlf_to_dfa(formula)
-            has_task = any(t.context == ctx for t in spec.tasks)
-            stem = f"tasks/{safe_name(ctx)}"
-            write(f"{stem}.json", _aut_json(task, {"context": ctx, "layer": layer,
-                                                   "formula": ftext}))
-            tdot = to_dot(task, label=f"φ {ctx}: {ftext}")
-            write(f"{stem}.dot", tdot)
+            per_ctx.append(_write_context(spec, layer, ctx, write, semantics,
+                                          max_game_vertices))
             counts["tasks"] += 1
-            task_item = _aut_item("task", stem, ftext + ("" if has_task else " (no task)"),
-                                  task, tdot, "automaton")
-
-            used = [n for n, c in enumerate(conjuncts) if atoms_of(c) <= set(g.env_atoms)]
-            data, _ = _game_json(spec, layer, ctx, used, max_game_vertices)
-            gstem = f"games/l{layer}_{safe_name(ctx)}"
-            write(f"{gstem}.json", _game_json_text(data))
-            gdot = local_game_dot(data, MAX_DRAWN_VERTICES)
-            write(f"{gstem}.dot", gdot)
             counts["games"] += 1
-            game_item = _game_item(data, gstem, layer, ctx, gdot)
-
-            concat_items: list[CompiledItem] = []
-            if layer < _TOP:
-                for target in (*post(world, layer, ctx), ctx):
-                    aut = local_spec(task, ctx, target, semantics)
-                    cstem = f"concat/l{layer}_{safe_name(ctx)}__{safe_name(target)}"
-                    psi = to_str(psi_formula(ctx, target), "ltlf")
-                    kind = "stay" if target == ctx else "exit"
-                    write(f"{cstem}.json",
-                          _aut_json(aut, {"layer": layer, "context": ctx, "target": target,
-                                          "psi": psi, "task": ftext}))
-                    cdot = to_dot(aut, label=f"φ·ψ {ctx} → {target}: ({ftext}) · {psi}")
-                    write(f"{cstem}.dot", cdot)
-                    counts["concat"] += 1
-                    title = f"stay in {ctx}" if kind == "stay" else f"exit into {target}"
-                    concat_items.append(_aut_item("concat", cstem, title, aut, cdot,
-                                                  "automaton"))
-            per_ctx.append({"layer": layer, "context": ctx, "env": list(g.env_atoms),
-                            "post": list(post(world, layer, ctx)) if layer < _TOP else [],
-                            "task": task_item, "game": game_item, "concat": concat_items,
-                            "assumptions": used})
-
-        # SVG
-        items = [a[0] for a in assumption_items]
-        for c in per_ctx:
-            items += [c["task"], c["game"], *c["concat"]]
+            counts["concat"] += len(per_ctx[-1]["concat"])
         if dot_exe is not None:
+            items = [a[0] for a in assumption_items]
+            for c in per_ctx:
+                items += [c["task"], c["game"], *c["concat"]]
             _render_all(items, dot_exe, progress)
-
-        html_text = _index_html(spec, assumption_items, per_ctx, counts, dot_exe is not None)
-        write("index.html", html_text)
+        write("index.html", _index_html(spec, assumption_items, per_ctx, counts,
+                                        dot_exe is not None))
         say("writing the output directory")
         tree.commit()
     return written
+
+
+def _check_file_names(names: Iterable[str]) -> None:
+    seen: dict[str, str] = {}
+    for c in names:
+        s = safe_name(c)
+        if s in seen and seen[s] != c:
+            raise HrspecError(f"contexts {seen[s]!r} and {c!r} map to the same file name {s!r}")
+        seen[s] = c
+
+
+def _write_assumptions(spec: LoadedSpec, all_ctx: list[tuple[int, str]],
+                       write: Callable[[str, str], None], say: Callable[[str], None]
+                       ) -> list[tuple[CompiledItem, str, list[str]]]:
+    """Write the DBA of every assumption conjunct; its index entry, text and users."""
+    from hrspec.translators.ltl2dba import ltl_to_dba
+
+    conjuncts = spec.assumption_conjuncts
+    items: list[tuple[CompiledItem, str, list[str]]] = []
+    for n, c in enumerate(conjuncts):
+        say(f"assumption {n + 1}/{len(conjuncts)}")
+        dba = ltl_to_dba(c)
+        stem = f"assumptions/{n}"
+        text = to_str(c, "ltl")
+        write(f"{stem}.json", _aut_json(dba, {"assumption": n, "formula": text}))
+        dot = automaton_dot(dba, label=text)
+        write(f"{stem}.dot", dot)
+        users = [f"l{layer}:{ctx}" for layer, ctx in all_ctx
+                 if atoms_of(c) <= set(local_game(spec.world, layer, ctx).env_atoms)]
+        items.append((_aut_item("assumption", stem, text, dba, dot, "automaton"), text, users))
+    return items
+
+
+def _write_context(spec: LoadedSpec, layer: int, ctx: str, write: Callable[[str, str], None],
+                   semantics: str, max_game_vertices: int) -> dict:
+    """Write the task DFA, the local game and the φ·ψ automata of one context; its index
+    entries."""
+    from hrspec.translators.ltlf2dfa import ltlf_to_dfa
+
+    world = spec.world
+    g = local_game(world, layer, ctx)
+    formula = spec.task(ctx)
+    ftext = to_str(formula, "ltlf")
+    task = ltlf_to_dfa(formula)
+    has_task = any(t.context == ctx for t in spec.tasks)
+    stem = f"tasks/{safe_name(ctx)}"
+    write(f"{stem}.json", _aut_json(task, {"context": ctx, "layer": layer, "formula": ftext}))
+    tdot = automaton_dot(task, label=f"φ {ctx}: {ftext}")
+    write(f"{stem}.dot", tdot)
+    task_item = _aut_item("task", stem, ftext + ("" if has_task else " (no task)"), task, tdot,
+                          "automaton")
+    used = [n for n, c in enumerate(spec.assumption_conjuncts)
+            if atoms_of(c) <= set(g.env_atoms)]
+    data, _ = _game_json(spec, layer, ctx, used, max_game_vertices)
+    gstem = f"games/l{layer}_{safe_name(ctx)}"
+    write(f"{gstem}.json", _game_json_text(data))
+    gdot = local_game_dot(data, MAX_DRAWN_VERTICES)
+    write(f"{gstem}.dot", gdot)
+    concat_items: list[CompiledItem] = []
+    if layer < TOP_LAYER:
+        for target in (*post(world, layer, ctx), ctx):
+            concat_items.append(_write_concat(task, layer, ctx, target, ftext, semantics,
+                                              write))
+    return {"layer": layer, "context": ctx, "env": list(g.env_atoms),
+            "post": list(post(world, layer, ctx)) if layer < TOP_LAYER else [],
+            "task": task_item, "game": _game_item(data, gstem, layer, ctx, gdot),
+            "concat": concat_items, "assumptions": used}
+
+
+def _write_concat(task: SymbolicAutomaton, layer: int, ctx: str, target: str, ftext: str,
+                  semantics: str, write: Callable[[str, str], None]) -> CompiledItem:
+    """Write φ·ψ^layer_ctx(target); its index entry."""
+    aut = local_spec(task, ctx, target, semantics)
+    cstem = f"concat/l{layer}_{safe_name(ctx)}__{safe_name(target)}"
+    psi = to_str(psi_formula(ctx, target), "ltlf")
+    write(f"{cstem}.json", _aut_json(aut, {"layer": layer, "context": ctx, "target": target,
+                                           "psi": psi, "task": ftext}))
+    cdot = automaton_dot(aut, label=f"φ·ψ {ctx} → {target}: ({ftext}) · {psi}")
+    write(f"{cstem}.dot", cdot)
+    title = f"stay in {ctx}" if target == ctx else f"exit into {target}"
+    return _aut_item("concat", cstem, title, aut, cdot, "automaton")
 
 
 def _game_item(data: dict, gstem: str, layer: int, ctx: str, gdot: str) -> CompiledItem:
@@ -426,7 +436,7 @@ def _index_html(spec: LoadedSpec, assumption_items, per_ctx, counts, with_svg: b
         out.append(f'<h3 id="l{c["layer"]}_{e(safe_name(c["context"]))}">context '
                    f"<code>{e(c['context'])}</code></h3>")
         info = [f"env: {e(', '.join(c['env']) or '(none)')}"]
-        if c["layer"] < _TOP:
+        if c["layer"] < TOP_LAYER:
             info.append(f"post: {e(', '.join(c['post']) or '(none)')}")
         info.append("assumptions: " + (", ".join(str(n) for n in c["assumptions"]) or "(none)"))
         out.append("<p>" + "; ".join(info) + "</p>")
