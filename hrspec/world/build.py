@@ -11,7 +11,7 @@ import difflib
 import functools
 import re
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -19,8 +19,8 @@ from hrspec.diagnostics import SPEC_WARNINGS
 from hrspec.errors import HrspecError, InputError, SpecError, SpecSyntaxError
 from hrspec.grammar._load import make_error
 from hrspec.grammar.hrs import (RESERVED_WORDS, SEMANTICS_WORDS, AssumeDecl, DoneStmt, EnvStmt,
-                                ExpectStmt, FloorDecl, LegendEntry, Name, Spec,
-                                parse_spec_collect)
+                                ExpectStmt, FloorDecl, LegendEntry, MapBlock, Name, Spec,
+                                WorldDecl, parse_spec_collect)
 from hrspec.limits import read_input
 from hrspec.logic import ast as A
 from hrspec.world.model import (Cell, Door, Floor, Item, Pose, Room, Stair, World, at_atom,
@@ -352,6 +352,37 @@ class _FloorInfo:
     glyphs: dict[str, LegendEntry]
 
 
+_Special = tuple[str, LegendEntry, Cell | None]  # (floor, entry, cell or None if misplaced)
+
+
+@dataclass
+class _WorldParts:
+    """What :meth:`_Resolver.build_world` collects floor by floor."""
+
+    rooms: dict[str, Room] = field(default_factory=dict)
+    doors: dict[str, Door] = field(default_factory=dict)
+    items: dict[str, Item] = field(default_factory=dict)
+    stairs_seen: dict[str, list[_Special]] = field(default_factory=dict)  # by stair name
+    starts: list[_Special] = field(default_factory=list)
+    floors: list[Floor] = field(default_factory=list)
+    cell_room: dict[Cell, str] = field(default_factory=dict)
+
+
+@dataclass
+class _FloorMap:
+    """The map of one floor while it is read (rows and columns count from 0)."""
+
+    name: str
+    info: _FloorInfo
+    block: MapBlock
+    special_room: dict[str, str]  # glyph of a stair, item or start → its short room
+    occurrences: dict[str, list[tuple[int, int]]] = field(default_factory=dict)  # legend glyphs
+    unknown: dict[str, list[tuple[int, int]]] = field(default_factory=dict)  # other glyphs
+    grid_room: dict[tuple[int, int], str] = field(default_factory=dict)  # cell → short room
+    special_cells: dict[str, tuple[int, int]] = field(default_factory=dict)  # by glyph
+    bad_special: set[tuple[int, int]] = field(default_factory=set)  # special cells in a wall
+
+
 class _Resolver:
     def __init__(self, spec: Spec, errors: list[SpecSyntaxError]) -> None:
         self.spec = spec
@@ -364,6 +395,7 @@ class _Resolver:
         self.short_rooms: dict[str, list[str]] = {}
         self.doors_decl: dict[str, tuple[str, LegendEntry]] = {}
         self.items_decl: dict[str, tuple[str, LegendEntry]] = {}
+        self.atoms: dict[str, tuple[str, Name]] = {}  # atom → (what, name) that became it first
         self.geometry_ok = True
 
     def err(self, message: str, line: int, column: int, hint: str = "") -> None:
@@ -411,252 +443,288 @@ class _Resolver:
     def build_world(self) -> World | None:
         wdecl = self.spec.world
         assert wdecl is not None
-        floor_cells: dict[str, dict[tuple[int, int], str]] = {}
-        rooms: dict[str, Room] = {}
-        doors: dict[str, Door] = {}
-        items: dict[str, Item] = {}
-        stairs_seen: dict[str, list[tuple[str, LegendEntry, Cell | None]]] = {}
-        starts: list[tuple[str, LegendEntry, Cell | None]] = []
-        floors: list[Floor] = []
-        atoms: dict[str, tuple[str, Name]] = {}
-        cell_room: dict[Cell, str] = {}
-
-        def claim_atom(atom: str, what: str, name: Name) -> None:
-            if atom in atoms:
-                other, oname = atoms[atom]
-                self.err(f"{what} and {other} both become the atom {atom} (first at "
-                         f"{oname.line}:{oname.column})", name.line, name.column,
-                         "names are mangled to lower case with '.' → '_'; rename one")
-            else:
-                atoms[atom] = (what, name)
-
+        parts = _WorldParts()
         for fdecl in wdecl.floors:
-            fname = fdecl.name.text
-            self.declare(fdecl.name, "floor")
-            if fname in self.floors:
-                first = self.floors[fname].decl.name
-                self.err(f"duplicate floor name {fname!r} (first at {first.line}:{first.column})",
-                         fdecl.name.line, fdecl.name.column)
+            info = self.declare_floor(fdecl)
+            if info is None:
                 continue
-            if fname == self.world_name:
-                self.err(f"floor {fname!r} has the world's name", fdecl.name.line,
-                         fdecl.name.column, "the world's name is the top-layer context; rename one")
-            info = _FloorInfo(fdecl, {}, {})
-            self.floors[fname] = info
-            claim_atom(at_atom(fname), f"floor {fname}", fdecl.name)
-            # legend
-            for e in fdecl.legend:
-                if e.glyph in _WALLS:
-                    self.err(f"glyph {e.glyph!r} is the wall and cannot be redefined", e.line, e.column)
-                    continue
-                if e.glyph in info.glyphs:
-                    first = info.glyphs[e.glyph]
-                    self.err(f"glyph {e.glyph!r} is defined twice in the legend of floor {fname} "
-                             f"(first at {first.line}:{first.column})", e.line, e.column)
-                    continue
-                info.glyphs[e.glyph] = e
-                if e.name is not None:
-                    self.declare(e.name, e.kind)
-                if e.kind == "room":
-                    assert e.name is not None
-                    short = e.name.text
-                    if short in info.rooms:
-                        first = info.rooms[short].name
-                        assert first is not None
-                        self.err(f"duplicate room name {short!r} on floor {fname} (first at "
-                                 f"{first.line}:{first.column})", e.name.line, e.name.column,
-                                 "each room is one letter region with its own name")
-                        continue
-                    info.rooms[short] = e
-                    q = f"{fname}.{short}"
-                    self.short_rooms.setdefault(short, []).append(q)
-                    claim_atom(at_atom(q), f"room {q}", e.name)
-                elif e.kind == "door":
-                    assert e.name is not None
-                    d = e.name.text
-                    if d in self.doors_decl:
-                        first = self.doors_decl[d][1].name
-                        assert first is not None
-                        self.err(f"duplicate door name {d!r} (first at {first.line}:{first.column})",
-                                 e.name.line, e.name.column)
-                        continue
-                    self.doors_decl[d] = (fname, e)
-                    claim_atom(open_atom(d), f"door {d}", e.name)
-                elif e.kind == "item":
-                    assert e.name is not None
-                    it = e.name.text
-                    if it in self.items_decl:
-                        first = self.items_decl[it][1].name
-                        assert first is not None
-                        self.err(f"duplicate item name {it!r} (first at {first.line}:{first.column})",
-                                 e.name.line, e.name.column)
-                        continue
-                    self.items_decl[it] = (fname, e)
-                    claim_atom(holding_atom(it), f"item {it}", e.name)
-            # resolve `in ROOM` of stairs, items, start (this floor's rooms)
-            special_room: dict[str, str] = {}  # glyph → short room
-            for e in info.glyphs.values():
-                if e.kind in ("stair", "item", "start"):
-                    assert e.room is not None
-                    r = e.room.text
-                    if r in info.rooms:
-                        special_room[e.glyph] = r
-                    else:
-                        where = [q for q in self.short_rooms.get(r, []) if not q.startswith(fname + ".")]
-                        hint = (f"room {r} is on another floor ({', '.join(where)}); "
-                                f"a {e.kind} lies in a room of its own floor") if where else ""
-                        self.err(f"undefined room {r!r} on floor {fname}"
-                                 + _did_you_mean(r, info.rooms), e.room.line, e.room.column, hint)
-            mb = fdecl.map
-            if mb is None:
+            special_room = self.special_rooms(info)
+            if fdecl.map is None:
                 self.geometry_ok = False
                 continue
-            # scan the map
-            occurrences: dict[str, list[tuple[int, int]]] = {}
-            unknown: dict[str, list[tuple[int, int]]] = {}
-            for r, row in enumerate(mb.rows):
-                for c, ch in enumerate(row):
-                    if ch in _WALLS:
-                        continue
-                    (occurrences if ch in info.glyphs else unknown).setdefault(ch, []).append((r, c))
-            keys = ", ".join(repr(g) for g in info.glyphs)
-            for ch, cells in unknown.items():
-                ln, col = mb.position(*cells[0])
-                more = f" ({len(cells)} cells)" if len(cells) > 1 else ""
-                self.err(f"unknown glyph {ch!r} in the map of floor {fname}{more}", ln, col,
-                         f"the legend defines {keys or 'no glyphs'}; '#' and ' ' are walls")
-                self.geometry_ok = False
-            for g, e in info.glyphs.items():
-                if g not in occurrences:
-                    self.err(f"legend glyph {g!r} is not used in the map of floor {fname}",
-                             e.line, e.column, "remove the entry or place the glyph in the map")
-                    self.geometry_ok = False
-                elif e.kind != "room" and len(occurrences[g]) > 1:
-                    ln, col = mb.position(*occurrences[g][1])
-                    l0, c0 = mb.position(*occurrences[g][0])
-                    what = f"{e.kind} {e.name.text}" if e.name else "start"
-                    self.err(f"glyph {g!r} ({what}) appears {len(occurrences[g])} times in the map; "
-                             f"it marks one cell (first at {l0}:{c0})", ln, col)
-                    self.geometry_ok = False
-            # cells of each room: its letter cells plus the special cells placed in it
-            grid_room: dict[tuple[int, int], str] = {}
-            for short, e in info.rooms.items():
-                for rc in occurrences.get(e.glyph, ()):
-                    grid_room[rc] = short
-            special_cells: dict[str, tuple[int, int]] = {}
-            for g in special_room:
-                if g in occurrences:
-                    special_cells[g] = occurrences[g][0]
-            bad_special: set[tuple[int, int]] = set()
-            for g, rc in special_cells.items():
-                short = special_room[g]
-                e = info.glyphs[g]
-                r, c = rc
-                nbrs = [(r - 1, c), (r + 1, c), (r, c - 1), (r, c + 1)]
-                other_special = {special_cells[h] for h, s in special_room.items()
-                                 if s == short and h != g and h in special_cells}
-                room_has_letters = bool(occurrences.get(info.rooms[short].glyph))
-                if room_has_letters and not any(grid_room.get(n) == short or n in other_special
-                                                for n in nbrs):
-                    ln, col = mb.position(r, c)
-                    what = "start cell" if e.kind == "start" else f"{e.kind} {e.name.text}"
-                    self.err(f"{what} is in a wall: no neighbouring cell belongs to room {short}",
-                             ln, col, f"place {g!r} inside the {short} region (next to a "
-                             f"{info.rooms[short].glyph!r} cell)")
-                    bad_special.add(rc)
-                    self.geometry_ok = False
-            for g, rc in special_cells.items():
-                if rc not in bad_special:
-                    grid_room[rc] = special_room[g]
-            # connectivity of each room
-            by_room: dict[str, list[tuple[int, int]]] = {}
-            for rc, short in grid_room.items():
-                by_room.setdefault(short, []).append(rc)
-            for short, cells in by_room.items():
-                parts = _components(cells)
-                if len(parts) > 1:
-                    firsts = [min(p) for p in parts]
-                    firsts.sort()
-                    pos = [mb.position(*rc) for rc in firsts]
-                    listing = " and ".join(f"{l}:{c}" for l, c in pos[:2])
-                    count = "two" if len(parts) == 2 else f"{len(parts)} parts"
-                    self.err(f"room {short} on floor {fname} is split in {count}: the cells at "
-                             f"{listing} are not connected", pos[1][0], pos[1][1],
-                             "a room is one 4-connected letter region; join the parts or give "
-                             "them different letters")
-                    self.geometry_ok = False
-            cells_of = {s: frozenset(Cell(fname, r, c) for r, c in cells)
-                        for s, cells in by_room.items()}
-            for short in info.rooms:
-                if short in cells_of:
-                    q = f"{fname}.{short}"
-                    rooms[q] = Room(q, fname, info.rooms[short].glyph, cells_of[short])
-                    for cell in cells_of[short]:
-                        cell_room[cell] = q
-            # doors (not judged next to glyphs already reported as bad)
-            broken = set(unknown) | {g for g, e in info.glyphs.items() if e.kind == "room"
-                                     and e.name is not None and info.rooms.get(e.name.text) is not e}
-            floor_doors: list[str] = []
-            for g, e in info.glyphs.items():
-                if e.kind != "door" or g not in occurrences:
-                    continue
-                assert e.name is not None
-                d = e.name.text
-                if self.doors_decl.get(d, (None, None))[1] is not e:
-                    continue
-                r, c = occurrences[g][0]
-                ln, col = mb.position(r, c)
-
-                def room_at(rr: int, cc: int) -> str | None:
-                    return grid_room.get((rr, cc))
-
-                axes = []
-                for (a, b) in (((r, c - 1), (r, c + 1)), ((r - 1, c), (r + 1, c))):
-                    ra, rb = room_at(*a), room_at(*b)
-                    if ra is not None and rb is not None and ra != rb:
-                        axes.append((a, b, ra, rb))
-                if len(axes) != 1 and any(
-                        mb.rows[n[0]][n[1]] in broken for n in
-                        ((r, c - 1), (r, c + 1), (r - 1, c), (r + 1, c))
-                        if 0 <= n[0] < mb.height and 0 <= n[1] < mb.width):
-                    continue  # next to an unknown glyph (already reported)
-                if len(axes) != 1:
-                    around = ", ".join(f"{side} {room_at(*n) or 'wall'}" for side, n in (
-                        ("left", (r, c - 1)), ("right", (r, c + 1)), ("above", (r - 1, c)),
-                        ("below", (r + 1, c))))
-                    self.err(f"door {d} is not between exactly two rooms ({around})", ln, col,
-                             "a door sits on a wall cell with a cell of one room on one side and "
-                             "a cell of another room on the opposite side")
-                    self.geometry_ok = False
-                    continue
-                a, b, ra, rb = axes[0]
-                doors[d] = Door(d, fname, Cell(fname, r, c), (Cell(fname, *a), Cell(fname, *b)),
-                                (f"{fname}.{ra}", f"{fname}.{rb}"))
-                floor_doors.append(d)
-            # stairs, items, start
-            for g, e in info.glyphs.items():
-                if e.kind not in ("stair", "item", "start"):
-                    continue
-                rc = special_cells.get(g)
-                cell = Cell(fname, *rc) if rc is not None and rc not in bad_special else None
-                if e.kind == "stair":
-                    assert e.name is not None
-                    stairs_seen.setdefault(e.name.text, []).append((fname, e, cell))
-                elif e.kind == "start":
-                    starts.append((fname, e, cell))
-                else:
-                    assert e.name is not None
-                    if cell is not None and self.items_decl.get(e.name.text, (None, None))[1] is e:
-                        items[e.name.text] = Item(e.name.text, cell, f"{fname}.{special_room[g]}")
-            floors.append(Floor(fname, mb.rows, tuple(f"{fname}.{s}" for s in info.rooms
-                                                      if f"{fname}.{s}" in rooms),
-                                tuple(sorted(floor_doors))))
-            floor_cells[fname] = grid_room  # type: ignore[assignment]
-
-        stairs: dict[str, Stair] = {}
+            fm = _FloorMap(fdecl.name.text, info, fdecl.map, special_room)
+            self.read_map(fm)
+            self.room_cells(fm)
+            self.place_rooms(fm, parts)
+            floor_doors = self.place_doors(fm, parts)
+            self.place_specials(fm, parts)
+            fname = fm.name
+            parts.floors.append(Floor(fname, fm.block.rows,
+                                      tuple(f"{fname}.{s}" for s in info.rooms
+                                            if f"{fname}.{s}" in parts.rooms),
+                                      tuple(sorted(floor_doors))))
         if any(f.map is None for f in wdecl.floors):
             return None  # stairs and the start may sit on a floor whose map did not read
-        for sname, uses in stairs_seen.items():
+        stairs = self.link_stairs(parts)
+        start = self.start_cell(wdecl, parts.starts)
+        if not self.geometry_ok or self.errors or start is None:
+            return None
+        return World(self.world_name, tuple(parts.floors), parts.rooms, parts.doors, stairs,
+                     parts.items, start, parts.cell_room)
+
+    def claim_atom(self, atom: str, what: str, name: Name) -> None:
+        """Report ``name`` (a ``what``) when another name already became ``atom``."""
+        if atom in self.atoms:
+            other, oname = self.atoms[atom]
+            self.err(f"{what} and {other} both become the atom {atom} (first at "
+                     f"{oname.line}:{oname.column})", name.line, name.column,
+                     "names are mangled to lower case with '.' → '_'; rename one")
+        else:
+            self.atoms[atom] = (what, name)
+
+    def declare_floor(self, fdecl: FloorDecl) -> _FloorInfo | None:
+        """Declare a floor and its legend (None: a duplicate floor, skipped)."""
+        fname = fdecl.name.text
+        self.declare(fdecl.name, "floor")
+        if fname in self.floors:
+            first = self.floors[fname].decl.name
+            self.err(f"duplicate floor name {fname!r} (first at {first.line}:{first.column})",
+                     fdecl.name.line, fdecl.name.column)
+            return None
+        if fname == self.world_name:
+            self.err(f"floor {fname!r} has the world's name", fdecl.name.line,
+                     fdecl.name.column, "the world's name is the top-layer context; rename one")
+        info = _FloorInfo(fdecl, {}, {})
+        self.floors[fname] = info
+        self.claim_atom(at_atom(fname), f"floor {fname}", fdecl.name)
+        for e in fdecl.legend:
+            if e.glyph in _WALLS:
+                self.err(f"glyph {e.glyph!r} is the wall and cannot be redefined", e.line, e.column)
+                continue
+            if e.glyph in info.glyphs:
+                first_entry = info.glyphs[e.glyph]
+                self.err(f"glyph {e.glyph!r} is defined twice in the legend of floor {fname} "
+                         f"(first at {first_entry.line}:{first_entry.column})", e.line, e.column)
+                continue
+            info.glyphs[e.glyph] = e
+            if e.name is not None:
+                self.declare(e.name, e.kind)
+                self.declare_entry(info, e, e.name)
+        return info
+
+    def declare_entry(self, info: _FloorInfo, e: LegendEntry, name: Name) -> None:
+        """Declare the room, door or item ``name`` of legend entry ``e`` of a floor."""
+        fname = info.decl.name.text
+        first: Name | None
+        if e.kind == "room":
+            short = name.text
+            if short in info.rooms:
+                first = info.rooms[short].name
+                assert first is not None
+                self.err(f"duplicate room name {short!r} on floor {fname} (first at "
+                         f"{first.line}:{first.column})", name.line, name.column,
+                         "each room is one letter region with its own name")
+                return
+            info.rooms[short] = e
+            q = f"{fname}.{short}"
+            self.short_rooms.setdefault(short, []).append(q)
+            self.claim_atom(at_atom(q), f"room {q}", name)
+        elif e.kind in ("door", "item"):
+            declared = self.doors_decl if e.kind == "door" else self.items_decl
+            n = name.text
+            if n in declared:
+                first = declared[n][1].name
+                assert first is not None
+                self.err(f"duplicate {e.kind} name {n!r} (first at {first.line}:{first.column})",
+                         name.line, name.column)
+                return
+            declared[n] = (fname, e)
+            atom = open_atom(n) if e.kind == "door" else holding_atom(n)
+            self.claim_atom(atom, f"{e.kind} {n}", name)
+
+    def special_rooms(self, info: _FloorInfo) -> dict[str, str]:
+        """Resolve ``in ROOM`` of the floor's stairs, items and start: glyph → short room."""
+        fname = info.decl.name.text
+        special_room: dict[str, str] = {}
+        for e in info.glyphs.values():
+            if e.kind in ("stair", "item", "start"):
+                assert e.room is not None
+                r = e.room.text
+                if r in info.rooms:
+                    special_room[e.glyph] = r
+                else:
+                    where = [q for q in self.short_rooms.get(r, []) if not q.startswith(fname + ".")]
+                    hint = (f"room {r} is on another floor ({', '.join(where)}); "
+                            f"a {e.kind} lies in a room of its own floor") if where else ""
+                    self.err(f"undefined room {r!r} on floor {fname}"
+                             + _did_you_mean(r, info.rooms), e.room.line, e.room.column, hint)
+        return special_room
+
+    def read_map(self, fm: _FloorMap) -> None:
+        """Find the cells of each glyph; report unknown, unused and repeated glyphs."""
+        info, mb, fname = fm.info, fm.block, fm.name
+        for r, row in enumerate(mb.rows):
+            for c, ch in enumerate(row):
+                if ch in _WALLS:
+                    continue
+                (fm.occurrences if ch in info.glyphs else fm.unknown).setdefault(ch, []).append(
+                    (r, c))
+        keys = ", ".join(repr(g) for g in info.glyphs)
+        for ch, cells in fm.unknown.items():
+            ln, col = mb.position(*cells[0])
+            more = f" ({len(cells)} cells)" if len(cells) > 1 else ""
+            self.err(f"unknown glyph {ch!r} in the map of floor {fname}{more}", ln, col,
+                     f"the legend defines {keys or 'no glyphs'}; '#' and ' ' are walls")
+            self.geometry_ok = False
+        for g, e in info.glyphs.items():
+            if g not in fm.occurrences:
+                self.err(f"legend glyph {g!r} is not used in the map of floor {fname}",
+                         e.line, e.column, "remove the entry or place the glyph in the map")
+                self.geometry_ok = False
+            elif e.kind != "room" and len(fm.occurrences[g]) > 1:
+                ln, col = mb.position(*fm.occurrences[g][1])
+                l0, c0 = mb.position(*fm.occurrences[g][0])
+                what = f"{e.kind} {e.name.text}" if e.name else "start"
+                self.err(f"glyph {g!r} ({what}) appears {len(fm.occurrences[g])} times in the "
+                         f"map; it marks one cell (first at {l0}:{c0})", ln, col)
+                self.geometry_ok = False
+
+    def room_cells(self, fm: _FloorMap) -> None:
+        """The cells of each room: its letter cells plus the special cells placed in it
+        (a special cell with no neighbour in its room is reported and left out)."""
+        info, occurrences = fm.info, fm.occurrences
+        grid_room, special_room, special_cells = fm.grid_room, fm.special_room, fm.special_cells
+        for short, e in info.rooms.items():
+            for rc in occurrences.get(e.glyph, ()):
+                grid_room[rc] = short
+        for g in special_room:
+            if g in occurrences:
+                special_cells[g] = occurrences[g][0]
+        for g, (r, c) in special_cells.items():
+            short = special_room[g]
+            e = info.glyphs[g]
+            nbrs = [(r - 1, c), (r + 1, c), (r, c - 1), (r, c + 1)]
+            other_special = {special_cells[h] for h, s in special_room.items()
+                             if s == short and h != g and h in special_cells}
+            room_has_letters = bool(occurrences.get(info.rooms[short].glyph))
+            if room_has_letters and not any(grid_room.get(n) == short or n in other_special
+                                            for n in nbrs):
+                ln, col = fm.block.position(r, c)
+                what = "start cell" if e.name is None else f"{e.kind} {e.name.text}"
+                self.err(f"{what} is in a wall: no neighbouring cell belongs to room {short}",
+                         ln, col, f"place {g!r} inside the {short} region (next to a "
+                         f"{info.rooms[short].glyph!r} cell)")
+                fm.bad_special.add((r, c))
+                self.geometry_ok = False
+        for g, rc in special_cells.items():
+            if rc not in fm.bad_special:
+                grid_room[rc] = special_room[g]
+
+    def place_rooms(self, fm: _FloorMap, parts: _WorldParts) -> None:
+        """Report rooms split in parts; add the floor's rooms to ``parts``."""
+        fname, mb = fm.name, fm.block
+        by_room: dict[str, list[tuple[int, int]]] = {}
+        for rc, short in fm.grid_room.items():
+            by_room.setdefault(short, []).append(rc)
+        for short, cells in by_room.items():
+            pieces = _components(cells)
+            if len(pieces) > 1:
+                firsts = [min(p) for p in pieces]
+                firsts.sort()
+                pos = [mb.position(*rc) for rc in firsts]
+                listing = " and ".join(f"{l}:{c}" for l, c in pos[:2])
+                count = "two" if len(pieces) == 2 else f"{len(pieces)} parts"
+                self.err(f"room {short} on floor {fname} is split in {count}: the cells at "
+                         f"{listing} are not connected", pos[1][0], pos[1][1],
+                         "a room is one 4-connected letter region; join the parts or give "
+                         "them different letters")
+                self.geometry_ok = False
+        cells_of = {s: frozenset(Cell(fname, r, c) for r, c in cells)
+                    for s, cells in by_room.items()}
+        for short, e in fm.info.rooms.items():
+            if short in cells_of:
+                q = f"{fname}.{short}"
+                parts.rooms[q] = Room(q, fname, e.glyph, cells_of[short])
+                for cell in cells_of[short]:
+                    parts.cell_room[cell] = q
+
+    def place_doors(self, fm: _FloorMap, parts: _WorldParts) -> list[str]:
+        """Add the floor's doors to ``parts`` (those between exactly two rooms); their names.
+
+        Doors next to glyphs already reported as bad are not judged."""
+        info = fm.info
+        broken = set(fm.unknown) | {g for g, e in info.glyphs.items() if e.kind == "room"
+                                    and e.name is not None
+                                    and info.rooms.get(e.name.text) is not e}
+        floor_doors: list[str] = []
+        for g, e in info.glyphs.items():
+            if e.kind != "door" or g not in fm.occurrences:
+                continue
+            assert e.name is not None
+            d = e.name.text
+            if self.doors_decl.get(d, (None, None))[1] is not e:
+                continue
+            door = self.door(fm, d, fm.occurrences[g][0], broken)
+            if door is not None:
+                parts.doors[d] = door
+                floor_doors.append(d)
+        return floor_doors
+
+    def door(self, fm: _FloorMap, d: str, rc: tuple[int, int], broken: set[str]) -> Door | None:
+        """Door ``d`` at map cell ``rc`` (None: not between two rooms, reported unless next
+        to a ``broken`` glyph)."""
+        fname, mb, r, c = fm.name, fm.block, rc[0], rc[1]
+        ln, col = mb.position(r, c)
+
+        def room_at(rr: int, cc: int) -> str | None:
+            return fm.grid_room.get((rr, cc))
+
+        axes = []
+        for (a, b) in (((r, c - 1), (r, c + 1)), ((r - 1, c), (r + 1, c))):
+            ra, rb = room_at(*a), room_at(*b)
+            if ra is not None and rb is not None and ra != rb:
+                axes.append((a, b, ra, rb))
+        if len(axes) != 1 and any(
+                mb.rows[n[0]][n[1]] in broken for n in
+                ((r, c - 1), (r, c + 1), (r - 1, c), (r + 1, c))
+                if 0 <= n[0] < mb.height and 0 <= n[1] < mb.width):
+            return None  # next to an unknown glyph (already reported)
+        if len(axes) != 1:
+            around = ", ".join(f"{side} {room_at(*n) or 'wall'}" for side, n in (
+                ("left", (r, c - 1)), ("right", (r, c + 1)), ("above", (r - 1, c)),
+                ("below", (r + 1, c))))
+            self.err(f"door {d} is not between exactly two rooms ({around})", ln, col,
+                     "a door sits on a wall cell with a cell of one room on one side and "
+                     "a cell of another room on the opposite side")
+            self.geometry_ok = False
+            return None
+        a, b, ra, rb = axes[0]
+        return Door(d, fname, Cell(fname, r, c), (Cell(fname, *a), Cell(fname, *b)),
+                    (f"{fname}.{ra}", f"{fname}.{rb}"))
+
+    def place_specials(self, fm: _FloorMap, parts: _WorldParts) -> None:
+        """Collect the floor's stair ends and start cells; add its items to ``parts``."""
+        fname = fm.name
+        for g, e in fm.info.glyphs.items():
+            if e.kind not in ("stair", "item", "start"):
+                continue
+            rc = fm.special_cells.get(g)
+            cell = Cell(fname, *rc) if rc is not None and rc not in fm.bad_special else None
+            if e.kind == "stair":
+                assert e.name is not None
+                parts.stairs_seen.setdefault(e.name.text, []).append((fname, e, cell))
+            elif e.kind == "start":
+                parts.starts.append((fname, e, cell))
+            else:
+                assert e.name is not None
+                if cell is not None and self.items_decl.get(e.name.text, (None, None))[1] is e:
+                    parts.items[e.name.text] = Item(e.name.text, cell,
+                                                    f"{fname}.{fm.special_room[g]}")
+
+    def link_stairs(self, parts: _WorldParts) -> dict[str, Stair]:
+        """The stairs used on exactly two floors; the others are reported."""
+        stairs: dict[str, Stair] = {}
+        for sname, uses in parts.stairs_seen.items():
             on = [u[0] for u in uses]
             first = uses[0][1]
             if len(uses) == 1:
@@ -671,28 +739,32 @@ class _Resolver:
                 self.geometry_ok = False
             elif len(uses) > 2:
                 self.err(f"stair {sname} is used on {len(uses)} floors; a stair links exactly two",
-                         uses[2][1].line, uses[2][1].column, "give each pair of floors its own stair name")
+                         uses[2][1].line, uses[2][1].column,
+                         "give each pair of floors its own stair name")
                 self.geometry_ok = False
-            elif uses[0][2] is not None and uses[1][2] is not None:
-                c0, c1 = uses[0][2], uses[1][2]
-                stairs[sname] = Stair(sname, (c0, c1), (cell_room[c0], cell_room[c1]))
-        start: Cell | None = None
+            else:
+                end0, end1 = uses[0][2], uses[1][2]
+                if end0 is not None and end1 is not None:
+                    stairs[sname] = Stair(sname, (end0, end1),
+                                          (parts.cell_room[end0], parts.cell_room[end1]))
+        return stairs
+
+    def start_cell(self, wdecl: WorldDecl, starts: list[_Special]) -> Cell | None:
+        """The robot's initial cell (None after an error)."""
         if not starts:
             self.err("the world has no start cell", wdecl.name.line, wdecl.name.column,
                      "add `@ = start in ROOM` to a floor's legend and put '@' in its map")
             self.geometry_ok = False
-        else:
-            for _fname, e, _cell in starts[1:]:
-                f0 = starts[0][1]
-                self.err(f"a second start cell (the first is at {f0.line}:{f0.column})", e.line,
-                         e.column, "the robot has one initial cell")
-                self.geometry_ok = False
-            start = starts[0][2]
-            if start is None:
-                self.geometry_ok = False
-        if not self.geometry_ok or self.errors or start is None:
             return None
-        return World(self.world_name, tuple(floors), rooms, doors, stairs, items, start, cell_room)
+        for _fname, e, _cell in starts[1:]:
+            f0 = starts[0][1]
+            self.err(f"a second start cell (the first is at {f0.line}:{f0.column})", e.line,
+                     e.column, "the robot has one initial cell")
+            self.geometry_ok = False
+        start = starts[0][2]
+        if start is None:
+            self.geometry_ok = False
+        return start
 
     # ------------------------------------------------------------------ places and atoms
     def resolve_place(self, name: Name, purpose: str) -> tuple[str, str] | None:
@@ -1005,8 +1077,8 @@ class _Resolver:
                     queue.append(n)
         for q in world.rooms:
             if q not in seen:
-                f, short = q.split(".", 1)
-                e = self.floors[f].rooms[short]
+                fname, short = q.split(".", 1)
+                e = self.floors[fname].rooms[short]
                 self.warn(f"room {q} is unreachable from the start even with all doors open",
                           e.line, e.column, "unreachable-room")
         self.warnings.sort(key=lambda w: (w.line, w.column))

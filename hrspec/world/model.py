@@ -225,12 +225,13 @@ class World:
     items: Mapping[str, Item]
     start: Cell
     cell_room: Mapping[Cell, str] = field(repr=False)
-    _door_at: Mapping[Cell, tuple[str, ...]] = field(repr=False, default=None)  # type: ignore[assignment]
-    _stair_at: Mapping[Cell, str] = field(repr=False, default=None)  # type: ignore[assignment]
-    _item_at: Mapping[Cell, tuple[str, ...]] = field(repr=False, default=None)  # type: ignore[assignment]
+    # indexes, set by __post_init__
+    _door_at: Mapping[Cell, tuple[str, ...]] = field(repr=False, init=False)
+    _stair_at: Mapping[Cell, str] = field(repr=False, init=False)
+    _item_at: Mapping[Cell, tuple[str, ...]] = field(repr=False, init=False)
     _by_room: Mapping[str, tuple[tuple[str, ...], tuple[str, ...], tuple[str, ...]]] = field(
-        repr=False, default=None)  # type: ignore[assignment]
-    _by_floor: Mapping[str, tuple[Floor, tuple[str, ...]]] = field(repr=False, default=None)  # type: ignore[assignment]
+        repr=False, init=False)
+    _by_floor: Mapping[str, tuple[Floor, tuple[str, ...]]] = field(repr=False, init=False)
 
     def __post_init__(self) -> None:
         floors = {f.name for f in self.floors}
