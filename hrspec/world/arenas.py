@@ -9,29 +9,20 @@ from __future__ import annotations
 
 import functools
 import itertools
-from collections.abc import Sequence
+from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass
 
 from hrspec.automata.bdd import manager
 from hrspec.errors import LimitExceededError
-from hrspec.games.arena import Arena, csr_from_lists
-from hrspec.world.envclasses import DoorClasses
+from hrspec.games.arena import Arena, arena_from_game_graph, csr_from_lists
 from hrspec.hierarchy.specs import context_atom
 from hrspec.logic.ast import Formula, atoms_of
-from hrspec.world import (
-    TOP_LAYER,
-    LoadedSpec,
-    World,
-    closed_atom,
-    context_of,
-    holding_atom,
-    local_game,
-    neighbour_rooms,
-    observed_assumption,
-    open_atom,
-    other_room,
-    pose_moves,
-)
+from hrspec.world.build import LoadedSpec
+from hrspec.world.envclasses import DoorClasses
+from hrspec.world.layering import (TOP_LAYER, context_of, neighbour_rooms, observed_assumption,
+                                   other_room)
+from hrspec.world.local_games import WorldLocalGame, local_game, pose_moves
+from hrspec.world.model import World, closed_atom, holding_atom, open_atom
 
 __all__ = ["STAY_ATOM", "ACCEPT_ATOM", "Stay", "held_atoms", "local_arena",
            "local_assumptions", "reduced_arena", "accept_dba", "ExplicitVertices",
@@ -67,7 +58,7 @@ MAX_ENV_MOVES = 5_000_000
 @functools.lru_cache(maxsize=1024)
 def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_000,
                 max_env_moves: int = MAX_ENV_MOVES, held: frozenset[str] | None = None,
-                stays: bool = False):
+                stays: bool = False) -> tuple[Arena, dict, WorldLocalGame]:
     """``(arena, ids, g)``: the arena of G^layer_ctx, its vertex map ``{(kind, x, y): id}``
     and the local game graph. Built from every (env state, inside state) letter, or with
     ``held`` (a set of ``holding_*`` atoms) from the letters whose held set is ``held``: the
@@ -81,66 +72,91 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
     LimitExceededError
         When the environment's moves alone would exceed ``max_env_moves`` edges.
     """
-    from hrspec.games.arena import arena_from_game_graph
-
     g = local_game(world, layer, ctx)
-    if layer == 0:  # every env state at every pose, each with every env move
-        counts = [(2 ** len(g.env_atoms), 2 ** len(g.env_atoms))] * len(g.inside)
-    else:
-        some_x = next(iter(g.env_states()))  # holds nothing: the most env moves
-        counts = [(sum(1 for _ in g.env_states_at(y)), len(g.env_moves(some_x, y)))
-                  for y in g.inside]
+    _check_env_moves(g, max_env_moves)
+    codes = _Codes(g)
+    env_moves, sys_moves = _explicit_moves(g, codes, stays)
+    label, name = _explicit_letters(g, codes)
+    starts = [y for y in g.inside
+              if held is None or layer > 0 or g.held_atoms(frozenset(), y) == held]
+    initial = [(codes.x_of(x), codes.y_of(y)) for y in starts for x in g.env_states_at(y)
+               if held is None or layer == 0 or g.held_atoms(x, y) == held]
+    arena, coded = arena_from_game_graph(
+        initial, env_moves, sys_moves, label, dead_ends="loop",  # type: ignore[arg-type]
+        max_vertices=max_vertices, name=name, distinct=True)  # type: ignore[arg-type]
+    xs, ys = codes.xs, codes.ys
+    ids = {(kind, xs[xi], ys[yi]): v for (kind, xi, yi), v in coded.items()}  # type: ignore[misc]
+    return arena, ids, g
+
+
+def _check_env_moves(g: WorldLocalGame, max_env_moves: int) -> None:
+    """LimitExceededError when the environment's moves of ``g`` exceed ``max_env_moves``."""
+    counts = g.env_move_counts()
     bound = sum(a * b for a, b in counts)
     if bound > max_env_moves:
         raise LimitExceededError(
-            f"local game of {ctx} (layer {layer}) needs about {bound:,} environment moves "
-            f"(up to {max(a for a, _ in counts):,} env states with up to "
+            f"local game of {g.context} (layer {g.layer}) needs about {bound:,} environment "
+            f"moves (up to {max(a for a, _ in counts):,} env states with up to "
             f"{max(b for _, b in counts):,} moves each, at {len(g.inside)} inside states; "
             f"limit {max_env_moves:,}): split the context into smaller ones or give it fewer "
             f"doors")
 
-    reads = _move_reads(world, layer, g)
-    held_env = frozenset(a for a in g.env_atoms if a.startswith("holding_"))
-    # States are numbered as they appear, and the arena is built over the numbers: the
-    # vertex keys then hash and compare as ints (a pose's hash and == are Python calls).
-    xs: list = []
-    ys: list = []
-    xcode: dict = {}
-    ycode: dict = {}
 
-    def code(table: dict, objs: list, obj) -> int:
-        c = table.get(obj)
+class _Codes:
+    """Env and system states numbered as they appear: an arena built over the numbers has
+    vertex keys that hash and compare as ints (a pose's hash and == are Python calls)."""
+
+    __slots__ = ("g", "xs", "xcode", "ys", "ycode", "base_of", "exit_at")
+
+    def __init__(self, g: WorldLocalGame) -> None:
+        self.g = g
+        self.xs: list = []
+        self.xcode: dict = {}
+        self.ys: list = []
+        self.ycode: dict = {}
+        self.base_of: list = []  # the state itself, or the state a Stay copies
+        self.exit_at: list[bool] = []
+
+    def x_of(self, x: Hashable) -> int:
+        """The number of env state ``x``."""
+        c = self.xcode.get(x)
         if c is None:
-            c = table[obj] = len(objs)
-            objs.append(obj)
+            c = self.xcode[x] = len(self.xs)
+            self.xs.append(x)
         return c
 
-    exit_at: list[bool] = []
+    def y_of(self, y: Hashable) -> int:
+        """The number of system state ``y`` (a state or its :class:`Stay` copy)."""
+        c = self.ycode.get(y)
+        if c is None:
+            c = self.ycode[y] = len(self.ys)
+            self.ys.append(y)
+            self.base_of.append(y.state if isinstance(y, Stay) else y)
+            self.exit_at.append(self.g.is_exit(self.base_of[c]))
+        return c
+
+
+def _explicit_moves(g: WorldLocalGame, codes: _Codes, stays: bool) -> tuple[Callable, Callable]:
+    """The coded move functions ``(env_moves, sys_moves)`` of :func:`local_arena`."""
+    xs, base_of, exit_at = codes.xs, codes.base_of, codes.exit_at
+    x_of, y_of = codes.x_of, codes.y_of
+    held_env = frozenset(a for a in g.env_atoms if a.startswith("holding_"))
+    reads = _move_reads(g)
+    waits = g.layer > 0
     env_memo: dict = {}
     sys_memo: dict = {}
 
-    base_of: list = []  # the state itself, or the state a Stay copies
-
-    def y_of(y) -> int:
-        c = ycode.get(y)
-        if c is None:
-            c = ycode[y] = len(ys)
-            ys.append(y)
-            base_of.append(y.state if isinstance(y, Stay) else y)
-            exit_at.append(g.is_exit(base_of[c]))
-        return c
-
-    def env_moves(xi: int, yi: int):
+    def env_moves(xi: int, yi: int) -> tuple[int, ...]:
         if exit_at[yi]:
             return (xi,)
         x, y = xs[xi], base_of[yi]
         key = (x & held_env, yi)  # env moves read the held items only
         out = env_memo.get(key)
         if out is None:
-            out = env_memo[key] = tuple(code(xcode, xs, x2) for x2 in g.env_moves(x, y))
+            out = env_memo[key] = tuple(x_of(x2) for x2 in g.env_moves(x, y))
         return out
 
-    def sys_moves(xi: int, yi: int):
+    def sys_moves(xi: int, yi: int) -> tuple[int, ...]:
         y = base_of[yi]
         key = (xs[xi] & reads(y), yi)  # the doors the system may pass from y
         out = sys_memo.get(key)
@@ -150,22 +166,25 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
             else:
                 out = tuple(y_of(y2) for y2 in g.sys_moves(key[0], y))
                 stay = y_of(Stay(y)) if stays else y_of(y)
-                if layer > 0 and stay not in out:
+                if waits and stay not in out:
                     out += (stay,)
             sys_memo[key] = out
         return out
 
+    return env_moves, sys_moves
+
+
+def _explicit_letters(g: WorldLocalGame, codes: _Codes) -> tuple[Callable, Callable]:
+    """The coded ``(label, name)`` functions of :func:`local_arena`."""
+    xs, ys, base_of = codes.xs, codes.ys, codes.base_of
     base_memo: dict = {}
     x_names: dict = {}
     y_names: dict = {}
 
-    def label(xi: int, yi: int):
+    def label(xi: int, yi: int) -> frozenset[str]:
         base = base_memo.get(yi)
         if base is None:
-            y = base_of[yi]
-            ctx_y = ctx if layer >= TOP_LAYER else context_of(world, layer, y)
-            base = g.label(frozenset(), y) | {context_atom(ctx_y)}
-            base = base_memo[yi] = base | {STAY_ATOM} if y is not ys[yi] else base
+            base = base_memo[yi] = _base_label(g, base_of[yi], ys[yi])
         return xs[xi] | base
 
     def name(kind: str, xi: int, yi: int) -> str:
@@ -178,32 +197,26 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
                                                       else "")
         return f"{kind}({xn}|{yn})"
 
-    starts = [y for y in g.inside
-              if held is None or layer > 0 or held_atoms(0, frozenset(), y) == held]
-    initial = [(code(xcode, xs, x), y_of(y)) for y in starts for x in g.env_states_at(y)
-               if held is None or layer == 0 or held_atoms(layer, x, y) == held]
-    arena, coded = arena_from_game_graph(
-        initial, env_moves, sys_moves, label, dead_ends="loop", max_vertices=max_vertices,
-        name=name, distinct=True)
-    ids = {(kind, xs[xi], ys[yi]): v for (kind, xi, yi), v in coded.items()}
-    return arena, ids, g
+    return label, name
 
 
-def _move_reads(world: World, layer: int, g):
+def _base_label(g: WorldLocalGame, y: Hashable, coded: Hashable) -> frozenset[str]:
+    """The atoms of a letter at ``y`` besides its env state: y's place, the context atom of
+    y's context, and :data:`STAY_ATOM` when ``coded`` is a stay copy of ``y``."""
+    ctx_y = g.context if g.layer >= TOP_LAYER else context_of(g.world, g.layer, y)  # type: ignore[arg-type]
+    base = g.label(frozenset(), y) | {context_atom(ctx_y)}  # type: ignore[arg-type]
+    return base | {STAY_ATOM} if y is not coded else base
+
+
+def _move_reads(g: WorldLocalGame) -> Callable[[Hashable], frozenset[str]]:
     """``reads(y)``: the env atoms the system's moves from ``y`` depend on (the open doors
     it may pass), memoised per state."""
     memo: dict = {}
 
-    def reads(y) -> frozenset[str]:
+    def reads(y: Hashable) -> frozenset[str]:
         out = memo.get(y)
         if out is None:
-            if layer == 0:
-                doors = world.doors_at(y.cell)
-            elif layer == 1 and not g.is_exit(y):
-                doors = world.room_doors(str(y))
-            else:
-                doors = ()
-            out = memo[y] = frozenset(open_atom(d) for d in doors)
+            out = memo[y] = g.door_reads(y)  # type: ignore[arg-type]
         return out
 
     return reads
@@ -214,11 +227,11 @@ def _atoms(formula: Formula) -> frozenset[str]:
     return atoms_of(formula)
 
 
-def held_atoms(layer: int, x: frozenset[str], y) -> frozenset[str]:
+def held_atoms(layer: int, x: frozenset[str], y: Hashable) -> frozenset[str]:
     """The ``holding_*`` atoms of the letter (x, y) of a layer-``layer`` local game: the
     pose's items at layer 0, the observed ``holding_*`` env atoms above."""
     if layer == 0:
-        return frozenset(holding_atom(i) for i in y.held)
+        return frozenset(holding_atom(i) for i in y.held)  # type: ignore[attr-defined]
     return frozenset(a for a in x if a.startswith("holding_"))
 
 
@@ -356,18 +369,25 @@ def reduced_arena(world: World, layer: int, ctx: str, dba, task_atoms: frozenset
     environment vertex of an inside state that is no stay copy); ``vertices`` maps letters
     to vertices (:class:`ReducedVertices`).
     """
-    b = _Reduced(world, layer, ctx, dba, task_atoms, held)
+    if layer not in _REDUCED:
+        raise ValueError(f"reduced arenas are built for layers 0 and 1, not {layer}")
+    b = _REDUCED[layer](world, ctx, dba, task_atoms, held)
     arena = b.build(stays, max_vertices)
     return arena, b.vertices(), b.g
 
 
-class _Reduced:
-    """The move, label and start functions of :func:`reduced_arena` (over coded states)."""
+class _Reduced(_Codes):
+    """The move, label and start functions of :func:`reduced_arena` (over coded states);
+    :class:`_ReducedRoom` and :class:`_ReducedFloor` are its layers."""
 
-    def __init__(self, world: World, layer: int, ctx: str, dba, task_atoms: frozenset[str],
+    layer = 0
+    observed = False  # door variables are closed_d (a floor observes its doors)
+
+    def __init__(self, world: World, ctx: str, dba, task_atoms: frozenset[str],
                  held: frozenset[str] | None) -> None:
-        self.world, self.layer, self.ctx, self.dba, self.held = world, layer, ctx, dba, held
-        self.g = g = local_game(world, layer, ctx)
+        self.world, self.ctx, self.dba, self.held = world, ctx, dba, held
+        g = local_game(world, self.layer, ctx)
+        _Codes.__init__(self, g)
         env = frozenset(g.env_atoms)
         self.hold = frozenset(a for a in env if a.startswith("holding_"))
         self.tatoms = (frozenset(task_atoms) & env) - self.hold
@@ -375,12 +395,6 @@ class _Reduced:
                                 if open_atom(d) in self.tatoms or closed_atom(d) in self.tatoms)
         self.init = dba.initial if dba is not None else 0
         self.accepting = dba.accepting if dba is not None else frozenset()
-        self.xs: list = []
-        self.xcode: dict = {}
-        self.ys: list = []
-        self.ycode: dict = {}
-        self.base_of: list = []
-        self.exit_at: list[bool] = []
         self.memo: dict = {}
         self.abstract: dict = {}
         self.group_memo: dict = {}
@@ -390,37 +404,24 @@ class _Reduced:
         self.supports: dict = {}
         self.cofactors: dict = {}
         self.anodes: list = []
-        self.door_classes = DoorClasses(dba, layer == 1)
+        self.door_classes: DoorClasses | None = DoorClasses(dba, self.observed)
         self.open_of = {d: open_atom(d) for d in world.doors}
         self.closed_of = {d: closed_atom(d) for d in world.doors}
-        self.reads = _move_reads(world, layer, g)
+        self.reads = _move_reads(g)
         self.starts: list = []
-
-    # -- coding --------------------------------------------------------------------
-    def x_of(self, x) -> int:
-        c = self.xcode.get(x)
-        if c is None:
-            c = self.xcode[x] = len(self.xs)
-            self.xs.append(x)
-        return c
-
-    def y_of(self, y) -> int:
-        c = self.ycode.get(y)
-        if c is None:
-            c = self.ycode[y] = len(self.ys)
-            self.ys.append(y)
-            self.base_of.append(y.state if isinstance(y, Stay) else y)
-            self.exit_at.append(self.g.is_exit(self.base_of[c]))
-        return c
 
     # -- doors ---------------------------------------------------------------------
     def doors(self, y) -> tuple[str, ...]:
         """The doors an environment move at ``y`` sets."""
-        room = self.ctx if self.layer == 0 else str(y)
+        room = self._room(y)
         out = self.door_memo.get(room)
         if out is None:
             out = self.door_memo[room] = tuple(sorted(self.world.room_doors(room)))
         return out
+
+    def _room(self, y) -> str:
+        """The room whose doors an environment move at ``y`` sets."""
+        raise NotImplementedError
 
     def groups(self, y) -> tuple[tuple[str, ...], ...]:
         """The door groups whose 'one of them is open' the system's moves and the task
@@ -431,25 +432,11 @@ class _Reduced:
         return out
 
     def _groups(self, y) -> tuple[tuple[str, ...], ...]:
-        w, doors = self.world, self.doors(y)
-        if self.layer == 0:
-            own = set(w.doors_at(y.cell)) & set(doors)
-            out = [(d,) for d in sorted(own | (self.tdoors & set(doors)))]
-        else:
-            by_room: dict[str, list[str]] = {}
-            for d in doors:
-                by_room.setdefault(other_room(w.doors[d].rooms, str(y)), []).append(d)
-            out = [tuple(v) for _, v in sorted(by_room.items())]
-            out += [(d,) for d in sorted(self.tdoors & set(doors))]
-        return tuple(out)
+        raise NotImplementedError
 
     def config(self, doors: Sequence[str], opened: frozenset[str]) -> frozenset[str]:
-        """The env atoms of the doors with ``opened`` open (observed doors above layer 0)."""
-        op = self.open_of
-        if self.layer == 0:
-            return frozenset(op[d] for d in opened)
-        cl = self.closed_of
-        return frozenset(op[d] if d in opened else cl[d] for d in doors)
+        """The env atoms of the doors with ``opened`` open."""
+        raise NotImplementedError
 
     def classes(self, p: int, doors: tuple[str, ...], groups, rest: frozenset[str],
                 require=None) -> dict:
@@ -465,14 +452,8 @@ class _Reduced:
 
     # -- moves ---------------------------------------------------------------------
     def rests(self, y, held_now: frozenset[str]) -> list[frozenset[str]]:
-        """The held sets after an environment move at ``y`` (layer 1: items of the room
-        may be picked up)."""
-        if self.layer == 0:
-            return [frozenset()]
-        new = sorted(holding_atom(i) for i in self.world.room_items(str(y))
-                     if holding_atom(i) not in held_now)
-        return [held_now | frozenset(c) for k in range(len(new) + 1)
-                for c in itertools.combinations(new, k)]
+        """The held sets after an environment move at ``y``."""
+        raise NotImplementedError
 
     def sys_moves(self, stays: bool):
         g, layer, memo = self.g, self.layer, {}
@@ -494,14 +475,11 @@ class _Reduced:
 
         return moves
 
-    def label(self, xi: int, yi: int):
+    def label(self, xi: int, yi: int) -> frozenset[str]:
         key = ("label", yi)
         base = self.memo.get(key)
         if base is None:
-            y = self.base_of[yi]
-            ctx_y = self.ctx if self.layer >= TOP_LAYER else context_of(self.world, self.layer, y)
-            base = self.g.label(frozenset(), y) | {context_atom(ctx_y)}
-            base = self.memo[key] = base | {STAY_ATOM} if y is not self.ys[yi] else base
+            base = self.memo[key] = _base_label(self.g, self.base_of[yi], self.ys[yi])
         p, bits, _ = self.xs[xi]
         return bits | base | ({ACCEPT_ATOM} if p in self.accepting else frozenset())
 
@@ -515,8 +493,7 @@ class _Reduced:
     def initial(self, stays: bool) -> list[tuple[int, int]]:
         """The coded starts: the classes of the explicit arena's starts."""
         out: dict[tuple[int, int], None] = {}
-        letters = self._start_letters0() if self.layer == 0 else self._start_letters1(stays)
-        for y, doors, rest, require in letters:
+        for y, doors, rest, require in self.start_letters(stays):
             groups = tuple((d,) for d in sorted(self.tdoors & set(doors)))
             for (t, _), reps in self.classes(self.init, doors, groups, rest, require).items():
                 x = (t, (reps[0] & self.tatoms) | rest, 0)
@@ -524,59 +501,9 @@ class _Reduced:
         self.starts = list(out)
         return self.starts
 
-    def _start_letters0(self) -> list[tuple]:
-        """Layer 0: every door state at every pose reachable from the starts."""
-        g, held = self.g, self.held
-        todo = [y for y in g.inside if held is None or held_atoms(0, frozenset(), y) == held]
-        seen = dict.fromkeys(todo)
-        every = frozenset(g.env_atoms)
-        while todo:
-            y = todo.pop()
-            for y2 in pose_moves(self.world, every, y):
-                if y2 not in seen and g.is_inside(y2):
-                    seen[y2] = None
-                    todo.append(y2)
-        doors = self.doors(None)
-        return [(y, doors, frozenset(), None) for y in seen]
-
-    def _sources(self, room: str) -> list[tuple]:
-        """``(doors, require)`` of the observations a letter at ``room`` may carry
-        (:meth:`hrspec.world.local_games.FloorGame.env_states_at`)."""
-        w = self.world
-        out = [(self.doors(room), None)]
-        for r in neighbour_rooms(w, room):
-            if w.floor_of_room(r) != w.floor_of_room(room):
-                out.append(((), None))
-            else:
-                out.append((self.doors(r), _joins(w, r, room)))
-        return out
-
-    def _start_letters1(self, stays: bool) -> list[tuple]:
-        """Layer 1: the initial letters, and every letter a move into an inside room
-        reads from a reachable (room, held set)."""
-        g, hold = self.g, sorted(self.hold)
-        firsts = ([frozenset(c) for k in range(len(hold) + 1)
-                   for c in itertools.combinations(hold, k)]
-                  if self.held is None else [self.held])
-        letters = [(y, d, r, req) for y in g.inside for r in firsts for d, req in self._sources(y)]
-        todo = [(y, r) for y in g.inside for r in firsts]
-        seen = set(todo)
-        while todo:
-            y, r = todo.pop()
-            doors = self.doors(y)
-            every = frozenset(open_atom(d) for d in doors)
-            for r2 in self.rests(y, r):
-                nxt = [(y2, _joins(self.world, y, y2)) for y2 in g.sys_moves(every, y)
-                       if not g.is_exit(y2)]
-                if not stays:
-                    nxt.append((y, None))
-                for y2, req in nxt:
-                    letters.append((y2, doors, r2, req))
-                for state in [(y2, r2) for y2, _ in nxt] + [(y, r2)]:
-                    if state not in seen:
-                        seen.add(state)
-                        todo.append(state)
-        return list(dict.fromkeys(letters))
+    def start_letters(self, stays: bool) -> list[tuple]:
+        """``(y, doors, rest, require)`` of the letters the starts are the classes of."""
+        raise NotImplementedError
 
     def classify_start(self, x: frozenset[str]):
         """The environment state of a start vertex whose letter's env part is ``x``."""
@@ -783,6 +710,121 @@ class _Reduced:
         self.cofactors.clear()
         self.door_classes = None
         return out
+
+
+class _ReducedRoom(_Reduced):
+    """:class:`_Reduced` of a room game: an environment move sets the room's doors."""
+
+    layer = 0
+    observed = False
+
+    def _room(self, y) -> str:
+        return self.ctx
+
+    def _groups(self, y) -> tuple[tuple[str, ...], ...]:
+        own = set(self.world.doors_at(y.cell)) & set(self.doors(y))
+        return tuple((d,) for d in sorted(own | (self.tdoors & set(self.doors(y)))))
+
+    def config(self, doors: Sequence[str], opened: frozenset[str]) -> frozenset[str]:
+        """The ``open_*`` atoms of the doors in ``opened``."""
+        op = self.open_of
+        return frozenset(op[d] for d in opened)
+
+    def rests(self, y, held_now: frozenset[str]) -> list[frozenset[str]]:
+        """The held sets after an environment move: none (a pose holds its items)."""
+        return [frozenset()]
+
+    def start_letters(self, stays: bool) -> list[tuple]:
+        """Every door state at every pose reachable from the starts."""
+        g, held = self.g, self.held
+        todo = [y for y in g.inside if held is None or g.held_atoms(frozenset(), y) == held]
+        seen = dict.fromkeys(todo)
+        every = frozenset(g.env_atoms)
+        while todo:
+            y = todo.pop()
+            for y2 in pose_moves(self.world, every, y):  # type: ignore[arg-type]
+                if y2 not in seen and g.is_inside(y2):
+                    seen[y2] = None
+                    todo.append(y2)
+        doors = self.doors(None)
+        return [(y, doors, frozenset(), None) for y in seen]
+
+
+class _ReducedFloor(_Reduced):
+    """:class:`_Reduced` of a floor game: an environment move sets the doors of the robot's
+    room, observed (each ``open_d`` or ``closed_d``), and may pick up the room's items."""
+
+    layer = 1
+    observed = True
+
+    def _room(self, y) -> str:
+        return str(y)
+
+    def _groups(self, y) -> tuple[tuple[str, ...], ...]:
+        w, doors = self.world, self.doors(y)
+        by_room: dict[str, list[str]] = {}
+        for d in doors:
+            by_room.setdefault(other_room(w.doors[d].rooms, str(y)), []).append(d)
+        out = [tuple(v) for _, v in sorted(by_room.items())]
+        out += [(d,) for d in sorted(self.tdoors & set(doors))]
+        return tuple(out)
+
+    def config(self, doors: Sequence[str], opened: frozenset[str]) -> frozenset[str]:
+        """``open_d`` for the doors in ``opened``, ``closed_d`` for the others."""
+        op, cl = self.open_of, self.closed_of
+        return frozenset(op[d] if d in opened else cl[d] for d in doors)
+
+    def rests(self, y, held_now: frozenset[str]) -> list[frozenset[str]]:
+        """The held sets after an environment move at ``y``: items of the room may be
+        picked up."""
+        new = sorted(holding_atom(i) for i in self.world.room_items(str(y))
+                     if holding_atom(i) not in held_now)
+        return [held_now | frozenset(c) for k in range(len(new) + 1)
+                for c in itertools.combinations(new, k)]
+
+    def _sources(self, room: str) -> list[tuple[tuple[str, ...], tuple[str, ...] | None]]:
+        """``(doors, require)`` of the observations a letter at ``room`` may carry
+        (:meth:`hrspec.world.local_games.FloorGame.env_states_at`)."""
+        w = self.world
+        out: list[tuple[tuple[str, ...], tuple[str, ...] | None]] = [(self.doors(room), None)]
+        for r in neighbour_rooms(w, room):
+            if w.floor_of_room(r) != w.floor_of_room(room):
+                out.append(((), None))
+            else:
+                out.append((self.doors(r), _joins(w, r, room)))
+        return out
+
+    def start_letters(self, stays: bool) -> list[tuple]:
+        """The initial letters, and every letter a move into an inside room reads from a
+        reachable (room, held set)."""
+        g, hold = self.g, sorted(self.hold)
+        firsts = ([frozenset(c) for k in range(len(hold) + 1)
+                   for c in itertools.combinations(hold, k)]
+                  if self.held is None else [self.held])
+        letters = [(y, d, r, req) for y in g.inside for r in firsts
+                   for d, req in self._sources(str(y))]
+        todo = [(str(y), r) for y in g.inside for r in firsts]
+        seen = set(todo)
+        while todo:
+            y, r = todo.pop()
+            doors = self.doors(y)
+            every = frozenset(open_atom(d) for d in doors)
+            for r2 in self.rests(y, r):
+                nxt: list[tuple[str, tuple[str, ...] | None]] = [
+                    (str(y2), _joins(self.world, y, str(y2))) for y2 in g.sys_moves(every, y)
+                    if not g.is_exit(y2)]
+                if not stays:
+                    nxt.append((y, None))
+                for y2, req in nxt:
+                    letters.append((y2, doors, r2, req))
+                for state in [(y2, r2) for y2, _ in nxt] + [(y, r2)]:
+                    if state not in seen:
+                        seen.add(state)
+                        todo.append(state)
+        return list(dict.fromkeys(letters))
+
+
+_REDUCED: dict[int, type[_Reduced]] = {0: _ReducedRoom, 1: _ReducedFloor}
 
 
 def _joins(world: World, a: str, b: str) -> tuple[str, ...] | None:

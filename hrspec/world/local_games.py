@@ -218,6 +218,13 @@ class WorldLocalGame:
         """The ``holding_*`` atoms of the letter (x, y): the observed env atoms."""
         return _held_part(x)
 
+    def env_move_counts(self) -> list[tuple[int, int]]:
+        """Per inside state, how many env states its env vertices have and how many env
+        moves each has at most (an explicit arena's environment edges, counted)."""
+        some_x = next(iter(self.env_states()))  # holds nothing: the most env moves
+        return [(sum(1 for _ in self.env_states_at(y)), len(self.env_moves(some_x, y)))
+                for y in self.inside]
+
     def visible_atoms(self) -> tuple[str, ...]:
         """Atoms a task of the context may mention: its env atoms and every atom of a label
         of an inside or exit state (sorted)."""
@@ -271,6 +278,11 @@ class RoomGame(WorldLocalGame):
 
     def _env_moves(self, x: frozenset[str], y: State) -> tuple[frozenset[str], ...]:
         return tuple(subsets(self.env_atoms))
+
+    def env_move_counts(self) -> list[tuple[int, int]]:
+        """Every env state at every pose, each with every env move."""
+        n = 2 ** len(self.env_atoms)
+        return [(n, n)] * len(self.inside)
 
     def _sys_moves(self, x_new: frozenset[str], y: State) -> tuple[State, ...]:
         if not isinstance(y, Pose):
