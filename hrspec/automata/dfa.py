@@ -17,9 +17,13 @@ from typing import ClassVar
 from hrspec.automata.bdd import Guard, cube_literals, declare, manager, var
 from hrspec.automata.diagram import Diagram, DiagramEdges, from_rows
 
-__all__ = ["SymbolicAutomaton", "DFA", "DBA", "Letter"]
+__all__ = ["SymbolicAutomaton", "DFA", "DBA", "Letter", "Row", "Edges"]
 
 Letter = frozenset[str]
+#: The edges of one state: ``(target, guard)`` pairs sorted by target.
+Row = tuple[tuple[int, Guard], ...]
+#: The edges of every state: a tuple of rows or a :class:`~hrspec.automata.diagram.DiagramEdges`.
+Edges = Sequence[Row]
 
 
 @dataclass(frozen=True, slots=True)
@@ -46,7 +50,7 @@ class SymbolicAutomaton:
     atoms: tuple[str, ...]
     initial: int
     accepting: frozenset[int]
-    edges: tuple[tuple[tuple[int, Guard], ...], ...]
+    edges: Edges
     label: str = ""
     _cache: dict = field(default_factory=dict, compare=False, repr=False, hash=False)
 

@@ -469,10 +469,12 @@ def minimize_diagram(d: Diagram, initial: int, accepting: Callable[[int], bool],
     keys = [0] * len(nodes)
     table: dict[Node, int] = {}
     _relabel(nodes, block, keys, table)
-    if merge:
-        _refine(nodes, roots, block, keys, table)
-    qnodes = list(table)  # children first: a key is created after its children's
-    rootkey = [keys[r] if r >= 0 else ~block[~r] for r in roots]
+    if not (merge and _refine(nodes, roots, block, keys, table)):
+        qnodes = list(table)  # children first: a key is created after its children's
+        rootkey = [keys[r] if r >= 0 else ~block[~r] for r in roots]
+    else:  # no two states merge: the quotient is ``d`` itself
+        block = list(range(n))
+        qnodes, rootkey = list(nodes), list(roots)
     rep: dict[int, int] = {}
     for q in range(n):
         rep.setdefault(block[q], q)
@@ -536,27 +538,61 @@ def _fresh_by_guards(atoms: tuple[str, ...], qnodes: list[Node], root: int,
             stack.append(lo)
     if len(leaves) <= 1:
         return leaves
-    bdd = manager()
-    inside = set(reach)
-    pc: dict[int, Guard] = {root: bdd.true}
-    gl: dict[int, Guard] = {}
-    for r in sorted(reach, reverse=True):  # parents before children
+    # only the nodes with a new leaf below carry path conditions (children before parents)
+    useful = {~b for b in leaves}
+    reach.sort()
+    for r in reach:
+        _, lo, hi = qnodes[r]
+        if lo in useful or hi in useful:
+            useful.add(r)
+    keys = _least_letters(atoms, qnodes, root, [r for r in reversed(reach) if r in useful],
+                          useful)
+    return sorted(leaves, key=lambda b: keys[~b])
+
+
+def _least_letters(atoms: tuple[str, ...], qnodes: list[Node], root: int,
+                   top_down: list[int], useful: set[int]) -> dict[int, tuple[bool, ...]]:
+    """The least letter (over the sorted atoms, false before true) leading from ``root`` to
+    each leaf in ``useful``; ``top_down``: the nodes of ``useful`` under ``root``, parents
+    first.  The path conditions are built in a private manager whose order is the sorted
+    atoms, where the least letter of a guard is one walk down its BDD."""
+    from hrspec.automata.bdd import cudd_module
+
+    key_atoms = tuple(sorted(atoms))
+    bdd = cudd_module().BDD(memory_estimate=2 ** 22, initial_cache_size=2 ** 10)
+    bdd.configure(reordering=False)
+    bdd.declare(*key_atoms)
+    lits = [bdd.var(a) for a in atoms]
+    pc: dict[int, Any] = {root: bdd.true}
+    for r in top_down:
         c = pc.pop(r)
         lev, lo, hi = qnodes[r]
-        x = var(atoms[lev])
+        x = lits[lev]
         for child, g in ((lo, c & ~x), (hi, c & x)):
-            if child < 0:
-                if ~child in known:
-                    continue
-                acc = gl
-            elif child in inside:
-                acc = pc
-            else:  # expanded by an earlier state: no new leaves below
-                continue
-            prev = acc.get(child)
-            acc[child] = g if prev is None else prev | g
-    key_atoms = tuple(sorted(atoms))
-    return sorted(leaves, key=lambda b: guard_key(gl[~b], key_atoms))
+            if child in useful:
+                prev = pc.get(child)
+                pc[child] = g if prev is None else prev | g
+    index = {a: i for i, a in enumerate(key_atoms)}
+    out = {r: _least_assignment(g, index, len(key_atoms)) for r, g in pc.items() if r < 0}
+    pc.clear()
+    return out
+
+
+def _least_assignment(u: Any, index: dict[str, int], n: int) -> tuple[bool, ...]:
+    """The least satisfying assignment of a satisfiable BDD ``u`` whose manager orders the
+    variables as ``index`` does (creates no node)."""
+    values = [False] * n
+    false = u.bdd.false
+    while u.var is not None:
+        lo, hi = u.low, u.high
+        if u.negated:
+            lo, hi = ~lo, ~hi
+        if lo != false:
+            u = lo
+        else:
+            values[index[u.var]] = True
+            u = hi
+    return tuple(values)
 
 
 def split_blocks(members: dict[int, list[int]], block: list[int], sig: Sequence,
@@ -583,12 +619,15 @@ def split_blocks(members: dict[int, list[int]], block: list[int], sig: Sequence,
 
 
 def _refine(nodes: Sequence[Node], roots: Sequence[int], block: list[int], keys: list[int],
-            table: dict[Node, int]) -> None:
+            table: dict[Node, int]) -> bool:
     """Refine ``block`` in place to the coarsest partition in which states of a block have
     equal signatures (their roots' keys), keeping ``keys``/``table`` (the nodes with leaves
     read as blocks) up to date.  A splitting block keeps its number for its largest part;
     when few states moved, only the nodes above them and the states above changed nodes are
-    looked at again (long chains of splits cost linear, not quadratic, time)."""
+    looked at again (long chains of splits cost linear, not quadratic, time).
+
+    Returns True, leaving ``keys``/``table`` stale, when every state ends alone in its block
+    (the automaton is minimal as it is)."""
     n = len(roots)
     parents: list[list[int]] = []
     leaf_parents: list[list[int]] = []
@@ -601,6 +640,8 @@ def _refine(nodes: Sequence[Node], roots: Sequence[int], block: list[int], keys:
     touched = set(members)
     while touched:
         moved, fresh = split_blocks(members, block, sig, touched, fresh)
+        if len(members) == n:  # every state alone: nothing left to split
+            return True
         if n < 256 or 8 * len(moved) > n:  # small, or many moved: one pass over all
             _relabel(nodes, block, keys, table)
             touched = set()
@@ -632,6 +673,7 @@ def _refine(nodes: Sequence[Node], roots: Sequence[int], block: list[int], keys:
             lev, lo, hi = nodes[i]
             kl = keys[lo] if lo >= 0 else ~block[~lo]
             kh = keys[hi] if hi >= 0 else ~block[~hi]
+            k: int | None
             if kl == kh:
                 k = kl
             else:
@@ -653,6 +695,7 @@ def _refine(nodes: Sequence[Node], roots: Sequence[int], block: list[int], keys:
             if s != sig[q]:
                 sig[q] = s
                 touched.add(block[q])
+    return False
 
 
 def _relabel(nodes: Sequence[Node], block: list[int], keys: list[int],

@@ -16,7 +16,7 @@ from collections.abc import Callable, Hashable, Sequence
 from typing import TypeVar
 
 from hrspec.automata.bdd import Guard, guard_key, manager
-from hrspec.automata.dfa import DBA, DFA, SymbolicAutomaton
+from hrspec.automata.dfa import DBA, DFA, Edges, SymbolicAutomaton
 from hrspec.automata.diagram import DiagramEdges, minimize_diagram, split_blocks
 
 __all__ = ["minimize", "reachable", "canonical", "partition_refinement", "build_unchecked"]
@@ -25,7 +25,7 @@ Aut = TypeVar("Aut", bound=SymbolicAutomaton)
 
 
 def build_unchecked(cls: type[Aut], atoms: tuple[str, ...], initial: int,
-                    accepting: frozenset[int], edges: tuple, label: str = "") -> Aut:
+                    accepting: frozenset[int], edges: Edges, label: str = "") -> Aut:
     """An automaton built without re-validating it (for constructions that are complete and
     deterministic by design); equal to ``cls(atoms, initial, accepting, edges, label)``."""
     obj = object.__new__(cls)
