@@ -212,8 +212,8 @@ def deferred_signals() -> Iterator[None]:
     try:
         yield
     finally:
-        for s, h in old.items():
-            signal.signal(s, h)
+        for sig, h in old.items():
+            signal.signal(sig, h)
         if received:
             handler = old[received[0]]
             if callable(handler):

@@ -204,7 +204,8 @@ def _render_all(items: list[CompiledItem], dot_exe: str,
     on how many ``dot`` run at a time)."""
     todo = [it for it in items if it.dot is not None]
     say = None if progress is None else (lambda k: progress(f"drawing: {k}/{len(todo)} graphs"))
-    results = render_svgs([it.dot for it in todo], dot_exe, workers=_workers(), progress=say)
+    texts = [it.dot for it in items if it.dot is not None]
+    results = render_svgs(texts, dot_exe, workers=_workers(), progress=say)
     for it, (svg, why) in zip(todo, results):
         it.svg = svg
         if why:

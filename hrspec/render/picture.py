@@ -43,6 +43,7 @@ from __future__ import annotations
 import html
 import json
 import re
+import xml.etree.ElementTree as ET
 import zlib
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -89,29 +90,25 @@ def _n(v: float) -> str:
     return "0" if s in ("-0", "") else s
 
 
-def _e(s: Any) -> str:
-    """Escape text or an attribute value for XML/HTML."""
-    return html.escape(str(s), quote=True)
-
-
-def _attrs(**kw: Any) -> str:
-    out = []
+def _el(parent: ET.Element, tag: str, text: str | None = None, *, title: str | None = None,
+        **kw: Any) -> ET.Element:
+    """Append ``<tag>`` to ``parent``: attributes from ``kw`` in order (``class_`` is
+    ``class``, ``_`` becomes ``-``, None is left out, floats get :func:`_n`), a hover
+    ``<title>`` first when given, then ``text``."""
+    attrs = {}
     for k, v in kw.items():
         if v is None:
             continue
-        name = k.rstrip("_").replace("_", "-")
-        if isinstance(v, float):
-            v = _n(v)
-        out.append(f'{name}="{_e(v)}"')
-    return " ".join(out)
-
-
-def _el(tag: str, text: str | None = None, **kw: Any) -> str:
-    a = _attrs(**kw)
-    head = f"<{tag} {a}" if a else f"<{tag}"
-    if text is None:
-        return head + "/>"
-    return f"{head}>{text}</{tag}>"
+        attrs[k.rstrip("_").replace("_", "-")] = _n(v) if isinstance(v, float) else str(v)
+    e = ET.SubElement(parent, tag, attrs)
+    if title is not None:
+        ET.SubElement(e, "title").text = title
+    if text is not None:
+        if title is None:
+            e.text = text
+        else:
+            e[-1].tail = text
+    return e
 
 
 def _time_colour(k: int, n: int) -> str:
@@ -209,159 +206,157 @@ class _Layout:
 
 
 # -- drawing -------------------------------------------------------------------------------
-def _draw_title(lay: _Layout) -> list[str]:
+def _draw_title(svg: ET.Element, lay: _Layout) -> None:
     t = lay.trace
     verdict = str(t.get("verdict", "?"))
     colour = OPEN if verdict.startswith("DONE") else CLOSED if verdict.startswith("STUCK") \
         else "#c77800"
     head = f"{t.get('spec', lay.world.name)} \u2014 env {t.get('env', '?')}, seed {t.get('seed', '?')}"
-    return [
-        _el("text", _e(head), x=PAD, y=22, class_="title"),
-        _el("text", _e(f"verdict: {verdict}"), x=PAD, y=40, class_="verdict", fill=colour),
-    ]
+    _el(svg, "text", head, x=PAD, y=22, class_="title")
+    _el(svg, "text", f"verdict: {verdict}", x=PAD, y=40, class_="verdict", fill=colour)
 
 
-def _stair_glyph(x: float, y: float) -> str:
-    """A little staircase in the cell whose top-left corner is (x, y)."""
-    s = CELL / 5
+def _stair_points(x: float, y: float, size: float) -> str:
+    """A little staircase in the square of side ``size`` whose top-left corner is (x, y)."""
+    s = size / 5
     pts = [(x + s, y + 4 * s), (x + s, y + 3 * s), (x + 2 * s, y + 3 * s), (x + 2 * s, y + 2 * s),
            (x + 3 * s, y + 2 * s), (x + 3 * s, y + s), (x + 4 * s, y + s), (x + 4 * s, y + 4 * s)]
-    return _el("polygon", points=" ".join(f"{_n(a)},{_n(b)}" for a, b in pts),
-               class_="stair-glyph", fill="#333333")
+    return " ".join(f"{_n(a)},{_n(b)}" for a, b in pts)
 
 
-def _draw_floors(lay: _Layout) -> list[str]:
-    world = lay.world
+def _draw_floors(svg: ET.Element, lay: _Layout) -> None:
     last_open = _open_at(lay.steps[-1]) if lay.steps else None
     held_end = set(lay.steps[-1].get("held") or []) if lay.steps else set()
-    out: list[str] = []
-    for f in world.floors:
+    for f in lay.world.floors:
         nrows, ncols = lay.floor_dims[f.name]
         x0 = lay.floor_x[f.name]
-        out.append(_el("text", _e(f.name), x=x0, y=lay.maps_y - 5, class_="floor-label"))
-        out.append(f'<g {_attrs(class_="floor", id=f"floor-{f.name}", data_floor=f.name, shape_rendering="crispEdges")}>')
-        glyphs: list[str] = []
+        _el(svg, "text", f.name, x=x0, y=lay.maps_y - 5, class_="floor-label")
+        group = _el(svg, "g", class_="floor", id=f"floor-{f.name}", data_floor=f.name,
+                    shape_rendering="crispEdges")
+        glyphs = ET.Element("g")  # drawn above every cell of the floor
         for r in range(nrows):
             row = f.rows[r].ljust(ncols)
             for c in range(ncols):
-                ch = row[c]
                 cell = Cell(f.name, r, c)
                 x, y = x0 + c * CELL, lay.maps_y + r * CELL
-                kw: dict[str, Any] = {"x": x, "y": y, "width": CELL, "height": CELL,
-                                      "data_row": r, "data_col": c}
-                tip = None
-                if cell in lay.door_at:
-                    name = lay.door_at[cell]
-                    if last_open is None:
-                        state, fill = "unknown", UNKNOWN
-                    elif name in last_open:
-                        state, fill = "open", OPEN
-                    else:
-                        state, fill = "closed", CLOSED
-                    kw.update(class_=f"cell door {state}", fill=fill, data_door=name)
-                    tip = f"door {name}: {state} at the last step"
-                    glyphs.append(_el("text", _e(name), x=x + CELL / 2, y=y + CELL / 2 + 3.5,
-                                      class_="door-label"))
-                elif cell in world.cell_room:
-                    room = world.cell_room[cell]
-                    kw.update(class_="cell room", fill=lay.room_tint[room], data_room=room)
-                    tip = f"{room} {cell}"
-                elif ch == "#":
-                    kw.update(class_="cell wall", fill=WALL)
-                elif ch == " ":
-                    kw.update(class_="cell wall outside", fill=OUTSIDE)
-                else:
-                    kw.update(class_="cell other", fill=OTHER)
-                if tip is None:
-                    out.append(_el("rect", **kw))
-                else:
-                    out.append(_el("rect", f"<title>{_e(tip)}</title>", **kw))
+                _draw_cell(group, glyphs, lay, cell, row[c], x, y, last_open)
                 if cell in lay.stair_at:
-                    glyphs.append(f"<g {_attrs(class_='stair', data_stair=lay.stair_at[cell])}>"
-                                  f"<title>{_e('stair ' + lay.stair_at[cell])}</title>"
-                                  f"{_stair_glyph(x, y)}</g>")
+                    stair = lay.stair_at[cell]
+                    g = _el(glyphs, "g", title=f"stair {stair}", class_="stair", data_stair=stair)
+                    _el(g, "polygon", points=_stair_points(x, y, CELL), class_="stair-glyph",
+                        fill="#333333")
                 for it in sorted(lay.items_at.get(cell, [])):
-                    cx, cy, h = x + CELL / 2, y + CELL / 2, CELL * 0.3
-                    pts = f"{_n(cx)},{_n(cy - h)} {_n(cx + h)},{_n(cy)} {_n(cx)},{_n(cy + h)} {_n(cx - h)},{_n(cy)}"
-                    held = it in held_end
-                    glyphs.append(_el("polygon", f"<title>{_e('item ' + it + (' (held at the end)' if held else ''))}</title>",
-                                      points=pts, class_="item" + (" held" if held else ""),
-                                      data_item=it, fill="none" if held else ITEM,
-                                      stroke="#7a6000", stroke_width=1.2))
-        out.append("</g>")
-        out.extend(glyphs)
-    return out
+                    _draw_item(glyphs, x, y, it, it in held_end)
+        svg.extend(list(glyphs))
 
 
-def _draw_path(lay: _Layout) -> list[str]:
+def _draw_cell(group: ET.Element, glyphs: ET.Element, lay: _Layout, cell: Cell, ch: str,
+               x: float, y: float, last_open: frozenset[str] | None) -> None:
+    """One map cell: a door (coloured by its state at the last step), a room cell (tinted by
+    its room), a wall, the outside or anything else."""
+    kw: dict[str, Any] = {"x": x, "y": y, "width": CELL, "height": CELL,
+                          "data_row": cell.row, "data_col": cell.col}
+    tip = None
+    if cell in lay.door_at:
+        name = lay.door_at[cell]
+        if last_open is None:
+            state, fill = "unknown", UNKNOWN
+        elif name in last_open:
+            state, fill = "open", OPEN
+        else:
+            state, fill = "closed", CLOSED
+        kw.update(class_=f"cell door {state}", fill=fill, data_door=name)
+        tip = f"door {name}: {state} at the last step"
+        _el(glyphs, "text", name, x=x + CELL / 2, y=y + CELL / 2 + 3.5, class_="door-label")
+    elif cell in lay.world.cell_room:
+        room = lay.world.cell_room[cell]
+        kw.update(class_="cell room", fill=lay.room_tint[room], data_room=room)
+        tip = f"{room} {cell}"
+    elif ch == "#":
+        kw.update(class_="cell wall", fill=WALL)
+    elif ch == " ":
+        kw.update(class_="cell wall outside", fill=OUTSIDE)
+    else:
+        kw.update(class_="cell other", fill=OTHER)
+    _el(group, "rect", title=tip, **kw)
+
+
+def _draw_item(parent: ET.Element, x: float, y: float, item: str, held: bool) -> None:
+    cx, cy, h = x + CELL / 2, y + CELL / 2, CELL * 0.3
+    pts = f"{_n(cx)},{_n(cy - h)} {_n(cx + h)},{_n(cy)} {_n(cx)},{_n(cy + h)} {_n(cx - h)},{_n(cy)}"
+    _el(parent, "polygon", title="item " + item + (" (held at the end)" if held else ""),
+        points=pts, class_="item" + (" held" if held else ""), data_item=item,
+        fill="none" if held else ITEM, stroke="#7a6000", stroke_width=1.2)
+
+
+def _draw_path(svg: ET.Element, lay: _Layout) -> None:
     cells = [_cell(s.get("cell")) for s in lay.steps]
     pts = [(k, c, lay.centre(c)) for k, c in enumerate(cells) if c is not None]
-    out = ['<g id="path" class="path">']
+    group = _el(svg, "g", id="path", class_="path")
     for (k, a, pa), (_, b, pb) in zip(pts, pts[1:]):
         if a == b:
             continue
         colour = _time_colour(k, lay.n)
         if a.floor == b.floor:
-            out.append(_el("line", x1=pa[0], y1=pa[1], x2=pb[0], y2=pb[1], stroke=colour,
-                           stroke_width=3, stroke_linecap="round", class_="segment", data_k=k))
+            _el(group, "line", x1=pa[0], y1=pa[1], x2=pb[0], y2=pb[1], stroke=colour,
+                stroke_width=3, stroke_linecap="round", class_="segment", data_k=k)
         else:
-            out.append(_el("line", f"<title>{_e(f'k={k}: {a} to {b}')}</title>",
-                           x1=pa[0], y1=pa[1], x2=pb[0], y2=pb[1], stroke=colour,
-                           stroke_width=2, stroke_dasharray="5 4", stroke_opacity=0.8,
-                           class_="segment hop", data_k=k))
+            _el(group, "line", title=f"k={k}: {a} to {b}", x1=pa[0], y1=pa[1], x2=pb[0],
+                y2=pb[1], stroke=colour, stroke_width=2, stroke_dasharray="5 4",
+                stroke_opacity=0.8, class_="segment hop", data_k=k)
     for k, c, (x, y) in pts:
-        out.append(_el("circle", f"<title>{_e(f'k={k}: {c}')}</title>", cx=x, cy=y, r=2.5,
-                       fill=_time_colour(k, lay.n), class_="path-point", data_k=k))
-    out.append("</g>")
+        _el(group, "circle", title=f"k={k}: {c}", cx=x, cy=y, r=2.5,
+            fill=_time_colour(k, lay.n), class_="path-point", data_k=k)
     if pts:
         (_, _, (sx, sy)), (_, _, (ex, ey)) = pts[0], pts[-1]
-        out.append(_el("circle", "<title>start</title>", cx=sx, cy=sy, r=7, fill="none",
-                       stroke=_time_colour(0, lay.n), stroke_width=2.5, class_="start"))
+        _el(svg, "circle", title="start", cx=sx, cy=sy, r=7, fill="none",
+            stroke=_time_colour(0, lay.n), stroke_width=2.5, class_="start")
         h = 6.5
-        out.append(_el("rect", "<title>end</title>", x=ex - h, y=ey - h, width=2 * h,
-                       height=2 * h, fill="none", stroke=_time_colour(lay.n - 1, lay.n),
-                       stroke_width=2.5, class_="end"))
-    return out
+        _el(svg, "rect", title="end", x=ex - h, y=ey - h, width=2 * h, height=2 * h,
+            fill="none", stroke=_time_colour(lay.n - 1, lay.n), stroke_width=2.5, class_="end")
 
 
-def _draw_legend(lay: _Layout, y: float) -> tuple[list[str], float]:
-    """The legend as a flowing row of entries starting at ``y``; returns (elements, bottom)."""
-    entries: list[tuple[str, str]] = []  # (swatch svg at (0, 0) size 12, label)
-    for room in sorted(lay.world.rooms):
-        entries.append((_el("rect", width=12, height=12, fill=lay.room_tint[room]), room))
-    entries.append((_el("rect", width=12, height=12, fill=WALL), "wall"))
-    entries.append((_el("rect", width=12, height=12, fill=OPEN), "door open (last step)"))
-    entries.append((_el("rect", width=12, height=12, fill=CLOSED), "door closed (last step)"))
+def _legend_entries(lay: _Layout) -> list[tuple[list[ET.Element], float, str]]:
+    """``(swatch elements at (0, 0), swatch width, label)`` of every legend entry."""
+    def one(tag: str, **kw: Any) -> list[ET.Element]:
+        return [_el(ET.Element("g"), tag, **kw)]
+
+    entries = [(one("rect", width=12, height=12, fill=lay.room_tint[room]), 12.0, room)
+               for room in sorted(lay.world.rooms)]
+    entries.append((one("rect", width=12, height=12, fill=WALL), 12.0, "wall"))
+    entries.append((one("rect", width=12, height=12, fill=OPEN), 12.0, "door open (last step)"))
+    entries.append((one("rect", width=12, height=12, fill=CLOSED), 12.0,
+                    "door closed (last step)"))
     if lay.world.stairs:
-        s = 12 / 5
-        pts = [(s, 4 * s), (s, 3 * s), (2 * s, 3 * s), (2 * s, 2 * s), (3 * s, 2 * s), (3 * s, s),
-               (4 * s, s), (4 * s, 4 * s)]
-        entries.append((_el("polygon", points=" ".join(f"{_n(a)},{_n(b)}" for a, b in pts),
-                            fill="#333333"), "stair"))
+        entries.append((one("polygon", points=_stair_points(0, 0, 12), fill="#333333"), 12.0,
+                        "stair"))
     if lay.world.items:
-        entries.append((_el("polygon", points="6,1 11,6 6,11 1,6", fill=ITEM, stroke="#7a6000"),
-                        "item (hollow: held at the end)"))
-    entries.append((_el("circle", cx=6, cy=6, r=5, fill="none", stroke=_time_colour(0, 2),
-                        stroke_width=2), "start"))
-    entries.append((_el("rect", x=1, y=1, width=10, height=10, fill="none",
-                        stroke=_time_colour(1, 2), stroke_width=2), "end"))
-    grad = "".join(_el("rect", x=i * 4, y=3, width=4, height=6, fill=_time_colour(i, 10))
-                   for i in range(10))
-    last = max(lay.n - 1, 0)
-    entries.append((grad, f"path, time 0 \u2192 {last} (dashed: stair hop)"))
-    out = ['<g class="legend">']
+        entries.append((one("polygon", points="6,1 11,6 6,11 1,6", fill=ITEM, stroke="#7a6000"),
+                        12.0, "item (hollow: held at the end)"))
+    entries.append((one("circle", cx=6, cy=6, r=5, fill="none", stroke=_time_colour(0, 2),
+                        stroke_width=2), 12.0, "start"))
+    entries.append((one("rect", x=1, y=1, width=10, height=10, fill="none",
+                        stroke=_time_colour(1, 2), stroke_width=2), 12.0, "end"))
+    grad = [e for i in range(10)
+            for e in one("rect", x=i * 4, y=3, width=4, height=6, fill=_time_colour(i, 10))]
+    entries.append((grad, 40.0, f"path, time 0 \u2192 {max(lay.n - 1, 0)} (dashed: stair hop)"))
+    return entries
+
+
+def _draw_legend(svg: ET.Element, lay: _Layout, y: float) -> float:
+    """The legend as a flowing row of entries starting at ``y``; returns its bottom."""
+    group = _el(svg, "g", class_="legend")
     x, line_h = float(PAD), 18.0
     right = lay.width - PAD
-    for swatch, label in entries:
-        sw = 40 if swatch is grad else 12
+    for swatch, sw, label in _legend_entries(lay):
         w = sw + 6 + CHAR_W * len(label) + 16
         if x + w > right and x > PAD:
             x, y = float(PAD), y + line_h
-        out.append(f'<g transform="translate({_n(x)},{_n(y)})">{swatch}'
-                   f'{_el("text", _e(label), x=sw + 6, y=10, class_="small")}</g>')
+        entry = _el(group, "g", transform=f"translate({_n(x)},{_n(y)})")
+        entry.extend(swatch)
+        _el(entry, "text", label, x=sw + 6, y=10, class_="small")
         x += w
-    out.append("</g>")
-    return out, y + line_h
+    return y + line_h
 
 
 def _axis_step(dx: float) -> int:
@@ -385,99 +380,106 @@ def _state_tint(lay: _Layout, state: Any) -> str:
     return EXTRA_TINTS[zlib.crc32(s.encode("utf-8")) % len(EXTRA_TINTS)]
 
 
-def _draw_time(lay: _Layout, y: float) -> tuple[list[str], float]:
-    out: list[str] = []
-    steps, n = lay.steps, lay.n
-    out.append(_el("text", "doors over time", x=PAD, y=y + 10, class_="section"))
+def _runs(values: Sequence[Any]) -> list[tuple[int, int]]:
+    """``(first, last)`` index of every run of equal consecutive values; None values belong to
+    no run."""
+    runs: list[tuple[int, int]] = []
+    for k, v in enumerate(values):
+        if v is None:
+            continue
+        if runs and runs[-1][1] == k - 1 and values[k - 1] == v:
+            runs[-1] = (runs[-1][0], k)
+        else:
+            runs.append((k, k))
+    return runs
+
+
+def _draw_doors(svg: ET.Element, lay: _Layout, y: float) -> float:
+    """Per door, its open/closed strip over time; returns the bottom."""
+    _el(svg, "text", "doors over time", x=PAD, y=y + 10, class_="section")
     y += 16
-    out.append('<g class="door-strips" shape-rendering="crispEdges">')
+    strips = _el(svg, "g", class_="door-strips", shape_rendering="crispEdges")
     for name in _door_names(lay.world, lay.trace):
-        out.append(f'<g {_attrs(class_="door-strip", data_door=name)}>')
-        out.append(_el("text", _e(name), x=PAD, y=y + DOOR_ROW_H - 1, class_="small"))
-        runs: list[tuple[int, int, str]] = []
-        for k, s in enumerate(steps):
+        strip = _el(strips, "g", class_="door-strip", data_door=name)
+        _el(strip, "text", name, x=PAD, y=y + DOOR_ROW_H - 1, class_="small")
+        states = []
+        for s in lay.steps:
             op = _open_at(s)
-            st = "unknown" if op is None else "open" if name in op else "closed"
-            if runs and runs[-1][2] == st:
-                runs[-1] = (runs[-1][0], k, st)
-            else:
-                runs.append((k, k, st))
-        for a, b, st in runs:
+            states.append("unknown" if op is None else "open" if name in op else "closed")
+        for a, b in _runs(states):
+            st = states[a]
             fill = {"open": OPEN, "closed": CLOSED}.get(st, UNKNOWN)
-            out.append(_el("rect", f"<title>{_e(f'{name} {st}, k={a}..{b}')}</title>",
-                           x=lay.tx(a), y=y, width=lay.tx(b + 1) - lay.tx(a), height=DOOR_ROW_H,
-                           fill=fill, class_=f"door-run {st}", data_from=a, data_to=b))
-        out.append("</g>")
+            _el(strip, "rect", title=f"{name} {st}, k={a}..{b}", x=lay.tx(a), y=y,
+                width=lay.tx(b + 1) - lay.tx(a), height=DOOR_ROW_H, fill=fill,
+                class_=f"door-run {st}", data_from=a, data_to=b)
         y += DOOR_ROW_H + DOOR_ROW_GAP
-    out.append("</g>")
-    y += 10
-    out.append(_el("text", "layers (projected plays)", x=PAD, y=y + 10, class_="section"))
-    y += 20
-    out.append('<g class="timeline">')
+    return y
+
+
+def _draw_layer(rows: ET.Element, lay: _Layout, layer: int, y: float, stuck: int | None) -> None:
+    """One row of the timeline: the bands of the layer's states, the stuck box, the re-solve
+    ticks."""
+    row = _el(rows, "g", class_="layer-row", data_layer=layer)
+    _el(row, "text", f"layer {layer}", x=PAD, y=y + LAYER_ROW_H / 2 + 4, class_="label")
+    _el(row, "rect", x=lay.time_x, y=y, width=lay.time_w, height=LAYER_ROW_H, fill="#f4f4f4",
+        class_="row-bg")
+    entries = [_layer_entry(s, layer) for s in lay.steps]
+    states = [None if e is None else (e.get("state"),) for e in entries]
+    for a, b in _runs(states):
+        state = (entries[a] or {}).get("state")
+        label = "\u2014" if state is None else str(state)
+        span = [e for e in entries[a:b + 1] if e is not None]
+        contexts = _uniq(str(e.get("context")) for e in span)
+        targets = _uniq(str(e.get("target")) for e in span)
+        tip = (f"layer {layer}, k={a}..{b}: state {label}; context {', '.join(contexts)}; "
+               f"target {', '.join(targets)}")
+        x0, x1 = lay.tx(a), lay.tx(b + 1)
+        wide = x1 - x0 >= 4  # no seams on slivers
+        _el(row, "rect", title=tip, x=x0, y=y, width=x1 - x0, height=LAYER_ROW_H,
+            fill=_state_tint(lay, state), stroke="#ffffff" if wide else None,
+            stroke_width=1 if wide else None, class_="band", data_state=label, data_from=a,
+            data_to=b)
+        if x1 - x0 >= CHAR_W * len(label) + 6:
+            _el(row, "text", label, x=(x0 + x1) / 2, y=y + LAYER_ROW_H / 2 + 3.5,
+                class_="band-label")
+    if stuck == layer and lay.n:
+        k = max((k for k, e in enumerate(entries) if e is not None), default=lay.n - 1)
+        _el(row, "rect", title=str(lay.trace.get("verdict")), x=lay.tx(k) + 1, y=y + 1,
+            width=max(lay.dx - 2, 2.0), height=LAYER_ROW_H - 2, fill="none", stroke=CLOSED,
+            stroke_width=2, class_="stuck", data_k=k)
     tick_w = min(1.5, max(lay.dx * 0.5, 0.3))
+    for k, e in enumerate(entries):
+        if e is not None and e.get("resolved"):
+            _el(row, "line", x1=lay.tx(k), y1=y - 3, x2=lay.tx(k), y2=y + 7, stroke="#111111",
+                stroke_width=tick_w, class_="resolve", data_k=k)
+
+
+def _draw_axis(svg: ET.Element, lay: _Layout, y: float, stuck: bool) -> None:
+    axis = _el(svg, "g", class_="axis")
+    _el(axis, "line", x1=lay.time_x, y1=y, x2=lay.time_x + lay.time_w, y2=y, stroke="#333333",
+        stroke_width=1)
+    for k in range(0, max(lay.n, 1), _axis_step(lay.dx)):
+        _el(axis, "line", x1=lay.tx(k), y1=y, x2=lay.tx(k), y2=y + 4, stroke="#333333")
+        _el(axis, "text", str(k), x=lay.tx(k), y=y + 15, class_="tick")
+    _el(axis, "text", "k", x=lay.time_x + lay.time_w + 6, y=y + 4, class_="small")
+    _el(axis, "text", "tick above a band: the layer re-solved at that step"
+        + ("; red box: where the run got stuck" if stuck else ""),
+        x=lay.time_x, y=y + 30, class_="small")
+
+
+def _draw_time(svg: ET.Element, lay: _Layout, y: float) -> float:
+    """The door strips, the per-layer projected plays and the time axis; returns the bottom."""
+    y = _draw_doors(svg, lay, y) + 10
+    _el(svg, "text", "layers (projected plays)", x=PAD, y=y + 10, class_="section")
+    y += 20
     m = _STUCK.match(str(lay.trace.get("verdict", "")))
     stuck = int(m.group(1)) if m else None
-    for layer in _layer_numbers(steps):
-        out.append(f'<g {_attrs(class_="layer-row", data_layer=layer)}>')
-        out.append(_el("text", f"layer {layer}", x=PAD, y=y + LAYER_ROW_H / 2 + 4, class_="label"))
-        out.append(_el("rect", x=lay.time_x, y=y, width=lay.time_w, height=LAYER_ROW_H,
-                       fill="#f4f4f4", class_="row-bg"))
-        entries = [_layer_entry(s, layer) for s in steps]
-        runs2: list[list[int]] = []  # [start, end] of runs of equal state
-        for k, e in enumerate(entries):
-            if e is None:
-                continue
-            if runs2 and runs2[-1][1] == k - 1 and entries[k - 1] is not None \
-                    and entries[k - 1].get("state") == e.get("state"):
-                runs2[-1][1] = k
-            else:
-                runs2.append([k, k])
-        for a, b in runs2:
-            e0 = entries[a]
-            assert e0 is not None
-            state = e0.get("state")
-            label = "\u2014" if state is None else str(state)
-            contexts = _uniq(str(entries[k].get("context")) for k in range(a, b + 1))
-            targets = _uniq(str(entries[k].get("target")) for k in range(a, b + 1))
-            tip = (f"layer {layer}, k={a}..{b}: state {label}; context {', '.join(contexts)}; "
-                   f"target {', '.join(targets)}")
-            x0, x1 = lay.tx(a), lay.tx(b + 1)
-            out.append(_el("rect", f"<title>{_e(tip)}</title>", x=x0, y=y, width=x1 - x0,
-                           height=LAYER_ROW_H, fill=_state_tint(lay, state),
-                           stroke="#ffffff" if x1 - x0 >= 4 else None,  # no seams on slivers
-                           stroke_width=1 if x1 - x0 >= 4 else None, class_="band",
-                           data_state=label, data_from=a, data_to=b))
-            if x1 - x0 >= CHAR_W * len(label) + 6:
-                out.append(_el("text", _e(label), x=(x0 + x1) / 2, y=y + LAYER_ROW_H / 2 + 3.5,
-                               class_="band-label"))
-        if stuck == layer and n:
-            k = max((k for k, e in enumerate(entries) if e is not None), default=n - 1)
-            out.append(_el("rect", f"<title>{_e(str(lay.trace.get('verdict')))}</title>",
-                           x=lay.tx(k) + 1, y=y + 1, width=max(lay.dx - 2, 2.0),
-                           height=LAYER_ROW_H - 2, fill="none", stroke=CLOSED, stroke_width=2,
-                           class_="stuck", data_k=k))
-        for k, e in enumerate(entries):
-            if e is not None and e.get("resolved"):
-                out.append(_el("line", x1=lay.tx(k), y1=y - 3, x2=lay.tx(k), y2=y + 7,
-                               stroke="#111111", stroke_width=tick_w, class_="resolve",
-                               data_k=k))
-        out.append("</g>")
+    rows = _el(svg, "g", class_="timeline")
+    for layer in _layer_numbers(lay.steps):
+        _draw_layer(rows, lay, layer, y, stuck)
         y += LAYER_ROW_H + LAYER_ROW_GAP
-    out.append("</g>")
-    # the time axis
-    out.append('<g class="axis">')
-    out.append(_el("line", x1=lay.time_x, y1=y, x2=lay.time_x + lay.time_w, y2=y,
-                   stroke="#333333", stroke_width=1))
-    step = _axis_step(lay.dx)
-    for k in range(0, max(n, 1), step):
-        out.append(_el("line", x1=lay.tx(k), y1=y, x2=lay.tx(k), y2=y + 4, stroke="#333333"))
-        out.append(_el("text", str(k), x=lay.tx(k), y=y + 15, class_="tick"))
-    out.append(_el("text", "k", x=lay.time_x + lay.time_w + 6, y=y + 4, class_="small"))
-    out.append(_el("text", "tick above a band: the layer re-solved at that step"
-                   + ("; red box: where the run got stuck" if stuck is not None else ""),
-                   x=lay.time_x, y=y + 30, class_="small"))
-    out.append("</g>")
-    return out, y + 40
+    _draw_axis(svg, lay, y, stuck is not None)
+    return y + 40
 
 
 def _uniq(xs: Any) -> list[str]:
@@ -508,21 +510,20 @@ def render_svg(world: World, trace: Mapping[str, Any]) -> str:
     Raises :class:`ValueError` when a step's cell lies on no floor of ``world``.
     """
     lay = _Layout(world, trace)
-    body: list[str] = []
-    body += _draw_title(lay)
-    body += _draw_floors(lay)
-    body += _draw_path(lay)
-    legend, y = _draw_legend(lay, lay.maps_y + lay.maps_h + 14)
-    body += legend
-    time_part, y = _draw_time(lay, y + 8)
-    body += time_part
-    w, h = lay.width, y + PAD
-    head = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{_n(w)}" height="{_n(h)}" '
-            f'viewBox="0 0 {_n(w)} {_n(h)}">')
-    title = f"<title>{_e(str(trace.get('spec', world.name)) + ' run')}</title>"
-    return "\n".join([head, title, f"<style>{_SVG_STYLE}</style>",
-                      _el("rect", x=0, y=0, width=w, height=h, fill="#ffffff"), *body,
-                      "</svg>"]) + "\n"
+    svg = ET.Element("svg", {"xmlns": "http://www.w3.org/2000/svg"})
+    ET.SubElement(svg, "title").text = str(trace.get("spec", world.name)) + " run"
+    ET.SubElement(svg, "style").text = _SVG_STYLE
+    background = _el(svg, "rect", x=0, y=0, fill="#ffffff")
+    _draw_title(svg, lay)
+    _draw_floors(svg, lay)
+    _draw_path(svg, lay)
+    y = _draw_legend(svg, lay, lay.maps_y + lay.maps_h + 14)
+    y = _draw_time(svg, lay, y + 8)
+    w, h = _n(lay.width), _n(y + PAD)
+    svg.attrib.update({"width": w, "height": h, "viewBox": f"0 0 {w} {h}"})
+    background.attrib.update({"width": w, "height": h})
+    ET.indent(svg, space="")
+    return ET.tostring(svg, encoding="unicode") + "\n"
 
 
 def _plural(n: int, word: str) -> str:
@@ -575,12 +576,12 @@ def render_html(world: World, trace: Mapping[str, Any]) -> str:
     data = json.dumps(trace, indent=2, sort_keys=True)
     spec = str(trace.get("spec", world.name))
     title = f"hrspec run: {spec}, env {trace.get('env', '?')}, seed {trace.get('seed', '?')}"
-    rows = "\n".join(f"<tr><th>{_e(k)}</th><td>{_e(v)}</td></tr>"
+    rows = "\n".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(v)}</td></tr>"
                      for k, v in _summary_rows(world, trace))
     return (
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-        f"<title>{_e(title)}</title>\n<style>{_PAGE_STYLE}</style>\n</head>\n<body>\n"
-        f"<h1>{_e(title)}</h1>\n<table class=\"summary\">\n{rows}\n</table>\n"
+        f"<title>{html.escape(title)}</title>\n<style>{_PAGE_STYLE}</style>\n</head>\n<body>\n"
+        f"<h1>{html.escape(title)}</h1>\n<table class=\"summary\">\n{rows}\n</table>\n"
         f"<div class=\"picture\">\n{svg}</div>\n<h2>Trace</h2>\n"
         f"<pre class=\"trace\">{html.escape(data, quote=False)}</pre>\n</body>\n</html>\n"
     )
