@@ -162,6 +162,30 @@ def parse_game(data: Any, *, source: str = "<game>", next_mode: NextMode = None)
         JSON field).
     """
     warnings: list[str] = []
+    _check_fields(data, source, warnings)
+    index, owners, labels = _read_vertices(data["vertices"], source, warnings)
+    names = list(index)
+    exits = _read_exits(data.get("exits", []), source, index)
+    succs = _read_edges(data["edges"], source, index, exits, warnings)
+    history = _read_initial(data["initial"], source, index, succs, exits)
+    task, objective, assumption = _read_formulas(data, source, next_mode)
+    carried = frozenset().union(*labels)
+    for field_name, f in (("task", task), ("objective", objective), ("assumption", assumption)):
+        if f is None:
+            continue
+        missing = sorted(A.atoms_of(f) - carried)
+        if missing:
+            warnings.append(f"{source}: {field_name}: no vertex carries "
+                            f"{'atoms' if len(missing) > 1 else 'atom'} "
+                            f"{', '.join(repr(m) for m in missing)} (always false)")
+    arena = Arena.from_edges([(names[v], owners[v], labels[v]) for v in range(len(names))],
+                             [(names[v], names[w]) for v in range(len(names)) for w in succs[v]])
+    return JsonGame(arena, tuple(history), task, assumption, frozenset(exits), source, tuple(warnings),
+                    objective)
+
+
+def _check_fields(data: Any, source: str, warnings: list[str]) -> None:
+    """The document is an object with the required fields and one of task and objective."""
     if not isinstance(data, Mapping):
         raise _err(source, "", f"the game must be a JSON object, not {_kind(data)}")
     for key in data:
@@ -177,7 +201,10 @@ def parse_game(data: Any, *, source: str = "<game>", next_mode: NextMode = None)
         raise _err(source, "", "missing field 'task' (LTLf, met by a finite prefix) or "
                    "'objective' (LTL, met by the infinite play)")
 
-    verts = data["vertices"]
+
+def _read_vertices(verts: Any, source: str, warnings: list[str]
+                   ) -> tuple[dict[str, int], list[int], list[frozenset[str]]]:
+    """Vertex index by id, owners and labels, in file order."""
     if not isinstance(verts, list):
         raise _err(source, "vertices", f"must be a list, not {_kind(verts)}")
     if not verts:
@@ -205,17 +232,16 @@ def parse_game(data: Any, *, source: str = "<game>", next_mode: NextMode = None)
         labs = item.get("labels", [])
         if not isinstance(labs, list):
             raise _err(source, f"{path}.labels", f"must be a list of atom names, not {_kind(labs)}")
-        seen: set[str] = set()
         for j, lab in enumerate(labs):
             _string(lab, source, f"{path}.labels[{j}]", "an atom name")
-            seen.add(lab)
         index[vid] = i
         owners.append(PLAYERS[player])
-        labels.append(frozenset(seen))
-    names = list(index)
+        labels.append(frozenset(labs))
+    return index, owners, labels
 
+
+def _read_exits(raw_exits: Any, source: str, index: dict[str, int]) -> set[int]:
     exits: set[int] = set()
-    raw_exits = data.get("exits", [])
     if raw_exits is None:
         raw_exits = []
     if not isinstance(raw_exits, list):
@@ -225,8 +251,13 @@ def parse_game(data: Any, *, source: str = "<game>", next_mode: NextMode = None)
         if xid not in index:
             raise _err(source, f"exits[{j}]", f"unknown vertex {xid!r}")
         exits.add(index[xid])
+    return exits
 
-    edges = data["edges"]
+
+def _read_edges(edges: Any, source: str, index: dict[str, int], exits: set[int],
+                warnings: list[str]) -> list[list[int]]:
+    """The successors of every vertex (an exit's are its self-loop)."""
+    names = list(index)
     if not isinstance(edges, list):
         raise _err(source, "edges", f"must be a list of [source, target] pairs, not {_kind(edges)}")
     succs: list[list[int]] = [[] for _ in names]
@@ -257,8 +288,13 @@ def parse_game(data: Any, *, source: str = "<game>", next_mode: NextMode = None)
                        f"vertex {names[v]!r} is a dead end (no outgoing edge); add the self-loop "
                        f"[{json.dumps(names[v])}, {json.dumps(names[v])}] to make it absorbing, or "
                        "list it in \"exits\"")
+    return succs
 
-    init = data["initial"]
+
+def _read_initial(init: Any, source: str, index: dict[str, int], succs: list[list[int]],
+                  exits: set[int]) -> list[int]:
+    """The initial history: a path of the graph that does not continue after an exit."""
+    names = list(index)
     if isinstance(init, str):
         init_list = [init]
         paths = ["initial"]
@@ -279,7 +315,12 @@ def parse_game(data: Any, *, source: str = "<game>", next_mode: NextMode = None)
         if history and history[-1] in exits:
             raise _err(source, path, f"the initial history continues after exit {names[history[-1]]!r}")
         history.append(v)
+    return history
 
+
+def _read_formulas(data: Mapping, source: str, next_mode: NextMode
+                   ) -> tuple[A.Formula | None, A.Formula | None, A.Formula | None]:
+    """The task, the objective and the assumption (None where absent; ``true`` is none)."""
     task = objective = None
     if "task" in data:
         task_text = _string(data["task"], source, "task", "the task")
@@ -294,21 +335,7 @@ def parse_game(data: Any, *, source: str = "<game>", next_mode: NextMode = None)
         assumption = parse_formula(ass_text, logic="ltl", source=f"{source}: assumption")
         if assumption == A.TRUE:
             assumption = None
-
-    carried = frozenset().union(*labels)
-    for field_name, f in (("task", task), ("objective", objective), ("assumption", assumption)):
-        if f is None:
-            continue
-        missing = sorted(A.atoms_of(f) - carried)
-        if missing:
-            warnings.append(f"{source}: {field_name}: no vertex carries "
-                            f"{'atoms' if len(missing) > 1 else 'atom'} "
-                            f"{', '.join(repr(m) for m in missing)} (always false)")
-
-    arena = Arena.from_edges([(names[v], owners[v], labels[v]) for v in range(len(names))],
-                             [(names[v], names[w]) for v in range(len(names)) for w in succs[v]])
-    return JsonGame(arena, tuple(history), task, assumption, frozenset(exits), source, tuple(warnings),
-                    objective)
+    return task, objective, assumption
 
 
 def load_game(path: str | os.PathLike, *, next_mode: NextMode = None) -> JsonGame:

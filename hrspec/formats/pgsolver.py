@@ -121,10 +121,26 @@ def parse_pgsolver_reference(text: str, source: str = "<input>") -> ParityGame:
         :data:`hrspec.limits.MAX_PGSOLVER_INT`) id or priority, bad owner, a header that is not
         the largest id, or a ``start`` vertex that is not defined.
     """
-    rows: list[tuple[int, int, int, list[int], str | None, int]] = []
-    header: int | None = None
-    header_line = 0
-    start: tuple[int, int] | None = None  # (vertex id, line)
+    rows, header, start = _read_lines(text, source)
+    if not rows:
+        raise GameError(f"{source}: no vertices")
+    if header is not None:
+        _check_header(rows, header, source)
+    if start is not None and start[0] not in {r[0] for r in rows}:
+        raise GameError(f"{source}:{start[1]}: start vertex {start[0]} is not defined")
+    return _build_game(sorted(rows, key=lambda r: r[0]), source)
+
+
+#: A vertex line: id, priority, owner, successors, name, line number.
+_Row = tuple[int, int, int, list[int], str | None, int]
+
+
+def _read_lines(text: str, source: str
+                ) -> tuple[list[_Row], tuple[int, int] | None, tuple[int, int] | None]:
+    """The vertex lines, the header (largest id, line) and the start line (vertex, line)."""
+    rows: list[_Row] = []
+    header: tuple[int, int] | None = None
+    start: tuple[int, int] | None = None
     seen: dict[int, int] = {}
     for lineno, raw in enumerate(text.splitlines(), start=1):
         line = raw.strip()
@@ -135,10 +151,10 @@ def parse_pgsolver_reference(text: str, source: str = "<input>") -> ParityGame:
         if m:
             if header is not None or rows:
                 raise GameError(f"{where}: 'parity' header must come first and only once")
-            header = _int(m["n"], "header", where)
-            if header < 0:
-                raise GameError(f"{where}: header {header} is negative")
-            header_line = lineno
+            n = _int(m["n"], "header", where)
+            if n < 0:
+                raise GameError(f"{where}: header {n} is negative")
+            header = (n, lineno)
             continue
         m = _START.match(line)
         if m:
@@ -146,47 +162,56 @@ def parse_pgsolver_reference(text: str, source: str = "<input>") -> ParityGame:
                 raise GameError(f"{where}: a second 'start' line (the first is line {start[1]})")
             start = (_int(m["n"], "start vertex", where), lineno)
             continue
-        m = _LINE.match(line)
-        if not m:
-            if not line.endswith(";"):
-                raise GameError(f"{where}: malformed line (missing ';'): {line!r}")
-            parts = line.rstrip(";").split()
-            if len(parts) == 3 and all(re.fullmatch(r"[+-]?\d+", x) for x in parts):
-                raise GameError(f"{where}: vertex {int(parts[0])} has no successors")
-            if len(parts) < 4:
-                raise GameError(f"{where}: malformed line (expected 'id priority owner successors;'): {line!r}")
-            raise GameError(f"{where}: malformed line: {line!r}")
-        vid = _int(m["id"], "vertex id", where)
-        if vid < 0:
-            raise GameError(f"{where}: vertex id {vid} is negative")
-        prio = _int(m["prio"], "priority", where)
-        if prio < 0:
-            raise GameError(f"{where}: priority {prio} is negative")
-        own = _int(m["owner"], "owner", where)
-        if own not in (0, 1):
-            raise GameError(f"{where}: owner {own} must be 0 or 1")
-        succ_text = m["succ"]
-        if succ_text.strip(",") == "" or ",," in succ_text or succ_text.startswith(",") or succ_text.endswith(","):
-            raise GameError(f"{where}: vertex {vid} has an empty successor in {succ_text!r}")
-        succs = [_int(s, "successor", where) for s in succ_text.split(",")]
-        if vid in seen:
-            raise GameError(f"{where}: duplicate vertex id {vid} (first defined on line {seen[vid]})")
-        seen[vid] = lineno
-        rows.append((vid, prio, own, succs, m["name"], lineno))
-    if not rows:
-        raise GameError(f"{source}: no vertices")
-    if header is not None:
-        for vid, _, _, _, _, lineno in rows:
-            if vid > header:
-                raise GameError(f"{source}:{lineno}: vertex id {vid} exceeds the header's maximum id {header}")
-        largest = max(r[0] for r in rows)
-        if largest != header:
-            raise GameError(f"{source}:{header_line}: the header 'parity {header};' says the largest "
-                            f"vertex id is {header}, but it is {largest} ({len(rows)} "
-                            f"{'vertex' if len(rows) == 1 else 'vertices'})")
-    if start is not None and start[0] not in seen:
-        raise GameError(f"{source}:{start[1]}: start vertex {start[0]} is not defined")
-    rows.sort(key=lambda r: r[0])
+        row = _vertex_line(line, where, lineno)
+        if row[0] in seen:
+            raise GameError(f"{where}: duplicate vertex id {row[0]} (first defined on line {seen[row[0]]})")
+        seen[row[0]] = lineno
+        rows.append(row)
+    return rows, header, start
+
+
+def _vertex_line(line: str, where: str, lineno: int) -> _Row:
+    m = _LINE.match(line)
+    if not m:
+        if not line.endswith(";"):
+            raise GameError(f"{where}: malformed line (missing ';'): {line!r}")
+        parts = line.rstrip(";").split()
+        if len(parts) == 3 and all(re.fullmatch(r"[+-]?\d+", x) for x in parts):
+            raise GameError(f"{where}: vertex {int(parts[0])} has no successors")
+        if len(parts) < 4:
+            raise GameError(f"{where}: malformed line (expected 'id priority owner successors;'): {line!r}")
+        raise GameError(f"{where}: malformed line: {line!r}")
+    vid = _int(m["id"], "vertex id", where)
+    if vid < 0:
+        raise GameError(f"{where}: vertex id {vid} is negative")
+    prio = _int(m["prio"], "priority", where)
+    if prio < 0:
+        raise GameError(f"{where}: priority {prio} is negative")
+    own = _int(m["owner"], "owner", where)
+    if own not in (0, 1):
+        raise GameError(f"{where}: owner {own} must be 0 or 1")
+    succ_text = m["succ"]
+    if succ_text.strip(",") == "" or ",," in succ_text or succ_text.startswith(",") or succ_text.endswith(","):
+        raise GameError(f"{where}: vertex {vid} has an empty successor in {succ_text!r}")
+    succs = [_int(x, "successor", where) for x in succ_text.split(",")]
+    return vid, prio, own, succs, m["name"], lineno
+
+
+def _check_header(rows: list[_Row], header: tuple[int, int], source: str) -> None:
+    largest_id, header_line = header
+    for vid, _, _, _, _, lineno in rows:
+        if vid > largest_id:
+            raise GameError(f"{source}:{lineno}: vertex id {vid} exceeds the header's maximum id {largest_id}")
+    largest = max(r[0] for r in rows)
+    if largest != largest_id:
+        raise GameError(f"{source}:{header_line}: the header 'parity {largest_id};' says the largest "
+                        f"vertex id is {largest_id}, but it is {largest} ({len(rows)} "
+                        f"{'vertex' if len(rows) == 1 else 'vertices'})")
+
+
+def _build_game(rows: list[_Row], source: str) -> ParityGame:
+    """The game of the vertex lines sorted by id (repeated successors dropped, names made
+    unique)."""
     idx = {r[0]: i for i, r in enumerate(rows)}
     owners = bytearray(len(rows))
     prios = array("i")
