@@ -517,7 +517,13 @@ def _fresh_dfs(atoms: tuple[str, ...], qnodes: list[Node], root: int, known: dic
 def _fresh_by_guards(atoms: tuple[str, ...], qnodes: list[Node], root: int,
                      known: dict[int, int], done: set[int]) -> list[int]:
     """Leaves under ``root`` not in ``known``, in least-letter order over the sorted atoms
-    (by their guards: the levels are not sorted)."""
+    (the levels are not sorted).
+
+    The letter of a path sets the atoms it tests true and every other atom false; as a
+    binary number (the first sorted atom most significant) it is the sum of the weights
+    ``2^(m-1-rank)`` of the atoms on its high edges, so a leaf's least letter is its
+    lightest path: one pass over the nodes, parents first.  Nodes expanded for an earlier
+    state (``done``) have no new leaf below and are skipped."""
     reach: list[int] = []
     leaves: list[int] = []
     stack = [root]
@@ -538,61 +544,18 @@ def _fresh_by_guards(atoms: tuple[str, ...], qnodes: list[Node], root: int,
             stack.append(lo)
     if len(leaves) <= 1:
         return leaves
-    # only the nodes with a new leaf below carry path conditions (children before parents)
-    useful = {~b for b in leaves}
-    reach.sort()
+    rank = {a: i for i, a in enumerate(sorted(atoms))}
+    weight = [1 << (len(atoms) - 1 - rank[a]) for a in atoms]
+    dist: dict[int, int] = {root: 0}
+    reach.sort(reverse=True)  # parents first
     for r in reach:
-        _, lo, hi = qnodes[r]
-        if lo in useful or hi in useful:
-            useful.add(r)
-    keys = _least_letters(atoms, qnodes, root, [r for r in reversed(reach) if r in useful],
-                          useful)
-    return sorted(leaves, key=lambda b: keys[~b])
-
-
-def _least_letters(atoms: tuple[str, ...], qnodes: list[Node], root: int,
-                   top_down: list[int], useful: set[int]) -> dict[int, tuple[bool, ...]]:
-    """The least letter (over the sorted atoms, false before true) leading from ``root`` to
-    each leaf in ``useful``; ``top_down``: the nodes of ``useful`` under ``root``, parents
-    first.  The path conditions are built in a private manager whose order is the sorted
-    atoms, where the least letter of a guard is one walk down its BDD."""
-    from hrspec.automata.bdd import cudd_module
-
-    key_atoms = tuple(sorted(atoms))
-    bdd = cudd_module().BDD(memory_estimate=2 ** 22, initial_cache_size=2 ** 10)
-    bdd.configure(reordering=False)
-    bdd.declare(*key_atoms)
-    lits = [bdd.var(a) for a in atoms]
-    pc: dict[int, Any] = {root: bdd.true}
-    for r in top_down:
-        c = pc.pop(r)
+        w = dist[r]
         lev, lo, hi = qnodes[r]
-        x = lits[lev]
-        for child, g in ((lo, c & ~x), (hi, c & x)):
-            if child in useful:
-                prev = pc.get(child)
-                pc[child] = g if prev is None else prev | g
-    index = {a: i for i, a in enumerate(key_atoms)}
-    out = {r: _least_assignment(g, index, len(key_atoms)) for r, g in pc.items() if r < 0}
-    pc.clear()
-    return out
-
-
-def _least_assignment(u: Any, index: dict[str, int], n: int) -> tuple[bool, ...]:
-    """The least satisfying assignment of a satisfiable BDD ``u`` whose manager orders the
-    variables as ``index`` does (creates no node)."""
-    values = [False] * n
-    false = u.bdd.false
-    while u.var is not None:
-        lo, hi = u.low, u.high
-        if u.negated:
-            lo, hi = ~lo, ~hi
-        if lo != false:
-            u = lo
-        else:
-            values[index[u.var]] = True
-            u = hi
-    return tuple(values)
+        for child, c in ((lo, w), (hi, w + weight[lev])):
+            prev = dist.get(child)
+            if prev is None or c < prev:
+                dist[child] = c
+    return sorted(leaves, key=lambda b: dist[~b])
 
 
 def split_blocks(members: dict[int, list[int]], block: list[int], sig: Sequence,

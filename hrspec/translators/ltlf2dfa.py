@@ -472,14 +472,45 @@ def _sift(order: list[str], groups: list[frozenset[str]]) -> list[str]:
         moved = False
         for a in order:
             rest = [x for x in out if x != a]
-            for i in range(len(rest) + 1):
-                cand = rest[:i] + [a] + rest[i:]
-                c = _spread(cand, groups)
-                if c < cost:
-                    out, cost, moved = cand, c, True
+            c, i = _best_insertion(rest, a, groups)
+            if c < cost:
+                out, cost, moved = rest[:i] + [a] + rest[i:], c, True
         if not moved:
             break
     return out
+
+
+def _best_insertion(rest: list[str], a: str, groups: list[frozenset[str]]) -> tuple[int, int]:
+    """``(spread, i)`` of the best order ``rest[:i] + [a] + rest[i:]`` (least ``i`` on ties).
+
+    A group without ``a`` spanning positions ``lo..hi`` of ``rest`` grows by one when ``a``
+    goes inside it (``lo < i <= hi``); a group with ``a`` spans its other atoms and ``i``."""
+    pos = {x: k for k, x in enumerate(rest)}
+    m = len(rest) + 1
+    grow = [0] * (m + 1)  # difference array over i
+    base = 0
+    with_a: list[tuple[int, int]] = []
+    for g in groups:
+        ps = [pos[x] for x in g if x != a]
+        lo, hi = min(ps), max(ps)
+        if a in g:
+            with_a.append((lo, hi))
+            continue
+        base += hi - lo
+        grow[lo + 1] += 1
+        grow[hi + 1] -= 1
+    best = (0, 0)
+    run = 0
+    for i in range(m):
+        run += grow[i]
+        c = base + run
+        for lo, hi in with_a:
+            lo2 = lo + (lo >= i)
+            hi2 = hi + (hi >= i)
+            c += max(hi2, i) - min(lo2, i)
+        if i == 0 or c < best[0]:
+            best = (c, i)
+    return best
 
 
 _GROUP_MAX_ATOMS = 8
