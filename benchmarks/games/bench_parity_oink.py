@@ -76,9 +76,9 @@ def generate(path: str, n: str, d: str, seed: str) -> None:
 def child(path: str, algorithm: str, reader: str) -> None:
     """Measure one hrspec run (in this fresh process) and print it as JSON."""
     sys.path.insert(0, ROOT)
-    import hrspec.games.pgsolver_fast  # noqa: F401  (imports are not timed)
+    import hrspec.formats.pgsolver_fast  # noqa: F401  (imports are not timed)
     import hrspec.solver.parity_fast  # noqa: F401
-    from hrspec.games.pgsolver import parse_pgsolver, parse_pgsolver_reference
+    from hrspec.formats.pgsolver import parse_pgsolver, parse_pgsolver_reference
     from hrspec.solver.parity import solve_parity
 
     with open(path, encoding="utf-8") as fh:

@@ -5,7 +5,7 @@ from hrspec.solver.buchi import degeneralize, solve_buchi, solve_cobuchi, solve_
 from hrspec.solver.objectives import (Buchi, CoBuchi, Objective, Parity, Reach, Safety, as_parity,
                                       solve_cooperative, solve_zero_sum)
 from hrspec.solver.parity import PARITY_ALGORITHMS, small_progress_measures, solve_parity, zielonka
-from hrspec.solver.solution import strategy_dot, strategy_table
+from hrspec.solver.solution import strategy_table
 from hrspec.solver.verify import Verdict, verify
 from hrspec.solver.zero_sum import PositionalStrategy, Solver, ZeroSumSolution
 
@@ -13,5 +13,5 @@ __all__ = ["AttractorWorkspace", "attractor", "solve_reachability", "solve_safet
            "solve_buchi", "solve_cobuchi", "solve_generalized_buchi", "Buchi", "CoBuchi", "Objective",
            "Parity", "Reach", "Safety", "as_parity", "solve_zero_sum", "solve_cooperative",
            "PARITY_ALGORITHMS", "small_progress_measures", "solve_parity", "zielonka",
-           "PositionalStrategy", "ZeroSumSolution", "Solver", "strategy_dot", "strategy_table",
+           "PositionalStrategy", "ZeroSumSolution", "Solver", "strategy_table",
            "Verdict", "verify"]
