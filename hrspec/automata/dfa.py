@@ -24,6 +24,10 @@ Letter = frozenset[str]
 Row = tuple[tuple[int, Guard], ...]
 #: The edges of every state: a tuple of rows or a :class:`~hrspec.automata.diagram.DiagramEdges`.
 Edges = Sequence[Row]
+# an edge as SymbolicAutomaton.step reads it: (target, positive atoms, negative atoms, None)
+# for a conjunction of literals, (target, no atoms, no atoms, guard) for any other guard
+_RowEntry = tuple[int, frozenset[str], frozenset[str], Guard | None]
+_NO_ATOMS: frozenset[str] = frozenset()
 
 
 @dataclass(frozen=True, slots=True)
@@ -137,10 +141,11 @@ class SymbolicAutomaton:
         cache[key] = target
         return target
 
-    def _row(self, state: int) -> list[tuple]:
+    def _row(self, state: int) -> list[_RowEntry]:
         """``edges[state]`` as ``(target, pos, neg, guard)``: a guard that is a conjunction of
-        literals as its positive and negative atoms (``guard`` None), else the guard itself."""
-        rows = self._cache.get("rows")
+        literals as its positive and negative atoms (``guard`` None), else no atoms and the
+        guard itself."""
+        rows: dict[int, list[_RowEntry]] | None = self._cache.get("rows")
         if rows is None:
             rows = self._cache["rows"] = {}
         row = rows.get(state)
@@ -149,7 +154,7 @@ class SymbolicAutomaton:
             for target, guard in self.edges[state]:
                 lits = cube_literals(guard)
                 if lits is None:
-                    row.append((target, None, None, guard))
+                    row.append((target, _NO_ATOMS, _NO_ATOMS, guard))
                 else:
                     row.append((target, *lits, None))
         return row

@@ -8,11 +8,12 @@ the integers ``0..n-1``.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Hashable, Iterable
+from collections.abc import Hashable, Iterable, Mapping
+from typing import cast
 
 from automata.fa.dfa import DFA as LibDFA
 
-from hrspec.automata.bdd import letter_to_guard, manager
+from hrspec.automata.bdd import Guard, letter_to_guard, manager
 from hrspec.automata.dfa import DFA
 from hrspec.automata.minimize import minimize
 from hrspec.errors import LimitExceededError
@@ -41,9 +42,11 @@ def to_automata_lib(dfa: DFA) -> LibDFA:
     """
     letters = all_letters(dfa.atoms)
     transitions = {q: {a: dfa.step(q, a) for a in letters} for q in range(dfa.num_states)}
-    return LibDFA(states=set(range(dfa.num_states)), input_symbols=set(letters),
-                  transitions=transitions, initial_state=dfa.initial,
-                  final_states=set(dfa.accepting))
+    # automata-lib types input symbols as str, but takes any hashable: here, letters
+    return LibDFA(states=set(range(dfa.num_states)),
+                  input_symbols=set(letters),  # type: ignore[arg-type]
+                  transitions=transitions,  # type: ignore[arg-type]
+                  initial_state=dfa.initial, final_states=set(dfa.accepting))
 
 
 def from_automata_lib(lib: LibDFA, atoms: Iterable[str] | None = None, *,
@@ -74,9 +77,12 @@ def from_automata_lib(lib: LibDFA, atoms: Iterable[str] | None = None, *,
     index = {s: i for i, s in enumerate(names)}
     bdd = manager()
     rows = []
-    for s in names:
-        out: dict[int, object] = {}
-        for sym, t in lib.transitions[s].items():
+    # automata-lib's base class types transitions as keyed by str: they are keyed by state,
+    # then by symbol (here a letter)
+    transitions = cast(Mapping[Hashable, Mapping[Iterable[str], Hashable]], lib.transitions)
+    for name in names:
+        out: dict[int, Guard] = {}
+        for sym, t in transitions[name].items():
             g = letter_to_guard(frozenset(sym), atom_t)
             j = index[t]
             out[j] = out[j] | g if j in out else g

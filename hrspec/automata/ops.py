@@ -10,10 +10,10 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Callable, Hashable, Iterable, Sequence
-from typing import Literal
+from typing import Literal, TypeVar
 
 from hrspec.automata.bdd import Guard, manager, pick_letter
-from hrspec.automata.dfa import DBA, DFA
+from hrspec.automata.dfa import DBA, DFA, SymbolicAutomaton
 from hrspec.automata.diagram import DiagramEdges, minimize_diagram
 from hrspec.automata.diagram import product as diagram_product
 from hrspec.automata.minimize import build_unchecked, minimize
@@ -26,6 +26,7 @@ __all__ = ["product", "complement", "is_empty", "equivalent", "minimize", "conca
 Word = tuple[frozenset[str], ...]
 Lasso = tuple[Word, Word]
 BoolOp = Literal["and", "or", "xor", "diff"]
+_State = TypeVar("_State", bound=Hashable)  # a state of an automaton being explored
 
 _OPS: dict[str, Callable[[bool, bool], bool]] = {
     "and": lambda x, y: x and y,
@@ -46,7 +47,7 @@ def _check(*autos: DFA) -> None:
             raise TypeError(f"a DFA is expected, got {type(a).__name__}")
 
 
-def _union_atoms(*autos: DFA) -> tuple[str, ...]:
+def _union_atoms(*autos: SymbolicAutomaton) -> tuple[str, ...]:
     return tuple(sorted(set().union(*(a.atoms for a in autos))))
 
 
@@ -64,14 +65,14 @@ def _refine(parts: list[tuple[Guard, tuple]], edges: Iterable[tuple[Hashable, Gu
     return out
 
 
-def _build(atoms: tuple[str, ...], start: Hashable,
-           successors: Callable[[Hashable], list[tuple[Guard, Hashable]]],
-           accepting: Callable[[Hashable], bool], label: str,
+def _build(atoms: tuple[str, ...], start: _State,
+           successors: Callable[[_State], list[tuple[Guard, _State]]],
+           accepting: Callable[[_State], bool], label: str,
            max_states: int = 10 ** 6) -> DFA:
     """Explore the deterministic automaton given by ``successors`` (guards partition the
     letters) from ``start`` and return it minimised."""
     bdd = manager()
-    ids: dict[Hashable, int] = {start: 0}
+    ids: dict[_State, int] = {start: 0}
     order = [start]
     rows = []
     i = 0
@@ -212,7 +213,8 @@ def concatenate(a: DFA, b: DFA, *, max_states: int = 10 ** 6) -> DFA:
             out.append((g, (p2, frozenset(nxt))))
         return out
 
-    return _build(_union_atoms(a, b), (a.initial, frozenset()), succ,
+    start: tuple[int, frozenset[int]] = (a.initial, frozenset())
+    return _build(_union_atoms(a, b), start, succ,
                   lambda s: bool(s[1] & b.accepting), label, max_states)
 
 

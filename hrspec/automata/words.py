@@ -16,6 +16,7 @@ at ``<word>:1:COLUMN``.
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
+from typing import cast
 
 from hrspec.automata.dfa import DBA, DFA
 from hrspec.errors import SpecSyntaxError
@@ -211,10 +212,10 @@ def accepts(aut: DFA | DBA, word: Word | Lasso) -> bool:
     """Whether ``aut`` accepts ``word``: a finite word for a DFA, ``(prefix, loop)`` for a
     DBA. Atoms the automaton does not read are ignored."""
     if isinstance(aut, DBA):
-        prefix, loop = word
+        prefix, loop = cast(Lasso, word)  # a DBA is given a lasso
         return aut.accepts_lasso(prefix, loop)
     if isinstance(aut, DFA):
-        return aut.accepts(word)
+        return aut.accepts(cast(Word, word))  # a DFA is given a finite word
     raise TypeError(f"a DFA or DBA is expected, got {type(aut).__name__}")
 
 
@@ -247,5 +248,9 @@ def format_lasso(prefix: Sequence[Iterable[str]], loop: Sequence[Iterable[str]])
 
 def word_atoms(word: Word | Lasso, lasso: bool = False) -> frozenset[str]:
     """Every atom that is true somewhere in the word."""
-    letters = (*word[0], *word[1]) if lasso else word
+    if lasso:
+        prefix, loop = cast(Lasso, word)
+        letters: Word = (*prefix, *loop)
+    else:
+        letters = cast(Word, word)
     return frozenset().union(*letters) if letters else frozenset()
