@@ -474,47 +474,69 @@ def solve_emerson_lei(arena: Arena, objective: EmersonLei, *, max_vertices: int 
     obj = _checked(arena, objective)
     cond0 = obj.condition if obj.player == 0 else negate(obj.condition)
     n = arena.num_vertices
-    col = obj.colours(n)
     k = len(obj.sets)
-    succ, _ = _lists(arena)
-    index: dict[tuple, int] = {}
-    keys: list[tuple] = []
-
-    def add(key: tuple) -> int:
-        m = index.get(key)
-        if m is None:
-            if len(keys) >= max_vertices:
-                raise LimitExceededError(f"Emerson-Lei game: more than {max_vertices} record-product vertices")
-            m = index[key] = len(keys)
-            keys.append(key)
-        return m
-
-    perm0 = tuple(range(k))
-    entry = array("i", (add((v, *_record_step(perm0, col[v]))) for v in range(n)))
-    msucc: list[dict[int, int]] = []
-    head = 0
-    while head < len(keys):
-        v, perm, _ = keys[head]
-        msucc.append({w: add((w, *_record_step(perm, col[w]))) for w in succ[v]})
-        head += 1
+    base, entry, msucc, rec = _record_product(arena, obj.colours(n), k, max_vertices)
     verdict: dict[frozenset[int], bool] = {}
     prio = []
-    for _, perm, hit in keys:
+    for perm, hit in rec:
         top = frozenset(perm[:hit + 1])
         ok = verdict.get(top)
         if ok is None:
             ok = verdict[top] = holds(cond0, top)
         prio.append(2 * (hit + 1) + (0 if ok else 1))
     off, tgt = csr_from_lists([list(d.values()) for d in msucc])
-    owner = bytes(arena.owner[key[0]] for key in keys)
-    parena = Arena.trusted(owner, off, tgt, [f"{arena.names[v]}#{m}" for m, (v, _, _) in enumerate(keys)],
-                           [arena.labels[key[0]] for key in keys])
+    owner = bytes(arena.owner[v] for v in base)
+    parena = Arena.trusted(owner, off, tgt, [f"{arena.names[v]}#{m}" for m, v in enumerate(base)],
+                           [arena.labels[v] for v in base])
     sol = solve_parity(parena, prio, parity_algorithm)
-    base = array("i", (key[0] for key in keys))
     strategies = []
     for p in (0, 1):
         ch = array("i", (base[sol.choice[m]] if owner[m] == p and sol.winner[m] == p and sol.choice[m] >= 0
-                         else -1 for m in range(len(keys))))
+                         else -1 for m in range(len(base))))
         strategies.append(ELStrategy(p, base, entry, msucc, ch))
     winner = bytes(sol.winner[entry[v]] for v in range(n))
-    return ELSolution(winner, tuple(strategies), {"record_vertices": len(keys), "sets": k})
+    return ELSolution(winner, tuple(strategies), {"record_vertices": len(base), "sets": k})
+
+
+def _record_product(arena: Arena, col: list[frozenset[int]], k: int, max_vertices: int
+                    ) -> tuple[array, array, list[dict[int, int]], list[tuple]]:
+    """``(base, entry, succ, record)`` of the reachable arena × records, from every vertex:
+    vertex -> arena vertex, arena vertex -> its start vertex, successor maps (arena vertex
+    entered -> vertex) and vertex -> ``(order, hit)``."""
+    n = arena.num_vertices
+    succ, _ = _lists(arena)
+    cids: dict[frozenset[int], int] = {}
+    cid = [cids.setdefault(c, len(cids)) for c in col]
+    ncol = len(cids)
+    recs: list[tuple] = []
+    rids: dict[tuple, int] = {}
+    trans: dict[int, int] = {}
+
+    def step(r: int, v: int) -> int:
+        key = r * ncol + cid[v]
+        r2 = trans.get(key)
+        if r2 is None:
+            rec = _record_step(recs[r][0] if r >= 0 else tuple(range(k)), col[v])
+            r2 = trans[key] = rids.setdefault(rec, len(recs))
+            if r2 == len(recs):
+                recs.append(rec)
+        return r2
+
+    index: dict[int, int] = {}
+    keys: list[tuple[int, int]] = []
+
+    def add(v: int, r: int) -> int:
+        m = index.get(r * n + v)
+        if m is None:
+            if len(keys) >= max_vertices:
+                raise LimitExceededError(f"Emerson-Lei game: more than {max_vertices} record-product vertices")
+            m = index[r * n + v] = len(keys)
+            keys.append((v, r))
+        return m
+
+    entry = array("i", (add(v, step(-1, v)) for v in range(n)))
+    msucc: list[dict[int, int]] = []
+    while len(msucc) < len(keys):
+        v, r = keys[len(msucc)]
+        msucc.append({w: add(w, step(r, w)) for w in succ[v]})
+    return (array("i", (v for v, _ in keys)), entry, msucc, [recs[r] for _, r in keys])
