@@ -121,11 +121,12 @@ def _quiet_stdout() -> None:
     interpreter's final flush does not complain."""
     import os
 
-    if sys.stdout is not sys.__stdout__:
+    stdout = sys.__stdout__
+    if stdout is None or sys.stdout is not stdout:
         return  # replaced by the caller (a test harness): leave its descriptors alone
     try:
         fd = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(fd, sys.stdout.fileno())
+        os.dup2(fd, stdout.fileno())
         os.close(fd)
     except (OSError, ValueError):
         pass

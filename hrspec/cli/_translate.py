@@ -13,14 +13,21 @@ import sys
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 from hrspec.errors import HrspecError, SpecSyntaxError
+
+if TYPE_CHECKING:
+    from hrspec.automata.dfa import DBA, DFA
+    from hrspec.automata.words import Lasso, Word
+    from hrspec.logic.ast import Formula
 
 __all__ = ["add_io_arguments", "add_input_arguments", "add_output_arguments",
            "add_syntax_option", "read_formula_lines", "read_text", "translate_formulas",
            "OutputPlan", "output_plan", "render", "parse", "emit", "FORMATS", "STATS_DIRECTIVES"]
 
 FORMATS = ("dot", "hoa", "json", "stats")
+_Aut = TypeVar("_Aut", bound="DFA | DBA")  # what a translator command writes
 _FLAG = {"dot": "-d", "hoa": "-H", "json": "--json", "stats": "--stats"}
 
 #: ``--stats=FORMAT`` directives (Spot's letters where Spot has them) and what they print.
@@ -110,7 +117,7 @@ class OutputPlan:
     format: str | None
     stats: tuple[tuple[str, str], ...] | None
     outfile: str | None
-    words: tuple[tuple[str, object], ...]
+    words: tuple[tuple[str, Word | Lasso], ...]
     lasso: bool = False
 
     def __post_init__(self) -> None:
@@ -203,7 +210,7 @@ def _stats_line(pieces, aut, info: dict) -> str:
     return "".join(lit + (values[d]() if d else "") for lit, d in pieces) + "\n"
 
 
-def render(plan: OutputPlan, aut, default_stats: Callable[[object], str], *, formula: str,
+def render(plan: OutputPlan, aut: _Aut, default_stats: Callable[[_Aut], str], *, formula: str,
            source: str | None = None, line: int | None = None, seconds: float = 0.0,
            cpu: float = 0.0) -> str:
     """The text written for one automaton: its chosen format, then one line per word
@@ -233,12 +240,15 @@ def render(plan: OutputPlan, aut, default_stats: Callable[[object], str], *, for
     return "".join(parts)
 
 
-def _word_lines(plan: OutputPlan, aut, where: str) -> Iterator[str]:
+def _word_lines(plan: OutputPlan, aut: DFA | DBA, where: str) -> Iterator[str]:
     from hrspec.automata.words import accepts, format_lasso, format_word, word_atoms
 
     known = set(aut.atoms)
     for _, word in plan.words:
-        shown = format_lasso(*word) if plan.lasso else format_word(word)
+        if plan.lasso:
+            shown = format_lasso(*cast("Lasso", word))
+        else:
+            shown = format_word(cast("Word", word))
         unread = sorted(word_atoms(word, plan.lasso) - known)
         if unread:
             names = ", ".join(unread)
@@ -247,7 +257,7 @@ def _word_lines(plan: OutputPlan, aut, where: str) -> Iterator[str]:
         yield f"{where}{shown}: {verdict}\n"
 
 
-def parse(text: str, *, syntax: str | None = None, **kw):
+def parse(text: str, *, syntax: str | None = None, **kw: Any) -> Formula:
     """:func:`hrspec.grammar.formula.parse_formula`, passing ``syntax`` on when the parser
     knows that keyword."""
     import inspect
@@ -262,8 +272,8 @@ def parse(text: str, *, syntax: str | None = None, **kw):
     return parse_formula(text, **kw)
 
 
-def read_formula_lines(text: str, source: str, logic: str, next_mode=None, syntax=None
-                       ) -> Iterator[tuple[int, str, object]]:
+def read_formula_lines(text: str, source: str, logic: str, next_mode: str | None = None,
+                       syntax: str | None = None) -> Iterator[tuple[int, str, Formula]]:
     """``(line number, text, formula)`` for every formula line of a file's text.
 
     Blank lines and lines whose first non-blank character is ``#`` are skipped; line
@@ -307,9 +317,9 @@ def emit(plan: OutputPlan, chunks: Iterator[str]) -> None:
             out.discard()
 
 
-def translate_formulas(args: argparse.Namespace, logic: str, translate: Callable,
-                       stats: Callable[[object], str], next_mode=None, *, command: str = "",
-                       lasso: bool = False) -> int:
+def translate_formulas(args: argparse.Namespace, logic: str, translate: Callable[..., _Aut],
+                       stats: Callable[[_Aut], str], next_mode: str | None = None, *,
+                       command: str = "", lasso: bool = False) -> int:
     """Translate ``-f`` or every line of ``-F``, and write the chosen output.
 
     With ``-F`` each result is written as soon as it is computed (flushed); a line that
@@ -358,8 +368,9 @@ def _plain(exc: BaseException) -> HrspecError:
     return exc  # type: ignore[return-value]
 
 
-def _one(plan: OutputPlan, translate: Callable, stats: Callable, formula, text: str,
-         source: str, line: int | None, max_states: int) -> str:
+def _one(plan: OutputPlan, translate: Callable[..., _Aut], stats: Callable[[_Aut], str],
+         formula: Formula | None, text: str, source: str, line: int | None,
+         max_states: int) -> str:
     start, cpu = time.perf_counter(), time.process_time()
     aut = translate(formula, max_states=max_states, label=text)
     seconds, cpu = time.perf_counter() - start, time.process_time() - cpu

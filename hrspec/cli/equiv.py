@@ -52,21 +52,23 @@ def run(args: argparse.Namespace) -> int:
         from hrspec.automata.ops import omega_equivalent
         from hrspec.translators.ltl2dba import ltl_to_dba
 
-        a, b = (ltl_to_dba(f, max_states=args.max_states) for f in formulas)
-        same, witness = omega_equivalent(a, b, max_states=args.max_states)
-        shown = None if witness is None else format_lasso(*witness)
+        dbas = [ltl_to_dba(f, max_states=args.max_states) for f in formulas]
+        same, lasso = omega_equivalent(dbas[0], dbas[1], max_states=args.max_states)
+        shown = None if lasso is None else format_lasso(*lasso)
+        f_accepts = lasso is not None and accepts(dbas[0], lasso)
     else:
         from hrspec.automata.ops import equivalent
         from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 
-        a, b = (ltlf_to_dfa(f, max_states=args.max_states) for f in formulas)
-        same, witness = equivalent(a, b)
-        shown = None if witness is None else format_word(witness)
+        dfas = [ltlf_to_dfa(f, max_states=args.max_states) for f in formulas]
+        same, word = equivalent(dfas[0], dfas[1])
+        shown = None if word is None else format_word(word)
+        f_accepts = word is not None and accepts(dfas[0], word)
     if same:
         print("equivalent")
         return 0
     yes, no = (("-f", texts[0]), ("-g", texts[1]))
-    if not accepts(a, witness):
+    if not f_accepts:
         yes, no = no, yes
     print(f"not equivalent: {shown} is accepted by {yes[0]} ({yes[1]}) and rejected by "
           f"{no[0]} ({no[1]})")
