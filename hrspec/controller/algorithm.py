@@ -23,63 +23,11 @@ import dataclasses
 import time
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
-from typing import Protocol
 
-from hrspec.hierarchy.plays import Layering, alpha_e_up, alpha_s_up
+from hrspec.hierarchy.plays import alpha_e_up, alpha_s_up
+from hrspec.hierarchy.protocols import HierarchicalProblem, Letter, LocalStrategy
 
 __all__ = ["LocalStrategy", "HierarchicalProblem", "LayerStatus", "StepRecord", "Controller"]
-
-Letter = tuple[Hashable, Hashable]
-
-
-class LocalStrategy(Protocol):
-    """A possibly winning strategy of one local game (``def:SolAA``).
-
-    ``realizable`` says whether the strategy wins from the history of the last :meth:`move`
-    call (the paper's ``Sol(G, {γ}, …)``), ``reason`` why not. For ``--replan`` a strategy may
-    also offer ``alternatives(history, x_new, step)``: its other moves that keep its value.
-    """
-
-    realizable: bool
-    reason: str
-    cause: str
-
-    def move(self, history: Sequence[Letter], x_new: Hashable, step: int,
-             prefer: Hashable | None = None) -> Hashable | None:
-        """The next system state after ``history`` when the environment moved to ``x_new``
-        at time ``step``; ``None`` where the strategy blocks (no move, or the finite-word task
-        is already won). Consecutive calls at consecutive steps with an unchanged history
-        mean the system stayed (no event at this layer) — strategies with memory may use it.
-        ``prefer`` is the context the layer below is heading for: a strategy answers it when
-        that keeps it winning. ``cause`` says why there is no move: ``"unrealizable"``,
-        ``"environment"`` or ``"system"``."""
-
-    def options(self, history: Sequence[Letter], x_new: Hashable, step: int) -> list[Hashable]:
-        """The moves that keep the local play possibly winning, best first (the controller
-        plays another one when the gate refuses the strategy's move)."""
-
-    def won(self, history: Sequence[Letter]) -> bool:
-        """Whether the local history satisfies the context's own task (``Win``)."""
-
-
-class HierarchicalProblem(Protocol):
-    """What the controller needs from a hierarchical reactive game."""
-
-    layering: Layering
-    initial: Letter
-
-    def admits(self, layer: int, context: Hashable, letter: Letter) -> bool:
-        """Whether a local play of ``context`` starting with ``letter`` can still meet the
-        context's task (optional: a problem without it admits every letter)."""
-
-    def strategy(self, layer: int, context: Hashable, target: Hashable | None,
-                 start: Letter | None = None) -> LocalStrategy:
-        """``h^l`` (``target`` None) or ``f^l_{νν'}`` for ν = ``context`` and ν' = ``target``.
-
-        At the top layer ``context`` is None. ``start`` is the first letter of the local
-        history the strategy will be asked about (None: any): an implementation may solve
-        only the part of the local game such histories reach. Implementations cache.
-        """
 
 
 @dataclass(frozen=True, slots=True)
@@ -147,7 +95,7 @@ class Controller:
             x_l = self._local_env(l, x0, y0, layer.context)
             layer.history = [(x_l, alpha_s_up(problem.layering, l, y0))]
         self.finished: str | None = None
-        self.stuck_at: tuple[int, Hashable, str] | None = None
+        self.stuck_at: tuple[int, Hashable, str, str] | None = None
         self.solve_seconds = 0.0
         self.solves = 0
         self.replans = 0

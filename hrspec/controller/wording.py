@@ -15,11 +15,10 @@ import re
 
 from hrspec.logic import ast as A
 from hrspec.logic.printer import to_str
-from hrspec.world import LoadedSpec, at_atom, closed_atom, holding_atom, open_atom
+from hrspec.world import TOP_LAYER, LoadedSpec, at_atom, closed_atom, holding_atom, open_atom
 
 __all__ = ["Wording", "user_atoms"]
 
-_TOP = 2
 _VERTEX = r"(?:(?:env|sys)\([^|()]*\|[^()]*\)|[A-Za-z]+#\d+\([^()]*\))"
 _VERTEX_PARTS = re.compile(r"(env|sys)\(([^|()]*)\|([^()]*)\)")
 _STEP_VERTEX = re.compile(r"[A-Za-z]+#\d+\(([^()]*)\)")  # an intermediate vertex at a state
@@ -74,7 +73,7 @@ class Wording:
 
     def context_name(self, layer: int, context: object) -> str:
         """The context as the spec names it (the top layer's is the world's name)."""
-        return self.world.name if layer >= _TOP or context is None else str(context)
+        return self.world.name if layer >= TOP_LAYER or context is None else str(context)
 
     def task(self, context: str) -> str:
         """``the task `F at(storage)` of f2 (spec.hrs:52)``, or ``the task `true` of f2 (it

@@ -7,7 +7,7 @@ It is meant for tests and small examples: worlds build their local games lazily
 
 * :func:`abstract_game_graph` — G^l (``equ:Gl:TrE``, ``equ:Gl:TrS``); :func:`abstract_game_graphs`
   gives G^0 … G^L;
-* :func:`post` — Post^{l+1}(ν);
+* :func:`graph_post` — Post^{l+1}(ν) read off G^{l+1};
 * :func:`inside_states`, :func:`exit_states` — Y↓(ν) (``equ:Gly:Yli``) and Y↑(ν) (``equ:Yla``,
   read with Post^{l+1});
 * :func:`local_game_graph` — G^l_ν with its restriction map r^l_ν (Def. ``def:Gly``);
@@ -53,7 +53,7 @@ __all__ = [
     "game_from_functions",
     "abstract_game_graph",
     "abstract_game_graphs",
-    "post",
+    "graph_post",
     "inside_states",
     "exit_states",
     "local_game_graph",
@@ -302,11 +302,61 @@ def abstract_game_graph(game: GameGraph, layering: Layering, layer: int, *,
     xs, ys = flat.env_states, flat.sys_states
     a_s = {y: alpha_s_up(layering, layer, y) for y in ys}
     a_e = {(x, y): alpha_e_up(layering, layer, x, y) for x in xs for y in ys}
-    env_l = _ordered(a_e.values())
-    sys_l = _ordered(a_s.values())
+    d_e, d_s = _abstract_moves(flat, a_s, a_e, layer, trigger_starts, max_states)
+    return ExplicitGameGraph(_ordered(a_e.values()), _ordered(a_s.values()),
+                             {k: frozenset(v) for k, v in d_e.items()},
+                             {k: frozenset(v) for k, v in d_s.items()})
+
+
+def _abstract_moves(flat: ExplicitGameGraph, a_s: Mapping, a_e: Mapping, layer: int,
+                    trigger_starts: bool, max_states: int) -> tuple[dict, dict]:
+    """δe^l and δs^l of :func:`abstract_game_graph` as ``{(x, y): set}``: a search over
+    (layer-0 x, layer-0 y, abstract env at the starting instant) up to the next change of
+    y^l."""
     d_e: dict[tuple, set] = {}
     d_s: dict[tuple, set] = {}
-    # successors of a layer-0 state: (x', abstract env of x' after y, staying (x', y'), changes)
+    successors = _successors(flat, a_s, a_e)
+    seen: set[tuple] = set()
+    stack: list[tuple] = []
+    for seed in _seeds(flat, a_s, a_e, trigger_starts):
+        if seed not in seen:
+            seen.add(seed)
+            stack.append(seed)
+    _check_size(len(seen), max_states, f"search for G^{layer}")
+    while stack:
+        x, y, x_start = stack.pop()
+        y_l = a_s[y]
+        env_out = d_e.setdefault((x_start, y_l), set())
+        for x1, xa, stay, change in successors(x, y):
+            env_out.add(xa)
+            if change:
+                d_s.setdefault((xa, y_l), set()).update(change)
+            for y1 in stay:
+                s = (x1, y1, x_start)
+                if s not in seen:
+                    seen.add(s)
+                    _check_size(len(seen), max_states, f"search for G^{layer}")
+                    stack.append(s)
+    return d_e, d_s
+
+
+def _seeds(flat: ExplicitGameGraph, a_s: Mapping, a_e: Mapping,
+           trigger_starts: bool) -> list[tuple]:
+    """The starting instants of the search: every letter with its own abstract env, and
+    with ``trigger_starts`` every triggering instant with the abstract env it reads."""
+    seeds: list[tuple] = [(x, y, a_e[(x, y)]) for x in flat.env_states for y in flat.sys_states]
+    if trigger_starts:
+        for (_x0, y0), env in flat.delta_e.items():
+            for x1 in env:
+                for y1 in flat.sys_moves(x1, y0):
+                    if a_s[y1] != a_s[y0]:
+                        seeds.append((x1, y1, a_e[(x1, y0)]))
+    return seeds
+
+
+def _successors(flat: ExplicitGameGraph, a_s: Mapping, a_e: Mapping) -> Callable:
+    """``successors(x, y)``, memoised: per env move x', ``(x', abstract env of x' after y,
+    the moves that keep y^l, the states of layer l the others change to)``."""
     succ: dict[tuple, tuple] = {}
 
     def successors(x: Hashable, y: Hashable) -> tuple:
@@ -326,36 +376,7 @@ def abstract_game_graph(game: GameGraph, layering: Layering, layer: int, *,
             hit = succ[(x, y)] = tuple(out)
         return hit
 
-    seeds: list[tuple] = [(x, y, a_e[(x, y)]) for x in xs for y in ys]
-    if trigger_starts:
-        for (_x0, y0), env in flat.delta_e.items():
-            for x1 in env:
-                for y1 in flat.sys_moves(x1, y0):
-                    if a_s[y1] != a_s[y0]:
-                        seeds.append((x1, y1, a_e[(x1, y0)]))
-    seen: set[tuple] = set()
-    stack: list[tuple] = []
-    for s in seeds:
-        if s not in seen:
-            seen.add(s)
-            stack.append(s)
-    _check_size(len(seen), max_states, f"search for G^{layer}")
-    while stack:
-        x, y, x_start = stack.pop()
-        y_l = a_s[y]
-        env_out = d_e.setdefault((x_start, y_l), set())
-        for x1, xa, stay, change in successors(x, y):
-            env_out.add(xa)
-            if change:
-                d_s.setdefault((xa, y_l), set()).update(change)
-            for y1 in stay:
-                s = (x1, y1, x_start)
-                if s not in seen:
-                    seen.add(s)
-                    _check_size(len(seen), max_states, f"search for G^{layer}")
-                    stack.append(s)
-    return ExplicitGameGraph(env_l, sys_l, {k: frozenset(v) for k, v in d_e.items()},
-                             {k: frozenset(v) for k, v in d_s.items()})
+    return successors
 
 
 def abstract_game_graphs(game: GameGraph, layering: Layering, *, trigger_starts: bool = True,
@@ -366,7 +387,7 @@ def abstract_game_graphs(game: GameGraph, layering: Layering, *, trigger_starts:
                                      max_states=max_states) for l in range(layering.top + 1))
 
 
-def post(upper: ExplicitGameGraph, context: Hashable) -> frozenset:
+def graph_post(upper: ExplicitGameGraph, context: Hashable) -> frozenset:
     """Post^{l+1}(ν): the states ν' ≠ ν of G^{l+1} with ν' ∈ δs^{l+1}(x, ν) for some x."""
     out: set = set()
     for x in upper.env_states:
@@ -389,7 +410,7 @@ def exit_states(graph: ExplicitGameGraph, upper: ExplicitGameGraph, layering: La
     With ``literal_exits`` the environment state of that move ranges over X^l_ν = r^l_ν(X^l)
     (only those restricted states that are states of X^l count); otherwise over X^l.
     """
-    neighbours = post(upper, context)
+    neighbours = graph_post(upper, context)
     inside = inside_states(graph, layering, layer, context)
     if literal_exits:
         envs = [x for x in _ordered(layering.restrict(layer, context, x) for x in graph.env_states)

@@ -82,10 +82,11 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
     initial = [(codes.x_of(x), codes.y_of(y)) for y in starts for x in g.env_states_at(y)
                if held is None or layer == 0 or g.held_atoms(x, y) == held]
     arena, coded = arena_from_game_graph(
-        initial, env_moves, sys_moves, label, dead_ends="loop",  # type: ignore[arg-type]
-        max_vertices=max_vertices, name=name, distinct=True)  # type: ignore[arg-type]
+        initial, env_moves, sys_moves, label, dead_ends="loop", max_vertices=max_vertices,
+        name=name, distinct=True)
     xs, ys = codes.xs, codes.ys
-    ids = {(kind, xs[xi], ys[yi]): v for (kind, xi, yi), v in coded.items()}  # type: ignore[misc]
+    ids = {(kind, xs[xi], ys[yi]): v  # type: ignore[call-overload]
+           for (kind, xi, yi), v in coded.items()}
     return arena, ids, g
 
 
@@ -332,7 +333,7 @@ def explicit_moves(world: World, layer: int, ctx: str) -> int:
         return len(g.inside) << (2 * len(g.env_atoms))
     held = sum(1 for a in g.env_atoms if a.startswith("holding_"))
     total = 0
-    for room in g.inside:
+    for room in map(str, g.inside):
         seen = 1 << len(world.room_doors(room))
         seen += sum(1 << len(world.room_doors(r)) for r in neighbour_rooms(world, room))
         total += (seen << len(world.room_doors(room))) << (2 * held)
@@ -404,7 +405,7 @@ class _Reduced(_Codes):
         self.supports: dict = {}
         self.cofactors: dict = {}
         self.anodes: list = []
-        self.door_classes: DoorClasses | None = DoorClasses(dba, self.observed)
+        self.door_classes = DoorClasses(dba, self.observed)
         self.open_of = {d: open_atom(d) for d in world.doors}
         self.closed_of = {d: closed_atom(d) for d in world.doors}
         self.reads = _move_reads(g)
@@ -456,7 +457,8 @@ class _Reduced(_Codes):
         raise NotImplementedError
 
     def sys_moves(self, stays: bool):
-        g, layer, memo = self.g, self.layer, {}
+        g, layer = self.g, self.layer
+        memo: dict = {}
 
         def moves(xi: int, yi: int):
             y = self.base_of[yi]
@@ -708,7 +710,7 @@ class _Reduced(_Codes):
         self.memo.clear()
         self.supports.clear()
         self.cofactors.clear()
-        self.door_classes = None
+        self.door_classes = DoorClasses(None, self.observed)  # no BDD kept
         return out
 
 

@@ -26,9 +26,10 @@ from hrspec.world.arenas import local_assumptions
 from hrspec.hierarchy.specs import context_atom
 from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula, Op
-from hrspec.world import LoadedSpec, at_atom, closed_atom, local_game, open_atom
-from hrspec.world import neighbour_rooms, other_room
-from hrspec.world.model import Cell
+from hrspec.world.build import LoadedSpec
+from hrspec.world.layering import neighbour_rooms, other_room
+from hrspec.world.local_games import local_game
+from hrspec.world.model import Cell, at_atom, closed_atom, open_atom
 
 __all__ = ["Congruence", "congruence", "state_map"]
 
@@ -77,9 +78,11 @@ def _shape(formula: Formula, names: Mapping[str, str]) -> tuple:
     """The formula DAG with atoms renamed, as a flat tuple: ``(op, name, child positions)``
     per distinct node, children first."""
     at: dict[int, int] = {}
-    out = []
+    out: list[tuple[str, str, tuple[int, ...]]] = []
     for node in A.postorder(formula):
-        name = names.get(node.name, node.name) if node.op is Op.ATOM else node.name
+        name = node.name
+        if node.op is Op.ATOM and name is not None:
+            name = names.get(name, name)
         at[id(node)] = len(out)
         out.append((node.op.name, "" if name is None else name, tuple(at[id(c)] for c in node.args)))
     return tuple(out)
@@ -141,7 +144,7 @@ def _grid_neighbours(c: Cell) -> list[Cell]:
 def _floor(spec: LoadedSpec, floor: str, target: str | None) -> Congruence:
     w = spec.world
     g = local_game(w, 1, floor)
-    inside = _room_order(spec, floor, target, list(g.inside))
+    inside = _room_order(spec, floor, target, [str(r) for r in g.inside])
     rank = {r: i for i, r in enumerate(inside)}
     stairs = sorted(((rank[r], s) for s in w.floor_stairs(floor) for r in w.stairs[s].rooms
                      if r in rank), key=lambda e: e[0])
@@ -177,7 +180,7 @@ def _sources(w, room: str, atoms: Mapping[str, str]) -> tuple:
     def names(doors) -> tuple:
         return tuple(sorted(atoms[open_atom(d)] for d in doors))
 
-    out = {(names(w.room_doors(room)), None)}
+    out: set[tuple[tuple, tuple | None]] = {(names(w.room_doors(room)), None)}
     for r in neighbour_rooms(w, room):
         if w.floor_of_room(r) != w.floor_of_room(room):
             out.add(((), None))
@@ -212,8 +215,8 @@ def _room_order(spec: LoadedSpec, floor: str, target: str | None, rooms: list[st
     near = {r: [other_room(w.doors[d].rooms, r) for d in w.room_doors(r)] for r in rooms}
     ranks = _ranks(colour)
     for _ in range(len(rooms)):
-        colour = {r: (ranks[r], tuple(sorted(ranks.get(o, -1) for o in near[r]))) for r in rooms}
-        refined = _ranks(colour)
+        refined = _ranks({r: (ranks[r], tuple(sorted(ranks.get(o, -1) for o in near[r])))
+                          for r in rooms})
         if len(set(refined.values())) == len(set(ranks.values())):
             break
         ranks = refined

@@ -145,7 +145,7 @@ class DoorClasses:
                     f"a local game's moves and task read {len(groups)} groups of doors, more "
                     f"than {MAX_GROUPS}: let the task mention fewer doors")
             bdd = manager()
-            found = [((), bdd.true)]
+            found: list[tuple[tuple[bool, ...], object]] = [((), bdd.true)]
             for grp in groups:
                 anyopen = self._any_open(grp)
                 found = [(sig + (on,), c2) for sig, cell in found for on in (False, True)

@@ -64,7 +64,7 @@ class PoseSpace(Sequence):
     def __len__(self) -> int:
         return len(self.cells) << len(self.items)
 
-    def __getitem__(self, i):  # type: ignore[override]
+    def __getitem__(self, i):
         if isinstance(i, slice):
             return tuple(self[j] for j in range(*i.indices(len(self))))
         n = len(self)
@@ -256,7 +256,7 @@ class RoomGame(WorldLocalGame):
         """The room game of ``room``."""
         items = world.item_names
         cells = world.rooms[room].cells
-        exit_cells = set()
+        exit_cells: set[Cell] = set()
         for d in world.room_doors(room):
             door = world.doors[d]
             exit_cells.update(side for side, r in zip(door.sides, door.rooms) if r != room)
@@ -269,12 +269,12 @@ class RoomGame(WorldLocalGame):
     @property
     def cells(self) -> tuple[Cell, ...]:
         """The room's cells, sorted."""
-        return self.inside.cells  # type: ignore[attr-defined, no-any-return]
+        return self.inside.cells  # type: ignore[attr-defined]
 
     @property
     def exit_cells(self) -> tuple[Cell, ...]:
         """The cells one move beyond the room's doors and stairs, sorted."""
-        return self.exits.cells  # type: ignore[attr-defined, no-any-return]
+        return self.exits.cells  # type: ignore[attr-defined]
 
     def _env_moves(self, x: frozenset[str], y: State) -> tuple[frozenset[str], ...]:
         return tuple(subsets(self.env_atoms))
@@ -330,7 +330,7 @@ class FloorGame(WorldLocalGame):
     @classmethod
     def of(cls, world: World, floor: str) -> FloorGame:
         """The floor game of ``floor``."""
-        exits = set()
+        exits: set[str] = set()
         for name in world.floor_stairs(floor):
             s = world.stairs[name]
             exits.update(other_room(s.rooms, r) for c, r in zip(s.cells, s.rooms)

@@ -25,7 +25,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from hrspec.controller.algorithm import LayerStatus, StepRecord
 from hrspec.controller.monitors import MonitorReport, check_play
 from hrspec.controller.run import run_mission
-from hrspec.world.problem import WorldLayering
+from hrspec.world import WorldLayering
 from hrspec.hierarchy.plays import alpha_s_up
 from hrspec.world import load_reference_spec, load_spec, pose_moves
 from hrspec.world.model import Cell, Pose

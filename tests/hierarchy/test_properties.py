@@ -24,11 +24,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from hrspec.world.problem import WorldLayering
+from hrspec.world import WorldLayering
 from hrspec.hierarchy.plays import (ExplicitLayering, abstract_play, kappa_between,
                                     local_projected_plays, projected_play, timescale)
 from hrspec.hierarchy.reference import (ExplicitGameGraph, abstract_game_graphs, is_play,
-                                        local_game_graph, post, truly_local)
+                                        local_game_graph, graph_post, truly_local)
 from hrspec.hierarchy.specs import SEMANTICS, context_atom, local_spec, psi_formula
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 from hrspec.world import context_of, flat_game, load_spec, local_game
@@ -245,7 +245,7 @@ def local_cases(draw):
     layer = draw(st.integers(0, layering.top - 1))
     context = draw(st.sampled_from(graphs[layer + 1].sys_states))
     local = local_game_graph(graphs, layering, layer, context)
-    target = draw(st.sampled_from(sorted(post(graphs[layer + 1], context) | {context})))
+    target = draw(st.sampled_from(sorted(graph_post(graphs[layer + 1], context) | {context})))
     x = draw(st.sampled_from(local.graph.env_states))
     y = draw(st.sampled_from(sorted(local.inside)))
     piece = [(x, y)]

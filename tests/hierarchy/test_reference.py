@@ -13,7 +13,7 @@ from hrspec.hierarchy.plays import ExplicitLayering, local_projected_plays, proj
 from hrspec.hierarchy.reference import (ExplicitGameGraph, LocalGameGraph, abstract_game_graph,
                                         abstract_game_graphs, exit_states, game_from_functions,
                                         inside_states, is_play, local_game_graph,
-                                        local_game_graphs, post, truly_local)
+                                        local_game_graphs, graph_post, truly_local)
 
 ROOMS = ExplicitLayering(alpha_s_maps=(lambda y: y // 10,), alpha_e_maps=(lambda x, y: x,))
 
@@ -47,7 +47,7 @@ def test_abstract_game_graph_by_hand():
 
 def test_post_inside_exits_and_local_games():
     graphs = abstract_game_graphs(corridor(), ROOMS)
-    assert post(graphs[1], 0) == {1} and post(graphs[1], 1) == {0}
+    assert graph_post(graphs[1], 0) == {1} and graph_post(graphs[1], 1) == {0}
     assert inside_states(graphs[0], ROOMS, 0, 0) == {1, 2}
     assert exit_states(graphs[0], graphs[1], ROOMS, 0, 0) == {11}
     local = local_game_graph(graphs, ROOMS, 0, 0)

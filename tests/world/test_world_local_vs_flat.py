@@ -12,9 +12,9 @@ from __future__ import annotations
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from hrspec.world.problem import WorldLayering
+from hrspec.world import WorldLayering
 from hrspec.hierarchy.reference import (abstract_game_graphs, local_game_graph, truly_local)
-from hrspec.hierarchy.reference import post as post_ref
+from hrspec.hierarchy.reference import graph_post as post_ref
 from hrspec.world import alpha_s, contexts, flat_game, load_spec, local_game, post
 
 LETTERS = "abcdefgh"
