@@ -3,7 +3,7 @@
 (a) ``aa``: the whole layer-0 game of the world (:func:`hrspec.world.flat_game`: every door
     configuration × every pose) as one explicit arena, the mission as one LTLf formula over
     layer-0 labels, one DBA per door assumption ``G F open(d)``, solved with hrspec's explicit
-    assume-admissible solver (:func:`hrspec.solver.sol.solve`).
+    assume-admissible solver (:func:`hrspec.solver.assume_admissible.solve_assume_admissible`).
 (b) ``gr1``: a GR(1) game solved symbolically with ``omega`` over ``dd.cudd`` (optional bench
     dependency: ``pip install omega`` — dd.cudd must be the Cython build). Environment: one
     Boolean per door, liveness ``G F open(d)``; system: the robot cell, an integer variable
@@ -74,7 +74,7 @@ def solve_flat_aa(p: BuildingParams, max_states: int = AA_MAX_STATES) -> dict:
     """Build and solve the flat layer-0 AA game; sizes and seconds per stage."""
     from hrspec.games.arena import arena_from_game_graph
     from hrspec.logic.ast import atoms_of
-    from hrspec.solver.sol import solve
+    from hrspec.solver.assume_admissible import solve_assume_admissible as solve
     from hrspec.translators.ltl2dba import ltl_to_dba
     from hrspec.translators.ltlf2dfa import ltlf_to_dfa
     from hrspec.world import flat_game

@@ -2,7 +2,7 @@
 are in :mod:`hrspec.formats`)."""
 
 from hrspec.games.arena import ENVIRONMENT, SYSTEM, Arena, arena_from_game_graph
-from hrspec.games.product import DeterministicAutomaton, Product, history_state, product
+from hrspec.games.product import DeterministicAutomaton, ProductGame, build_product_game
 
 __all__ = ["Arena", "arena_from_game_graph", "SYSTEM", "ENVIRONMENT", "DeterministicAutomaton",
-           "Product", "product", "history_state"]
+           "ProductGame", "build_product_game"]

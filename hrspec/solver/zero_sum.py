@@ -9,12 +9,13 @@ from __future__ import annotations
 
 from array import array
 from dataclasses import dataclass, field
+from collections.abc import Iterable, Sequence
 from typing import Protocol
 
 from hrspec.errors import GameError
 from hrspec.games.arena import Arena
 
-__all__ = ["ZeroSumSolution", "PositionalStrategy", "Solver"]
+__all__ = ["ZeroSumSolution", "PositionalStrategy", "Solver", "ParitySolver", "TargetSolver"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -117,4 +118,22 @@ class Solver(Protocol):
     """A game solver: an arena and an objective's data in, a :class:`ZeroSumSolution` out."""
 
     def __call__(self, arena: Arena, *args, **kwargs) -> ZeroSumSolution:  # pragma: no cover - protocol
+        ...
+
+
+class ParitySolver(Protocol):
+    """The family of parity solvers (``hrspec.solver.parity.PARITY_ALGORITHMS``): max-parity
+    priorities per vertex in, both winning regions and strategies out (even = player 0)."""
+
+    def __call__(self, arena: Arena, priorities: Sequence[int]
+                 ) -> ZeroSumSolution:  # pragma: no cover - protocol
+        ...
+
+
+class TargetSolver(Protocol):
+    """The family of solvers of one player's objective on a vertex set (reachability,
+    safety, Büchi, co-Büchi): the set and the player in, both winning regions out."""
+
+    def __call__(self, arena: Arena, target: Iterable[int],
+                 player: int = 0) -> ZeroSumSolution:  # pragma: no cover - protocol
         ...

@@ -2,7 +2,7 @@
 
 Each local game G^l_ν of the world becomes an explicit turn-based arena (exits are absorbing
 sinks) whose letters carry the world's atoms plus the context atom of
-:mod:`hrspec.hierarchy.specs`; it is solved with :func:`hrspec.solver.sol.solve` for the
+:mod:`hrspec.hierarchy.specs`; it is solved with :func:`hrspec.solver.assume_admissible.solve_assume_admissible` for the
 context's task (``h^l``) or for φ·ψ_ν(ν') (``f^l_{νν'}``), under the assumption conjuncts
 over the context's own variables. Solutions are cached by (layer, context, target, items
 held at the local history's start).
@@ -37,7 +37,7 @@ from hrspec.world.congruence import congruence, state_map
 from hrspec.hierarchy.plays import Layering
 from hrspec.hierarchy.specs import check_semantics, context_atom, local_spec
 from hrspec.logic.ast import and_, atoms_of
-from hrspec.solver.sol import Memory, solve
+from hrspec.solver.assume_admissible import Memory, solve_assume_admissible
 from hrspec.translators.ltl2dba import ltl_to_dba
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 from hrspec.world import (
@@ -585,11 +585,12 @@ class WorldProblem:
         if dba is not None and self._reduces(layer, ctx):  # the arena's letters say where it accepts
             dba = accept_dba()
         read = vertices.read
-        solution = solve(arena, spec_dfa, dba, concept=concept, initial=starts, exits=exits,
-                         prune_done=True, merge=True, read=read)
+        solution = solve_assume_admissible(arena, spec_dfa, dba, concept=concept, initial=starts,
+                                           exits=exits, prune_done=True, merge=True, read=read)
         if not solution.realizable:  # the reason names the vertices as they are
-            solution = solve(arena, spec_dfa, dba, concept=concept, initial=starts, exits=exits,
-                             prune_done=True, read=read)
+            solution = solve_assume_admissible(arena, spec_dfa, dba, concept=concept,
+                                               initial=starts, exits=exits, prune_done=True,
+                                               read=read)
         return WorldStrategy(layer, ctx, target, solution, vertices.ids, states, g, task,
                              solution.realizable, solution.reason, self.semantics, "",
                              frozenset(g.env_atoms), vertices=vertices)

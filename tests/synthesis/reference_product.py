@@ -1,19 +1,169 @@
 """The step-by-step product-game construction (exits, then product, then degeneralisation),
-kept as the reference that ``hrspec.solver.aa.build_product_game`` (one fused pass) must equal."""
+kept as the reference that :func:`hrspec.games.product.build_product_game` (one fused pass)
+must equal.  Its middle step, the plain product of an arena with automata (:func:`product`), is
+written here the readable way."""
 
 from __future__ import annotations
 
 from array import array
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
 
 from hrspec.automata.dfa import DBA
-from hrspec.errors import GameError
+from hrspec.errors import GameError, LimitExceededError
 from hrspec.games.arena import Arena, csr_from_lists
-from hrspec.games.product import product, read_mask
-from hrspec.solver.aa import ProductGame, _as_dbas, _FrozenTask, _mask
+from hrspec.games.product import (DeterministicAutomaton, FrozenTask, ProductGame,
+                                  assumption_automata, read_mask)
 from hrspec.solver.buchi import degeneralize
 
-__all__ = ["build_product_game_reference"]
+__all__ = ["build_product_game_reference", "Product", "product"]
+
+
+def _mask(n: int, members: Iterable[int]) -> bytearray:
+    m = bytearray(n)
+    for v in members:
+        m[v] = 1
+    return m
+
+
+@dataclass(frozen=True, slots=True)
+class Product:
+    """The reachable product of an arena with automata.
+
+    Parameters
+    ----------
+    arena : Arena
+        The product arena (owners and labels copied from the base vertices; names
+        ``"base|q1,q2,..."``).
+    base : array('i')
+        Product vertex -> arena vertex.
+    states : tuple of array('i')
+        Per automaton, product vertex -> automaton state.
+    source : Arena
+        The original arena.
+    automata : tuple
+        The automata, in order.
+    read : bytes
+        Mask over ``source`` vertices whose labels are read.
+    index : dict
+        ``(arena vertex, (q1, ..., qk))`` -> product vertex.
+    initial : tuple of int
+        Product vertices of the initial arena vertices.
+    """
+
+    arena: Arena
+    base: array
+    states: tuple[array, ...]
+    source: Arena
+    automata: tuple
+    read: bytes
+    index: dict = field(compare=False, repr=False)
+    initial: tuple[int, ...] = ()
+
+    def __post_init__(self) -> None:
+        n = self.arena.num_vertices
+        if len(self.base) != n or any(len(s) != n for s in self.states):
+            raise GameError("product: base and state arrays need one entry per product vertex")
+        if len(self.states) != len(self.automata):
+            raise GameError("product: one state array per automaton")
+
+    def vertex(self, v: int, qs: Sequence[int]) -> int | None:
+        """The product vertex ``(v, qs)``, or None if it is not reachable."""
+        return self.index.get((v, tuple(qs)))
+
+    def accepting(self, i: int = 0) -> frozenset[int]:
+        """Product vertices that read a letter and put automaton ``i`` in an accepting state.
+
+        For a DBA this is the Büchi set of the product; for a DFA, reaching it means
+        the history read so far is accepted.
+        """
+        acc = self.automata[i].accepting
+        st = self.states[i]
+        rd, base = self.read, self.base
+        return frozenset(p for p in range(len(st)) if st[p] in acc and rd[base[p]])
+
+    def in_accepting(self, i: int = 0) -> frozenset[int]:
+        """Product vertices whose automaton-``i`` component is accepting (read or not)."""
+        acc = self.automata[i].accepting
+        st = self.states[i]
+        return frozenset(p for p in range(len(st)) if st[p] in acc)
+
+
+def product(arena: Arena, automata: Sequence[DeterministicAutomaton] | DeterministicAutomaton,
+            initial: Iterable[int], *, read: str | Iterable[int] = "env",
+            max_vertices: int = 5_000_000) -> Product:
+    """Build the product of ``arena`` with ``automata`` from the ``initial`` arena vertices.
+
+    Parameters
+    ----------
+    arena : Arena
+    automata : automaton or sequence of automata
+        Deterministic and complete (``step`` defined on every letter).
+    initial : iterable of int
+        Initial arena vertices; each reads its own label first (if selected by ``read``).
+    read : {"env", "sys", "all"} or set of int
+        Whose labels the automata read (see the module docstring).
+    max_vertices : int
+        Raise :class:`LimitExceededError` when more product vertices are reachable.
+    """
+    auts = (automata,) if isinstance(automata, DeterministicAutomaton) else tuple(automata)
+    k = len(auts)
+    rmask = read_mask(arena, read)
+    labels = arena.labels
+    caches: list[dict] = [{} for _ in auts]
+
+    def advance(v: int, qs: tuple[int, ...]) -> tuple[int, ...]:
+        if not rmask[v]:
+            return qs
+        lab = labels[v]
+        out = []
+        for i in range(k):
+            key = (qs[i], lab)
+            c = caches[i]
+            q = c.get(key)
+            if q is None:
+                q = c[key] = auts[i].step(qs[i], lab)
+            out.append(q)
+        return tuple(out)
+
+    index: dict[tuple[int, tuple[int, ...]], int] = {}
+    keys: list[tuple[int, tuple[int, ...]]] = []
+    n = arena.num_vertices
+
+    def add(key: tuple[int, tuple[int, ...]]) -> int:
+        p = index.get(key)
+        if p is None:
+            if len(keys) >= max_vertices:
+                raise LimitExceededError(f"product: more than {max_vertices} reachable vertices")
+            p = index[key] = len(keys)
+            keys.append(key)
+        return p
+
+    q0 = tuple(a.initial for a in auts)
+    inits = []
+    for v in initial:
+        if not isinstance(v, int) or not 0 <= v < n:
+            raise GameError(f"product: initial vertex {v!r} is not a vertex")
+        inits.append(add((v, advance(v, q0))))
+    if not inits:
+        raise GameError("product: no initial vertex")
+    soff, stgt = arena.succ_offsets, arena.succ_targets
+    succs: list[list[int]] = []
+    head = 0
+    while head < len(keys):
+        v, qs = keys[head]
+        succs.append([add((w, advance(w, qs))) for w in stgt[soff[v]:soff[v + 1]]])
+        head += 1
+    base = array("i", (key[0] for key in keys))
+    states = tuple(array("i", (key[1][i] for key in keys)) for i in range(k))
+    owners = bytes(arena.owner[key[0]] for key in keys)
+    names = [f"{arena.names[key[0]]}|{','.join(map(str, key[1]))}" for key in keys]
+    plabels = [labels[key[0]] for key in keys]
+    off, tgt = csr_from_lists(succs)
+    parena = Arena.from_csr(owners, off, tgt, names, plabels)
+    return Product(parena, base, states, arena, auts, rmask, index, tuple(inits))
+
+
 
 
 def build_product_game_reference(arena: Arena, task, assumption=None, *, initial: Iterable[int],
@@ -46,7 +196,7 @@ def build_product_game_reference(arena: Arena, task, assumption=None, *, initial
     -------
     ProductGame
     """
-    dbas = _as_dbas(assumption)
+    dbas = assumption_automata(assumption)
     for a in (task, *dbas):
         if not all(hasattr(a, x) for x in ("initial", "accepting", "step", "num_states")):
             raise GameError(f"not a deterministic automaton: {a!r}")
@@ -75,7 +225,7 @@ def build_product_game_reference(arena: Arena, task, assumption=None, *, initial
     reads = [v for v in range(n0) if rmask[v]]
     inits = sorted(set(initial))
     infinite = isinstance(task, DBA)
-    prod = product(aug, (task if infinite else _FrozenTask(task), *dbas), inits, read=reads,
+    prod = product(aug, (task if infinite else FrozenTask(task), *dbas), inits, read=reads,
                    max_vertices=max_vertices)
     pa = prod.arena
     n = pa.num_vertices

@@ -18,8 +18,9 @@ from hypothesis import strategies as st
 
 from hrspec.games.arena import Arena
 from hrspec.grammar.formula import parse_formula
-from hrspec.solver import aa
-from hrspec.solver.sol import Memory, solve
+from hrspec.games.product import build_product_game
+from hrspec.solver import assume_admissible as aa
+from hrspec.solver.assume_admissible import Memory, solve_assume_admissible
 from hrspec.translators.ltl2dba import ltl_to_dba
 from tests.synthesis import automata as AU
 from tests.synthesis import checker as CK
@@ -97,7 +98,7 @@ def door_rings(draw):
 
 
 def _solve(arena, task, dbas, concept, exits, blocking=False, read="all"):
-    return solve(arena, task, dbas, concept=concept, initial=0, exits=exits, read=read,
+    return solve_assume_admissible(arena, task, dbas, concept=concept, initial=0, exits=exits, read=read,
                  blocking=blocking)
 
 
@@ -309,7 +310,7 @@ def test_brute_force_finds_no_aa_strategy_the_solver_misses_for_patrols():
 def test_fused_product_game_with_a_dba_task_equals_the_reference(game, task, dbas, read, two_inits):
     arena, exits = game
     inits = [0, arena.num_vertices - 1] if two_inits else [0]
-    fast = aa.build_product_game(arena, task, dbas, initial=inits, exits=exits, read=read)
+    fast = build_product_game(arena, task, dbas, initial=inits, exits=exits, read=read)
     ref = build_product_game_reference(arena, task, dbas, initial=inits, exits=exits, read=read)
     assert _game_fields(fast) + (fast.accept, fast.infinite) == _game_fields(ref) + (ref.accept, ref.infinite)
     assert fast.infinite and ref.infinite
@@ -320,7 +321,7 @@ def test_fused_product_game_with_a_dba_task_equals_the_reference(game, task, dba
 @given(arenas(), buchi_tasks(), assumptions(), st.sampled_from(["all", "env"]))
 def test_aa_parity_game_of_a_buchi_task_has_b1_at_priority_4(game, task, dbas, read):
     arena, exits = game
-    g = aa.build_product_game(arena, task, dbas, initial=[0], exits=exits, read=read)
+    g = build_product_game(arena, task, dbas, initial=[0], exits=exits, read=read)
     s1, s2 = aa.system_admissibility(g), aa.environment_admissibility(g)
     _, prio = aa.aa_parity_game(g, s1, s2)
     n = g.num_vertices
@@ -331,7 +332,7 @@ def test_aa_parity_game_of_a_buchi_task_has_b1_at_priority_4(game, task, dbas, r
 
 def test_a_dfa_task_keeps_accept_equal_to_done():
     a = Arena.from_edges([("x", 0, {"g"}), ("y", 1)], [("x", "y"), ("y", "x")])
-    g = aa.build_product_game(a, AU.dfa_eventually("g"), [AU.dba_gf("e")], initial=[0], read="all")
+    g = build_product_game(a, AU.dfa_eventually("g"), [AU.dba_gf("e")], initial=[0], read="all")
     assert not g.infinite and g.accept is g.done
 
 
@@ -339,17 +340,17 @@ def test_letters_of_a_buchi_task_start_with_the_initial_vertex():
     """``G a`` holds on ``a^ω`` only if the first letter (the initial vertex) carries ``a``."""
     arena = Arena.from_edges([("s", 0), ("t", 0, {"a"})], [("s", "t"), ("t", "t")])
     ga = TRANSLATED["G a"]
-    assert not solve(arena, ga, initial="s", read="all").realizable
-    assert solve(arena, ga, initial="t", read="all").realizable
+    assert not solve_assume_admissible(arena, ga, initial="s", read="all").realizable
+    assert solve_assume_admissible(arena, ga, initial="t", read="all").realizable
     # with read="env" no vertex is read at all: no letter, no accepting visit
-    assert not solve(arena, ga, initial="t", read="env").realizable
+    assert not solve_assume_admissible(arena, ga, initial="t", read="env").realizable
 
 
 @pytest.mark.parametrize("accepting_at_exit", [True, False])
 def test_an_exit_satisfies_a_buchi_task_iff_the_dba_accepts_there(accepting_at_exit):
     labels = {"a"} if accepting_at_exit else set()
     arena = Arena.from_edges([("s", 0, {"a"}), ("x", 0, labels)], [("s", "x"), ("x", "x")])
-    sol = solve(arena, AU.dba_gf("a"), initial="s", exits=["x"], read="all")
+    sol = solve_assume_admissible(arena, AU.dba_gf("a"), initial="s", exits=["x"], read="all")
     assert sol.realizable == accepting_at_exit
     assert sol.won(["s", "x"]) == accepting_at_exit and not sol.won(["s"])
 
@@ -357,7 +358,7 @@ def test_an_exit_satisfies_a_buchi_task_iff_the_dba_accepts_there(accepting_at_e
 def test_the_environment_ending_the_play_at_a_rejecting_exit_is_explained():
     arena = Arena.from_edges([("s", 1, {"a"}), ("x", 0), ("t", 0, {"a"})],
                              [("s", "x"), ("s", "t"), ("x", "x"), ("t", "t")])
-    sol = solve(arena, AU.dba_gf("a"), initial="s", exits=["x"], read="all")
+    sol = solve_assume_admissible(arena, AU.dba_gf("a"), initial="s", exits=["x"], read="all")
     assert not sol.realizable
     assert sol.reason == ("the environment can force the play to end at exit x, where the task "
                           "G F a does not hold")

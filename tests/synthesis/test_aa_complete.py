@@ -11,7 +11,7 @@ import itertools
 import random
 
 from hrspec.games.arena import Arena
-from hrspec.solver.sol import solve
+from hrspec.solver.assume_admissible import solve_assume_admissible
 from tests.synthesis import automata as AU
 from tests.synthesis import checker as CK
 
@@ -76,7 +76,7 @@ def test_brute_force_finds_nothing_the_solver_misses():
         if total > 64:
             continue
         checked += 1
-        sol = solve(arena, dfa, dbas, concept="aa", initial=0, read="all")
+        sol = solve_assume_admissible(arena, dfa, dbas, concept="aa", initial=0, read="all")
         exists = False
         for combo in itertools.product(*options):
             strat = Table(arena, dfa, dbas, val, dict(zip(keys, combo)))
@@ -95,5 +95,5 @@ def test_the_environment_does_not_shoot_itself_in_the_foot():
     arena = Arena.from_edges([("x", 1), ("bad", 0), ("win", 0, {"g", "e"})],
                              [("x", "bad"), ("x", "win"), ("bad", "bad"), ("win", "win")])
     dfa, dbas = AU.dfa_eventually("g"), [AU.dba_gf("e")]
-    assert solve(arena, dfa, dbas, concept="aa", initial="x", read="all").realizable
-    assert not solve(arena, dfa, dbas, concept="winning", initial="x", read="all").realizable
+    assert solve_assume_admissible(arena, dfa, dbas, concept="aa", initial="x", read="all").realizable
+    assert not solve_assume_admissible(arena, dfa, dbas, concept="winning", initial="x", read="all").realizable

@@ -1,6 +1,6 @@
 """``aa_parity_game(..., full=False)``: copy 1 is left out exactly when the environment has no
 dominated move, and then the pruned game is the copy-0 part of the full game, with the same
-winners there; ``solve(..., concept="aa")`` (which prunes) agrees with the full reduction.
+winners there; ``solve_assume_admissible(..., concept="aa")`` (which prunes) agrees with the full reduction.
 
 The dominated moves are recomputed here from the environment's values (not read from
 ``Admissibility.dominated``) and the copy-0 part is cut out of the full game by hand.
@@ -16,10 +16,11 @@ from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from hrspec.games.arena import ENVIRONMENT, SYSTEM, Arena
-from hrspec.solver import aa
-from hrspec.solver import sol as sol_module
+from hrspec.games.product import ProductGame, build_product_game
+from hrspec.solver.admissibility import Admissibility
+from hrspec.solver import assume_admissible as aa
 from hrspec.solver.parity import solve_parity
-from hrspec.solver.sol import Memory, solve
+from hrspec.solver.assume_admissible import Memory, solve_assume_admissible
 from tests.synthesis import automata as AU
 from tests.synthesis.test_aa_buchi import _random_arena, buchi_tasks, door_rings
 from tests.synthesis.test_aa_random import arenas, assumptions, tasks
@@ -65,14 +66,14 @@ def _seeded_trap_arena(rng, max_vertices=7):
                        rng.randrange(m), rng.randrange(m))
 
 
-def _env_dominated(game: aa.ProductGame, env_adm: aa.Admissibility) -> set[tuple[int, int]]:
+def _env_dominated(game: ProductGame, env_adm: Admissibility) -> set[tuple[int, int]]:
     """The environment's dominated moves, from its values: ``s -> t`` with Val_2(t) < Val_2(s)."""
     pa, val = game.arena, env_adm.value
     return {(s, t) for s in range(pa.num_vertices) if pa.owner[s] == ENVIRONMENT
             for t in pa.successors(s) if val[t] < val[s]}
 
 
-def _check_pruned(game: aa.ProductGame) -> bool:
+def _check_pruned(game: ProductGame) -> bool:
     """All the checks of one product game; returns whether the environment has a dominated
     move (so that callers can count both cases)."""
     s1, s2 = aa.system_admissibility(game), aa.environment_admissibility(game)
@@ -116,16 +117,16 @@ def _check_pruned(game: aa.ProductGame) -> bool:
 
 
 def _solve_both(arena, task, dbas, exits, read="all"):
-    """``solve(..., concept="aa")`` as shipped (pruned) and with the full reduction."""
+    """``solve_assume_admissible(..., concept="aa")`` as shipped (pruned) and with the full reduction."""
     kw = {"concept": "aa", "initial": 0, "exits": exits, "read": read}
-    pruned = solve(arena, task, dbas, **kw)
+    pruned = solve_assume_admissible(arena, task, dbas, **kw)
     real = aa.aa_parity_game
 
     def full(game, s1, s2, *, full=True):
         return real(game, s1, s2, full=True)
 
-    with mock.patch.object(sol_module, "aa_parity_game", full):
-        reference = solve(arena, task, dbas, **kw)
+    with mock.patch.object(aa, "aa_parity_game", full):
+        reference = solve_assume_admissible(arena, task, dbas, **kw)
     return pruned, reference
 
 
@@ -155,7 +156,7 @@ def _check_solve(arena, task, dbas, exits, read="all"):
 def test_pruned_parity_game_equals_the_full_game_or_its_copy_0(game, task, dbas, read, two_inits):
     arena, exits = game
     inits = [0, arena.num_vertices - 1] if two_inits else [0]
-    g = aa.build_product_game(arena, task, dbas, initial=inits, exits=exits, read=read)
+    g = build_product_game(arena, task, dbas, initial=inits, exits=exits, read=read)
     event("env has a dominated move" if _check_pruned(g) else "no dominated env move")
 
 
@@ -166,7 +167,7 @@ def test_pruned_parity_game_equals_the_full_game_or_its_copy_0(game, task, dbas,
        st.sampled_from([None, [AU.dba_gf("e")], [AU.dba_gf2()], [AU.dba_gf("e1"), AU.dba_gf("e2")]]))
 def test_pruned_parity_game_on_door_rings(game, task, dbas):
     arena, exits = game
-    g = aa.build_product_game(arena, task, dbas, initial=[0], exits=exits, read="all")
+    g = build_product_game(arena, task, dbas, initial=[0], exits=exits, read="all")
     event("env has a dominated move" if _check_pruned(g) else "no dominated env move")
 
 
@@ -189,7 +190,7 @@ def test_both_cases_occur_often_on_seeded_random_games():
     for i in range(300):
         arena = _random_arena(rng) if i % 3 == 0 else _seeded_trap_arena(rng)
         task, dbas = rng.choice(task_pool), rng.choice(dbas_pool)
-        g = aa.build_product_game(arena, task, dbas, initial=[0], read="all")
+        g = build_product_game(arena, task, dbas, initial=[0], read="all")
         counts[_check_pruned(g)] += 1
         solve_counts[_check_solve(arena, task, dbas, frozenset())] += 1
     assert counts[True] >= 30 and counts[False] >= 30, counts
@@ -215,7 +216,7 @@ def _door_game(bad_branch: bool) -> Arena:
     return Arena.from_edges(vertices, edges)
 
 
-def _product_vertex(game: aa.ProductGame, name: str) -> list[int]:
+def _product_vertex(game: ProductGame, name: str) -> list[int]:
     src = game.source.index(name)
     return [p for p in range(game.num_vertices) if game.base[p] == src and not game.tail[p]]
 
@@ -223,7 +224,7 @@ def _product_vertex(game: aa.ProductGame, name: str) -> list[int]:
 def test_a_dominated_environment_move_keeps_copy_1():
     arena = _door_game(bad_branch=True)
     task, dbas = AU.dfa_eventually("g"), [AU.dba_gf("e")]
-    game = aa.build_product_game(arena, task, dbas, initial=[0], read="all")
+    game = build_product_game(arena, task, dbas, initial=[0], read="all")
     n = game.num_vertices
     s1, s2 = aa.system_admissibility(game), aa.environment_admissibility(game)
     [d], [bad], [good] = (_product_vertex(game, x) for x in ("d", "bad", "good"))
@@ -239,11 +240,11 @@ def test_a_dominated_environment_move_keeps_copy_1():
     # Copy 1 has 'Φ_1^adm' priorities only (2 on B1 ∪ M, 1 elsewhere): bad is losing for
     # the system (M), so 2; copy 0 gives it 3 (the environment's losing region L_2 ⊆ A).
     assert prio[n + bad] == 2 and prio[bad] == 3
-    # solve() keeps copy 1 here, and the AA strategy wins where plain winning does not.
-    sol = solve(arena, task, dbas, concept="aa", initial="s", read="all")
+    # solve_assume_admissible() keeps copy 1 here, and the AA strategy wins where plain winning does not.
+    sol = solve_assume_admissible(arena, task, dbas, concept="aa", initial="s", read="all")
     assert sol.stats["parity_vertices"] == 2 * n
     assert sol.realizable
-    assert not solve(arena, task, dbas, concept="winning", initial="s", read="all").realizable
+    assert not solve_assume_admissible(arena, task, dbas, concept="winning", initial="s", read="all").realizable
     # After the dominated move the strategy's memory is in copy 1.
     mem = sol.strategy.start([0])
     mem = sol.strategy.advance(sol.strategy.advance(mem, arena.index("d")), arena.index("bad"))
@@ -253,7 +254,7 @@ def test_a_dominated_environment_move_keeps_copy_1():
 def test_no_dominated_environment_move_drops_copy_1():
     arena = _door_game(bad_branch=False)
     task, dbas = AU.dfa_eventually("g"), [AU.dba_gf("e")]
-    game = aa.build_product_game(arena, task, dbas, initial=[0], read="all")
+    game = build_product_game(arena, task, dbas, initial=[0], read="all")
     n = game.num_vertices
     s1, s2 = aa.system_admissibility(game), aa.environment_admissibility(game)
     assert all(x == 1 for x in s2.value) and not s2.dominated
@@ -261,7 +262,7 @@ def test_no_dominated_environment_move_drops_copy_1():
     full, full_prio = aa.aa_parity_game(game, s1, s2)
     assert pruned.num_vertices == n and len(prio) == n and full.num_vertices == 2 * n
     assert prio == full_prio[:n]
-    sol = solve(arena, task, dbas, concept="aa", initial="s", read="all")
+    sol = solve_assume_admissible(arena, task, dbas, concept="aa", initial="s", read="all")
     assert sol.stats["parity_vertices"] == n
     assert sol.realizable
 
@@ -270,6 +271,6 @@ def test_without_assumption_copy_1_is_dropped():
     """No assumption: ``goal`` is every vertex, the environment wins it alone everywhere
     (every vertex has a successor), so it has no dominated move."""
     arena = _door_game(bad_branch=True)
-    sol = solve(arena, AU.dfa_eventually("g"), None, concept="aa", initial="s", read="all")
+    sol = solve_assume_admissible(arena, AU.dfa_eventually("g"), None, concept="aa", initial="s", read="all")
     assert sol.stats["parity_vertices"] == sol.game.num_vertices
     assert not sol.realizable  # the environment may go to 'bad'

@@ -1,6 +1,6 @@
 """Checks (a), (b), (d) of docs/design.md ("Solver checks") on random small games.
 
-The strategies returned by :func:`hrspec.solver.sol.solve` are judged by the independent
+The strategies returned by :func:`hrspec.solver.assume_admissible.solve_assume_admissible` are judged by the independent
 checker of :mod:`tests.synthesis.checker` (own product, own values, own cycle analysis).
 """
 
@@ -13,7 +13,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from hrspec.games.arena import Arena
-from hrspec.solver.sol import solve
+from hrspec.solver.assume_admissible import solve_assume_admissible
 from tests.synthesis import automata as AU
 from tests.synthesis import checker as CK
 
@@ -69,7 +69,7 @@ def assumptions(draw):
 
 
 def _solve(arena, dfa, dbas, concept, exits, blocking=False):
-    return solve(arena, dfa, dbas, concept=concept, initial=0, exits=exits, read="all",
+    return solve_assume_admissible(arena, dfa, dbas, concept=concept, initial=0, exits=exits, read="all",
                  blocking=blocking)
 
 

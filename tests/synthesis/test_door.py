@@ -13,6 +13,8 @@ import pytest
 from hrspec.errors import GameError
 from hrspec.formats.jsongame import load_game
 from hrspec.solver.assume_admissible import Memory, solve_assume_admissible
+from hrspec.translators.ltl2dba import ltl_to_dba
+from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 from tests.synthesis import automata as AU
 from tests.synthesis import checker as CK
 
@@ -60,9 +62,20 @@ def test_aa_with_gf_open_waits_and_never_locks():
 
 def test_aa_with_translated_formulas_matches_hand_built_automata():
     g = door()
-    sol = solve_assume_admissible(g.arena, g.task, g.assumption, concept="aa", initial=g.initial, read="all")
+    sol = solve_assume_admissible(g.arena, ltlf_to_dfa(g.task), ltl_to_dba(g.assumption), concept="aa",
+                                  initial=g.initial, read="all")
     assert sol.realizable
     assert sys_moves(g, sol) == {"s0": {"e"}, "so": {"g"}}
+
+
+def test_a_formula_instead_of_an_automaton_is_refused():
+    g = door()
+    with pytest.raises(GameError, match="task: expected a DFA or DBA, not the formula 'F g'"):
+        solve_assume_admissible(g.arena, g.task, None, initial=g.initial, read="all")
+    with pytest.raises(GameError, match="assumption: expected a DFA or DBA, not the formula"):
+        solve_assume_admissible(g.arena, F_G, g.assumption, initial=g.initial, read="all")
+    with pytest.raises(GameError, match="translate it first"):
+        solve_assume_admissible(g.arena, "F g", None, initial=g.initial, read="all")
 
 
 @pytest.mark.parametrize("concept", ["aa", "winning", "naive"])

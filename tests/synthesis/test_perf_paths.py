@@ -8,7 +8,9 @@ from hypothesis import strategies as st
 
 from hrspec.errors import GameError, LimitExceededError
 from hrspec.games.arena import Arena, csr_from_lists
-from hrspec.solver import aa
+from hrspec.games.product import ProductGame, build_product_game
+from hrspec.solver.admissibility import values
+from hrspec.solver import assume_admissible as aa
 from tests.synthesis import automata as AU
 from tests.synthesis.reference_product import build_product_game_reference
 from tests.synthesis.test_aa_random import arenas, tasks
@@ -24,7 +26,7 @@ def assumption_lists(draw):
             "three": [AU.dba_gf("e"), AU.dba_gf("e1"), AU.dba_gf2()]}[kind]
 
 
-def _game_fields(g: aa.ProductGame):
+def _game_fields(g: ProductGame):
     a = g.arena
     return (a.owner, a.succ_offsets, a.succ_targets, a.pred_offsets, a.pred_sources, a.names,
             a.labels, g.base, g.task_state, g.assumption_states, g.counter, g.done, g.goal, g.tail,
@@ -38,12 +40,12 @@ def _game_fields(g: aa.ProductGame):
 def test_fused_product_game_equals_the_reference_construction(game, dfa, dbas, read, two_inits):
     arena, exits = game
     inits = [0, arena.num_vertices - 1] if two_inits else [0]
-    fast = aa.build_product_game(arena, dfa, dbas, initial=inits, exits=exits, read=read)
+    fast = build_product_game(arena, dfa, dbas, initial=inits, exits=exits, read=read)
     ref = build_product_game_reference(arena, dfa, dbas, initial=inits, exits=exits, read=read)
     assert _game_fields(fast) == _game_fields(ref)
     assert fast.arena == ref.arena
     # The cached augmented arena gives the same game a second time.
-    again = aa.build_product_game(arena, dfa, dbas, initial=inits, exits=exits, read=read)
+    again = build_product_game(arena, dfa, dbas, initial=inits, exits=exits, read=read)
     assert _game_fields(again) == _game_fields(ref)
 
 
@@ -92,7 +94,7 @@ def _reference_aa_parity_game(game, sys_adm, env_adm):
 @given(arenas(), tasks(), assumption_lists(), st.sampled_from(["all", "env"]))
 def test_aa_parity_game_matches_its_definition(game, dfa, dbas, read):
     arena, exits = game
-    g = aa.build_product_game(arena, dfa, dbas, initial=[0], exits=exits, read=read)
+    g = build_product_game(arena, dfa, dbas, initial=[0], exits=exits, read=read)
     s1, s2 = aa.system_admissibility(g), aa.environment_admissibility(g)
     got_arena, got_prio = aa.aa_parity_game(g, s1, s2)
     exp_arena, exp_prio = _reference_aa_parity_game(g, s1, s2)
@@ -112,4 +114,4 @@ def test_values_equal_solver_and_cooperative_regions(game, data, kind, player):
     win = solve_zero_sum(arena, obj).winner
     coop = solve_cooperative(arena, obj).winner
     expected = [1 if win[v] == player else 0 if coop[v] == player else -1 for v in range(n)]
-    assert list(aa.values(arena, obj)) == expected
+    assert list(values(arena, obj)) == expected

@@ -1,4 +1,4 @@
-"""``solve(merge=True)``: equivalent arena vertices are one product vertex.
+"""``solve_assume_admissible(merge=True)``: equivalent arena vertices are one product vertex.
 
 Arena vertices with the same owner, the same read flag and the same successor list, whose
 letters leave every automaton in the same states, are one product vertex
@@ -41,7 +41,7 @@ from hypothesis import strategies as st
 
 from hrspec.games.arena import Arena
 from hrspec.grammar.formula import parse_formula
-from hrspec.solver.sol import CONCEPTS, Memory, solve
+from hrspec.solver.assume_admissible import CONCEPTS, Memory, solve_assume_admissible
 from hrspec.translators.ltl2dba import ltl_to_dba
 from tests.synthesis import automata as AU
 from tests.synthesis import checker as CK
@@ -198,7 +198,7 @@ def _equivalent(arena, exits, flags, v, w):
 
 
 def _solve(arena, task, dbas, concept, exits, read, prune, merge, initial=0, blocking=True):
-    return solve(arena, task, dbas, concept=concept, initial=initial, exits=exits, read=read,
+    return solve_assume_admissible(arena, task, dbas, concept=concept, initial=initial, exits=exits, read=read,
                  blocking=blocking, prune_done=prune, merge=merge)
 
 
@@ -399,8 +399,8 @@ def test_two_doors_into_one_room_merge_and_moves_enter_the_right_vertex():
                    {"e1": {"n"}, "g": {"g"}})
     task = AU.dfa_eventually("g")
     for concept in CONCEPTS:
-        um = solve(arena, task, None, concept=concept, initial="s0", read="all")
-        mm = solve(arena, task, None, concept=concept, initial="s0", read="all", merge=True)
+        um = solve_assume_admissible(arena, task, None, concept=concept, initial="s0", read="all")
+        mm = solve_assume_admissible(arena, task, None, concept=concept, initial="s0", read="all", merge=True)
         gm = mm.game
         assert gm.merged and not um.game.merged
         # by hand: s0, a1, a2, {e1, e2}, g unmerged has e1 and e2 apart
@@ -446,9 +446,9 @@ def test_siblings_with_the_same_successors_keep_the_help_state():
     flags = [True] * arena.num_vertices
     for concept in CONCEPTS:
         for prune in (False, True):
-            um = solve(arena, task, dbas, concept=concept, initial="s", read="all",
+            um = solve_assume_admissible(arena, task, dbas, concept=concept, initial="s", read="all",
                        prune_done=prune)
-            mm = solve(arena, task, dbas, concept=concept, initial="s", read="all",
+            mm = solve_assume_admissible(arena, task, dbas, concept=concept, initial="s", read="all",
                        prune_done=prune, merge=True)
             assert um.realizable == expected[concept], (concept, prune, "unmerged")
             assert mm.realizable == expected[concept], (concept, prune, "merged")
@@ -478,13 +478,13 @@ def test_unread_exit_keeps_its_tail():
     verdicts = {}
     for read in ("env", "all"):
         for merge in (False, True):
-            sol = solve(arena, AU.dfa_eventually("g"), [AU.dba_gf("e")], concept="aa",
+            sol = solve_assume_admissible(arena, AU.dfa_eventually("g"), [AU.dba_gf("e")], concept="aa",
                         initial="v0", exits=["x"], read=read, merge=merge)
             verdicts[read, merge] = (sol.realizable, sum(sol.game.tail))
     # an exit has a tail, and the AA verdict is not realizable, whatever merge and read
     assert all(v == (False, 1) for v in verdicts.values()), verdicts
     short = _arena({"v0": (ENV, ["x"]), "x": (SYS, ["x"])}, {})
-    got = [solve(short, AU.dba_response("a", "b"), None, concept="winning", initial="v0",
+    got = [solve_assume_admissible(short, AU.dba_response("a", "b"), None, concept="winning", initial="v0",
                  exits=["x"], read="env", merge=merge).realizable for merge in (False, True)]
     assert got == [True, True], got
 
@@ -595,7 +595,7 @@ def test_missions_have_the_same_verdicts_with_and_without_merging(monkeypatch):
     import hrspec.world.problem as wp
     from hrspec.controller.run import run_mission
 
-    real = wp.solve
+    real = wp.solve_assume_admissible
     seen = Counter()
 
     def spy(*args, **kwargs):
@@ -621,11 +621,11 @@ def test_missions_have_the_same_verdicts_with_and_without_merging(monkeypatch):
     for name, spec in _e2e_specs():
         for env in ("random", "admissible"):
             for seed in range(3):
-                monkeypatch.setattr(wp, "solve", spy)
+                monkeypatch.setattr(wp, "solve_assume_admissible", spy)
                 a = run_mission(spec, env=env, seed=seed)
-                monkeypatch.setattr(wp, "solve", no_merge)
+                monkeypatch.setattr(wp, "solve_assume_admissible", no_merge)
                 b = run_mission(spec, env=env, seed=seed)
-                monkeypatch.setattr(wp, "solve", real)
+                monkeypatch.setattr(wp, "solve_assume_admissible", real)
                 assert a.verdict_line == b.verdict_line, (name, env, seed, a.verdict_line, b.verdict_line)
                 assert a.verdict_line == "verdict: DONE", (name, env, seed, a.verdict_line)
                 assert a.monitors.ok and b.monitors.ok, (name, env, seed)

@@ -1,8 +1,8 @@
-"""``solve(prune_done=True)``: the product stops where a finite-word task is done.
+"""``solve_assume_admissible(prune_done=True)``: the product stops where a finite-word task is done.
 
 Checked against independent constructions, never against values copied from the solver:
 
-(a) :func:`hrspec.solver.aa.environment_always_wins` is the condition its docstring states
+(a) :func:`hrspec.solver.assume_admissible.environment_always_wins` is the condition its docstring states
     (a from-scratch re-implementation: good letters by stepping every DBA state, a naive
     attractor, plain reachability) and it is sound: wherever it holds the environment wins
     its Büchi assumption from every vertex of the full product, by the solver's values and
@@ -30,8 +30,9 @@ from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from hrspec.games.arena import Arena
-from hrspec.solver import aa
-from hrspec.solver.sol import CONCEPTS, Memory, solve
+from hrspec.games.product import build_product_game
+from hrspec.solver import assume_admissible as aa
+from hrspec.solver.assume_admissible import CONCEPTS, Memory, solve_assume_admissible
 from tests.synthesis import automata as AU
 from tests.synthesis import checker as CK
 from tests.synthesis.test_aa_buchi import buchi_tasks
@@ -201,7 +202,7 @@ def _first_done_prefix(g, h):
 
 
 def _solve(arena, task, dbas, concept, exits, read, prune, initial=0, blocking=True):
-    return solve(arena, task, dbas, concept=concept, initial=initial, exits=exits, read=read,
+    return solve_assume_admissible(arena, task, dbas, concept=concept, initial=initial, exits=exits, read=read,
                  blocking=blocking, prune_done=prune)
 
 
@@ -236,9 +237,9 @@ def test_a_environment_always_wins_is_sound(game, dfa, dbas, read):
 
 
 def _check_env_wins_everywhere(arena, dfa, dbas, exits, read):
-    full = aa.build_product_game(arena, dfa, dbas, initial=[0], exits=exits, read=read)
+    full = build_product_game(arena, dfa, dbas, initial=[0], exits=exits, read=read)
     assert all(x == 1 for x in aa.environment_admissibility(full).value)
-    pruned = aa.build_product_game(arena, dfa, dbas, initial=[0], exits=exits, read=read,
+    pruned = build_product_game(arena, dfa, dbas, initial=[0], exits=exits, read=read,
                                    stop_when_done=True)
     assert all(x == 1 for x in aa.environment_admissibility(pruned).value)
     if read == "all":  # the checker reads every vertex's label
@@ -481,7 +482,7 @@ def test_c_lock_blocks_the_environment_and_aa_does_not_prune():
     arena = _door(lock=True)
     assert not aa.environment_always_wins(arena, GF_OPEN, initial=[0], read="all")
     # the environment's value is not 1 everywhere: the lock falsifies G F open
-    full = aa.build_product_game(arena, F_GOAL, GF_OPEN, initial=[0], read="all")
+    full = build_product_game(arena, F_GOAL, GF_OPEN, initial=[0], read="all")
     assert min(aa.environment_admissibility(full).value) < 1
     pruned = _solve(arena, F_GOAL, GF_OPEN, "aa", (), "all", True)
     assert pruned.game.stopped == b""
@@ -499,7 +500,7 @@ def test_c_fixture_door_does_not_prune_for_aa():
 
     g = door()
     assert not aa.environment_always_wins(g.arena, GF_SO, initial=list(g.initial), read="all")
-    sol = solve(g.arena, F_G, GF_SO, concept="aa", initial=g.initial, read="all", prune_done=True)
+    sol = solve_assume_admissible(g.arena, F_G, GF_SO, concept="aa", initial=g.initial, read="all", prune_done=True)
     assert sol.realizable and sol.game.stopped == b""
 
 
@@ -512,10 +513,10 @@ def test_c_fixture_door_does_not_prune_for_aa():
        st.sampled_from(["all", "env"]))
 def test_d_infinite_word_tasks_never_prune(game, task, dbas, read):
     arena, exits = game
-    g = aa.build_product_game(arena, task, dbas, initial=[0], exits=exits, read=read,
+    g = build_product_game(arena, task, dbas, initial=[0], exits=exits, read=read,
                               stop_when_done=True)
     assert g.stopped == b""
-    assert _game_fields(g) == _game_fields(aa.build_product_game(arena, task, dbas, initial=[0],
+    assert _game_fields(g) == _game_fields(build_product_game(arena, task, dbas, initial=[0],
                                                                  exits=exits, read=read))
     for concept in CONCEPTS:
         full = _solve(arena, task, dbas, concept, exits, read, False)
@@ -541,7 +542,7 @@ def test_missions_reach_done_with_and_without_pruning(monkeypatch):
     import hrspec.world.problem as wp
     from hrspec.controller.run import run_mission
 
-    real = wp.solve
+    real = wp.solve_assume_admissible
     seen = {"prune": 0, "stopped": 0}
 
     def spy(*args, **kwargs):
@@ -557,11 +558,11 @@ def test_missions_reach_done_with_and_without_pruning(monkeypatch):
     differ = []
     for name, spec in _e2e_specs():
         for seed in range(3):
-            monkeypatch.setattr(wp, "solve", spy)
+            monkeypatch.setattr(wp, "solve_assume_admissible", spy)
             a = run_mission(spec, env="random", seed=seed)
-            monkeypatch.setattr(wp, "solve", no_prune)
+            monkeypatch.setattr(wp, "solve_assume_admissible", no_prune)
             b = run_mission(spec, env="random", seed=seed)
-            monkeypatch.setattr(wp, "solve", real)
+            monkeypatch.setattr(wp, "solve_assume_admissible", real)
             assert a.verdict_line == "verdict: DONE" and b.verdict_line == "verdict: DONE", (name, seed)
             assert a.monitors.ok and b.monitors.ok, (name, seed, a.monitors.line(), b.monitors.line())
             if a.steps != b.steps or list(a.controller.play) != list(b.controller.play):
