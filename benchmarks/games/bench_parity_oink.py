@@ -6,6 +6,8 @@ fresh process, the tools interleaved within each round:
 
 * ``hrspec <algorithm>``: CPU time (``time.process_time``) of ``parse_pgsolver`` on the file's
   text and of ``solve_parity``; peak RSS of the process (``ru_maxrss``, imports included).
+  ``zielonka`` runs the compiled kernel: the child loads it first (a two-vertex solve; the
+  "load s" column, with the imports in "imports s"), as a long-lived process would have.
   ``ref`` rows use the line-by-line reader and the pure-Python Zielonka.
 * ``oink``: the solver's own report of its preprocessing and solving time, plus its peak
   memory.  Stock oink reports wall-clock seconds; the numbers in docs/benchmarks.md come from
@@ -74,23 +76,35 @@ def generate(path: str, n: str, d: str, seed: str) -> None:
 
 
 def child(path: str, algorithm: str, reader: str) -> None:
-    """Measure one hrspec run (in this fresh process) and print it as JSON."""
+    """Measure one hrspec run (in this fresh process) and print it as JSON.
+
+    Imports are not timed; for the compiled kernel (``zielonka``, ``zielonka-jit``) the
+    one-off loading of its machine code (a two-vertex solve) is reported apart, as "load"."""
+    t0 = time.process_time()
     sys.path.insert(0, ROOT)
-    import hrspec.formats.pgsolver_fast  # noqa: F401  (imports are not timed)
+    import hrspec.formats.pgsolver_fast  # noqa: F401
     import hrspec.solver.parity_fast  # noqa: F401
     from hrspec.formats.pgsolver import parse_pgsolver, parse_pgsolver_reference
     from hrspec.solver.parity import solve_parity
 
+    load = 0.0
+    if algorithm in ("zielonka", "zielonka-jit"):
+        from hrspec.solver import parity_jit
+
+        t1 = time.process_time()
+        load = parity_jit.warm_up()
+    else:
+        t1 = time.process_time()
     with open(path, encoding="utf-8") as fh:
         text = fh.read()
     parse = parse_pgsolver if reader == "fast" else parse_pgsolver_reference
-    t0 = time.process_time()
+    t2 = time.process_time()
     game = parse(text, path)
-    t1 = time.process_time()
+    t3 = time.process_time()
     del text
     sol = solve_parity(game.arena, game.priorities, algorithm)
-    t2 = time.process_time()
-    print(json.dumps({"parse": t1 - t0, "solve": t2 - t1,
+    t4 = time.process_time()
+    print(json.dumps({"imports": t1 - t0, "load": load, "parse": t3 - t2, "solve": t4 - t3,
                       "rss": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
                       "win": hashlib.sha1(sol.winner).hexdigest()[:12]}))
 
@@ -122,6 +136,7 @@ def measure(path: str, n_exp: int, args, rounds: int) -> dict[str, list[dict]]:
         ("hrspec zielonka", lambda: run_hrspec(path, "zielonka", "fast")),
         ("oink --no --zlk", lambda: run_oink(args.oink, path, ["--no", "--zlk"])),
         ("hrspec pp", lambda: run_hrspec(path, "pp", "fast")),
+        ("hrspec zielonka-numpy", lambda: run_hrspec(path, "zielonka-numpy", "fast")),
         ("oink --zlk", lambda: run_oink(args.oink, path, ["--zlk"])),
         ("oink --pp", lambda: run_oink(args.oink, path, ["--pp"])),
         ("oink --tl", lambda: run_oink(args.oink, path, ["--tl"])),
@@ -150,13 +165,16 @@ def report(n: int, d: int, edges: int, runs: dict[str, list[dict]]) -> None:
     oink_fast = [k for k in runs if k.startswith("oink") and k != "oink --no --zlk"]
     fastest = min(oink_fast, key=lambda k: best(runs[k], "solve")) if oink_fast else None
     of = best(runs[fastest], "solve") if fastest else None
-    print(f"{'tool':<36} {'parse s':>8} {'solve s':>9} {'peak MiB':>9} {'/ oink zlk':>10} {'/ oink best':>11}")
+    print(f"{'tool':<36} {'parse s':>8} {'solve s':>9} {'peak MiB':>9} {'/ oink zlk':>10} {'/ oink best':>11}"
+          f" {'imports s':>9} {'load s':>7}")
     for name, rs in runs.items():
         s = best(rs, "solve")
         r1 = f"{s / oz:10.2f}" if oz and name.startswith("hrspec") else f"{'':>10}"
         r2 = f"{s / of:11.2f}" if of and name.startswith("hrspec") else f"{'':>11}"
         tag = " (preprocessor)" if rs[0].get("preprocessor") else ""
-        print(f"{name + tag:<36} {best(rs, 'parse'):8.3f} {s:9.5f} {best(rs, 'rss'):9.0f} {r1} {r2}")
+        extra = (f" {best(rs, 'imports'):9.3f} {best(rs, 'load'):7.3f}" if name.startswith("hrspec")
+                 else "")
+        print(f"{name + tag:<36} {best(rs, 'parse'):8.3f} {s:9.5f} {best(rs, 'rss'):9.0f} {r1} {r2}{extra}")
     if fastest:
         print(f"oink's fastest here: {fastest}")
 

@@ -202,14 +202,106 @@ BAIL_CALLS = 256
 BAIL_EDGES = 2048
 
 
-def zielonka_numpy(arena: Arena, prio: Sequence[int], *, small: int = SMALL_LAYER,
+class _Recursion:
+    """The recursion of :func:`hrspec.solver.parity.zielonka_reference` on numpy arrays;
+    regions are chunked vertex lists ``(chunks, size)``."""
+
+    def __init__(self, arena: Arena, prio: np.ndarray | Sequence[int], small: int) -> None:
+        n = arena.num_vertices
+        self.pr = pr = np.asarray(prio, dtype=np.int64)
+        self.maxp = int(pr.max()) if n else 0
+        self.byprio = np.argsort(pr, kind="stable")
+        self.bstart = np.r_[0, np.cumsum(np.bincount(pr, minlength=self.maxp + 1))]
+        self.cnt = np.bincount(pr, minlength=self.maxp + 1).astype(np.int64)
+        self.alive = np.ones(n, dtype=bool)
+        self.winner = np.zeros(n, dtype=np.uint8)
+        self.choice = np.full(n, -1, dtype=np.int64)
+        self.ws = _Attractors(arena, self.alive, small)
+        self.owner = self.ws.owner
+        self.ret: tuple = (([], 0), ([], 0))
+        self.frames = 0
+        self.max_depth = 1
+
+    def take(self, player: int, vs: np.ndarray) -> None:
+        self.winner[vs] = player
+        self.alive[vs] = False
+        np.subtract.at(self.cnt, self.pr[vs], 1)
+
+    def revive(self, vs: np.ndarray) -> None:
+        self.alive[vs] = True
+        np.add.at(self.cnt, self.pr[vs], 1)
+
+    def enter(self, fr: list) -> bool:
+        self.frames += 1
+        p = _top(self.cnt, fr[1])
+        if p < 0:
+            self.ret = (([], 0), ([], 0))
+            return False
+        i = p & 1
+        b = self.byprio[self.bstart[p]:self.bstart[p + 1]]
+        U = b[self.alive[b]]
+        own = U[self.owner[U] == i]
+        if own.size:
+            self.choice[own] = self.ws.first_live_successor(own)
+        A = self.ws.attract(i, U, self.choice)
+        self.take(i, A)
+        fr[:] = [1, p, i, A]
+        return True
+
+    def after_first(self, fr: list) -> bool:
+        i, A = fr[2], fr[3]
+        self.revive(A)
+        w_own, w_opp = self.ret if i == 0 else self.ret[::-1]
+        if not w_opp[1]:
+            merged = _merge(([A], A.size), w_own)
+            self.ret = (merged, ([], 0)) if i == 0 else (([], 0), merged)
+            return False
+        B = self.ws.attract(1 - i, _flat(w_opp), self.choice)
+        self.take(1 - i, B)
+        fr[0], fr[3] = 2, B
+        return True
+
+    def after_second(self, fr: list) -> None:
+        i, B = fr[2], fr[3]
+        self.revive(B)
+        w_own, w_opp = self.ret if i == 0 else self.ret[::-1]
+        merged = _merge(([B], B.size), w_opp)
+        self.ret = (w_own, merged) if i == 0 else (merged, w_own)
+
+    def run(self, bail: bool) -> bool:
+        """Run the recursion; False if ``bail`` and the game is one of many small
+        subproblems."""
+        stack: list[list] = [[0, self.maxp, 0, None]]
+        ws = self.ws
+        while stack:
+            fr = stack[-1]
+            if fr[0] == 0:
+                if bail and self.frames + 1 == BAIL_CALLS and ws.edges < BAIL_EDGES * ws.calls:
+                    return False
+                pushed = self.enter(fr)
+                child = fr[1] - 1
+            elif fr[0] == 1:
+                pushed = self.after_first(fr)
+                child = fr[1]
+            else:
+                self.after_second(fr)
+                pushed = False
+            if pushed:
+                stack.append([0, child, 0, None])
+                self.max_depth = max(self.max_depth, len(stack))
+            else:
+                stack.pop()
+        return True
+
+
+def zielonka_numpy(arena: Arena, prio: np.ndarray | Sequence[int], *, small: int = SMALL_LAYER,
                    bail: bool = False) -> Solution | None:
     """Zielonka's algorithm on numpy arrays; the same result as the reference.
 
     Parameters
     ----------
     arena : Arena
-    prio : sequence of int
+    prio : array or sequence of int
         Compressed priorities (:func:`hrspec.solver.parity.compress_priorities`), checked
         by the caller.
     small : int
@@ -225,78 +317,14 @@ def zielonka_numpy(arena: Arena, prio: Sequence[int], *, small: int = SMALL_LAYE
     """
     t0 = time.perf_counter()
     n = arena.num_vertices
-    pr = np.asarray(prio, dtype=np.int64)
-    maxp = int(pr.max()) if n else 0
-    byprio = np.argsort(pr, kind="stable")
-    bstart = np.r_[0, np.cumsum(np.bincount(pr, minlength=maxp + 1))]
-    cnt = np.bincount(pr, minlength=maxp + 1).astype(np.int64)
-    alive = np.ones(n, dtype=bool)
-    winner = np.zeros(n, dtype=np.uint8)
-    choice = np.full(n, -1, dtype=np.int64)
-    ws = _Attractors(arena, alive, small)
-    owner = ws.owner
-
-    def kill(vs: np.ndarray) -> None:
-        alive[vs] = False
-        np.subtract.at(cnt, pr[vs], 1)
-
-    def revive(vs: np.ndarray) -> None:
-        alive[vs] = True
-        np.add.at(cnt, pr[vs], 1)
-
-    stack: list[list] = [[0, maxp, 0, None]]
-    ret: tuple = (([], 0), ([], 0))
-    frames = 0
-    max_depth = 1
-    while stack:
-        fr = stack[-1]
-        if fr[0] == 0:
-            frames += 1
-            if bail and frames == BAIL_CALLS and ws.edges < BAIL_EDGES * ws.calls:
-                return None
-            p = _top(cnt, fr[1])
-            if p < 0:
-                ret = (([], 0), ([], 0))
-                stack.pop()
-                continue
-            i = p & 1
-            b = byprio[bstart[p]:bstart[p + 1]]
-            U = b[alive[b]]
-            own = U[owner[U] == i]
-            if own.size:
-                choice[own] = ws.first_live_successor(own)
-            A = ws.attract(i, U, choice)
-            winner[A] = i
-            kill(A)
-            fr[:] = [1, p, i, A]
-            stack.append([0, p - 1, 0, None])
-            max_depth = max(max_depth, len(stack))
-        elif fr[0] == 1:
-            i, A = fr[2], fr[3]
-            revive(A)
-            w_own, w_opp = (ret[0], ret[1]) if i == 0 else (ret[1], ret[0])
-            if not w_opp[1]:
-                merged = _merge(([A], A.size), w_own)
-                ret = (merged, ([], 0)) if i == 0 else (([], 0), merged)
-                stack.pop()
-                continue
-            B = ws.attract(1 - i, _flat(w_opp), choice)
-            winner[B] = 1 - i
-            kill(B)
-            fr[0], fr[3] = 2, B
-            stack.append([0, fr[1], 0, None])
-            max_depth = max(max_depth, len(stack))
-        else:
-            i, B = fr[2], fr[3]
-            revive(B)
-            w_own, w_opp = (ret[0], ret[1]) if i == 0 else (ret[1], ret[0])
-            merged = _merge(([B], B.size), w_opp)
-            ret = (w_own, merged) if i == 0 else (merged, w_own)
-            stack.pop()
-    choice[owner != winner] = -1
-    stats = {"algorithm": "zielonka", "calls": frames, "max_depth": max_depth,
-             "attractor_calls": ws.calls, "edges_visited": ws.edges,
-             "priorities": maxp + 1 if n else 0, "seconds": time.perf_counter() - t0}
+    rec = _Recursion(arena, prio, small)
+    if not rec.run(bail):
+        return None
+    choice, winner = rec.choice, rec.winner
+    choice[rec.owner != winner] = -1
+    stats = {"algorithm": "zielonka", "calls": rec.frames, "max_depth": rec.max_depth,
+             "attractor_calls": rec.ws.calls, "edges_visited": rec.ws.edges,
+             "priorities": rec.maxp + 1 if n else 0, "seconds": time.perf_counter() - t0}
     out = array("i")
     out.frombytes(choice.astype(np.int32).tobytes())
     return Solution(winner.tobytes(), out, bytes(arena.owner), stats)
@@ -315,7 +343,7 @@ def _top(cnt: np.ndarray, p: int) -> int:
     return -1
 
 
-def compress_priorities_numpy(priorities: Sequence[int]) -> np.ndarray:
+def compress_priorities_numpy(priorities: np.ndarray | Sequence[int]) -> np.ndarray:
     """:func:`hrspec.solver.parity.compress_priorities` on a numpy array."""
     pr = _np(priorities, np.int64) if isinstance(priorities, array) else np.asarray(priorities, np.int64)
     if pr.size == 0:

@@ -143,7 +143,7 @@ class _PP:
     def dominion(self, p: int) -> None:
         """Solve region ``p`` for its player, then its attractor in the remaining game."""
         pl = p & 1
-        todo = []
+        todo: list[int] = []
         for v in self.regions[p]:
             self._solve(v, pl, self.strategy[v] if self.owner[v] == pl else -1, todo)
         self.dominions += 1
@@ -219,9 +219,9 @@ def priority_promotion_reference(arena: Arena, priorities: Sequence[int]) -> Sol
         Both winning regions and positional winning strategies (the regions are those of
         every other parity solver; the strategies may differ from Zielonka's).
     """
-    from hrspec.solver.parity import _check, compress_priorities
+    from hrspec.solver.parity import check_priorities, compress_priorities
 
-    _check(arena, priorities)
+    check_priorities(arena, priorities)
     t0 = time.perf_counter()
     pp = _PP(arena, compress_priorities(priorities))
     pp.run()
@@ -256,9 +256,9 @@ def priority_promotion(arena: Arena, priorities: Sequence[int]) -> Solution:
         every other parity solver; the strategies may differ from Zielonka's).
     """
     from hrspec.solver import parity_fast
-    from hrspec.solver.parity import _check
+    from hrspec.solver.parity import check_priorities
 
-    _check(arena, priorities)
+    check_priorities(arena, priorities)
     t0 = time.perf_counter()
     run = parity_fast.PromotionSearch(arena, parity_fast.compress_priorities_numpy(priorities))
     run.run()

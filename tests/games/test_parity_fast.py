@@ -1,5 +1,5 @@
-"""The numpy Zielonka kernel equals the pure-Python reference; priority promotion agrees on
-regions (its strategies are checked by the solver suite in test_games_solvers.py)."""
+"""The numpy and compiled Zielonka kernels equal the pure-Python reference; priority promotion
+agrees on regions (its strategies are checked by the solver suite in test_games_solvers.py)."""
 
 from __future__ import annotations
 
@@ -8,10 +8,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from games_strategies import games
+from hrspec.errors import GameError
 from hrspec.games.arena import Arena
 from hrspec.solver.objectives import Parity
 from hrspec.solver.parity import (NUMPY_MIN_VERTICES, compress_priorities, solve_parity, zielonka,
-                                  zielonka_reference)
+                                  zielonka_jit, zielonka_reference)
 from hrspec.solver.parity_fast import BAIL_CALLS, compress_priorities_numpy, zielonka_numpy
 from hrspec.solver.priority_promotion import priority_promotion, priority_promotion_reference
 from hrspec.solver.verify import verify
@@ -32,6 +33,65 @@ def test_numpy_kernel_equals_reference(g, small):
     assert fast.winner == ref.winner
     assert fast.choice == ref.choice
     assert _stats(fast) == _stats(ref)
+
+
+def _same(sol, ref) -> bool:
+    return (sol.winner, sol.choice, sol.owner, _stats(sol)) == (ref.winner, ref.choice, ref.owner,
+                                                                _stats(ref))
+
+
+@FAST
+@given(g=games(max_vertices=60, max_degree=4, max_priority=60))
+def test_compiled_kernel_equals_reference(g):
+    arena, prios = g
+    assert _same(zielonka_jit(arena, prios), zielonka_reference(arena, prios))
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(g=games(max_vertices=8, max_degree=3, max_priority=3))
+def test_compiled_kernel_on_tiny_games_with_few_priorities(g):
+    # one or two priorities, self-loops and single vertices: the recursion's edge cases
+    arena, prios = g
+    assert _same(zielonka_jit(arena, prios), zielonka_reference(arena, prios))
+
+
+@pytest.mark.parametrize("n,seed", [(300, 1), (3000, 2), (3000, 3)])
+@pytest.mark.parametrize("few", [False, True])
+def test_compiled_kernel_on_medium_games_equals_reference(n, seed, few):
+    arena, prios = _random_arena(n, seed)
+    if few:
+        prios = [p % 10 for p in prios]
+    ref = zielonka_reference(arena, prios)
+    assert _same(zielonka_jit(arena, prios), ref)
+    # once the kernel is loaded, the default zielonka gives the same solution
+    assert _same(zielonka(arena, prios), ref)
+
+
+def test_compiled_kernel_on_the_empty_game_and_wide_priorities():
+    empty = Arena.from_csr([], [0], [])
+    assert _same(zielonka_jit(empty, []), zielonka_reference(empty, []))
+    # priorities far above the vertex count (compressed by sorting), and as an array
+    from array import array
+
+    arena, prios = _random_arena(200, 7)
+    wide = [p * 1_000_003 + 2 ** 40 for p in prios]
+    ref = zielonka_reference(arena, wide)
+    assert _same(zielonka_jit(arena, wide), ref)
+    assert _same(zielonka_jit(arena, array("q", wide)), ref)
+    assert _same(zielonka_jit(arena, array("i", prios)), zielonka_reference(arena, prios))
+    for bad in (array("i", [-1] + prios[1:]), array("i", prios[1:]), [-1] + prios[1:]):
+        with pytest.raises(GameError):
+            zielonka_jit(arena, bad)
+
+
+def test_zielonka_jit_without_numba_uses_the_numpy_kernel(monkeypatch):
+    import sys
+
+    arena, prios = _random_arena(500, 6)
+    monkeypatch.setitem(sys.modules, "hrspec.solver.parity_jit", None)
+    sol = zielonka_jit(arena, prios)
+    assert _same(sol, zielonka_reference(arena, prios))
+    assert _same(zielonka(arena, prios), sol)
 
 
 @FAST
@@ -98,6 +158,7 @@ def test_solvers_on_the_ladder_ring(n):
     ref = zielonka_reference(arena, prios)
     assert ref.winner == bytes(v % 2 for v in range(n))
     assert zielonka_numpy(arena, prios, small=0).choice == ref.choice
+    assert _same(zielonka_jit(arena, prios), ref)
     # many tiny subproblems: with bail=True the kernel hands the game back (to the reference)
     bailed = zielonka_numpy(arena, prios, bail=True)
     if ref.stats["calls"] >= BAIL_CALLS:
