@@ -9,7 +9,7 @@ from hrspec.solver.buchi import degeneralize, solve_buchi, solve_cobuchi, solve_
 from hrspec.solver.objectives import (Buchi, CoBuchi, Objective, Parity, Reach, Safety, as_parity,
                                       solve_cooperative, solve_zero_sum)
 from hrspec.solver.parity import PARITY_ALGORITHMS, small_progress_measures, solve_parity, zielonka
-from hrspec.solver.solution import strategy_dot, strategy_table
+from hrspec.solver.solution import strategy_table
 from hrspec.solver.verify import Verdict, verify
 from hrspec.solver.zero_sum import ParitySolver, PositionalStrategy, Solver, TargetSolver, ZeroSumSolution
 
@@ -20,4 +20,4 @@ __all__ = ["Admissibility", "admissibility", "dominated_edges", "help_states", "
            "Buchi", "CoBuchi", "Objective", "Parity", "Reach", "Safety", "as_parity",
            "solve_zero_sum", "solve_cooperative", "PARITY_ALGORITHMS", "small_progress_measures",
            "solve_parity", "zielonka", "ParitySolver", "PositionalStrategy", "Solver", "TargetSolver",
-           "ZeroSumSolution", "strategy_dot", "strategy_table", "Verdict", "verify"]
+           "ZeroSumSolution", "strategy_table", "Verdict", "verify"]
