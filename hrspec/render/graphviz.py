@@ -15,7 +15,6 @@ import threading
 from typing import Any
 
 from hrspec.errors import HrspecError
-from hrspec.render.dot import to_dot
 
 __all__ = ["GraphvizError", "GraphvizStuck", "find_dot", "run_dot", "render_svgs", "fits",
            "to_svg", "DOT_SAFETY_SECONDS", "DOT_MAX_VERTICES", "DOT_MAX_EDGES"]
@@ -172,6 +171,7 @@ def to_svg(obj: Any) -> str | None:
         For an object hrspec does not draw.
     """
     from hrspec.controller.run import RunResult, trace_of
+    from hrspec.render.dot import to_dot
 
     if isinstance(obj, RunResult):
         from hrspec.render.picture import render_svg
