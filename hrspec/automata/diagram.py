@@ -332,6 +332,9 @@ class _PairStates:
             i += 1
 
 
+_RECURSIVE_MAX_LEVELS = 400  # levels of a product walked by recursion (stack depth)
+
+
 class _PairWalk:
     """The nodes of pairs of nodes of two diagrams over one level order ``atoms`` (an apply
     walk, memoised across roots); ``leaf(u, v)`` names the node of a pair with a leaf side,
@@ -348,9 +351,63 @@ class _PairWalk:
         self.bhi = [hi for _, _, hi in b.nodes]
         self.out = NodeTable()
         self.memo: dict[tuple[int, int], int] = {}
+        # pair (u, v) -> u * width + v + off, distinct for leaves (< 0) and nodes of both
+        self.width = len(b.nodes) + len(b.roots) + 1
+        self.off = len(b.roots) + (len(a.roots) + 1) * self.width
+        self.imemo: dict[int, int] = {}
 
     def root(self, top: tuple[int, int], leaf: Callable[[int, int], int | None]) -> int:
         """The node of the pair ``top``."""
+        if self.big <= _RECURSIVE_MAX_LEVELS:
+            return self._root_recursive(top, leaf)
+        return self._root_iterative(top, leaf)
+
+    def _root_recursive(self, top: tuple[int, int],
+                        leaf: Callable[[int, int], int | None]) -> int:
+        """:meth:`root` by recursion (its depth is at most the number of levels), with
+        pairs keyed by one integer."""
+        alev, alo, ahi, blev, blo, bhi = (self.alev, self.alo, self.ahi, self.blev, self.blo,
+                                          self.bhi)
+        big, memo = self.big, self.imemo
+        nodes, table = self.out.nodes, self.out.table
+        width, off = self.width, self.off
+
+        def go(u: int, v: int) -> int:
+            key = u * width + v + off
+            r = memo.get(key)
+            if r is not None:
+                return r
+            if u < 0 or v < 0:
+                r = leaf(u, v)
+                if r is not None:
+                    memo[key] = r
+                    return r
+            lu = alev[u] if u >= 0 else big
+            lv = blev[v] if v >= 0 else big
+            if lu < lv:
+                r0, r1, lev = go(alo[u], v), go(ahi[u], v), lu
+            elif lv < lu:
+                r0, r1, lev = go(u, blo[v]), go(u, bhi[v]), lv
+            else:
+                r0, r1, lev = go(alo[u], blo[v]), go(ahi[u], bhi[v]), lu
+            if r0 == r1:
+                r = r0
+            else:
+                t = (lev, r0, r1)
+                r = table.get(t)
+                if r is None:
+                    r = table[t] = len(nodes)
+                    nodes.append(t)
+            memo[key] = r
+            return r
+
+        try:
+            return go(*top)
+        finally:
+            del go  # the closure refers to itself
+
+    def _root_iterative(self, top: tuple[int, int],
+                        leaf: Callable[[int, int], int | None]) -> int:
         alev, alo, ahi, blev, blo, bhi = (self.alev, self.alo, self.ahi, self.blev, self.blo,
                                           self.bhi)
         big, memo, mk = self.big, self.memo, self.out.mk

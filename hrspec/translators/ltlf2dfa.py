@@ -435,106 +435,18 @@ _Aut = tuple[Diagram, frozenset[int]]  # a minimal automaton (initial state 0), 
 
 def _atom_order(root: Formula) -> list[str]:
     """The order of the atoms in the BDDs and diagrams of a translation: the order of first
-    occurrence, left to right, unless the sorted order (that of the canonical numbering,
-    which is then a plain walk of the diagram) keeps the atoms of each small subformula as
-    close together (see :func:`_spread`): related atoms next to each other keep diagrams
-    small (``G (p0 -> q0) & G (p1 -> q1) & …`` is exponential when all ``p`` come first)."""
+    occurrence, left to right (MONA's, through LTLf2DFA's encoding), which keeps the atoms
+    of each requirement together; sorted for formulas with few atoms, where any order gives
+    small diagrams and the sorted one makes the canonical numbering a plain walk."""
     seen: dict[str, None] = {}
     for node in A.postorder(root):
         if node.op is Op.ATOM:
             seen.setdefault(node.name, None)  # type: ignore[arg-type]
     first = list(seen)
-    ordered = sorted(first)
-    if first == ordered or len(first) > _SIFT_MAX_ATOMS:
-        return first
-    if len(first) <= _SORTED_MAX_ATOMS:  # few atoms: any order gives small diagrams
-        return ordered
-    groups = _atom_groups(root)
-    base = _spread(ordered, groups)
-    best = min((_spread(o, groups), k, o) for k, o in enumerate((first, _sift(first, groups))))
-    # the sorted order unless another one is much tighter (the canonical numbering costs
-    # more in another order, and the static measure is only a guess)
-    return best[2] if _SPREAD_GAIN * best[0] <= base else ordered
+    return sorted(first) if len(first) <= _SORTED_MAX_ATOMS else first
 
 
-_SPREAD_GAIN = 4
-
-
-_SIFT_MAX_ATOMS = 64
 _SORTED_MAX_ATOMS = 6
-
-
-def _sift(order: list[str], groups: list[frozenset[str]]) -> list[str]:
-    """``order`` improved by moving one atom at a time to the place of least spread."""
-    out = list(order)
-    cost = _spread(out, groups)
-    for _ in range(2):
-        moved = False
-        for a in order:
-            rest = [x for x in out if x != a]
-            c, i = _best_insertion(rest, a, groups)
-            if c < cost:
-                out, cost, moved = rest[:i] + [a] + rest[i:], c, True
-        if not moved:
-            break
-    return out
-
-
-def _best_insertion(rest: list[str], a: str, groups: list[frozenset[str]]) -> tuple[int, int]:
-    """``(spread, i)`` of the best order ``rest[:i] + [a] + rest[i:]`` (least ``i`` on ties).
-
-    A group without ``a`` spanning positions ``lo..hi`` of ``rest`` grows by one when ``a``
-    goes inside it (``lo < i <= hi``); a group with ``a`` spans its other atoms and ``i``."""
-    pos = {x: k for k, x in enumerate(rest)}
-    m = len(rest) + 1
-    grow = [0] * (m + 1)  # difference array over i
-    base = 0
-    with_a: list[tuple[int, int]] = []
-    for g in groups:
-        ps = [pos[x] for x in g if x != a]
-        lo, hi = min(ps), max(ps)
-        if a in g:
-            with_a.append((lo, hi))
-            continue
-        base += hi - lo
-        grow[lo + 1] += 1
-        grow[hi + 1] -= 1
-    best = (0, 0)
-    run = 0
-    for i in range(m):
-        run += grow[i]
-        c = base + run
-        for lo, hi in with_a:
-            lo2 = lo + (lo >= i)
-            hi2 = hi + (hi >= i)
-            c += max(hi2, i) - min(lo2, i)
-        if i == 0 or c < best[0]:
-            best = (c, i)
-    return best
-
-
-_GROUP_MAX_ATOMS = 8
-
-
-def _atom_groups(root: Formula) -> list[frozenset[str]]:
-    """The atom sets of the subformulas with 2 to ``_GROUP_MAX_ATOMS`` atoms."""
-    sets: dict[Formula, frozenset[str]] = {}
-    out: set[frozenset[str]] = set()
-    for node in A.postorder(root):
-        if node.op is Op.ATOM:
-            sets[node] = frozenset((node.name,))  # type: ignore[arg-type]
-            continue
-        u = frozenset().union(*(sets[k] for k in node.args))
-        sets[node] = u
-        if 2 <= len(u) <= _GROUP_MAX_ATOMS:
-            out.add(u)
-    return sorted(out, key=sorted)
-
-
-def _spread(order: list[str], groups: list[frozenset[str]]) -> int:
-    """How far apart ``order`` puts the atoms of each group (sum of the spans)."""
-    pos = {a: i for i, a in enumerate(order)}
-    return sum(max(pos[a] for a in g) - min(pos[a] for a in g) for g in groups)
 
 
 def _temporal_flags(formula: Formula) -> tuple[dict[Formula, bool], dict[Formula, int]]:
