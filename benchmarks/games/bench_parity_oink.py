@@ -111,7 +111,9 @@ def child(path: str, algorithm: str, reader: str) -> None:
 
 def run_hrspec(path: str, algorithm: str, reader: str) -> dict:
     out = subprocess.run([sys.executable, __file__, "--child", path, algorithm, reader],
-                         capture_output=True, text=True, check=True)
+                         capture_output=True, text=True)
+    if out.returncode != 0:
+        raise RuntimeError(f"hrspec {algorithm} failed: {out.stderr[-1000:]}")
     return json.loads(out.stdout)
 
 
