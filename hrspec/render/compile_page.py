@@ -44,13 +44,14 @@ from hrspec.automata.dfa import SymbolicAutomaton
 from hrspec.formats.automaton import to_json_dict
 from hrspec.errors import HrspecError, LimitExceededError
 from hrspec.world.arenas import local_arena, local_assumptions
-from hrspec.hierarchy.specs import check_semantics, local_spec, psi_formula
+from hrspec.hierarchy.specs import check_semantics, psi_formula
 from hrspec.logic.ast import atoms_of
 from hrspec.logic.printer import to_str
 from hrspec.output import OutputTree
 from hrspec.render.dot import automaton_dot, game_summary_dot, local_game_dot
 from hrspec.render.graphviz import DOT_MAX_EDGES, DOT_MAX_VERTICES, find_dot, render_svgs
 from hrspec.world import LAYERS, TOP_LAYER, LoadedSpec, contexts, local_game, post
+from hrspec.world.compiled import CompiledSpec, compile_spec
 
 __all__ = ["write_compile_output", "safe_name", "game_arena", "MAX_DRAWN_VERTICES",
            "MAX_GAME_VERTICES", "MAX_RENDERED_VERTICES", "MAX_RENDERED_EDGES", "CompiledItem",
@@ -224,12 +225,15 @@ def _aut_item(kind: str, stem: str, title: str, aut: SymbolicAutomaton, dot: str
 def write_compile_output(spec: LoadedSpec, out_dir: Path | str, *,
                          max_game_vertices: int = MAX_GAME_VERTICES,
                          semantics: str | None = None, force: bool = False,
-                         progress: Callable[[str], None] | None = None) -> list[Path]:
+                         progress: Callable[[str], None] | None = None,
+                         compiled: CompiledSpec | None = None) -> list[Path]:
     """Write every task DFA, assumption DBA, local game and φ·ψ automaton of ``spec`` under
     ``out_dir`` (see the module docstring), plus ``index.html``; return the written paths
     in a fixed order (``index.html`` last; the manifest is not listed). ``semantics`` is the
     task reading of the local specifications (:func:`hrspec.hierarchy.specs.local_spec`;
-    default the spec's own). ``progress`` receives a short line per step of the work.
+    default the spec's own). ``progress`` receives a short line per step of the work. The
+    automata come from ``compiled`` (default: :func:`hrspec.world.compiled.compile_spec` of
+    ``spec``).
 
     The files an earlier compile wrote there and this one does not are removed; every other
     file is kept. A non-empty ``out_dir`` without the manifest is refused unless ``force``.
@@ -242,6 +246,10 @@ def write_compile_output(spec: LoadedSpec, out_dir: Path | str, *,
         mangle to one file name.
     """
     semantics = check_semantics(semantics or spec.semantics)
+    if compiled is None:
+        compiled = compile_spec(spec)
+    elif not compiled.matches(spec):
+        raise ValueError("compiled is the CompiledSpec of another spec")
     all_ctx = [(layer, c) for layer in LAYERS for c in contexts(spec.world, layer)]
     _check_file_names(c for _, c in all_ctx)
     dot_exe = find_dot()
@@ -252,12 +260,12 @@ def write_compile_output(spec: LoadedSpec, out_dir: Path | str, *,
         def write(rel: str, text: str) -> None:
             written.append(tree.write(rel, text))
 
-        assumption_items = _write_assumptions(spec, all_ctx, write, say)
+        assumption_items = _write_assumptions(compiled, all_ctx, write, say)
         per_ctx: list[dict] = []
         counts = {"tasks": 0, "games": 0, "concat": 0}
         for number, (layer, ctx) in enumerate(all_ctx, start=1):
             say(f"context {number}/{len(all_ctx)}: layer {layer} {ctx}")
-            per_ctx.append(_write_context(spec, layer, ctx, write, semantics,
+            per_ctx.append(_write_context(compiled, layer, ctx, write, semantics,
                                           max_game_vertices))
             counts["tasks"] += 1
             counts["games"] += 1
@@ -283,17 +291,16 @@ def _check_file_names(names: Iterable[str]) -> None:
         seen[s] = c
 
 
-def _write_assumptions(spec: LoadedSpec, all_ctx: list[tuple[int, str]],
+def _write_assumptions(compiled: CompiledSpec, all_ctx: list[tuple[int, str]],
                        write: Callable[[str, str], None], say: Callable[[str], None]
                        ) -> list[tuple[CompiledItem, str, list[str]]]:
     """Write the DBA of every assumption conjunct; its index entry, text and users."""
-    from hrspec.translators.ltl2dba import ltl_to_dba
-
+    spec = compiled.spec
     conjuncts = spec.assumption_conjuncts
     items: list[tuple[CompiledItem, str, list[str]]] = []
     for n, c in enumerate(conjuncts):
         say(f"assumption {n + 1}/{len(conjuncts)}")
-        dba = ltl_to_dba(c)
+        dba = compiled.conjunct_dbas()[n]
         stem = f"assumptions/{n}"
         text = to_str(c, "ltl")
         write(f"{stem}.json", _aut_json(dba, {"assumption": n, "formula": text}))
@@ -305,17 +312,16 @@ def _write_assumptions(spec: LoadedSpec, all_ctx: list[tuple[int, str]],
     return items
 
 
-def _write_context(spec: LoadedSpec, layer: int, ctx: str, write: Callable[[str, str], None],
-                   semantics: str, max_game_vertices: int) -> dict:
+def _write_context(compiled: CompiledSpec, layer: int, ctx: str,
+                   write: Callable[[str, str], None], semantics: str,
+                   max_game_vertices: int) -> dict:
     """Write the task DFA, the local game and the φ·ψ automata of one context; its index
     entries."""
-    from hrspec.translators.ltlf2dfa import ltlf_to_dfa
-
+    spec = compiled.spec
     world = spec.world
     g = local_game(world, layer, ctx)
-    formula = spec.task(ctx)
-    ftext = to_str(formula, "ltlf")
-    task = ltlf_to_dfa(formula)
+    ftext = to_str(compiled.task_formula(layer, ctx), "ltlf")
+    task = compiled.task_dfa(layer, ctx)
     has_task = any(t.context == ctx for t in spec.tasks)
     stem = f"tasks/{safe_name(ctx)}"
     write(f"{stem}.json", _aut_json(task, {"context": ctx, "layer": layer, "formula": ftext}))
@@ -333,7 +339,7 @@ def _write_context(spec: LoadedSpec, layer: int, ctx: str, write: Callable[[str,
     concat_items: list[CompiledItem] = []
     if layer < TOP_LAYER:
         for target in (*post(world, layer, ctx), ctx):
-            concat_items.append(_write_concat(task, layer, ctx, target, ftext, semantics,
+            concat_items.append(_write_concat(compiled, layer, ctx, target, ftext, semantics,
                                               write))
     return {"layer": layer, "context": ctx, "env": list(g.env_atoms),
             "post": list(post(world, layer, ctx)) if layer < TOP_LAYER else [],
@@ -341,10 +347,10 @@ def _write_context(spec: LoadedSpec, layer: int, ctx: str, write: Callable[[str,
             "concat": concat_items, "assumptions": used}
 
 
-def _write_concat(task: SymbolicAutomaton, layer: int, ctx: str, target: str, ftext: str,
+def _write_concat(compiled: CompiledSpec, layer: int, ctx: str, target: str, ftext: str,
                   semantics: str, write: Callable[[str, str], None]) -> CompiledItem:
     """Write φ·ψ^layer_ctx(target); its index entry."""
-    aut = local_spec(task, ctx, target, semantics)
+    aut = compiled.local_spec(layer, ctx, target, semantics)
     cstem = f"concat/l{layer}_{safe_name(ctx)}__{safe_name(target)}"
     psi = to_str(psi_formula(ctx, target), "ltlf")
     write(f"{cstem}.json", _aut_json(aut, {"layer": layer, "context": ctx, "target": target,
