@@ -22,7 +22,8 @@ from __future__ import annotations
 import functools
 import itertools
 from collections.abc import Hashable, Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula, Op
@@ -30,7 +31,7 @@ from hrspec.logic.nnf import nnf
 from hrspec.world.model import Pose, World, closed_atom, holding_atom, open_atom
 
 __all__ = [
-    "State", "TOP_LAYER", "LAYERS", "WorldLayering", "alpha_s", "alpha_e", "restrict",
+    "State", "TOP_LAYER", "LAYERS", "WorldLayering", "layering_of", "alpha_s", "alpha_e", "restrict",
     "contexts", "context_of", "check_context", "post", "initial_state", "neighbour_rooms",
     "other_room", "floor_neighbours", "env_atoms", "observe", "observations",
     "observations_at", "observed_assumption", "subsets", "set_key",
@@ -120,15 +121,9 @@ def observed_assumption(formula: Formula) -> Formula:
 
 def restrict(world: World, layer: int, context: str, x: frozenset[str]) -> frozenset[str]:
     """r^layer_context(x): keep the context's own doors and the observed holding atoms."""
-    return frozenset(x) & _env_atom_set(world, layer, context)
+    return frozenset(x) & layering_of(world).env_atom_set(layer, context)
 
 
-@functools.lru_cache(maxsize=65536)
-def _env_atom_set(world: World, layer: int, context: str) -> frozenset[str]:
-    return frozenset(env_atoms(world, layer, context))
-
-
-@functools.lru_cache(maxsize=65536)
 def env_atoms(world: World, layer: int, context: str) -> tuple[str, ...]:
     """The local env variables of ``context`` at ``layer``, sorted: the room's ``open_*``
     atoms (0), ``open_*``/``closed_*`` of the floor's doors and every ``holding_*`` (1),
@@ -212,11 +207,14 @@ def initial_state(world: World) -> Pose:
     return Pose(world.start, frozenset())
 
 
-@functools.lru_cache(maxsize=65536)
 def observations_at(world: World, room: str) -> tuple[frozenset[str], ...]:
     """Observations of the room the robot was in one step before standing in ``room``:
     ``room`` itself, a neighbour whose door into ``room`` was open, a neighbour joined by
     a stair on this floor, or (by a stair from another floor) no door at all."""
+    return layering_of(world).observations_at(room)
+
+
+def _observations_at(world: World, room: str) -> tuple[frozenset[str], ...]:
     floor = world.floor_of_room(room)
     out = set(observations(world.room_doors(room)))
     for r in neighbour_rooms(world, room):
@@ -233,9 +231,33 @@ def observations_at(world: World, room: str) -> tuple[frozenset[str], ...]:
 @dataclass(frozen=True, slots=True)
 class WorldLayering:
     """The cell < room < floor layering of a world (the
-    :class:`~hrspec.hierarchy.plays.Layering` protocol)."""
+    :class:`~hrspec.hierarchy.plays.Layering` protocol), with what it computes once per world:
+    the env atoms of each context, the observations at each room and, in ``games``, the local
+    game graphs (:func:`hrspec.world.local_games.local_game`). :func:`layering_of` gives the
+    one shared by every caller; the caches do not take part in ``==``."""
 
     world: World
+    games: dict[tuple[int, str], Any] = field(default_factory=dict, init=False, repr=False,
+                                              compare=False)
+    _env_sets: dict[tuple[int, str], frozenset[str]] = field(
+        default_factory=dict, init=False, repr=False, compare=False)
+    _observed: dict[str, tuple[frozenset[str], ...]] = field(
+        default_factory=dict, init=False, repr=False, compare=False)
+
+    def env_atom_set(self, layer: int, context: str) -> frozenset[str]:
+        """The set of :func:`env_atoms` of ``context``."""
+        out = self._env_sets.get((layer, context))
+        if out is None:
+            out = self._env_sets[(layer, context)] = frozenset(
+                env_atoms(self.world, layer, context))
+        return out
+
+    def observations_at(self, room: str) -> tuple[frozenset[str], ...]:
+        """:func:`observations_at` of ``room``."""
+        out = self._observed.get(room)
+        if out is None:
+            out = self._observed[room] = _observations_at(self.world, room)
+        return out
 
     @property
     def top(self) -> int:
@@ -255,3 +277,9 @@ class WorldLayering:
         if layer >= TOP_LAYER:
             return x
         return restrict(self.world, layer, str(context), x)  # type: ignore[arg-type]
+
+
+@functools.lru_cache(maxsize=256)
+def layering_of(world: World) -> WorldLayering:
+    """The :class:`WorldLayering` of ``world`` that holds its caches (one per world)."""
+    return WorldLayering(world)

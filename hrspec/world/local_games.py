@@ -23,14 +23,13 @@ door-connected part of the current floor (layer 2).
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import ClassVar
 
 from hrspec.errors import LimitExceededError
 from hrspec.world.layering import (State, check_context, context_of, env_atoms,
-                                   floor_neighbours, initial_state, observations,
+                                   floor_neighbours, initial_state, layering_of, observations,
                                    observations_at, other_room, set_key, subsets)
 from hrspec.world.model import Cell, Pose, World, at_atom, holding_atom, open_atom
 
@@ -443,18 +442,22 @@ _GAMES: tuple[type[RoomGame] | type[FloorGame] | type[BuildingGame], ...] = (
     RoomGame, FloorGame, BuildingGame)
 
 
-@functools.lru_cache(maxsize=4096)
 def local_game(world: World, layer: int, context: str) -> WorldLocalGame:
-    """G^layer_context for ``world`` (cached per world, layer and context): a
-    :class:`RoomGame`, :class:`FloorGame` or :class:`BuildingGame`.
+    """G^layer_context for ``world``: a :class:`RoomGame`, :class:`FloorGame` or
+    :class:`BuildingGame`, built once and kept by the world's
+    :func:`~hrspec.world.layering.layering_of`.
 
     Raises
     ------
     ValueError
         If ``context`` is not a context of ``layer``.
     """
-    check_context(world, layer, context)
-    return _GAMES[layer].of(world, context)
+    games = layering_of(world).games
+    g = games.get((layer, context))
+    if g is None:
+        check_context(world, layer, context)
+        g = games[(layer, context)] = _GAMES[layer].of(world, context)
+    return g
 
 
 def visible_atoms(world: World, layer: int, context: str) -> tuple[str, ...]:
