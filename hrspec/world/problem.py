@@ -27,58 +27,30 @@ import functools
 import itertools
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
+from typing import TypeVar
 
+from hrspec.automata.dfa import DFA
 from hrspec.automata.ops import co_reachable, ignoring
 from hrspec.errors import HrspecError
-from hrspec.world.arenas import (AUTO_EXPLICIT_MOVES, GAMES, STAY_ATOM, ExplicitVertices,
-                                     Stay, accept_dba, explicit_moves, held_atoms, local_arena,
-                                     local_assumptions, reduced_arena)
-from hrspec.world.congruence import congruence, state_map
 from hrspec.hierarchy.plays import Layering
 from hrspec.hierarchy.specs import check_semantics, context_atom, local_spec
 from hrspec.logic.ast import and_, atoms_of
-from hrspec.solver.assume_admissible import Memory, solve_assume_admissible
+from hrspec.solver.assume_admissible import AASolution, Memory, solve_assume_admissible
 from hrspec.translators.ltl2dba import ltl_to_dba
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
-from hrspec.world import (
-    TOP_LAYER,
-    LoadedSpec,
-    Pose,
-    World,
-    alpha_e,
-    alpha_s,
-    closed_atom,
-    context_of,
-    initial_state,
-    local_game,
-    open_atom,
-    restrict,
-)
+from hrspec.world.arenas import (AUTO_EXPLICIT_MOVES, GAMES, STAY_ATOM, ExplicitVertices,
+                                 Stay, accept_dba, explicit_moves, held_atoms, local_arena,
+                                 local_assumptions, reduced_arena)
+from hrspec.world.build import LoadedSpec, ResolvedTask
+from hrspec.world.congruence import Congruence, congruence, state_map
+from hrspec.world.layering import TOP_LAYER, WorldLayering, context_of, initial_state
+from hrspec.world.local_games import WorldLocalGame, local_game
+from hrspec.world.model import Pose, closed_atom, open_atom
 
-__all__ = ["CongruentStrategy", "WorldLayering", "WorldProblem", "WorldStrategy"]
+_T = TypeVar("_T")
 
-
-
-@dataclass(frozen=True, slots=True)
-class WorldLayering:
-    """The cell < room < floor layering of a world (``Layering`` protocol)."""
-
-    world: World
-
-    @property
-    def top(self) -> int:
-        return TOP_LAYER
-
-    def alpha_s(self, layer: int, y: Hashable) -> Hashable:
-        return alpha_s(self.world, layer, y)
-
-    def alpha_e(self, layer: int, x: Hashable, y: Hashable) -> Hashable:
-        return alpha_e(self.world, layer, x, y)  # type: ignore[arg-type]
-
-    def restrict(self, layer: int, context: Hashable, x: Hashable) -> Hashable:
-        if layer >= TOP_LAYER:
-            return x
-        return restrict(self.world, layer, str(context), x)  # type: ignore[arg-type]
+__all__ = ["CongruentStrategy", "WorldLayering", "WorldProblem", "WorldStrategy",
+           "task_realizability"]
 
 
 @dataclass(slots=True)
@@ -88,24 +60,20 @@ class WorldStrategy:
     layer: int
     context: str
     target: str | None
-    solution: object
+    solution: AASolution
     ids: dict
     states: dict
-    graph: object
-    task: object
+    graph: WorldLocalGame
+    task: DFA
     realizable: bool
     reason: str
+    vertices: ExplicitVertices  # letters -> arena vertices
     semantics: str = "whole"
     cause: str = ""
     _env_atoms: frozenset = field(default_factory=frozenset)
-    _memory: object = None
+    _memory: Memory | None = None
     _seen: tuple = ()
     _read: tuple = ()  # (history, letters read, task state): won() reads new letters only
-    vertices: object = None  # letters -> arena vertices (ExplicitVertices by default)
-
-    def __post_init__(self) -> None:
-        if self.vertices is None:
-            self.vertices = ExplicitVertices(self.ids)
 
     def _x(self, x: frozenset[str]) -> frozenset[str]:
         return frozenset(x) & self._env_atoms
@@ -113,10 +81,10 @@ class WorldStrategy:
     def _vertices(self, history: Sequence[tuple]) -> list[int] | None:
         vm = self.vertices
         out: list[int] = []
-        v = None
-        for i, (x, y) in enumerate(history):
+        v: int | None = None
+        for x, y in history:
             x = self._x(x)
-            if i:
+            if v is not None:
                 path = vm.after_env(v, x)
                 if path is None:
                     return None
@@ -153,7 +121,7 @@ class WorldStrategy:
         q, met = self._task_state(history)
         return met if self.semantics == "prefix" else q in self.task.accepting
 
-    def _context_of(self, y: Hashable) -> str:
+    def _context_of(self, y: Pose | str) -> str:
         if self.layer >= TOP_LAYER:
             return self.context
         return context_of(self.graph.world, self.layer, y)
@@ -459,10 +427,10 @@ class WorldProblem:
         doors = self.world.doors if open_doors is None else open_doors
         x0 = frozenset(open_atom(d) for d in doors)
         self.initial = (x0, initial_state(self.world))
-        self.cache: dict[tuple, WorldStrategy] = {}
+        self.cache: dict[tuple, WorldStrategy | CongruentStrategy] = {}
         self._arenas: dict[tuple, tuple] = {}
         self._dbas: dict[tuple, object] = {}
-        self._classes: dict[tuple, tuple] = {}
+        self._classes: dict[tuple, tuple[WorldStrategy, Congruence]] = {}
         self._door_atoms = {a: d for d in self.world.doors for a in (open_atom(d), closed_atom(d))}
         self.share = share
         self.solves = 0
@@ -486,20 +454,26 @@ class WorldProblem:
         cached = self.cache.get(key)
         if cached is None:
             tgt = None if target is None else str(target)
-            cong = congruence(self.spec, layer, ctx, tgt) if self.share else None
-            klass = None if cong is None else (cong.signature, held)
-            base = self._classes.get(klass) if klass is not None else None
-            if base is not None:
-                self.reused += 1
-                states, atoms = state_map(cong, base[1])
-                cached = CongruentStrategy(base[0], layer, ctx, tgt, states, atoms,
-                                           frozenset(local_game(self.world, layer, ctx).env_atoms))
-            else:
-                cached = self._solve(layer, ctx, tgt, held)
-                if klass is not None and cached.solution.realizable:
-                    self._classes[klass] = (cached, cong)
-            self.cache[key] = cached
+            cached = self.cache[key] = self._strategy(layer, ctx, tgt, held)
         return cached
+
+    def _strategy(self, layer: int, ctx: str, target: str | None,
+                  held: frozenset[str] | None) -> WorldStrategy | CongruentStrategy:
+        """A new solve, or the solve of a congruent context read through the isomorphism."""
+        cong = congruence(self.spec, layer, ctx, target) if self.share else None
+        if cong is None:
+            return self._solve(layer, ctx, target, held)
+        klass = (cong.signature, held)
+        base = self._classes.get(klass)
+        if base is not None:
+            self.reused += 1
+            states, atoms = state_map(cong, base[1])
+            return CongruentStrategy(base[0], layer, ctx, target, states, atoms,
+                                     frozenset(local_game(self.world, layer, ctx).env_atoms))
+        solved = self._solve(layer, ctx, target, held)
+        if solved.solution.realizable:
+            self._classes[klass] = (solved, cong)
+        return solved
 
     def admits(self, layer: int, context: Hashable, letter: tuple, *, any_env: bool = False
                ) -> bool:
@@ -520,7 +494,7 @@ class WorldProblem:
         if not any_env:
             return task.step(task.initial, base | x) in live
         door_of = self._door_atoms
-        seen = set(door_of.get(a) for a in (g.env_atoms if layer == 0 else x)) - {None}
+        seen = {door_of[a] for a in (g.env_atoms if layer == 0 else x) if a in door_of}
         doors = sorted(seen & {door_of[a] for a in task.atoms if a in door_of})
         if len(doors) > 10:
             return True
@@ -592,11 +566,11 @@ class WorldProblem:
                                                initial=starts, exits=exits, prune_done=True,
                                                read=read)
         return WorldStrategy(layer, ctx, target, solution, vertices.ids, states, g, task,
-                             solution.realizable, solution.reason, self.semantics, "",
-                             frozenset(g.env_atoms), vertices=vertices)
+                             solution.realizable, solution.reason, vertices, self.semantics,
+                             "", frozenset(g.env_atoms))
 
 
-def _known(v: int | None) -> int:
+def _known(v: _T | None) -> _T:
     """``v``, or KeyError for a letter outside the arena."""
     if v is None:
         raise KeyError("a letter outside the local game")
@@ -621,7 +595,7 @@ def _dba(formula):
 
 
 def task_realizability(spec: LoadedSpec, *, concept: str = "aa", semantics: str | None = None
-                       ) -> list[tuple[object, str]]:
+                       ) -> list[tuple[ResolvedTask, str]]:
     """Tasks above layer 0 that no strategy of their context's local game can enforce from
     every state of the context, as ``(ResolvedTask, sentence)`` pairs.
 
