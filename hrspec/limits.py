@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import os
 import sys
+from typing import BinaryIO
 
 from hrspec.errors import InputError
 
@@ -116,7 +117,7 @@ def read_input(path: str | os.PathLike, *, source: str | None = None,
     return decode_input(data, source)
 
 
-def _read_bounded(stream, most: int) -> bytes:
+def _read_bounded(stream: BinaryIO, most: int) -> bytes:
     # A pipe or FIFO may return fewer bytes than asked before its end: read until EOF or `most`.
     chunks: list[bytes] = []
     got = 0

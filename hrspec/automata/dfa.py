@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import ClassVar
+from typing import Any, ClassVar
 
 from hrspec.automata.bdd import Guard, cube_literals, declare, manager, var
 from hrspec.automata.diagram import Diagram, DiagramEdges, from_rows
@@ -205,7 +205,7 @@ class SymbolicAutomaton:
                 mark = "   "
         return "\n".join(lines)
 
-    def _repr_pretty_(self, p, cycle: bool) -> None:
+    def _repr_pretty_(self, p: Any, cycle: bool) -> None:  # p: IPython's pretty printer
         """IPython's text display (the picture is :func:`hrspec.render.to_svg`)."""
         p.text(self._repr_text())
 

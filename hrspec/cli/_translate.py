@@ -189,7 +189,7 @@ def _parse_stats(text: str) -> tuple[tuple[str, str], ...]:
     return tuple(pieces)
 
 
-def _transitions(aut) -> int:
+def _transitions(aut: DFA | DBA) -> int:
     from hrspec.automata.bdd import manager
 
     bdd, n = manager(), len(aut.atoms)
@@ -197,7 +197,8 @@ def _transitions(aut) -> int:
                for q in range(aut.num_states) for _, g in aut.edges[q])
 
 
-def _stats_line(pieces, aut, info: dict) -> str:
+def _stats_line(pieces: Sequence[tuple[str, str]], aut: DFA | DBA, info: dict[str, Any]
+                ) -> str:
     values = {
         "f": lambda: info["formula"], "F": lambda: info["file"], "L": lambda: info["line"],
         "s": lambda: str(aut.num_states), "e": lambda: str(aut.num_edges),

@@ -5,10 +5,15 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 from hrspec.cli import add_semantics_option
 from hrspec.cli._status import Status
 from hrspec.diagnostics import SPEC_WARNINGS, flag_help
+
+if TYPE_CHECKING:
+    from hrspec.world.build import LoadedSpec
 
 __all__ = ["register", "run", "add_next_option", "add_warning_options"]
 
@@ -21,7 +26,8 @@ def add_next_option(parser: argparse.ArgumentParser) -> None:
              "Default: the spec's `next` line, else a bare X is an error")
 
 
-def add_warning_options(parser: argparse.ArgumentParser, known=SPEC_WARNINGS) -> None:
+def add_warning_options(parser: argparse.ArgumentParser,
+                        known: Mapping[str, str] = SPEC_WARNINGS) -> None:
     """Add ``-W NAME``, ``--strict`` and ``-q`` (:class:`hrspec.diagnostics.WarningPolicy`)."""
     parser.add_argument("-W", dest="warning_flags", action="append", default=[],
                         metavar="[no-|error=]NAME", help=flag_help(known))
@@ -31,7 +37,7 @@ def add_warning_options(parser: argparse.ArgumentParser, known=SPEC_WARNINGS) ->
                         help="do not print warnings (those made errors are still printed)")
 
 
-def register(subparsers) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``check`` subcommand."""
     p = subparsers.add_parser("check", help="check a .hrs spec and summarise it",
                               description="Parse and check a .hrs spec. Prints a one-line "
@@ -80,7 +86,7 @@ def run(args: argparse.Namespace) -> int:
     return Status.OK
 
 
-def _unrealizable(loaded, source: str, verbose: bool) -> bool:
+def _unrealizable(loaded: LoadedSpec, source: str, verbose: bool) -> bool:
     """Print every task above the cell layer that its local game cannot enforce, in the
     spec's terms; whether there was one."""
     from hrspec.controller.wording import Wording

@@ -10,7 +10,7 @@ from hrspec.cli._translate import add_syntax_option
 __all__ = ["register", "run"]
 
 
-def register(subparsers) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``equiv`` subcommand."""
     p = subparsers.add_parser(
         "equiv", help="check two formulas for equivalence, with a shortest difference",

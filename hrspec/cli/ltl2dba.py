@@ -14,7 +14,7 @@ DEFAULT_MAX_STATES = 100_000
 __all__ = ["register", "run"]
 
 
-def register(subparsers) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``ltl2dba`` subcommand."""
     p = subparsers.add_parser(
         "ltl2dba", help="compile LTL formulas (recurrence class) into deterministic Büchi automata",

@@ -10,7 +10,7 @@ from hrspec.cli._translate import add_io_arguments, translate_formulas
 __all__ = ["register", "run"]
 
 
-def register(subparsers) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``ltlf2dfa`` subcommand."""
     p = subparsers.add_parser(
         "ltlf2dfa", help="compile LTLf formulas into minimal DFAs",

@@ -17,11 +17,12 @@ from collections.abc import Callable
 from typing import Literal
 
 from lark import Transformer
+from lark.tree import Meta
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from hrspec import limits
 from hrspec.errors import SpecSyntaxError
-from hrspec.grammar._lark import Token, char_offset
+from hrspec.grammar._lark import Token, Tree, char_offset, parsed
 from hrspec.grammar._load import lalr, make_error
 from hrspec.logic import ast as A
 
@@ -219,7 +220,7 @@ def _parse(text: str, logic: Logic, next_mode: NextMode, syntax: Syntax,
     except UnexpectedInput as exc:
         raise _describe(exc, text, syntax) from None
     # The tree is shallow to walk iteratively: transform bottom-up with an explicit stack.
-    return _transform(tree, builder)
+    return _transform(parsed(tree), builder)
 
 
 def _position_of(text: str, offset: int) -> tuple[int, int]:
@@ -246,7 +247,7 @@ class _Measure:
             d = self.depth[f]
         return d
 
-    def add(self, f: A.Formula, meta) -> None:
+    def add(self, f: A.Formula, meta: Meta) -> None:
         if f in self.depth:
             return
         line = getattr(meta, "line", None) or 1
@@ -270,7 +271,7 @@ class _Measure:
                                  "split it into several formulas")
 
 
-def _transform(tree, builder: _Build) -> A.Formula:
+def _transform(tree: Tree, builder: _Build) -> A.Formula:
     from lark import Tree
 
     measure = _Measure(builder.text)

@@ -14,6 +14,7 @@ check (glyphs, rooms, doors, stairs) is semantic and lives in :mod:`hrspec.world
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Literal, cast
 
@@ -470,7 +471,7 @@ def _after_keyword(exc: UnexpectedInput) -> str | None:
     return None
 
 
-def _expected_hint(expected) -> str:
+def _expected_hint(expected: Iterable[str] | None) -> str:
     if not expected:
         return ""
     words = []

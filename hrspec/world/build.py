@@ -11,6 +11,7 @@ import difflib
 import functools
 import re
 from collections import deque
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -311,7 +312,7 @@ def prefix_warnings(spec: LoadedSpec) -> tuple[SpecWarning, ...]:
     return tuple(out)
 
 
-def _letters(g: WorldLocalGame, states) -> list[tuple[str, frozenset[str]]]:
+def _letters(g: WorldLocalGame, states: Iterable[State]) -> list[tuple[str, frozenset[str]]]:
     """(state name, label) of each state with every door open or closed, holding nothing or
     everything (distinct labels, in order)."""
     env = g.env_atoms
@@ -333,7 +334,7 @@ def _letters(g: WorldLocalGame, states) -> list[tuple[str, frozenset[str]]]:
 # --------------------------------------------------------------------------- helpers
 
 
-def _did_you_mean(word: str, candidates) -> str:
+def _did_you_mean(word: str, candidates: Iterable[str]) -> str:
     close = difflib.get_close_matches(word, sorted(set(candidates)), n=3, cutoff=0.6)
     if not close:
         return ""
@@ -801,7 +802,8 @@ class _Resolver:
         return ("contexts and places are the building " + repr(self.world_name) + ", floors " +
                 ", ".join(self.floors) + " and rooms " + ", ".join(rooms))
 
-    def mangle_formula(self, f: A.Formula, positions, default_pos: tuple[int, int],
+    def mangle_formula(self, f: A.Formula, positions: Iterable[tuple[str, int, int]],
+                       default_pos: tuple[int, int],
                        subst: dict[str, str] | None = None) -> A.Formula | None:
         posmap = {a: (ln, c) for a, ln, c in positions}
         mapping: dict[str, str] = {}

@@ -61,7 +61,7 @@ class Cell:
     def __hash__(self) -> int:  # cells key every local game's vertex map: hash once
         return self._hash
 
-    def __reduce__(self):
+    def __reduce__(self) -> tuple[type[Cell], tuple[str, int, int]]:
         return (Cell, (self.floor, self.row, self.col))
 
     def __str__(self) -> str:
@@ -86,7 +86,7 @@ class Pose:
     def __hash__(self) -> int:
         return self._hash
 
-    def __reduce__(self):
+    def __reduce__(self) -> tuple[type[Pose], tuple[Cell, frozenset[str]]]:
         return (Pose, (self.cell, self.held))
 
     def __lt__(self, other: Pose) -> bool:
