@@ -27,7 +27,10 @@ The construction runs in named passes: the arena with its exits made absorbing
 exploration of the reachable vertices (:func:`_explore`), the task's sets
 (:func:`_task_sets`), the assumption's Büchi sets (:func:`_assumption_sets`), the counter
 copies of several assumption DBAs (:func:`_counter_copies`) and the moves of each vertex
-(:func:`_moves`).
+(:func:`_moves`).  The vertex numbering is the one of the step-by-step construction: the
+product of the augmented arena with the automata in breadth-first order, then the counter
+copies ``p * k + j`` when there are ``k >= 2`` assumption DBAs.  The augmented arena of
+``(arena, exits, read)`` is cached, so solving the same arena for several tasks builds it once.
 """
 
 from __future__ import annotations
@@ -162,9 +165,10 @@ class ProductGame:
         The automata.
     read : bytes
         Mask over ``source`` of the vertices whose labels the automata read.
-    accept : bytes or None
+    accept : bytes
         Mask of the system's Büchi set ``B1`` (the task holds iff the play visits it
-        infinitely often); None stands for ``done`` and is only allowed for a finite task.
+        infinitely often); empty (the default) stands for ``done`` and is only allowed for a
+        finite task.
     infinite : bool
         Whether the task is an infinite-word task (a DBA).
     stopped : bytes
@@ -190,7 +194,7 @@ class ProductGame:
     task: object = field(repr=False, default=None)
     assumptions: tuple = field(repr=False, default=())
     read: bytes = b""
-    accept: bytes | None = None
+    accept: bytes = b""
     infinite: bool = False
     stopped: bytes = b""
     merged: bool = False
@@ -199,7 +203,7 @@ class ProductGame:
         n = self.arena.num_vertices
         if not isinstance(self.infinite, bool):
             raise GameError(f"product game: infinite must be a bool, not {self.infinite!r}")
-        if self.accept is None:
+        if not self.accept:
             if self.infinite:
                 raise GameError("product game: an infinite-word task needs its Büchi set accept")
             object.__setattr__(self, "accept", self.done)
@@ -318,18 +322,11 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
     Raises
     ------
     GameError
-        If the task or an assumption is not a deterministic automaton (a formula must be
-        translated first), or an exit or initial vertex is not a vertex of the arena.
+        If the task or an assumption is not a deterministic automaton (translate a formula
+        first), or an exit or initial vertex is not a vertex of the arena.
     LimitExceededError
         If more than ``max_vertices`` product vertices are reachable.
 
-    Notes
-    -----
-    The vertex numbering is the one of the step-by-step construction: the product of the
-    augmented arena (exits -> tails) with the automata in breadth-first order, then the
-    counter copies ``p * k + j`` when there are ``k >= 2`` assumption DBAs.  The augmented
-    arena of ``(arena, exits, read)`` is cached, so solving the same arena for several tasks
-    builds it once.
     """
     dbas = assumption_automata(assumption)
     for role, a in (("task", task), *(("assumption", d) for d in dbas)):
@@ -342,14 +339,34 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
     rmask = read_mask(arena, read)
     aug = _augmented(arena, ex, rmask)
     infinite = isinstance(task, DBA)
+    inits = sorted(set(initial))
+    stop = stop_when_done and not infinite
+    layer = _product(aug, task, dbas, ex, inits, max_vertices, stop, merge)
+    if layer is None:  # two successors of one vertex merged: the quotient could change help states
+        merge = False
+        layer = _product(aug, task, dbas, ex, inits, max_vertices, stop, merge)
+    if layer is None:  # pragma: no cover - an unmerged exploration always completes
+        raise RuntimeError("product: the unmerged exploration did not complete")
+    off, tgt = csr_from_lists(layer.succ)
+    garena = Arena.trusted(layer.owner, off, tgt, layer.names, layer.labels)
+    return ProductGame(garena, arena, layer.base, layer.states[0], tuple(layer.states[1:]),
+                       layer.counter, layer.done, layer.goal, layer.tail, frozenset(ex),
+                       layer.initial, layer.moves, task, dbas, bytes(rmask),
+                       layer.accept if infinite else layer.done, infinite,
+                       bytes(layer.stopped) if stop else b"", merge)
+
+
+def _product(aug: _Augmented, task, dbas: tuple, ex: list[int], inits: list[int],
+             max_vertices: int, stop: bool, merge: bool) -> _Layer | None:
+    """The passes after the augmented arena: label classes, exploration, the task's and the
+    assumption's sets, counter copies and moves; None when merging would merge two
+    successors of one vertex."""
+    infinite = isinstance(task, DBA)
     table = _StateTable(aug, (task if infinite else FrozenTask(task), *dbas))
     vkey, nkeys = _merge_keys(aug, ex) if merge else (range(aug.num_vertices), aug.num_vertices)
-    found = _explore(aug, table, vkey, nkeys, sorted(set(initial)), ex, max_vertices,
-                     stop_when_done and not infinite, merge)
-    if found is None:  # two successors of one vertex merged: the quotient could change help states
-        return build_product_game(arena, task, assumption, initial=initial, exits=exits,
-                                  read=read, max_vertices=max_vertices,
-                                  stop_when_done=stop_when_done)
+    found = _explore(aug, table, vkey, nkeys, inits, ex, max_vertices, stop, merge)
+    if found is None:
+        return None
     layer = _product_vertices(aug, table, found)
     comps = [[t[i] for t in table.qtuples] for i in range(len(table.automata))]
     layer.done, layer.accept = _task_sets(aug, ex, found, comps[0], task.accepting, infinite)
@@ -359,15 +376,8 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
         layer.counter = array("i", [0]) * len(found.kv)
     else:
         layer = _counter_copies(layer, goals, merge)
-    copies = max(len(dbas), 1)
-    moves = _moves(aug, found, layer, copies)
-    off, tgt = csr_from_lists(layer.succ)
-    garena = Arena.trusted(layer.owner, off, tgt, layer.names, layer.labels)
-    return ProductGame(garena, arena, layer.base, layer.states[0], tuple(layer.states[1:]),
-                       layer.counter, layer.done, layer.goal, layer.tail, frozenset(ex),
-                       layer.initial, moves, task, dbas, bytes(rmask),
-                       layer.accept if infinite else layer.done, infinite,
-                       bytes(layer.stopped) if stop_when_done and not infinite else b"", merge)
+    layer.moves = _moves(aug, found, layer, max(len(dbas), 1))
+    return layer
 
 
 def _check_automaton(role: str, aut) -> None:
@@ -429,7 +439,8 @@ def _augmented(arena: Arena, ex: list[int], rmask: bytes) -> _Augmented:
     aug.labels = list(arena.labels) + [frozenset() for _ in ex]
     aug.owner = bytes(arena.owner) + bytes(arena.owner[x] for x in ex)
     aug.base = list(range(n0)) + ex
-    aug.classes, cid = [], {}
+    cid: dict[frozenset[str], int] = {}
+    aug.classes = []
     aug.cls = []
     for v in range(n0):
         if rmask[v]:
@@ -622,8 +633,8 @@ def _explore(aug: _Augmented, table: _StateTable, vkey: Sequence[int], nkeys: in
             if c < 0:
                 q2 = q
             else:
-                q2 = tget(qb + c)
-                if q2 is None:
+                q2 = tget(qb + c, -1)
+                if q2 < 0:
                     q2 = table.step(q, c)
             key = q2 * nkeys + vkey[w]
             p = iget(key)
@@ -653,7 +664,7 @@ class _Layer:
     """Per product vertex: the arrays a :class:`ProductGame` is made of."""
 
     __slots__ = ("names", "owner", "labels", "base", "states", "tail", "stopped", "succ",
-                 "full", "initial", "done", "accept", "goal", "counter")
+                 "full", "initial", "done", "accept", "goal", "counter", "moves")
 
     names: list[str]
     owner: bytes
@@ -669,6 +680,7 @@ class _Layer:
     accept: bytes
     goal: bytes
     counter: array
+    moves: tuple[dict, ...]
 
 
 def _product_vertices(aug: _Augmented, table: _StateTable, found: _Explored) -> _Layer:

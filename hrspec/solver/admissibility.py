@@ -38,8 +38,8 @@ def values(arena: Arena, objective: Objective) -> array:
     """
     p = objective.player
     if isinstance(objective, (Reach, Buchi)):
-        win, coop = _regions(arena, objective, p)
-        return array("b", [1 if w else (0 if c else -1) for w, c in zip(win, coop)])
+        alone, helped = _regions(arena, objective, p)
+        return array("b", [1 if w else (0 if c else -1) for w, c in zip(alone, helped)])
     win = solve_zero_sum(arena, objective).winner
     coop = solve_cooperative(arena, objective).winner
     return array("b", (1 if win[v] == p else (0 if coop[v] == p else -1)
@@ -63,7 +63,7 @@ def _backreach(arena: Arena, seeds: Iterable[int], n: int) -> bytearray:
     return seen
 
 
-def _regions(arena: Arena, objective: Reach | Buchi, p: int) -> tuple[bytes, bytearray]:
+def _regions(arena: Arena, objective: Reach | Buchi, p: int) -> tuple[bytearray, bytearray]:
     """``(won by p alone, won by p with help)`` as 0/1 masks, for Reach or Büchi.
 
     The same regions as :func:`solve_zero_sum` and :func:`solve_cooperative` (winning regions are
@@ -79,7 +79,7 @@ def _regions(arena: Arena, objective: Reach | Buchi, p: int) -> tuple[bytes, byt
             win[v] = 1
         return win, (bytearray(win) if all(win) else _backreach(arena, targets, n))
     sol = solve_buchi(arena, targets, p)
-    win = bytes([w == p for w in sol.winner])
+    win = bytearray([w == p for w in sol.winner])
     if all(win):  # who wins alone wins with help
         return win, bytearray(win)
     # Some play visits the targets infinitely often iff it reaches a target with a path

@@ -145,15 +145,15 @@ def environment_always_wins(arena: Arena, assumption, *, initial: Iterable[int],
     won = _mask(arena.num_vertices, AttractorWorkspace(arena).attract(ENVIRONMENT, sorted(seeds),
                                                                      None, None))
     ends = set(exits)
-    seen = set(initial)
-    todo = list(seen)
+    reached = set(initial)
+    todo = list(reached)
     for v in todo:  # the vertices plays reach (exits end them)
         if not won[v]:
             return False
         if v not in ends:
             for w in arena.successors(v):
-                if w not in seen:
-                    seen.add(w)
+                if w not in reached:
+                    reached.add(w)
                     todo.append(w)
     return True
 
@@ -299,7 +299,7 @@ class AAStrategy:
     game: ProductGame
     table: dict
     switch: frozenset
-    sys_value: object
+    sys_value: Sequence[int]
     blocking: bool = True
     _memories: dict[int, Memory] = field(default_factory=dict, init=False, compare=False,
                                          repr=False)
@@ -573,9 +573,7 @@ def solve_assume_admissible(arena: Arena, task, assumption=None, *, concept: str
         The game (every non-exit vertex has a successor).
     task : DFA or DBA
         The task ``φ``: a DFA is a finite-word task, a DBA an infinite-word task (see
-        "Tasks" in the module docstring).  Formulas are translated by the caller
-        (:func:`hrspec.translators.ltlf2dfa.ltlf_to_dfa`,
-        :func:`hrspec.translators.ltl2dba.ltl_to_dba`).
+        "Tasks" in the module docstring; translate formulas first, :mod:`hrspec.translators`).
     assumption : None, DBA or sequence of DBA
         The environment's assumption ``ζ`` (all DBAs of a list must hold); None is ``true``.
     concept : {"aa", "winning", "cooperative", "naive"}, optional
@@ -594,16 +592,12 @@ def solve_assume_admissible(arena: Arena, task, assumption=None, *, concept: str
         Product size limit.
     prune_done : bool
         For a finite-word task, leave the play after the task is done out of the product
-        (:func:`hrspec.games.product.build_product_game`'s ``stop_when_done``) where that
-        keeps the solution: always for ``winning``, ``cooperative`` and ``naive``, for ``aa``
-        when the environment meets its assumption alone from every vertex
-        (:func:`environment_always_wins`; the environment's values are then 1 everywhere and
-        are not computed).  Strategies and realizability are the same; the product is
-        smaller (its vertex numbering differs).
+        where that keeps the solution (every concept but ``aa``; ``aa`` when
+        :func:`environment_always_wins`, and then the environment's values are not computed):
+        the same strategies and realizability on a smaller product, numbered differently.
     merge : bool
-        Merge product vertices that differ only in an already-read letter
-        (:func:`hrspec.games.product.build_product_game`'s ``merge``): the same solution on
-        a smaller product; explanations then name one vertex of each merged set.
+        Merge product vertices that differ only in an already-read letter: the same solution
+        on a smaller product; explanations then name one vertex of each merged set.
 
     Returns
     -------
@@ -613,21 +607,12 @@ def solve_assume_admissible(arena: Arena, task, assumption=None, *, concept: str
     Raises
     ------
     GameError
-        For bad input, among it a task or assumption given as a formula instead of an
-        automaton.
+        For bad input, among it a formula instead of an automaton.
     """
     t0 = time.perf_counter()
-    if concept is None:
-        concept = "aa" if assumption is not None else "winning"
-    if concept not in CONCEPTS:
-        raise GameError(f"unknown solution concept {concept!r} (choose from {', '.join(CONCEPTS)})")
+    concept = _concept(concept, assumption)
     dbas = assumption_automata(assumption)
-    hists = _histories(arena, initial)
-    exit_ids = frozenset(arena.index(x) if isinstance(x, str) else x for x in exits)
-    for h in hists:
-        for v in h[:-1]:
-            if v in exit_ids:
-                raise GameError(f"initial history continues after exit {arena.names[v]!r}")
+    hists, exit_ids = _histories_and_exits(arena, initial, exits)
     starts = [h[0] for h in hists]
     # the environment meets its assumption alone from every vertex: Val_2 = 1 everywhere
     alone = prune_done and concept == "aa" and environment_always_wins(
@@ -638,25 +623,20 @@ def solve_assume_admissible(arena: Arena, task, assumption=None, *, concept: str
     t1 = time.perf_counter()
     sys_adm = system_admissibility(game)
     env_adm = (_winning_everywhere(game, ENVIRONMENT) if alone
-               else environment_admissibility(game) if dbas else None)
+               else environment_admissibility(game) if dbas or concept == "aa" else None)
     t2 = time.perf_counter()
     stats: dict = {"product_vertices": game.num_vertices, "product_edges": game.arena.num_edges}
-    if concept == "aa":
-        if env_adm is None:
-            env_adm = environment_admissibility(game)
-        found = _solve_aa(game, sys_adm, env_adm, parity_algorithm, stats)
-    elif concept in ("winning", "naive"):
-        found = _solve_zero_sum(game, concept, parity_algorithm)
-    else:
-        found = _solve_cooperative(game)
+    found = (_solve_aa(game, sys_adm, env_adm or environment_admissibility(game),
+                       parity_algorithm, stats) if concept == "aa"
+             else _solve_cooperative(game) if concept == "cooperative"
+             else _solve_zero_sum(game, concept, parity_algorithm))
     strategy = AAStrategy(game, found.table, found.switch, sys_adm.value, blocking)
     inits = tuple(strategy.start(h) for h in hists)
     realizable = all(m not in found.env_region for m in inits)
     reason = "" if realizable else _explain(game, concept, sys_adm, env_adm, inits,
                                             found.env_region, found.witness, task, dbas)
-    stats["seconds_product"] = t1 - t0
-    stats["seconds_values"] = t2 - t1
-    stats["seconds"] = time.perf_counter() - t0
+    stats.update(seconds_product=t1 - t0, seconds_values=t2 - t1,
+                 seconds=time.perf_counter() - t0)
     return AASolution(concept, realizable, reason, strategy, inits, frozenset(found.env_region),
                       found.env_strategy, game, sys_adm, env_adm, stats)
 
@@ -726,6 +706,36 @@ def _solve_cooperative(game: ProductGame) -> _Found:
     found = _Found()
     found.read(game, sol, game.num_vertices, env=False)
     return found
+
+
+def _concept(concept: str | None, assumption) -> str:
+    """The solution concept: by default ``aa`` with an assumption, else ``winning``."""
+    if concept is None:
+        return "aa" if assumption is not None else "winning"
+    if concept not in CONCEPTS:
+        raise GameError(f"unknown solution concept {concept!r} (choose from {', '.join(CONCEPTS)})")
+    return concept
+
+
+def _histories_and_exits(arena: Arena, initial, exits: Iterable[Hashable]
+                         ) -> tuple[list[tuple[int, ...]], frozenset[int]]:
+    """The initial histories and the exits as vertex ids; no history continues after an exit."""
+    hists = _histories(arena, initial)
+    exit_ids = frozenset(_exit_id(arena, x) for x in exits)
+    for h in hists:
+        for v in h[:-1]:
+            if v in exit_ids:
+                raise GameError(f"initial history continues after exit {arena.names[v]!r}")
+    return hists, exit_ids
+
+
+def _exit_id(arena: Arena, x: Hashable) -> int:
+    """The vertex id of an exit given by id or name."""
+    if isinstance(x, str):
+        return arena.index(x)
+    if isinstance(x, bool) or not isinstance(x, int):
+        raise GameError(f"exit {x!r} is not a vertex of the arena")
+    return x
 
 
 def _winning_everywhere(game: ProductGame, player: int) -> Admissibility:

@@ -44,7 +44,7 @@ class AttractorWorkspace:
         self.stamp = 0
         self.calls = 0
         self.edges = 0
-        self._csr = None
+        self._csr: tuple[list, list, list, list] | None = None
 
     def _lists(self) -> tuple[list, list, list, list]:
         """The arena's CSR arrays as lists (iterating a list does not box its ints)."""
@@ -85,14 +85,14 @@ class AttractorWorkspace:
         owner = self.arena.owner
         soff, stgt, poff, psrc = self._lists()
         alive_at = alive.__getitem__
-        queue = []
+        queue: list[int] = []
         append = queue.append
         for v in seeds:
             if mark[v] != st:
                 mark[v] = st
                 append(v)
         edges = 0
-        record = choice is not None
+
         for v in queue:  # the list grows while we iterate: a FIFO queue
             a, b = poff[v], poff[v + 1]
             edges += b - a
@@ -101,7 +101,7 @@ class AttractorWorkspace:
                     continue
                 if owner[u] == player:
                     mark[u] = st
-                    if record:
+                    if choice is not None:
                         choice[u] = v
                     append(u)
                 else:
@@ -125,14 +125,14 @@ class AttractorWorkspace:
         mark, count, cstamp = self.mark, self.count, self.cstamp
         owner = self.arena.owner
         soff, _, poff, psrc = self._lists()
-        queue = []
+        queue: list[int] = []
         append = queue.append
         for v in seeds:
             if mark[v] != st:
                 mark[v] = st
                 append(v)
         edges = 0
-        record = choice is not None
+
         for v in queue:  # the list grows while we iterate: a FIFO queue
             a, b = poff[v], poff[v + 1]
             edges += b - a
@@ -141,7 +141,7 @@ class AttractorWorkspace:
                     continue
                 if owner[u] == player:
                     mark[u] = st
-                    if record:
+                    if choice is not None:
                         choice[u] = v
                     append(u)
                 else:
