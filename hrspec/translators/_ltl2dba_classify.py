@@ -184,114 +184,9 @@ def prepare(formula: Formula) -> Prepared:
     """
     f = simplify(nnf(formula, "ltl"), "ltl")
     f = simplify(_propositional_constants(f), "ltl")
-    whole = f
-    flags: dict[Formula, int] = {}
-
-    def step(node: Formula, kids: tuple[Formula, ...]) -> Formula:
-        op = node.op
-        if op in _LIT:
-            flags[node] = COS | SAF | REC
-            return node
-        if op is Op.OR:
-            kids = _absorb_into_eventually(kids)
-            if len(kids) == 1:
-                return kids[0]
-        if op in _BOOL:
-            out = A.make(op, kids)
-            if out.op not in _BOOL:  # flattened to one operand
-                return out
-            fl = COS | SAF | REC
-            for k in kids:
-                fl &= flags[k]
-            flags[out] = fl
-            return out
-        if op in (Op.NEXT, Op.WNEXT, Op.EVENTUALLY, Op.ALWAYS) and is_gf(kids[0]):
-            return kids[0]  # X G F g = F G F g = G G F g = G F g
-        if op in (Op.NEXT, Op.WNEXT):
-            out = A.next_(kids[0])
-            flags[out] = flags[kids[0]]
-            return out
-        if op is Op.EVENTUALLY:
-            (k,) = kids
-            out = A.eventually(k)
-            fk = flags[k]
-            if fk & COS:
-                flags[out] = COS | REC
-                return out
-            inner = k.args[0] if k.op is Op.ALWAYS else None
-            exact = inner is not None and _is_propositional(inner)
-            if fk & SAF:
-                raise _persistence_error(
-                    out, whole, f"F is applied to the safety formula {_show(k)}, which makes a "
-                    "persistence formula (such as F G p, which has no deterministic Büchi "
-                    "automaton)", "persistence", exact)
-            raise _persistence_error(
-                out, whole, f"F is applied to {_show(k)}, a {_class_name(fk)} formula that is "
-                "not co-safety", "beyond recurrence", False)
-        if op is Op.ALWAYS:
-            (k,) = kids
-            out = A.always(k)
-            fk = flags[k]
-            flags[out] = (fk & (SAF | REC)) | (REC if fk & COS else 0)
-            return out
-        if op in (Op.RELEASE, Op.WUNTIL):
-            a, b = kids
-            out = A.make(op, kids)
-            fa, fb = flags[a], flags[b]
-            fl = REC
-            if fa & SAF and fb & SAF:
-                fl |= SAF
-            flags[out] = fl
-            return out
-        if op is Op.UNTIL and is_gf(kids[1]):
-            return kids[1]  # a U G F g = G F g (prefix-independent right argument)
-        if op is Op.SRELEASE and is_gf(kids[0]):
-            out = A.and_(kids[0], kids[1])  # G F g M b = b U (G F g & b) = G F g & b
-            flags[out] = REC
-            return out
-        if op is Op.UNTIL:
-            a, b = kids
-            fa, fb = flags[a], flags[b]
-            if not fb & COS:
-                klass = "persistence" if fb & SAF else "beyond recurrence"
-                raise _persistence_error(
-                    A.until(a, b), whole,
-                    f"the right argument of U must be co-safety, but {_show(b)} is "
-                    f"{_class_name(fb)}", klass, False)
-            if fa & COS:
-                out = A.until(a, b)
-                flags[out] = COS | REC
-                return out
-            # a U b = (a W b) & F b, with F b co-safety
-            w, fb_ = A.wuntil(a, b), A.eventually(b)
-            flags[w] = REC | (SAF if fa & SAF and fb & SAF else 0)
-            flags[fb_] = COS | REC
-            out = A.and_(w, fb_)
-            flags[out] = REC
-            return out
-        if op is Op.SRELEASE:
-            a, b = kids
-            fa, fb = flags[a], flags[b]
-            if not fa & COS:
-                klass = "persistence" if fa & SAF else "beyond recurrence"
-                raise _persistence_error(
-                    A.srelease(a, b), whole,
-                    f"the left argument of M must be co-safety, but {_show(a)} is "
-                    f"{_class_name(fa)}", klass, False)
-            if fb & COS:
-                out = A.srelease(a, b)
-                flags[out] = COS | REC
-                return out
-            # a M b = (a R b) & F a, with F a co-safety
-            r, fa_ = A.release(a, b), A.eventually(a)
-            flags[r] = REC | (SAF if fa & SAF and fb & SAF else 0)
-            flags[fa_] = COS | REC
-            out = A.and_(r, fa_)
-            flags[out] = REC
-            return out
-        raise UnsupportedFormulaError(  # pragma: no cover - nnf removed everything else
-            f"{_show(node)}: operator {op.name} is not supported by ltl2dba")
-
+    classifier = _Classifier(f)
+    flags = classifier.flags
+    step = classifier.step
     out = A.fold(f, step)
     # Re-derive flags of the rewritten DAG (the fold above keyed some on pre-rewrite nodes).
     final: dict[Formula, int] = {}
@@ -301,3 +196,119 @@ def prepare(formula: Formula) -> Prepared:
             raise AssertionError(f"no class for {node!r}")
         final[node] = fl
     return Prepared(out, final)
+
+
+class _Classifier:
+    """One bottom-up pass of :func:`prepare`: rewrites a node whose operands are already
+    rewritten and records the classes (``flags``) of every node it builds."""
+
+    def __init__(self, whole: Formula) -> None:
+        self.whole = whole
+        self.flags: dict[Formula, int] = {}
+
+    def step(self, node: Formula, kids: tuple[Formula, ...]) -> Formula:
+        op = node.op
+        if op in _LIT:
+            self.flags[node] = COS | SAF | REC
+            return node
+        if op is Op.OR:
+            kids = _absorb_into_eventually(kids)
+            if len(kids) == 1:
+                return kids[0]
+        if op in _BOOL:
+            return self._boolean(op, kids)
+        if op in (Op.NEXT, Op.WNEXT, Op.EVENTUALLY, Op.ALWAYS) and is_gf(kids[0]):
+            return kids[0]  # X G F g = F G F g = G G F g = G F g
+        if op is Op.UNTIL and is_gf(kids[1]):
+            return kids[1]  # a U G F g = G F g (prefix-independent right argument)
+        if op is Op.SRELEASE and is_gf(kids[0]):
+            out = A.and_(kids[0], kids[1])  # G F g M b = b U (G F g & b) = G F g & b
+            self.flags[out] = REC
+            return out
+        if op in (Op.NEXT, Op.WNEXT):
+            out = A.next_(kids[0])
+            self.flags[out] = self.flags[kids[0]]
+            return out
+        if op is Op.EVENTUALLY:
+            return self._eventually(kids[0])
+        if op is Op.ALWAYS:
+            out = A.always(kids[0])
+            fk = self.flags[kids[0]]
+            self.flags[out] = (fk & (SAF | REC)) | (REC if fk & COS else 0)
+            return out
+        if op in (Op.RELEASE, Op.WUNTIL):
+            out = A.make(op, kids)
+            fa, fb = self.flags[kids[0]], self.flags[kids[1]]
+            self.flags[out] = REC | (SAF if fa & SAF and fb & SAF else 0)
+            return out
+        if op is Op.UNTIL:
+            return self._until(kids[0], kids[1])
+        if op is Op.SRELEASE:
+            return self._srelease(kids[0], kids[1])
+        raise UnsupportedFormulaError(  # pragma: no cover - nnf removed everything else
+            f"{_show(node)}: operator {op.name} is not supported by ltl2dba")
+
+    def _boolean(self, op: Op, kids: tuple[Formula, ...]) -> Formula:
+        out = A.make(op, kids)
+        if out.op not in _BOOL:  # flattened to one operand
+            return out
+        fl = COS | SAF | REC
+        for k in kids:
+            fl &= self.flags[k]
+        self.flags[out] = fl
+        return out
+
+    def _eventually(self, k: Formula) -> Formula:
+        out = A.eventually(k)
+        fk = self.flags[k]
+        if fk & COS:
+            self.flags[out] = COS | REC
+            return out
+        inner = k.args[0] if k.op is Op.ALWAYS else None
+        exact = inner is not None and _is_propositional(inner)
+        if fk & SAF:
+            raise _persistence_error(
+                out, self.whole, f"F is applied to the safety formula {_show(k)}, which makes "
+                "a persistence formula (such as F G p, which has no deterministic Büchi "
+                "automaton)", "persistence", exact)
+        raise _persistence_error(
+            out, self.whole, f"F is applied to {_show(k)}, a {_class_name(fk)} formula that "
+            "is not co-safety", "beyond recurrence", False)
+
+    def _until(self, a: Formula, b: Formula) -> Formula:
+        fa, fb = self.flags[a], self.flags[b]
+        if not fb & COS:
+            klass = "persistence" if fb & SAF else "beyond recurrence"
+            raise _persistence_error(
+                A.until(a, b), self.whole,
+                f"the right argument of U must be co-safety, but {_show(b)} is "
+                f"{_class_name(fb)}", klass, False)
+        if fa & COS:
+            out = A.until(a, b)
+            self.flags[out] = COS | REC
+            return out
+        # a U b = (a W b) & F b, with F b co-safety
+        return self._split(A.wuntil(a, b), A.eventually(b), fa, fb)
+
+    def _srelease(self, a: Formula, b: Formula) -> Formula:
+        fa, fb = self.flags[a], self.flags[b]
+        if not fa & COS:
+            klass = "persistence" if fa & SAF else "beyond recurrence"
+            raise _persistence_error(
+                A.srelease(a, b), self.whole,
+                f"the left argument of M must be co-safety, but {_show(a)} is "
+                f"{_class_name(fa)}", klass, False)
+        if fb & COS:
+            out = A.srelease(a, b)
+            self.flags[out] = COS | REC
+            return out
+        # a M b = (a R b) & F a, with F a co-safety
+        return self._split(A.release(a, b), A.eventually(a), fa, fb)
+
+    def _split(self, weak: Formula, goal: Formula, fa: int, fb: int) -> Formula:
+        """``weak & goal`` for a strong operator split into its weak form and ``F``."""
+        self.flags[weak] = REC | (SAF if fa & SAF and fb & SAF else 0)
+        self.flags[goal] = COS | REC
+        out = A.and_(weak, goal)
+        self.flags[out] = REC
+        return out

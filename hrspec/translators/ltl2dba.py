@@ -188,95 +188,102 @@ State = Any  # (tuple of BDDs, phase, round BDD, accepting) or _SINK
 def _explore(prep: Prepared, atoms: tuple[str, ...], max_states: int
              ) -> tuple[list[State], list[dict[int, Guard]]]:
     """Reachable states of the construction and their edges (target -> guard)."""
-    sym = _Symbols(prep)
-    bdd = sym.bdd
-    conj = _conjuncts(prep.formula)
-    phased = [c for c in conj if _has_eventuality(c)]
-    safe = [c for c in conj if not _has_eventuality(c)]
-    parts: list[list[Formula]] = [[c] for c in phased] + ([safe] if safe else [])
-    k = len(phased)
+    ex = _Exploration(prep, atoms, max_states)
+    i = 0
+    while i < len(ex.states):
+        ex.edges.append(ex.expand(ex.states[i]))
+        i += 1
+    return ex.states, ex.edges
 
-    def make(S: tuple[Guard, ...], phase: int, B: Guard, acc: bool) -> State:
-        if any(s == bdd.false for s in S) or B == bdd.false:
+
+class _Exploration:
+    """The states found so far (numbered as found, 0 initial) and the expansion of one."""
+
+    def __init__(self, prep: Prepared, atoms: tuple[str, ...], max_states: int) -> None:
+        self.prep, self.atoms, self.max_states = prep, atoms, max_states
+        self.sym = _Symbols(prep)
+        self.bdd = self.sym.bdd
+        conj = _conjuncts(prep.formula)
+        phased = [c for c in conj if _has_eventuality(c)]
+        safe = [c for c in conj if not _has_eventuality(c)]
+        parts: list[list[Formula]] = [[c] for c in phased] + ([safe] if safe else [])
+        self.k = len(phased)
+        S0 = tuple(self.sym.initial(part) for part in parts)
+        start = self.make(S0, 0, self.sym.project(S0[0]) if self.k else self.bdd.true, True)
+        self.index: dict[State, int] = {start: 0}
+        self.states: list[State] = [start]
+        self.edges: list[dict[int, Guard]] = []
+
+    def make(self, S: tuple[Guard, ...], phase: int, B: Guard, acc: bool) -> State:
+        if any(s == self.bdd.false for s in S) or B == self.bdd.false:
             return _SINK
-        return (S, phase, B, acc or k == 0)
+        return (S, phase, B, acc or self.k == 0)
 
-    S0 = tuple(sym.initial(part) for part in parts)
-    start = make(S0, 0, sym.project(S0[0]) if k else bdd.true, True)
-    index: dict[State, int] = {start: 0}
-    states: list[State] = [start]
-    edges: list[dict[int, Guard]] = []
-
-    def intern(s: State) -> int:
-        i = index.get(s)
+    def intern(self, s: State) -> int:
+        i = self.index.get(s)
         if i is None:
-            if len(states) >= max_states:
+            if len(self.states) >= self.max_states:
                 raise LimitExceededError(
-                    f"ltl2dba: more than {max_states} states for {to_str(prep.formula, 'ltl')}"
-                    " (raise max_states)")
-            i = index[s] = len(states)
-            states.append(s)
+                    f"ltl2dba: more than {self.max_states} states for "
+                    f"{to_str(self.prep.formula, 'ltl')} (raise max_states)")
+            i = self.index[s] = len(self.states)
+            self.states.append(s)
         return i
 
-    i = 0
-    while i < len(states):
-        st = states[i]
-        i += 1
+    def expand(self, st: State) -> dict[int, Guard]:
+        """The edges of ``st`` (target -> guard), one letter class at a time."""
+        sym, bdd = self.sym, self.bdd
         out: dict[int, Guard] = {}
         if st == _SINK:
-            out[index[st]] = bdd.true
-            edges.append(out)
-            continue
+            out[self.index[st]] = bdd.true
+            return out
         S, phase, B, _acc = st
         TS = [sym.step(s) for s in S]
-        TB = sym.step(B) if k else bdd.true
+        TB = sym.step(B) if self.k else bdd.true
         fresh: dict[int, Guard] = {}
         sink = bdd.false
         for t in TS:
             sink |= sym.same(t, bdd.false)
         if sink != bdd.false:
-            out[intern(_SINK)] = sink
+            out[self.intern(_SINK)] = sink
         remaining = ~sink
         while remaining != bdd.false:
-            values = pick_letter(remaining, atoms)
-            assert values is not None
-            letter = dict(zip(atoms, values))
-            Sl = [sym.fix(t, letter) for t in TS]
-            guard = remaining
-            for t, v in zip(TS, Sl):
-                guard &= sym.same(t, v)
-            S2 = tuple(sym.rename(v) for v in Sl)
-            if k == 0:
-                succ = make(S2, 0, bdd.true, True)
-            else:
-                Bl = sym.fix(TB, letter)
-                if Bl != bdd.true:
-                    guard &= sym.same(TB, Bl)
-                    succ = make(S2, phase, sym.rename(Bl), False)
-                else:
-                    guard &= sym.same(TB, bdd.true)
-                    p = phase + 1
-                    newB = None
-                    while p < k:
-                        # start phase p before this letter: its round formula read on it
-                        F = fresh.get(p)
-                        if F is None:
-                            F = fresh[p] = sym.step(sym.project(S[p]))
-                        Fl = sym.fix(F, letter)
-                        guard &= sym.same(F, Fl)
-                        if Fl != bdd.true:
-                            newB = sym.rename(Fl)
-                            break
-                        p += 1
-                    if newB is None:
-                        succ = make(S2, 0, sym.project(S2[0]), True)
-                    else:
-                        succ = make(S2, p, newB, False)
-            j = intern(succ)
+            values = pick_letter(remaining, self.atoms)
+            if values is None:  # pragma: no cover - remaining is satisfiable
+                raise AssertionError("no letter")
+            letter = dict(zip(self.atoms, values))
+            guard, succ = self._on_letter(S, phase, TS, TB, letter, remaining, fresh)
+            j = self.intern(succ)
             out[j] = out[j] | guard if j in out else guard
             remaining &= ~guard
-        edges.append(out)
-    return states, edges
+        return out
+
+    def _on_letter(self, S: tuple[Guard, ...], phase: int, TS: list[Guard], TB: Guard,
+                   letter: dict[str, bool], guard: Guard, fresh: dict[int, Guard]
+                   ) -> tuple[Guard, State]:
+        """The letters of ``guard`` that behave as ``letter`` does, and their successor."""
+        sym, bdd, k = self.sym, self.bdd, self.k
+        Sl = [sym.fix(t, letter) for t in TS]
+        for t, v in zip(TS, Sl):
+            guard &= sym.same(t, v)
+        S2 = tuple(sym.rename(v) for v in Sl)
+        if k == 0:
+            return guard, self.make(S2, 0, bdd.true, True)
+        Bl = sym.fix(TB, letter)
+        if Bl != bdd.true:
+            guard &= sym.same(TB, Bl)
+            return guard, self.make(S2, phase, sym.rename(Bl), False)
+        guard &= sym.same(TB, bdd.true)
+        for p in range(phase + 1, k):
+            # start phase p before this letter: its round formula read on it
+            F = fresh.get(p)
+            if F is None:
+                F = fresh[p] = sym.step(sym.project(S[p]))
+            Fl = sym.fix(F, letter)
+            guard &= sym.same(F, Fl)
+            if Fl != bdd.true:
+                return guard, self.make(S2, p, sym.rename(Fl), False)
+        return guard, self.make(S2, 0, sym.project(S2[0]), True)
 
 
 def _sccs(n: int, succ: list[list[int]]) -> list[int]:
@@ -328,15 +335,29 @@ def _sccs(n: int, succ: list[list[int]]) -> list[int]:
 def _reduce(n: int, accepting: list[bool], edges: list[dict[int, Guard]], atoms: tuple[str, ...],
             label: str) -> DBA:
     """Merge empty-language states and bisimilar states; number canonically."""
-    bdd = manager()
     succ = [list(e) for e in edges]
     comp = _sccs(n, succ)
+    live = _live_states(n, succ, comp, accepting, edges)
+    gid: dict[Any, int] = {}
+    best: tuple[int, list[int], list[bool]] | None = None
+    for acc in _mark_variants(n, succ, comp, accepting, live):
+        block, nblocks = _bisimulation(n, edges, live, acc, gid)
+        if best is None or nblocks < best[0]:
+            best = (nblocks, block, acc)
+    if best is None:  # pragma: no cover - there is always the base marking
+        raise AssertionError("no marking")
+    _, block, acc = best
+    return _quotient(edges, live, block, acc, atoms, label)
+
+
+def _live_states(n: int, succ: list[list[int]], comp: list[int], accepting: list[bool],
+                 edges: list[dict[int, Guard]]) -> list[bool]:
+    """Which states can reach an accepting cycle."""
     size: dict[int, int] = {}
     for c in comp:
         size[c] = size.get(c, 0) + 1
     cyclic = [size[comp[q]] > 1 or q in edges[q] for q in range(n)]
     good = {comp[q] for q in range(n) if cyclic[q] and accepting[q]}
-    # live: can reach an accepting cycle
     preds: list[list[int]] = [[] for _ in range(n)]
     for q in range(n):
         for t in succ[q]:
@@ -349,71 +370,81 @@ def _reduce(n: int, accepting: list[bool], edges: list[dict[int, Guard]], atoms:
             if not live[p]:
                 live[p] = True
                 todo.append(p)
-    gid: dict[Any, int] = {}
+    return live
 
-    def g_id(g: Guard) -> int:
-        return gid.setdefault(g, len(gid))
 
-    def on_cycle(q: int, blocked: list[bool]) -> bool:
-        """Whether q lies on a cycle of its SCC that avoids the blocked states."""
-        c = comp[q]
-        seen = set()
-        todo = [t for t in succ[q] if comp[t] == c]
-        while todo:
-            v = todo.pop()
-            if v == q:
-                return True
-            if v in seen or blocked[v]:
-                continue
-            seen.add(v)
-            todo.extend(t for t in succ[v] if comp[t] == c)
-        return False
+def _on_cycle(q: int, blocked: list[bool], comp: list[int], succ: list[list[int]]) -> bool:
+    """Whether q lies on a cycle of its SCC that avoids the blocked states."""
+    c = comp[q]
+    seen = set()
+    todo = [t for t in succ[q] if comp[t] == c]
+    while todo:
+        v = todo.pop()
+        if v == q:
+            return True
+        if v in seen or blocked[v]:
+            continue
+        seen.add(v)
+        todo.extend(t for t in succ[v] if comp[t] == c)
+    return False
 
+
+def _mark_variants(n: int, succ: list[list[int]], comp: list[int], accepting: list[bool],
+                   live: list[bool]) -> list[list[bool]]:
+    """Accepting markings with the same language: the given one (on live states) and, for
+    small automata, two greedy variants that may merge more states."""
     base = [accepting[q] and live[q] for q in range(n)]
-    variants = [base]
-    if n <= _GREEDY_LIMIT:
-        # An accepting state every cycle of which meets another accepting state needs no
-        # mark; a rejecting state every cycle of which meets an accepting state may get one.
-        off = list(base)
-        for q in range(n):
-            if off[q]:
-                off[q] = False
-                if on_cycle(q, off):
-                    off[q] = True
-        on = list(base)
-        for q in range(n):
-            if live[q] and not on[q]:
-                if not on_cycle(q, on):
-                    on[q] = True
-        variants += [off, on]
-    best: tuple[int, list[int], list[bool]] | None = None
-    for acc in variants:
-        block = [0 if not live[q] else (1 if acc[q] else 2) for q in range(n)]
-        nblocks = len(set(block))
-        while True:
-            sigs: dict[tuple, int] = {}
-            new = [0] * n
-            for q in range(n):
-                if not live[q]:
-                    sig: tuple = ("dead",)
-                else:
-                    merged: dict[int, Guard] = {}
-                    for t, g in edges[q].items():
-                        b = block[t]
-                        merged[b] = merged[b] | g if b in merged else g
-                    sig = (acc[q], tuple(sorted((b, g_id(g)) for b, g in merged.items())))
-                new[q] = sigs.setdefault(sig, len(sigs))
-            block = new
-            if len(sigs) == nblocks:
-                break
-            nblocks = len(sigs)
-        if best is None or nblocks < best[0]:
-            best = (nblocks, block, acc)
-    assert best is not None
-    _, block, acc = best
-    # quotient, BFS numbering from the initial state (0), edges in guard_key order
-    rep: dict[int, int] = {}
+    if n > _GREEDY_LIMIT:
+        return [base]
+    # An accepting state every cycle of which meets another accepting state needs no
+    # mark; a rejecting state every cycle of which meets an accepting state may get one.
+    off = list(base)
     for q in range(n):
+        if off[q]:
+            off[q] = False
+            if _on_cycle(q, off, comp, succ):
+                off[q] = True
+    on = list(base)
+    for q in range(n):
+        if live[q] and not on[q]:
+            if not _on_cycle(q, on, comp, succ):
+                on[q] = True
+    return [base, off, on]
+
+
+def _bisimulation(n: int, edges: list[dict[int, Guard]], live: list[bool], acc: list[bool],
+                  gid: dict[Any, int]) -> tuple[list[int], int]:
+    """The coarsest partition (block of each state, number of blocks) of states with the
+    same marking and the same guards to the same blocks; dead states form one block."""
+    block = [0 if not live[q] else (1 if acc[q] else 2) for q in range(n)]
+    nblocks = len(set(block))
+    while True:
+        sigs: dict[tuple, int] = {}
+        new = [0] * n
+        for q in range(n):
+            if not live[q]:
+                sig: tuple = ("dead",)
+            else:
+                merged: dict[int, Guard] = {}
+                for t, g in edges[q].items():
+                    b = block[t]
+                    merged[b] = merged[b] | g if b in merged else g
+                sig = (acc[q], tuple(sorted((b, gid.setdefault(g, len(gid)))
+                                            for b, g in merged.items())))
+            new[q] = sigs.setdefault(sig, len(sigs))
+        block = new
+        if len(sigs) == nblocks:
+            return block, nblocks
+        nblocks = len(sigs)
+
+
+def _quotient(edges: list[dict[int, Guard]], live: list[bool], block: list[int],
+              acc: list[bool], atoms: tuple[str, ...], label: str) -> DBA:
+    """The quotient by ``block``, numbered breadth-first from the initial state (0), a
+    state's new targets in guard_key order."""
+    bdd = manager()
+    rep: dict[int, int] = {}
+    for q in range(len(block)):
         rep.setdefault(block[q], q)
     new_id = {block[0]: 0}
     order = [block[0]]
