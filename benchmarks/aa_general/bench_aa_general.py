@@ -50,7 +50,7 @@ def main() -> None:
     gf2 = Assumption(tuple(dbas), And((Inf(0), Inf(1))))
     mixed = Assumption(tuple(dbas), And((Inf(0), Fin(1))))
     print(f"{'vertices':>8} {'buchi s':>8} {'general s':>9} {'ratio':>6} {'GFe&FG!f s':>10} "
-          f"{'record vertices':>15} {'sets':>4}")
+          f"{'memory vertices':>15} {'sets':>4}")
     for n in SIZES:
         arena = _arena(random.Random(n), n)
         t = [0.0, 0.0, 0.0]
@@ -67,7 +67,7 @@ def main() -> None:
                 raise SystemExit(f"disagreement on {n} vertices")
         st = out[1].result.stats
         print(f"{n:>8} {t[0] / REPS:>8.3f} {t[1] / REPS:>9.3f} {t[1] / t[0]:>6.1f} "
-              f"{t[2] / REPS:>10.3f} {st['record_vertices']:>15} {st['sets']:>4}")
+              f"{t[2] / REPS:>10.3f} {st['memory_vertices']:>15} {st['sets']:>4}")
 
 
 if __name__ == "__main__":

@@ -164,7 +164,7 @@ def solve_aa_el(arena: Arena, phi1: EmersonLei, phi2: EmersonLei | None = None, 
     phi1, phi2 : EmersonLei
         Objectives of player 0 (system) and player 1 (environment).
     max_vertices : int
-        Limit on the record product of the AA game (:func:`solve_emerson_lei`).
+        Limit on the memory product of the AA game (:func:`solve_emerson_lei`).
     parity_algorithm : str
 
     Returns
@@ -342,7 +342,7 @@ def assumption_product(game: ProductGame, automata: tuple, initial: Iterable[int
 class AAGeneralStrategy:
     """The system's AA-winning strategy on the source arena, with finite memory.
 
-    Memory is a vertex of the record product of the AA game; :meth:`start`,
+    Memory is a vertex of the memory product of the AA game; :meth:`start`,
     :meth:`advance` and :meth:`choose` follow the play on the source arena's vertices.
     """
 

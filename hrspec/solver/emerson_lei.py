@@ -13,8 +13,10 @@ independent oracle):
 * :func:`emerson_lei_regions`: winning regions by Zielonka's recursive algorithm for Muller
   conditions, read on sets of indices (the Zielonka tree of the formula);
 * :func:`solve_emerson_lei`: regions and a finite-memory winning strategy, by reduction to
-  a max-parity game on the arena × an *index appearance record* (the order in which the
-  sets were last visited), solved by :func:`hrspec.solver.parity.solve_parity`.
+  a max-parity game on the arena × a memory that reads the sets each vertex is in: the
+  leaves of the condition's Zielonka tree (default) or an *index appearance record* (the
+  order in which the sets were last visited); solved by
+  :func:`hrspec.solver.parity.solve_parity`.
 """
 
 from __future__ import annotations
@@ -32,11 +34,13 @@ __all__ = [
     "Inf", "Fin", "And", "Or", "Const", "TRUE", "FALSE", "Condition",
     "holds", "negate", "indices", "and_", "or_",
     "EmersonLei", "simplify", "emerson_lei_regions", "cooperative_region",
-    "ELStrategy", "ELSolution", "solve_emerson_lei", "MAX_SETS",
+    "ELStrategy", "ELSolution", "solve_emerson_lei", "MAX_SETS", "MAX_TREE_NODES", "MEMORIES",
 ]
 
-#: Most acceptance sets a solver accepts after simplification (the record has k! orders).
+#: Most acceptance sets a solver accepts after simplification (a record has k! orders).
 MAX_SETS = 8
+#: Most nodes of a condition's Zielonka tree.
+MAX_TREE_NODES = 20_000
 
 
 @dataclass(frozen=True, slots=True)
@@ -375,15 +379,15 @@ def cooperative_region(arena: Arena, objective: EmersonLei) -> bytes:
 
 @dataclass(frozen=True, slots=True)
 class ELStrategy:
-    """A finite-memory strategy: memory is a vertex of the record product.
+    """A finite-memory strategy: memory is a vertex of the memory product.
 
     Parameters
     ----------
     player : int
     base : array('i')
-        Record-product vertex -> arena vertex.
+        Memory-product vertex -> arena vertex.
     entry : array('i')
-        Arena vertex -> record-product vertex of a play starting there.
+        Arena vertex -> memory-product vertex of a play starting there.
     succ : list of dict
         ``succ[m][w]``: the memory after entering arena vertex ``w`` from memory ``m``.
     choice : array('i')
@@ -426,7 +430,7 @@ class ELSolution:
     strategies : tuple of ELStrategy
         ``strategies[p]`` wins for ``p`` from every vertex ``v`` with ``winner[v] == p``.
     stats : dict
-        ``record_vertices`` (size of the record product), ``sets``.
+        ``memory_vertices`` (size of the memory product), ``sets``.
     """
 
     winner: bytes
@@ -434,19 +438,100 @@ class ELSolution:
     stats: dict = field(default_factory=dict)
 
 
-def _record_step(perm: tuple[int, ...], col: frozenset[int]) -> tuple[tuple[int, ...], int]:
-    """The record after visiting a vertex of colour ``col``, and the hit position (the
-    largest old position of a visited index, -1 if none)."""
-    if not col:
-        return perm, -1
-    moved = [j for j in perm if j in col]
-    rest = [j for j in perm if j not in col]
-    hit = max(i for i, j in enumerate(perm) if j in col)
-    return tuple(moved + rest), hit
+class _AppearanceRecord:
+    """Index appearance records: the indices in order of last visit (states are interned
+    orders); the priority of a step is ``2 (h + 1)``, plus 1 when the condition fails on the
+    first ``h + 1`` indices, ``h`` being the largest old position of an index just visited."""
+
+    def __init__(self, cond: Condition, k: int) -> None:
+        self.cond = cond
+        self.orders: list[tuple[int, ...]] = [tuple(range(k))]
+        self.ids = {self.orders[0]: 0}
+        self.verdict: dict[frozenset[int], bool] = {}
+
+    initial = 0
+
+    def step(self, state: int, col: frozenset[int]) -> tuple[int, int]:
+        perm = self.orders[state]
+        if col:
+            hit = max(i for i, j in enumerate(perm) if j in col)
+            perm = tuple([j for j in perm if j in col] + [j for j in perm if j not in col])
+        else:
+            hit = -1
+        top = frozenset(perm[:hit + 1])
+        ok = self.verdict.get(top)
+        if ok is None:
+            ok = self.verdict[top] = holds(self.cond, top)
+        nxt = self.ids.setdefault(perm, len(self.orders))
+        if nxt == len(self.orders):
+            self.orders.append(perm)
+        return nxt, 2 * (hit + 1) + (0 if ok else 1)
 
 
-def solve_emerson_lei(arena: Arena, objective: EmersonLei, *, max_vertices: int = 2_000_000,
-                      parity_algorithm: str = "zielonka") -> ELSolution:
+class _ZielonkaTree:
+    """The Zielonka tree of the condition over index sets; states are its leaves.
+
+    A node is labelled by a set of indices; its children are the maximal subsets on which the
+    condition flips.  Reading a colour ``c`` at leaf ``l``: ``m`` is the deepest node above
+    ``l`` (or ``l``) whose label contains ``c``; the next state is ``l`` when ``m = l``, else
+    the leftmost leaf below the next child of ``m`` after the one towards ``l`` (cyclically);
+    the priority is ``2 (depth_max - depth(m))``, plus 1 when the condition fails on the
+    label of ``m``.
+    """
+
+    def __init__(self, cond: Condition, k: int) -> None:
+        self.label: list[frozenset[int]] = []
+        self.parent: list[int] = []
+        self.kids: list[list[int]] = []
+        self.depth: list[int] = []
+        self.win: list[bool] = []
+        todo = [(frozenset(range(k)), -1)]
+        while todo:
+            lab, par = todo.pop(0)
+            node = len(self.label)
+            if node >= MAX_TREE_NODES:
+                raise LimitExceededError(f"Emerson-Lei condition: its Zielonka tree has more than "
+                                         f"{MAX_TREE_NODES} nodes (try memory='appearance-record')")
+            self.label.append(lab)
+            self.parent.append(par)
+            self.kids.append([])
+            self.depth.append(0 if par < 0 else self.depth[par] + 1)
+            self.win.append(holds(cond, lab))
+            if par >= 0:
+                self.kids[par].append(node)
+            todo.extend((d, node) for d in _children(cond, lab))
+        self.top = max(self.depth)
+        self.memo: dict[tuple[int, frozenset[int]], tuple[int, int]] = {}
+        self.initial = self._leftmost(0)
+
+    def _leftmost(self, node: int) -> int:
+        while self.kids[node]:
+            node = self.kids[node][0]
+        return node
+
+    def step(self, leaf: int, col: frozenset[int]) -> tuple[int, int]:
+        hit = self.memo.get((leaf, col))
+        if hit is not None:
+            return hit
+        below, m = -1, leaf
+        while not col <= self.label[m]:
+            below, m = m, self.parent[m]
+        if below < 0:
+            nxt = leaf
+        else:
+            sib = self.kids[m]
+            nxt = self._leftmost(sib[(sib.index(below) + 1) % len(sib)])
+        out = (nxt, 2 * (self.top - self.depth[m]) + (0 if self.win[m] else 1))
+        self.memo[(leaf, col)] = out
+        return out
+
+
+MEMORIES = {"zielonka-tree": _ZielonkaTree, "appearance-record": _AppearanceRecord}
+
+
+def solve_emerson_lei(arena: Arena, objective: EmersonLei, *, memory: str = "zielonka-tree",
+                      max_vertices: int = 2_000_000, parity_algorithm: str = "zielonka"
+                      ) -> ELSolution:
     """Solve the zero-sum game of ``objective``, with finite-memory strategies.
 
     Parameters
@@ -454,8 +539,11 @@ def solve_emerson_lei(arena: Arena, objective: EmersonLei, *, max_vertices: int 
     arena : Arena
         Every vertex has a successor.
     objective : EmersonLei
+    memory : {"zielonka-tree", "appearance-record"}
+        The memory structure: leaves of the condition's Zielonka tree (fewer states), or
+        index appearance records.
     max_vertices : int
-        Limit on the record product (arena × index appearance records).
+        Limit on the memory product (arena × memory states × step priorities).
     parity_algorithm : str
         See :func:`hrspec.solver.parity.solve_parity`.
 
@@ -465,25 +553,19 @@ def solve_emerson_lei(arena: Arena, objective: EmersonLei, *, max_vertices: int 
 
     Notes
     -----
-    A record is an order of the set indices (most recently visited first) and the hit
-    position of the last step.  If ``I`` is the set of indices visited infinitely often, the
-    largest hit seen infinitely often is ``|I| - 1`` and the first ``|I|`` indices of the
-    record are then ``I``: priority ``2 (h + 1)`` plus 1 when the condition fails on the
-    first ``h + 1`` indices makes the max-parity condition equal the objective.
+    The memory reads each vertex's set of indices and gives every step a priority such that
+    the max-parity condition equals the objective; the parity game on the memory product is
+    solved with positional strategies, i.e. finite-memory strategies on the arena.
     """
     obj = _checked(arena, objective)
     cond0 = obj.condition if obj.player == 0 else negate(obj.condition)
     n = arena.num_vertices
     k = len(obj.sets)
-    base, entry, msucc, rec = _record_product(arena, obj.colours(n), k, max_vertices)
-    verdict: dict[frozenset[int], bool] = {}
-    prio = []
-    for perm, hit in rec:
-        top = frozenset(perm[:hit + 1])
-        ok = verdict.get(top)
-        if ok is None:
-            ok = verdict[top] = holds(cond0, top)
-        prio.append(2 * (hit + 1) + (0 if ok else 1))
+    try:
+        mem = MEMORIES[memory](cond0, k)
+    except KeyError:
+        raise GameError(f"unknown Emerson-Lei memory {memory!r} (choose from {', '.join(MEMORIES)})") from None
+    base, entry, msucc, prio = _memory_product(arena, obj.colours(n), mem, max_vertices)
     off, tgt = csr_from_lists([list(d.values()) for d in msucc])
     owner = bytes(arena.owner[v] for v in base)
     parena = Arena.trusted(owner, off, tgt, [f"{arena.names[v]}#{m}" for m, v in enumerate(base)],
@@ -495,48 +577,32 @@ def solve_emerson_lei(arena: Arena, objective: EmersonLei, *, max_vertices: int 
                          else -1 for m in range(len(base))))
         strategies.append(ELStrategy(p, base, entry, msucc, ch))
     winner = bytes(sol.winner[entry[v]] for v in range(n))
-    return ELSolution(winner, tuple(strategies), {"record_vertices": len(base), "sets": k})
+    return ELSolution(winner, tuple(strategies), {"memory_vertices": len(base), "sets": k})
 
 
-def _record_product(arena: Arena, col: list[frozenset[int]], k: int, max_vertices: int
-                    ) -> tuple[array, array, list[dict[int, int]], list[tuple]]:
-    """``(base, entry, succ, record)`` of the reachable arena × records, from every vertex:
+def _memory_product(arena: Arena, col: list[frozenset[int]], mem, max_vertices: int
+                    ) -> tuple[array, array, list[dict[int, int]], list[int]]:
+    """``(base, entry, succ, priority)`` of the reachable arena × memory, from every vertex:
     vertex -> arena vertex, arena vertex -> its start vertex, successor maps (arena vertex
-    entered -> vertex) and vertex -> ``(order, hit)``."""
+    entered -> vertex) and the priority of the step into each vertex."""
     n = arena.num_vertices
     succ, _ = _lists(arena)
-    cids: dict[frozenset[int], int] = {}
-    cid = [cids.setdefault(c, len(cids)) for c in col]
-    ncol = len(cids)
-    recs: list[tuple] = []
-    rids: dict[tuple, int] = {}
-    trans: dict[int, int] = {}
+    index: dict[tuple[int, int, int], int] = {}
+    keys: list[tuple[int, int, int]] = []
 
-    def step(r: int, v: int) -> int:
-        key = r * ncol + cid[v]
-        r2 = trans.get(key)
-        if r2 is None:
-            rec = _record_step(recs[r][0] if r >= 0 else tuple(range(k)), col[v])
-            r2 = trans[key] = rids.setdefault(rec, len(recs))
-            if r2 == len(recs):
-                recs.append(rec)
-        return r2
-
-    index: dict[int, int] = {}
-    keys: list[tuple[int, int]] = []
-
-    def add(v: int, r: int) -> int:
-        m = index.get(r * n + v)
+    def add(v: int, state: int) -> int:
+        key = (v, *mem.step(state, col[v]))
+        m = index.get(key)
         if m is None:
             if len(keys) >= max_vertices:
-                raise LimitExceededError(f"Emerson-Lei game: more than {max_vertices} record-product vertices")
-            m = index[r * n + v] = len(keys)
-            keys.append((v, r))
+                raise LimitExceededError(f"Emerson-Lei game: more than {max_vertices} memory-product vertices")
+            m = index[key] = len(keys)
+            keys.append(key)
         return m
 
-    entry = array("i", (add(v, step(-1, v)) for v in range(n)))
+    entry = array("i", (add(v, mem.initial) for v in range(n)))
     msucc: list[dict[int, int]] = []
     while len(msucc) < len(keys):
-        v, r = keys[len(msucc)]
-        msucc.append({w: add(w, step(r, w)) for w in succ[v]})
-    return (array("i", (v for v, _ in keys)), entry, msucc, [recs[r] for _, r in keys])
+        _, state, _ = keys[len(msucc)]
+        msucc.append({w: add(w, state) for w in succ[keys[len(msucc)][0]]})
+    return array("i", (v for v, _, _ in keys)), entry, msucc, [p for _, _, p in keys]

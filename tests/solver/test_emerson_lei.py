@@ -36,7 +36,8 @@ def test_regions_match_the_oracle(case):
     w0 = OR.zero_sum(owner, succ, win if player == 0 else (lambda s: not win(s)))
     expected = bytes(0 if v in w0 else 1 for v in range(len(owner)))
     assert EL.emerson_lei_regions(arena, obj) == expected
-    assert EL.solve_emerson_lei(arena, obj).winner == expected
+    for memory in EL.MEMORIES:
+        assert EL.solve_emerson_lei(arena, obj, memory=memory).winner == expected, memory
     coop = OR.cooperative(owner, succ, win)
     assert EL.cooperative_region(arena, obj) == bytes(v in coop for v in range(len(owner)))
 
@@ -100,12 +101,13 @@ def test_strategies_win_from_their_regions(case):
     owner, succ, sets, cond, player = case
     arena = arena_of(owner, succ)
     obj = EL.EmersonLei(tuple(sets), to_condition(cond), player)
-    sol = EL.solve_emerson_lei(arena, obj)
     win = _win(sets, cond)
-    for v in range(len(owner)):
-        p = sol.winner[v]
-        goal = win if p == player else (lambda s: not win(s))
-        assert _outcomes_win(owner, succ, _Follow(sol.strategies[p]), p, v, goal), (v, p)
+    for memory in EL.MEMORIES:
+        sol = EL.solve_emerson_lei(arena, obj, memory=memory)
+        for v in range(len(owner)):
+            p = sol.winner[v]
+            goal = win if p == player else (lambda s: not win(s))
+            assert _outcomes_win(owner, succ, _Follow(sol.strategies[p]), p, v, goal), (memory, v, p)
 
 
 @settings(max_examples=200, deadline=None)
@@ -124,12 +126,13 @@ def test_simplify_and_negate_keep_the_meaning(case):
             assert EL.EmersonLei(obj.sets, EL.negate(obj.condition)).holds_on(s) != expected
 
 
-def test_a_streett_game_needs_memory():
+@pytest.mark.parametrize("memory", sorted(EL.MEMORIES))
+def test_a_streett_game_needs_memory(memory):
     """``GF a ∧ GF b`` from a system vertex choosing between them: won with memory only."""
     arena = Arena.from_edges([("c", 0), ("a", 1), ("b", 1)],
                              [("c", "a"), ("c", "b"), ("a", "c"), ("b", "c")])
     obj = EL.EmersonLei(({1}, {2}), EL.And((EL.Inf(0), EL.Inf(1))))
-    sol = EL.solve_emerson_lei(arena, obj)
+    sol = EL.solve_emerson_lei(arena, obj, memory=memory)
     assert sol.winner == bytes(3)
     s = sol.strategies[0]
     m, seen = s.start(0), []
@@ -160,5 +163,7 @@ def test_too_many_sets_is_a_limit_error():
     with pytest.raises(LimitExceededError, match="acceptance sets"):
         EL.emerson_lei_regions(arena, obj)
     small = EL.EmersonLei(({0}, {1}), EL.Or((EL.Inf(0), EL.Inf(1))))
-    with pytest.raises(LimitExceededError, match="record-product"):
+    with pytest.raises(LimitExceededError, match="memory-product"):
         EL.solve_emerson_lei(arena, small, max_vertices=3)
+    with pytest.raises(GameError, match="unknown Emerson-Lei memory"):
+        EL.solve_emerson_lei(arena, small, memory="lar")
