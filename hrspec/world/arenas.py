@@ -326,18 +326,7 @@ GAMES = ("auto", "explicit", "reduced")
 def explicit_moves(world: World, layer: int, ctx: str) -> int:
     """About how many environment moves the explicit arena of G^layer_ctx has (inside
     states × env states × env moves, counted without building them)."""
-    g = local_game(world, layer, ctx)
-    if layer == 0:
-        return len(g.inside) << (2 * len(world.room_doors(ctx)))
-    if layer > 1:
-        return len(g.inside) << (2 * len(g.env_atoms))
-    held = sum(1 for a in g.env_atoms if a.startswith("holding_"))
-    total = 0
-    for room in map(str, g.inside):
-        seen = 1 << len(world.room_doors(room))
-        seen += sum(1 << len(world.room_doors(r)) for r in neighbour_rooms(world, room))
-        total += (seen << len(world.room_doors(room))) << (2 * held)
-    return total
+    return local_game(world, layer, ctx).explicit_env_moves()
 
 
 @functools.cache

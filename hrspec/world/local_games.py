@@ -29,8 +29,9 @@ from typing import ClassVar
 
 from hrspec.errors import LimitExceededError
 from hrspec.world.layering import (State, check_context, context_of, env_atoms,
-                                   floor_neighbours, initial_state, layering_of, observations,
-                                   observations_at, other_room, set_key, subsets)
+                                   floor_neighbours, initial_state, layering_of,
+                                   neighbour_rooms, observations, observations_at, other_room,
+                                   set_key, subsets)
 from hrspec.world.model import Cell, Pose, World, at_atom, holding_atom, open_atom
 
 __all__ = [
@@ -224,6 +225,12 @@ class WorldLocalGame:
         return [(sum(1 for _ in self.env_states_at(y)), len(self.env_moves(some_x, y)))
                 for y in self.inside]
 
+    def explicit_env_moves(self) -> int:
+        """About how many environment moves the explicit arena of the game has (inside
+        states × env states × env moves, counted without building them): every env state
+        with every env move."""
+        return len(self.inside) << (2 * len(self.env_atoms))
+
     def visible_atoms(self) -> tuple[str, ...]:
         """Atoms a task of the context may mention: its env atoms and every atom of a label
         of an inside or exit state (sorted)."""
@@ -277,6 +284,10 @@ class RoomGame(WorldLocalGame):
 
     def _env_moves(self, x: frozenset[str], y: State) -> tuple[frozenset[str], ...]:
         return tuple(subsets(self.env_atoms))
+
+    def explicit_env_moves(self) -> int:
+        """Inside states × door states × door states."""
+        return len(self.inside) << (2 * len(self.world.room_doors(self.context)))
 
     def env_move_counts(self) -> list[tuple[int, int]]:
         """Every env state at every pose, each with every env move."""
@@ -352,6 +363,18 @@ class FloorGame(WorldLocalGame):
         room the robot came from — y's room or a neighbour — or no door, when y is reached by
         a stair from another floor."""
         return self._with_held(observations_at(self.world, str(y)))
+
+    def explicit_env_moves(self) -> int:
+        """Per room, the observations its letters may carry × the room's door states × the
+        held sets (twice: before and after a move)."""
+        w = self.world
+        held = sum(1 for a in self.env_atoms if a.startswith("holding_"))
+        total = 0
+        for room in map(str, self.inside):
+            seen = 1 << len(w.room_doors(room))
+            seen += sum(1 << len(w.room_doors(r)) for r in neighbour_rooms(w, room))
+            total += (seen << len(w.room_doors(room))) << (2 * held)
+        return total
 
     def _with_held(self, seen: Iterable[frozenset[str]]) -> Iterator[frozenset[str]]:
         held = [a for a in self.env_atoms if a.startswith("holding_")]
