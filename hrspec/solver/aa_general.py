@@ -389,10 +389,11 @@ class AAGeneralStrategy:
         if c is None:
             return None
         n = sol.assumption_product.arena.num_vertices
+        here = sol.assumption_product.base[sol.result.strategy.base[memory] % n]
         p = sol.assumption_product.base[c % n]
         if sol.product.tail[p]:
             return None
-        return sol.product.base[p]
+        return sol.product.entered(here, p)
 
 
 @dataclass(frozen=True, slots=True)
