@@ -381,6 +381,13 @@ class AAGeneralStrategy:
             copy = 1
         return strat.advance(memory, copy * n + b2)
 
+    def position(self, memory: int) -> tuple[int, int]:
+        """``(vertex of assumption_product, copy bit)`` of a memory; ``result.sys_adm.value``
+        at that vertex is the system's value there (−1: the task cannot be met any more)."""
+        n = self.solution.assumption_product.arena.num_vertices
+        copy, b = divmod(self.solution.result.strategy.base[memory], n)
+        return b, copy
+
     def choose(self, memory: int) -> int | None:
         """The source vertex to enter, or None (an exit, the environment's turn, or no
         AA-winning move from here)."""

@@ -308,6 +308,8 @@ def test_merged_products_give_the_same_answers_and_moves():
         assert plain.realizable == merged.realizable
         if merged.realizable:
             wins += 1
+            b, copy = merged.strategy.position(merged.strategy.start([0]))
+            assert copy == 0 and merged.result.sys_adm.value[b] >= 0
             rep = CK.check_aa(arena, dfa, [AU.dba_gf("e")], merged.strategy, [0])
             assert rep.ok, rep.reason
     assert merged_some >= 5 and wins >= 10, (merged_some, wins)
