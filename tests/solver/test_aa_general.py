@@ -133,18 +133,18 @@ def test_brute_force_finds_nothing_the_solver_misses():
 
 
 def test_the_environment_objective_matters_beyond_buchi():
-    """``F G e`` assumption: the environment at ``x`` keeps ``e`` only by going to ``win``
-    (``bad`` leaves ``e`` for good), so going to ``bad`` is dominated and AA wins ``F g``;
-    against ``G F !e`` (the negation) the environment would go to ``bad``."""
+    """Persistence ``F G ¬bad`` as the assumption: the environment at ``x`` meets it only by
+    moving to ``win``, so ``x -> bad`` is dominated and AA wins ``G F win``; under the
+    recurrence ``G F bad`` (its negation) the environment goes to ``bad`` and AA loses."""
     arena = Arena.from_edges([("x", 1), ("bad", 0), ("win", 0)],
                              [("x", "bad"), ("x", "win"), ("bad", "bad"), ("win", "win")])
-    g, e = frozenset({2}), frozenset({0, 2})
-    task = EL.EmersonLei((g,), EL.Inf(0), 0)
-    persist = EL.EmersonLei((frozenset({1}),), EL.Fin(0), 1)  # F G e: bad visited finitely often
-    assert solve_aa_el(arena, task, persist).winning[0] == 1
-    recur = EL.EmersonLei((frozenset({1}),), EL.Inf(0), 1)     # G F !e
+    task = EL.EmersonLei(({2},), EL.Inf(0), 0)
+    persist = EL.EmersonLei(({1},), EL.Fin(0), 1)
+    res = solve_aa_el(arena, task, persist)
+    assert res.winning[0] == 1 and (0, 1) in res.env_adm.dominated
+    recur = EL.EmersonLei(({1},), EL.Inf(0), 1)
     assert solve_aa_el(arena, task, recur).winning[0] == 0
-    assert e  # the labels of the story
+    assert solve_aa_el(arena, task, None).winning[0] == 0
 
 
 # --------------------------------------------------------------------------- on products
