@@ -6,8 +6,9 @@ fresh process, the tools interleaved within each round:
 
 * ``hrspec <algorithm>``: CPU time (``time.process_time``) of ``parse_pgsolver`` on the file's
   text and of ``solve_parity``; peak RSS of the process (``ru_maxrss``, imports included).
-  ``zielonka`` runs the compiled kernel: the child loads it first (a two-vertex solve; the
-  "load s" column, with the imports in "imports s"), as a long-lived process would have.
+  ``zielonka`` and ``pp-jit`` run compiled kernels: the child loads the kernel first (a
+  two-vertex solve; the "load s" column, with the imports in "imports s"), as a long-lived
+  process would have.
   ``ref`` rows use the line-by-line reader and the pure-Python Zielonka.
 * ``oink``: the solver's own report of its preprocessing and solving time, plus its peak
   memory.  Stock oink reports wall-clock seconds; the numbers in docs/benchmarks.md come from
@@ -78,8 +79,9 @@ def generate(path: str, n: str, d: str, seed: str) -> None:
 def child(path: str, algorithm: str, reader: str) -> None:
     """Measure one hrspec run (in this fresh process) and print it as JSON.
 
-    Imports are not timed; for the compiled kernel (``zielonka``, ``zielonka-jit``) the
-    one-off loading of its machine code (a two-vertex solve) is reported apart, as "load"."""
+    Imports are not timed; for the compiled kernels (``zielonka``, ``zielonka-jit``,
+    ``pp-jit``) the one-off loading of the machine code (a two-vertex solve) is reported
+    apart, as "load"."""
     t0 = time.process_time()
     sys.path.insert(0, ROOT)
     import hrspec.formats.pgsolver_fast  # noqa: F401
@@ -88,13 +90,16 @@ def child(path: str, algorithm: str, reader: str) -> None:
     from hrspec.solver.parity import solve_parity
 
     load = 0.0
-    if algorithm in ("zielonka", "zielonka-jit"):
-        from hrspec.solver import parity_jit
+    if algorithm in ("zielonka", "zielonka-jit", "pp-jit"):  # the compiled kernels
+        import hrspec.solver.parity_jit  # noqa: F401
+        import hrspec.solver.pp_jit  # noqa: F401
+        from hrspec.games.arena import Arena
 
         t1 = time.process_time()
-        load = parity_jit.warm_up()
-    else:
-        t1 = time.process_time()
+        solve_parity(Arena.from_csr([0, 1], [0, 1, 2], [1, 0]), [0, 1],
+                     "pp-jit" if algorithm == "pp-jit" else "zielonka-jit")
+        load = time.process_time() - t1
+    t1 = time.process_time() - load
     with open(path, encoding="utf-8") as fh:
         text = fh.read()
     parse = parse_pgsolver if reader == "fast" else parse_pgsolver_reference
@@ -138,6 +143,7 @@ def measure(path: str, n_exp: int, args, rounds: int) -> dict[str, list[dict]]:
         ("hrspec zielonka", lambda: run_hrspec(path, "zielonka", "fast")),
         ("oink --no --zlk", lambda: run_oink(args.oink, path, ["--no", "--zlk"])),
         ("hrspec pp", lambda: run_hrspec(path, "pp", "fast")),
+        ("hrspec pp-jit", lambda: run_hrspec(path, "pp-jit", "fast")),
         ("hrspec zielonka-numpy", lambda: run_hrspec(path, "zielonka-numpy", "fast")),
         ("oink --zlk", lambda: run_oink(args.oink, path, ["--zlk"])),
         ("oink --pp", lambda: run_oink(args.oink, path, ["--pp"])),

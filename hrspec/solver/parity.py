@@ -16,7 +16,8 @@ from collections.abc import Sequence
 from hrspec.errors import GameError
 from hrspec.games.arena import Arena
 from hrspec.solver.attractor import AttractorWorkspace
-from hrspec.solver.priority_promotion import priority_promotion, priority_promotion_reference
+from hrspec.solver.priority_promotion import (priority_promotion, priority_promotion_jit,
+                                              priority_promotion_reference)
 from hrspec.solver.zero_sum import ZeroSumSolution as Solution
 
 __all__ = ["solve_parity", "zielonka", "zielonka_reference", "zielonka_numpy", "zielonka_jit",
@@ -390,8 +391,9 @@ def zielonka_jit(arena: Arena, priorities: Sequence[int]) -> Solution:
 
 
 PARITY_ALGORITHMS = {"zielonka": zielonka, "zielonka-ref": zielonka_reference,
-                     "zielonka-numpy": zielonka_numpy, "zielonka-jit": zielonka_jit, "pp": priority_promotion,
-                     "pp-ref": priority_promotion_reference, "spm": small_progress_measures}
+                     "zielonka-numpy": zielonka_numpy, "zielonka-jit": zielonka_jit,
+                     "pp": priority_promotion, "pp-ref": priority_promotion_reference,
+                     "pp-jit": priority_promotion_jit, "spm": small_progress_measures}
 
 
 def solve_parity(arena: Arena, priorities: Sequence[int], algorithm: str = "zielonka") -> Solution:
@@ -401,12 +403,13 @@ def solve_parity(arena: Arena, priorities: Sequence[int], algorithm: str = "ziel
     ----------
     arena : Arena
     priorities : sequence of int
-    algorithm : {"zielonka", "zielonka-ref", "zielonka-numpy", "zielonka-jit", "pp", "pp-ref", "spm"}
+    algorithm : {"zielonka", "zielonka-ref", "zielonka-numpy", "zielonka-jit", "pp", "pp-ref", "pp-jit", "spm"}
         ``zielonka`` (the compiled kernel once loaded, else the numpy kernel on large games
         and pure Python on small ones, see :func:`zielonka`), ``zielonka-ref`` (always pure
         Python), ``zielonka-numpy`` (always numpy), ``zielonka-jit`` (compiled with numba)
         -- all four give the same solution --, ``pp`` (priority promotion on numpy arrays,
-        :mod:`hrspec.solver.priority_promotion`), ``pp-ref`` (the same search in pure Python)
+        :mod:`hrspec.solver.priority_promotion`), ``pp-ref`` (the same search in pure Python),
+        ``pp-jit`` (``pp-ref``'s search compiled with numba, the same solution as ``pp-ref``)
         or ``spm``.
     """
     try:

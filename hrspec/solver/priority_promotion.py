@@ -18,7 +18,7 @@ from collections.abc import Sequence
 from hrspec.games.arena import Arena
 from hrspec.solver.zero_sum import ZeroSumSolution as Solution
 
-__all__ = ["priority_promotion", "priority_promotion_reference"]
+__all__ = ["priority_promotion", "priority_promotion_reference", "priority_promotion_jit"]
 
 _OUT = -2  # region of a solved (removed) vertex
 
@@ -265,3 +265,32 @@ def priority_promotion(arena: Arena, priorities: Sequence[int]) -> Solution:
     stats = {"algorithm": "pp", "promotions": run.promotions, "dominions": run.dominions,
              "seconds": time.perf_counter() - t0}
     return run.solution(stats)
+
+
+def priority_promotion_jit(arena: Arena, priorities: Sequence[int]) -> Solution:
+    """Solve a max-parity game with priority promotion compiled with numba
+    (:mod:`hrspec.solver.pp_jit`): the solution of :func:`priority_promotion_reference`,
+    strategies included; :func:`priority_promotion` where numba is not installed.
+
+    Parameters
+    ----------
+    arena : Arena
+    priorities : sequence of int
+        Non-negative priority per vertex.
+
+    Returns
+    -------
+    Solution
+        Both winning regions and positional winning strategies.
+    """
+    import importlib
+
+    from hrspec.solver import parity_fast
+    from hrspec.solver.parity import check_priorities
+
+    check_priorities(arena, priorities)
+    try:
+        jit = importlib.import_module("hrspec.solver.pp_jit")
+    except ImportError:
+        return priority_promotion(arena, priorities)
+    return jit.priority_promotion_compiled(arena, parity_fast.compress_priorities_numpy(priorities))

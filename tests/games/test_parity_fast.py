@@ -14,7 +14,8 @@ from hrspec.solver.objectives import Parity
 from hrspec.solver.parity import (NUMPY_MIN_VERTICES, compress_priorities, solve_parity, zielonka,
                                   zielonka_jit, zielonka_reference)
 from hrspec.solver.parity_fast import BAIL_CALLS, compress_priorities_numpy, zielonka_numpy
-from hrspec.solver.priority_promotion import priority_promotion, priority_promotion_reference
+from hrspec.solver.priority_promotion import (priority_promotion, priority_promotion_jit,
+                                              priority_promotion_reference)
 from hrspec.solver.verify import verify
 
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -131,16 +132,54 @@ def test_priority_promotion_regions_equal_zielonka(g):
     assert priority_promotion_reference(arena, prios).winner == expected
 
 
+def _same_pp(sol, ref) -> bool:
+    # the compiled search is the reference's: the same winners, strategies and counts
+    keep = ("promotions", "dominions")
+    return (sol.winner, sol.choice, [sol.stats[k] for k in keep]) == (
+        ref.winner, ref.choice, [ref.stats[k] for k in keep])
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(g=games(max_vertices=80, max_degree=5, max_priority=80))
+def test_compiled_priority_promotion_equals_reference(g):
+    arena, prios = g
+    ref = priority_promotion_reference(arena, prios)
+    assert _same_pp(priority_promotion_jit(arena, prios), ref)
+    assert ref.winner == zielonka_reference(arena, prios).winner
+
+
+@pytest.mark.parametrize("n,seed", [(300, 1), (3000, 2), (3000, 3)])
+@pytest.mark.parametrize("few", [False, True])
+def test_compiled_priority_promotion_on_medium_games(n, seed, few):
+    arena, prios = _random_arena(n, seed)
+    if few:
+        prios = [p % 10 for p in prios]
+    sol = priority_promotion_jit(arena, prios)
+    assert _same_pp(sol, priority_promotion_reference(arena, prios))
+    for player in (0, 1):
+        assert verify(arena, sol.strategy(player), sol.region(player), Parity(tuple(prios), player))
+
+
+def test_pp_jit_without_numba_uses_the_numpy_search(monkeypatch):
+    import sys
+
+    arena, prios = _random_arena(400, 8)
+    monkeypatch.setitem(sys.modules, "hrspec.solver.pp_jit", None)
+    sol = priority_promotion_jit(arena, prios)
+    assert sol.winner == zielonka_reference(arena, prios).winner
+    assert sol.choice == priority_promotion(arena, prios).choice
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("seed", [3, 4])
-@pytest.mark.parametrize("algorithm", ["pp", "pp-ref"])
+@pytest.mark.parametrize("algorithm", ["pp", "pp-ref", "pp-jit"])
 def test_priority_promotion_on_a_large_game(seed, algorithm):
     arena, prios = _random_arena(3000, seed)
     assert solve_parity(arena, prios, algorithm).winner == zielonka_reference(arena, prios).winner
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("algorithm", ["zielonka", "pp", "pp-ref"])
+@pytest.mark.parametrize("algorithm", ["zielonka", "pp", "pp-ref", "pp-jit"])
 def test_strategies_verify_on_a_large_game(algorithm):
     arena, prios = _random_arena(3000, 5)
     sol = solve_parity(arena, prios, algorithm)
@@ -165,6 +204,7 @@ def test_solvers_on_the_ladder_ring(n):
         assert bailed is None
     else:
         assert bailed.choice == ref.choice
+    assert _same_pp(priority_promotion_jit(arena, prios), priority_promotion_reference(arena, prios))
     for pp in (priority_promotion(arena, prios), priority_promotion_reference(arena, prios)):
         assert pp.winner == ref.winner
         assert verify(arena, pp.strategy(0), pp.win0, Parity(tuple(prios), 0))
