@@ -30,9 +30,9 @@ MAX_STEP_DIGITS = 18  # as door scripts read them
 
 __all__ = [
     "Name", "MapBlock", "LegendEntry", "FloorDecl", "WorldDecl", "AssumeDecl", "TaskDecl",
-    "SemanticsDecl", "NextDecl", "EnvStmt", "ExpectStmt", "DoneStmt", "ScenarioDecl", "Spec", "parse_spec",
-    "parse_spec_collect", "normalize_newlines", "RESERVED_WORDS", "SEMANTICS_WORDS",
-    "NEXT_WORDS", "BARE_X_HINT",
+    "SemanticsDecl", "NextDecl", "EnvStmt", "ExpectStmt", "DoneStmt", "VisitsStmt", "ScenarioDecl",
+    "Spec", "parse_spec", "parse_spec_collect", "normalize_newlines", "RESERVED_WORDS",
+    "SEMANTICS_WORDS", "NEXT_WORDS", "BARE_X_HINT", "TASK_LOGICS",
 ]
 
 #: Words that may not be used as names (formula operators and constants).
@@ -43,6 +43,10 @@ RESERVED_WORDS = frozenset({"G", "F", "X", "U", "R", "W", "M", "N", "V", "WX", "
 #: ``whole`` (the default): the whole part of every local play inside the context is in the
 #: task; ``prefix`` (the paper's reading): some non-empty prefix of it is.
 SEMANTICS_WORDS = ("whole", "prefix")
+
+#: How a task line reads its formula: ``task CTX: F`` is LTLf (finite local plays),
+#: ``task WORLD (ltl): F`` LTL over the infinite top play (the top task only).
+TASK_LOGICS = ("ltlf", "ltl")
 
 #: The words of a ``next`` line: how a bare ``X`` in the spec's LTLf formulas (tasks and
 #: scenario expectations) is read: ``strong`` as ``X[!]``, ``weak`` as ``WX``.
@@ -55,6 +59,7 @@ BARE_X_HINT = ("write X[!] for strong next (a next position must exist) or WX (a
                "--next weak on hrspec check, run, compile and test")
 
 LegendKind = Literal["room", "door", "stair", "item", "start"]
+TaskLogic = Literal["ltlf", "ltl"]
 EnvAction = Literal["open", "close"]
 ExpectKind = Literal["eventually", "always", "never"]
 NextWord = Literal["strong", "weak"]
@@ -196,7 +201,8 @@ class AssumeDecl:
 
 @dataclass(frozen=True, slots=True)
 class TaskDecl:
-    """``task CONTEXT: LTLf`` (``formula`` None if it did not parse)."""
+    """``task CONTEXT: LTLf`` or ``task CONTEXT (ltl): LTL`` (``formula`` None if it did not
+    parse); ``logic`` is one of :data:`TASK_LOGICS`."""
 
     context: Name
     text: str
@@ -206,8 +212,11 @@ class TaskDecl:
     column: int
     text_line: int = 1
     text_column: int = 1
+    logic: TaskLogic = "ltlf"
 
     def __post_init__(self) -> None:
+        if self.logic not in TASK_LOGICS:
+            raise ValueError(f"logic must be one of {', '.join(TASK_LOGICS)}, not {self.logic!r}")
         _check_pos(self.line, self.column)
 
 
@@ -308,11 +317,31 @@ class DoneStmt:
 
 
 @dataclass(frozen=True, slots=True)
+class VisitsStmt:
+    """``expect visits FORMULA at least N within M``: among the first M steps of the play,
+    at least N are visits (a step where FORMULA holds after a step where it did not, or the
+    initial step when it holds there)."""
+
+    text: str
+    formula: Formula | None
+    atom_positions: tuple[tuple[str, int, int], ...]
+    count: int
+    within: int
+    line: int
+    column: int
+
+    def __post_init__(self) -> None:
+        if self.count < 0 or self.within < 0:
+            raise ValueError("count and within must be >= 0")
+        _check_pos(self.line, self.column)
+
+
+@dataclass(frozen=True, slots=True)
 class ScenarioDecl:
     """``scenario NAME { statements }``."""
 
     name: Name
-    statements: tuple[EnvStmt | ExpectStmt | DoneStmt, ...]
+    statements: tuple[EnvStmt | ExpectStmt | DoneStmt | VisitsStmt, ...]
     line: int
     column: int
 
@@ -456,7 +485,7 @@ _TERMINAL_WORDS = {
     "SEMICOLON": "';'", "ASSUME": "'assume'", "TASK": "'task'", "SEMANTICS": "'semantics'",
     "ENV": "'env'",
     "EXPECT": "'expect'", "ACTION": "'open' or 'close'", "EXPECT_KIND": "'eventually', 'always', "
-    "'never' or 'done'", "$END": "the end of the file",
+    "'never', 'done' or 'visits'", "VISITS": "'visits'", "LPAR": "'('", "RPAR": "')'", "$END": "the end of the file",
     "SEMANTICS_WORD": " or ".join(repr(w) for w in SEMANTICS_WORDS),
     "NEXT": "'next'", "NEXT_WORD": " or ".join(repr(w) for w in NEXT_WORDS),
 }
@@ -492,6 +521,7 @@ _ParsedFormula = tuple[str, Formula | None, tuple[tuple[str, int, int], ...], in
 
 _FORALL = re.compile(r"forall\s+([A-Za-z_][A-Za-z0-9_]*)\s+in\s+([A-Za-z_][A-Za-z0-9_]*)\s*:\s*")
 _FORALL_START = re.compile(r"forall\b")
+_VISITS_TAIL = re.compile(r"\s+at\s+least\s+(\S+)\s+within\s+(\S+)$")
 
 
 class _Builder:
@@ -691,9 +721,20 @@ class _Builder:
         return AssumeDecl(variable, domain, text, f, pos, kw.line, kw.column)
 
     def task(self, tree: Tree) -> TaskDecl:
-        kw, ctx, raw = tree.children
-        text, f, pos, ln, col = self.formula(raw, "ltlf")
-        return TaskDecl(self.name(ctx), text, f, pos, kw.line, kw.column, ln, col)
+        kw, ctx, *mark, raw = tree.children
+        logic: TaskLogic = "ltlf"
+        if mark:
+            word = mark[0].children[0]
+            if str(word) == "ltl":
+                logic = "ltl"
+            else:
+                self.error(f"unknown task logic {str(word)!r}; write `(ltl)` or nothing",
+                           word.line, word.column,
+                           "`task CONTEXT: F` reads F in LTLf on finite local plays; "
+                           "`task WORLD (ltl): F` reads the top task in LTL on the infinite "
+                           "top play")
+        text, f, pos, ln, col = self.formula(raw, logic)
+        return TaskDecl(self.name(ctx), text, f, pos, kw.line, kw.column, ln, col, logic)
 
     def semantics(self, tree: Tree) -> SemanticsDecl | None:
         kw, word = tree.children
@@ -707,7 +748,7 @@ class _Builder:
 
     def scenario(self, tree: Tree) -> ScenarioDecl:
         tok, *stmts = tree.children
-        out: list[EnvStmt | ExpectStmt | DoneStmt] = []
+        out: list[EnvStmt | ExpectStmt | DoneStmt | VisitsStmt] = []
         for st in stmts:
             if st.data == "env_stmt":
                 kw, action, door, *rng = st.children
@@ -727,10 +768,39 @@ class _Builder:
                 text, f, pos, _, _ = self.formula(raw, "ltlf")
                 expect = cast(ExpectKind, str(kind))  # the grammar's EXPECT_KIND, but done
                 out.append(ExpectStmt(expect, text, f, pos, kw.line, kw.column))
+            elif st.data == "visits_stmt":
+                visits = self.visits(st)
+                if visits is not None:
+                    out.append(visits)
             else:
                 kw, n = st.children
                 out.append(DoneStmt(self.step(n), kw.line, kw.column))
         return ScenarioDecl(self.name(tok), tuple(out), tok.line, tok.column)
+
+    def visits(self, st: Tree) -> VisitsStmt | None:
+        """``expect visits FORMULA at least N within M`` (None after a reported error)."""
+        kw, _, raw = st.children
+        value = raw.value.rstrip()
+        m = _VISITS_TAIL.search(value)
+        if m is None:
+            self.error("malformed visits expectation", raw.line, raw.column,
+                       "write `expect visits FORMULA at least N within M`, e.g. "
+                       "`expect visits at(f2) at least 3 within 2000`")
+            return None
+        numbers = []
+        for group in (1, 2):
+            word = m.group(group)
+            col = raw.column + m.start(group)
+            if not word.isdigit() or len(word) > MAX_STEP_DIGITS:
+                what = "a count" if group == 1 else "a step number"
+                self.error(f"{what} must be a number of at most {MAX_STEP_DIGITS} digits, not "
+                           f"{word!r}", raw.line, col,
+                           "write `expect visits FORMULA at least N within M`")
+                return None
+            numbers.append(int(word))
+        head = Token("RAWLINE", value[:m.start()], line=raw.line, column=raw.column)
+        text, f, pos, _, _ = self.formula(head, "ltlf")
+        return VisitsStmt(text, f, pos, numbers[0], numbers[1], kw.line, kw.column)
 
     def step(self, tok: Token) -> int:
         """A step number of a scenario (an error beyond :data:`MAX_STEP_DIGITS` digits)."""
