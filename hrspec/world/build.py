@@ -21,7 +21,7 @@ from hrspec.errors import HrspecError, InputError, SpecError, SpecSyntaxError
 from hrspec.grammar._load import make_error
 from hrspec.grammar.hrs import (RESERVED_WORDS, SEMANTICS_WORDS, AssumeDecl, DoneStmt, EnvStmt,
                                 ExpectStmt, FloorDecl, LegendEntry, MapBlock, Name, Spec,
-                                WorldDecl, parse_spec_collect)
+                                TaskDecl, VisitsStmt, WorldDecl, parse_spec_collect)
 from hrspec.limits import read_input
 from hrspec.logic import ast as A
 from hrspec.world.model import (Cell, Door, Floor, Item, Pose, Room, Stair, World, at_atom,
@@ -33,7 +33,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "ResolvedTask", "ResolvedAssumption", "ResolvedEnvAction", "ResolvedExpectation",
-    "ResolvedScenario", "SpecWarning", "LoadedSpec", "load_spec", "load_spec_file",
+    "ResolvedVisits", "ResolvedScenario", "SpecWarning", "LoadedSpec", "load_spec", "load_spec_file",
     "resolve_spec", "prefix_warnings", "entry_states", "LAYER_OF_KIND", "SEMANTICS_WORDS",
     "WARNING_CATEGORIES",
 ]
@@ -72,7 +72,8 @@ class SpecWarning:
 
 @dataclass(frozen=True, slots=True)
 class ResolvedTask:
-    """A task resolved to its context: ``formula`` is over mangled atoms (LTLf)."""
+    """A task resolved to its context: ``formula`` is over mangled atoms, LTLf (``logic``
+    ``"ltlf"``) or, for the top task of ``task WORLD (ltl): ...``, LTL (``"ltl"``)."""
 
     context: str
     layer: int
@@ -80,10 +81,15 @@ class ResolvedTask:
     text: str
     line: int
     column: int
+    logic: str = "ltlf"
 
     def __post_init__(self) -> None:
         if self.layer not in (0, 1, 2):
             raise ValueError(f"layer must be 0, 1 or 2, not {self.layer}")
+        if self.logic not in ("ltlf", "ltl"):
+            raise ValueError(f"logic must be ltlf or ltl, not {self.logic!r}")
+        if self.logic == "ltl" and self.layer != 2:
+            raise ValueError("only the top task (layer 2) may be an LTL task")
 
 
 @dataclass(frozen=True, slots=True)
@@ -116,13 +122,30 @@ class ResolvedExpectation:
 
 
 @dataclass(frozen=True, slots=True)
+class ResolvedVisits:
+    """``expect visits FORMULA at least COUNT within WITHIN``: ``formula`` over mangled atoms,
+    ``text`` as written."""
+
+    formula: A.Formula
+    count: int
+    within: int
+    text: str
+
+    def __post_init__(self) -> None:
+        if self.count < 0 or self.within < 0:
+            raise ValueError("count and within must be >= 0")
+
+
+@dataclass(frozen=True, slots=True)
 class ResolvedScenario:
-    """A scenario: scripted env actions, expectations and an optional step budget."""
+    """A scenario: scripted env actions, expectations, an optional step budget and
+    ``expect visits`` lines."""
 
     name: str
     env: tuple[ResolvedEnvAction, ...]
     expectations: tuple[ResolvedExpectation, ...]
     done_within: int | None
+    visits: tuple[ResolvedVisits, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
@@ -171,6 +194,19 @@ class LoadedSpec:
             if t.context == context:
                 return t.formula
         return A.TRUE
+
+    def task_logic(self, context: str) -> str:
+        """``"ltl"`` for the top task of ``task WORLD (ltl): ...`` (an infinite-word task),
+        else ``"ltlf"``."""
+        for t in self.tasks:
+            if t.context == context:
+                return t.logic
+        return "ltlf"
+
+    @property
+    def infinite(self) -> bool:
+        """Whether the top task is an LTL task over the infinite top play (never DONE)."""
+        return self.task_logic(self.world.name) == "ltl"
 
     @property
     def assumption_conjuncts(self) -> tuple[A.Formula, ...]:
@@ -289,7 +325,7 @@ def prefix_warnings(spec: LoadedSpec) -> tuple[SpecWarning, ...]:
     world = spec.world
     out = []
     for task in spec.tasks:
-        if not A.atoms_of(task.formula):
+        if task.logic == "ltl" or not A.atoms_of(task.formula):  # an infinite top play
             continue
         g = local_game(world, task.layer, task.context)
         first = _letters(g, entry_states(world, task.layer, task.context))
@@ -892,6 +928,8 @@ class _Resolver:
                 continue
             seen[ctx] = t.context
             layer = LAYER_OF_KIND[kind]
+            if t.logic == "ltl" and not self.infinite_task_ok(t, kind, ctx):
+                continue
             if world is not None:
                 allowed = visible_atoms(world, layer, ctx)
                 posmap = {a: (ln, c) for a, ln, c in t.atom_positions}
@@ -908,8 +946,43 @@ class _Resolver:
                              "allowed atoms: " + ", ".join(allowed))
                 if bad:
                     continue
-            out.append(ResolvedTask(ctx, layer, f, t.text, t.line, t.column))
+            out.append(ResolvedTask(ctx, layer, f, t.text, t.line, t.column, t.logic))
         return out
+
+    def infinite_task_ok(self, t: TaskDecl, kind: str, ctx: str) -> bool:
+        """Whether ``task CTX (ltl): F`` is allowed: CTX is the top context and F is an
+        X-free formula with a deterministic Büchi automaton (reported at the task's line
+        when not)."""
+        from hrspec.errors import UnsupportedFormulaError
+        from hrspec.translators.ltl2dba import ltl_to_dba
+
+        assert t.formula is not None
+        if kind != "building":
+            what = "a room (layer 0)" if kind == "room" else "a floor (layer 1)"
+            self.err(f"`(ltl)` marks the top task only: {ctx} is {what}, whose local plays are "
+                     f"finite", t.line, t.column,
+                     f"write `task {ctx}: ...` (LTLf), or put the infinite mission into "
+                     f"`task {self.world_name} (ltl): ...`")
+            return False
+        if any(n.op in (A.Op.NEXT, A.Op.WNEXT) for n in A.postorder(t.formula)):
+            self.err(f"task `{t.text}` is not supported: an `(ltl)` top task may not use X",
+                     t.line, t.column,
+                     "the top play is read up to repetitions of a letter (changing floors "
+                     "takes a varying number of steps), so a next-step operator has no "
+                     "meaning there; write the task with F, G, U, R, W and M")
+            return False
+        try:
+            ltl_to_dba(t.formula)
+        except UnsupportedFormulaError as exc:
+            why = _QUOTED_ATOM.sub(r"\1", str(exc))
+            self.err(f"task `{t.text}` is not supported: {why}", t.line, t.column,
+                     "an `(ltl)` top task needs a deterministic Büchi automaton: use "
+                     "recurrence formulas such as G F at(f1) & G F at(f2), G (p -> F q), "
+                     "G safe and conjunctions of them")
+            return False
+        except HrspecError:
+            pass  # a size limit: reported with its message when the task is compiled
+        return True
 
     def _misnamed_top(self, name: Name) -> bool:
         """Report ``task building:`` (or ``world``, ``top``) in a world of another name."""
@@ -1014,6 +1087,7 @@ class _Resolver:
                          f"{first.column})", s.name.line, s.name.column)
             names[s.name.text] = s.name
             env, expects, done = [], [], None
+            visits: list[ResolvedVisits] = []
             ok = True
             for st in s.statements:
                 if isinstance(st, EnvStmt):
@@ -1034,13 +1108,21 @@ class _Resolver:
                         ok = False
                         continue
                     expects.append(ResolvedExpectation(st.kind, f))
+                elif isinstance(st, VisitsStmt):
+                    f = None if st.formula is None else self.mangle_formula(
+                        st.formula, st.atom_positions, (st.line, st.column))
+                    if f is None:
+                        ok = False
+                        continue
+                    visits.append(ResolvedVisits(f, st.count, st.within, st.text))
                 elif isinstance(st, DoneStmt):
                     if done is not None:
                         self.err("a second `expect done within`", st.line, st.column)
                         ok = False
                     done = st.within
             if ok:
-                out.append(ResolvedScenario(s.name.text, tuple(env), tuple(expects), done))
+                out.append(ResolvedScenario(s.name.text, tuple(env), tuple(expects), done,
+                                            tuple(visits)))
         return out
 
     # ------------------------------------------------------------------ warnings

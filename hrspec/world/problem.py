@@ -29,7 +29,7 @@ from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
 from typing import TypeVar
 
-from hrspec.automata.dfa import DFA
+from hrspec.automata.dfa import DBA, DFA
 from hrspec.automata.ops import co_reachable, ignoring
 from hrspec.errors import HrspecError
 from hrspec.hierarchy.plays import Layering
@@ -64,7 +64,7 @@ class WorldStrategy:
     ids: dict
     states: dict
     graph: WorldLocalGame
-    task: DFA
+    task: DFA | DBA  # a DBA for an (ltl) top task
     realizable: bool
     reason: str
     vertices: ExplicitVertices  # letters -> arena vertices
@@ -118,6 +118,8 @@ class WorldStrategy:
     def won(self, history: Sequence[tuple]) -> bool:
         """Whether the local history meets the task (``Win``, ``equ:F:Win``): it is in the
         task (whole reading), or a non-empty prefix of it is (prefix reading)."""
+        if isinstance(self.task, DBA):
+            return False  # an infinite-word task is never won by a finite history
         q, met = self._task_state(history)
         return met if self.semantics == "prefix" else q in self.task.accepting
 
@@ -550,10 +552,16 @@ class WorldProblem:
                held: frozenset[str] | None = None) -> WorldStrategy:
         self.solves += 1
         arena, vertices, g, states, exits, starts = self._arena(layer, ctx, held)
-        task = _task_dfa(self.spec.task(ctx))
-        spec_dfa = local_spec(task, ctx, target, self.semantics)
-        if layer > 0:  # a stay adds no letter to the projected play
-            spec_dfa = ignoring(spec_dfa, STAY_ATOM)
+        task: DFA | DBA
+        if layer >= TOP_LAYER and self.spec.infinite:
+            # an (ltl) top task: a stay reads the current letter again (the top play up to
+            # repetitions of a letter, which an X-free formula does not tell apart)
+            task = spec_dfa = _dba(self.spec.task(ctx))
+        else:
+            task = _task_dfa(self.spec.task(ctx))
+            spec_dfa = local_spec(task, ctx, target, self.semantics)
+            if layer > 0:  # a stay adds no letter to the projected play
+                spec_dfa = ignoring(spec_dfa, STAY_ATOM)
         dba = self._assumption(layer, ctx)
         concept = self.concept if dba else "winning"
         if dba is not None and self._reduces(layer, ctx):  # the arena's letters say where it accepts
