@@ -320,8 +320,9 @@ def _write_context(compiled: CompiledSpec, layer: int, ctx: str,
     spec = compiled.spec
     world = spec.world
     g = local_game(world, layer, ctx)
-    ftext = to_str(compiled.task_formula(layer, ctx), "ltlf")
-    task = compiled.task_dfa(layer, ctx)
+    ftext = to_str(compiled.task_formula(layer, ctx),
+                   "ltl" if compiled.infinite(layer, ctx) else "ltlf")
+    task = compiled.task_automaton(layer, ctx)
     has_task = any(t.context == ctx for t in spec.tasks)
     stem = f"tasks/{safe_name(ctx)}"
     write(f"{stem}.json", _aut_json(task, {"context": ctx, "layer": layer, "formula": ftext}))

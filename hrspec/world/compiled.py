@@ -3,7 +3,9 @@
 :func:`compile_spec` turns a :class:`~hrspec.world.LoadedSpec` into a :class:`CompiledSpec`,
 the one place where the spec's formulas become automata:
 
-* the task DFA φ^l_ν of every context (``true`` for a context without a task line);
+* the task DFA φ^l_ν of every context (``true`` for a context without a task line); for a
+  top task written ``task WORLD (ltl): ...`` its DBA instead (:meth:`CompiledSpec.task_automaton`),
+  which is also the top game's specification (there is no φ·ψ above the top);
 * the DBA of every assumption conjunct (:attr:`LoadedSpec.assumption_conjuncts`), and the one
   DBA of the conjunction of the conjuncts a local game is solved under
   (:func:`hrspec.world.arenas.local_assumptions`: those over the context's own variables,
@@ -166,8 +168,27 @@ class CompiledSpec:
         """φ^layer_context as a formula (``true`` without a task line)."""
         return self.spec.task(self._context(layer, context))
 
+    def infinite(self, layer: int, context: str) -> bool:
+        """Whether ``context``'s task is an ``(ltl)`` top task (a DBA, not a DFA)."""
+        return self.spec.task_logic(self._context(layer, context)) == "ltl"
+
     def task_dfa(self, layer: int, context: str) -> DFA:
-        """The minimal DFA of the task of ``context``."""
+        """The minimal DFA of the task of ``context``.
+
+        Raises
+        ------
+        ValueError
+            For an ``(ltl)`` top task (see :meth:`task_automaton`).
+        """
+        if self.infinite(layer, context):
+            raise ValueError(f"the task of {context} is an (ltl) task: it has a DBA "
+                             f"(task_automaton), not a DFA")
+        return self._dfa(self.task_formula(layer, context))
+
+    def task_automaton(self, layer: int, context: str) -> DFA | DBA:
+        """The task's automaton: the DBA of an ``(ltl)`` top task, else :meth:`task_dfa`."""
+        if self.infinite(layer, context):
+            return self._dba(self.task_formula(layer, context))
         return self._dfa(self.task_formula(layer, context))
 
     def conjunct_dbas(self) -> tuple[DBA, ...]:
@@ -208,6 +229,9 @@ class CompiledSpec:
             projected play).
         """
         semantics = check_semantics(semantics or self.spec.semantics)
+        if self.infinite(layer, context):
+            raise ValueError("an (ltl) top task is solved for its DBA itself "
+                             "(task_automaton): it has no φ·ψ")
         target = context if target is None else target
         if target not in self.targets(layer, context):
             raise ValueError(f"{target!r} is not a target of {context!r} at layer {layer}")
@@ -234,8 +258,10 @@ class CompiledSpec:
         self.conjunct_dbas()
         for layer in LAYERS:
             for context in contexts(self.spec.world, layer):
-                self.task_dfa(layer, context)
+                self.task_automaton(layer, context)
                 self.assumption_dba(layer, context)
+                if self.infinite(layer, context):
+                    continue
                 for target in self.targets(layer, context):
                     self.local_spec(layer, context, target, semantics)
                     if layer > 0:
