@@ -19,8 +19,8 @@ from hrspec.errors import GameError
 from hrspec.formats.jsongame import JsonGame, load_game, parse_game
 from hrspec.solver.assume_admissible import solve_assume_admissible
 from hrspec.translators.ltl2dba import ltl_to_dba
-from tests.synthesis import automata as AU
-from tests.synthesis import checker as CK
+from tests.solver import automata as AU
+from tests.solver import checker as CK
 
 FIXTURES = Path(__file__).resolve().parents[1] / "fixtures" / "games"
 PATROL = FIXTURES / "patrol_gf.json"

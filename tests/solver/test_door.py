@@ -6,26 +6,16 @@ Expected values are the ones worked out by hand in the notes, not solver output.
 from __future__ import annotations
 
 import dataclasses
-from pathlib import Path
 
 import pytest
 
 from hrspec.errors import GameError
-from hrspec.formats.jsongame import load_game
 from hrspec.solver.assume_admissible import Memory, solve_assume_admissible
 from hrspec.translators.ltl2dba import ltl_to_dba
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
-from tests.synthesis import automata as AU
-from tests.synthesis import checker as CK
-
-FIXTURES = Path(__file__).resolve().parents[1] / "fixtures" / "games"
-F_G = AU.dfa_eventually("g")
-GF_SO = [AU.dba_gf("so")]
-
-
-def door(name="door_gf"):
-    return load_game(FIXTURES / f"{name}.json")
-
+from tests.solver import automata as AU
+from tests.solver import checker as CK
+from tests.solver.strategies import F_G, GF_SO, door
 
 def sys_moves(game, sol, strategy=None):
     """{vertex name: successor name} over the decisions met from the initial state."""

@@ -8,12 +8,12 @@ from hypothesis import strategies as st
 
 from hrspec.errors import GameError, LimitExceededError
 from hrspec.games.arena import Arena, csr_from_lists
-from hrspec.games.product import ProductGame, build_product_game
+from hrspec.games.product import build_product_game
 from hrspec.solver.admissibility import values
 from hrspec.solver import assume_admissible as aa
-from tests.synthesis import automata as AU
-from tests.synthesis.reference_product import build_product_game_reference
-from tests.synthesis.test_aa_random import arenas, tasks
+from tests.solver import automata as AU
+from tests.solver.reference_product import build_product_game_reference
+from tests.solver.strategies import arenas, game_fields, tasks
 
 SETTINGS = settings(max_examples=150, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
@@ -26,11 +26,6 @@ def assumption_lists(draw):
             "three": [AU.dba_gf("e"), AU.dba_gf("e1"), AU.dba_gf2()]}[kind]
 
 
-def _game_fields(g: ProductGame):
-    a = g.arena
-    return (a.owner, a.succ_offsets, a.succ_targets, a.pred_offsets, a.pred_sources, a.names,
-            a.labels, g.base, g.task_state, g.assumption_states, g.counter, g.done, g.goal, g.tail,
-            g.exits, g.initial, g.moves, g.read, g.source)
 
 
 @pytest.mark.slow
@@ -42,11 +37,11 @@ def test_fused_product_game_equals_the_reference_construction(game, dfa, dbas, r
     inits = [0, arena.num_vertices - 1] if two_inits else [0]
     fast = build_product_game(arena, dfa, dbas, initial=inits, exits=exits, read=read)
     ref = build_product_game_reference(arena, dfa, dbas, initial=inits, exits=exits, read=read)
-    assert _game_fields(fast) == _game_fields(ref)
+    assert game_fields(fast) == game_fields(ref)
     assert fast.arena == ref.arena
     # The cached augmented arena gives the same game a second time.
     again = build_product_game(arena, dfa, dbas, initial=inits, exits=exits, read=read)
-    assert _game_fields(again) == _game_fields(ref)
+    assert game_fields(again) == game_fields(ref)
 
 
 def test_fused_product_game_errors_match():

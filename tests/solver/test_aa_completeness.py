@@ -12,32 +12,13 @@ import random
 
 from hrspec.games.arena import Arena
 from hrspec.solver.assume_admissible import solve_assume_admissible
-from tests.synthesis import automata as AU
-from tests.synthesis import checker as CK
+from tests.solver import automata as AU
+from tests.solver import checker as CK
+from tests.solver.strategies import Table
 
 ATOMS = ("g", "a", "b", "e")
 
 
-class Table:
-    """A strategy of the checker's own making: ``(node, copy) -> vertex``."""
-
-    def __init__(self, arena, dfa, dbas, val, choice):
-        self.arena, self.dfa, self.dbas, self.val, self.choice = arena, dfa, dbas, val, choice
-
-    def start(self, history):
-        node = CK.start_node(self.arena, self.dfa, self.dbas, history[0])
-        for w in history[1:]:
-            node = CK.next_node(self.arena, self.dfa, self.dbas, node, w)
-        return (node, 0)
-
-    def advance(self, mem, w):
-        node, c = mem
-        n2 = CK.next_node(self.arena, self.dfa, self.dbas, node, w)
-        flip = self.arena.owner[node[0]] == CK.ENV and self.val.v2[n2] < self.val.v2[node]
-        return (n2, 1 if c or flip else 0)
-
-    def choose(self, mem):
-        return self.choice.get(mem)
 
 
 def _random_game(rng):

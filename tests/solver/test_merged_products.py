@@ -9,7 +9,7 @@ same as without merging, for every concept, with and without ``prune_done``.
 Checked here, on random games where merging actually happens ("world-shaped" games: an
 environment vertex ``(x, y)`` per door state ``x`` and pose ``y``, all ``(·, y)`` leading to
 the same system vertices, door states that differ in atoms no automaton reads or that the
-automata forget at once), and on the generic random games of the other synthesis tests:
+automata forget at once), and on the generic random games of the other solver tests:
 
 (a) same realizability; the same (empty) reason when realizable, non-empty reasons both
     when not (their texts may name different representatives);
@@ -23,7 +23,7 @@ automata forget at once), and on the generic random games of the other synthesis
 (d) random plays (random environment, the merged strategy or a random move for the system):
     every move the merged strategy chooses is a successor of the *actual* current vertex,
     both memories mean the same state and agree on the winning region and on blocking;
-(e) merged strategies pass the independent checker of :mod:`tests.synthesis.checker`.
+(e) merged strategies pass the independent checker of :mod:`tests.solver.checker`.
 End to end: missions on the reference spec and a generated building give the same
 verdicts with the world's merged local solves as with ``merge=False``.
 """
@@ -43,11 +43,9 @@ from hrspec.games.arena import Arena
 from hrspec.grammar.formula import parse_formula
 from hrspec.solver.assume_admissible import CONCEPTS, Memory, solve_assume_admissible
 from hrspec.translators.ltl2dba import ltl_to_dba
-from tests.synthesis import automata as AU
-from tests.synthesis import checker as CK
-from tests.synthesis.test_aa_buchi import buchi_tasks
-from tests.synthesis.test_aa_random import arenas, assumptions, tasks
-from tests.synthesis.test_prune_done import LIVE_ASSUMPTIONS, _door_game, door_games, histories
+from tests.solver import automata as AU
+from tests.solver import checker as CK
+from tests.solver.strategies import LIVE_ASSUMPTIONS, arenas, assumptions, buchi_tasks, door_game, door_games, histories, tasks
 
 SYS, ENV = 0, 1
 DOOR_ATOMS = ("e", "e1", "e2")
@@ -543,7 +541,7 @@ def test_fixed_seed_loop_merges_world_and_twin_games():
     for k in range(200):
         twins = k % 4 == 3
         if twins:
-            arena, exits = _with_twins(*_door_game(rng.randint), rng.randint)
+            arena, exits = _with_twins(*door_game(rng.randint), rng.randint)
         else:
             arena, exits = _random_world_game(rng)
         dbas = rng.choice(LIVE_ASSUMPTIONS + MORE_ASSUMPTIONS)

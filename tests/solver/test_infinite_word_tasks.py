@@ -4,7 +4,7 @@ docs/design.md ("Solver checks") on random small games, and the fast paths again
 Tasks are DBAs: patrols ``G F a & G F b`` (a generalised Büchi condition degeneralised by
 the automaton's own round-robin state, hand-built and translated by ``ltl2dba``),
 ``G F g``, ``G (a -> F b)``, ``G !b & G F g`` and random DBAs.  The strategies are judged
-by the independent checker of :mod:`tests.synthesis.checker`.
+by the independent checker of :mod:`tests.solver.checker`.
 """
 
 from __future__ import annotations
@@ -17,84 +17,24 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from hrspec.games.arena import Arena
-from hrspec.grammar.formula import parse_formula
 from hrspec.games.product import build_product_game
 from hrspec.solver import assume_admissible as aa
 from hrspec.solver.assume_admissible import Memory, solve_assume_admissible
-from hrspec.translators.ltl2dba import ltl_to_dba
-from tests.synthesis import automata as AU
-from tests.synthesis import checker as CK
-from tests.synthesis.reference_product import build_product_game_reference
-from tests.synthesis.test_aa_complete import Table
-from tests.synthesis.test_aa_random import ATOMS, arenas, assumptions
-from tests.synthesis.test_perf_paths import _game_fields
+from tests.solver import automata as AU
+from tests.solver import checker as CK
+from tests.solver.reference_product import build_product_game_reference
+from tests.solver.strategies import PATROL, TRANSLATED, arenas, assumptions, buchi_tasks, door_rings, game_fields, random_arena, Table
 
 SETTINGS = settings(max_examples=300, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
-PATROL = "G F a & G F b"
-LTL_TASKS = (PATROL, "G F a & G F b & G F g", "G (a -> F b)", "G !b & G F g", "G F g", "G a")
 
 
-def _ltl(text):
-    return ltl_to_dba(parse_formula(text, logic="ltl"))
 
 
-TRANSLATED = {text: _ltl(text) for text in LTL_TASKS}
 
 
-@st.composite
-def buchi_tasks(draw):
-    kind = draw(st.sampled_from(["patrol", "patrol3", "response", "safe", "GF g", "ltl", "random"]))
-    if kind == "patrol":
-        return AU.dba_gf2("a", "b")
-    if kind == "patrol3":
-        return TRANSLATED["G F a & G F b & G F g"]
-    if kind == "response":
-        return AU.dba_response("a", "b")
-    if kind == "safe":
-        return AU.dba_safe_gf("b", "g")
-    if kind == "GF g":
-        return AU.dba_gf("g")
-    if kind == "ltl":
-        return TRANSLATED[draw(st.sampled_from(LTL_TASKS))]
-    n = draw(st.integers(2, 3))
-    letters = AU.all_letters(("a", "g"))
-    table = [[draw(st.integers(0, n - 1)) for _ in letters] for _ in range(n)]
-    acc = draw(st.sets(st.integers(0, n - 1), min_size=1))
-    return AU.random_automaton(AU.DBA, ("a", "g"), n, table, acc, label="random DBA task")
 
 
-@st.composite
-def door_rings(draw):
-    """Patrol-shaped games: a ring of rooms ``r_i`` (system), each left through a door
-    ``d_i`` (environment: open ``o_i``, labelled ``e``, or stay closed), with an optional
-    lock sink, a few random extra edges, owner flips and an exit — games where AA differs
-    from plain winning far more often than on unstructured random graphs."""
-    k = draw(st.integers(2, 3))
-    owners, labels, succs = [], [], []
-    rooms = draw(st.lists(st.sampled_from(["a", "b", "a", "b", "g", None]), min_size=k, max_size=k))
-    for i in range(k):
-        r, d, o = 3 * i, 3 * i + 1, 3 * i + 2
-        owners += [0, 1, 0]
-        labels += [frozenset([rooms[i]] if rooms[i] else []), frozenset(), frozenset({"e"})]
-        succs += [[d], [o, r], [(3 * (i + 1)) % (3 * k), d]]
-    n = 3 * k
-    if draw(st.booleans()):
-        owners.append(0)
-        labels.append(frozenset())
-        succs.append([n])
-        succs[3 * draw(st.integers(0, k - 1))].append(n)
-        n += 1
-    for _ in range(draw(st.integers(0, 3))):
-        succs[draw(st.integers(0, n - 1))].append(draw(st.integers(0, n - 1)))
-    for v in draw(st.sets(st.integers(0, n - 1), max_size=2)):
-        owners[v] = 1 - owners[v]
-    ex = frozenset(draw(st.sets(st.integers(1, n - 1), max_size=1)))
-    off, tgt = [0], []
-    for out in succs:
-        tgt.extend(sorted(set(out)))
-        off.append(len(tgt))
-    return Arena.from_csr(owners, off, tgt, [f"v{i}" for i in range(n)], labels), ex
 
 
 def _solve(arena, task, dbas, concept, exits, blocking=False, read="all"):
@@ -230,16 +170,6 @@ def test_sol_blocks_only_where_the_task_cannot_hold_any_more(game, task, dbas):
         assert not sol.strategy.won(mem)
 
 
-def _random_arena(rng, n_max=7, atoms=ATOMS):
-    n = rng.randint(2, n_max)
-    owners = [rng.randint(0, 1) for _ in range(n)]
-    succs = [sorted({rng.randrange(n) for _ in range(rng.randint(1, 3))}) for _ in range(n)]
-    labels = [frozenset(rng.sample(atoms, rng.randint(0, 2))) for _ in range(n)]
-    off, tgt = [0], []
-    for s in succs:
-        tgt.extend(s)
-        off.append(len(tgt))
-    return Arena.from_csr(owners, off, tgt, [f"v{i}" for i in range(n)], labels)
 
 
 def test_b_environment_controls_its_assumption_buchi_tasks():
@@ -248,7 +178,7 @@ def test_b_environment_controls_its_assumption_buchi_tasks():
     rng = random.Random(20261214)
     hits = wins = 0
     for _ in range(800):
-        arena = _random_arena(rng)
+        arena = random_arena(rng)
         task = rng.choice([AU.dba_gf2("a", "b"), AU.dba_response("a", "b"), AU.dba_safe_gf("b", "g"),
                            TRANSLATED[PATROL]])
         dbas = rng.choice([[AU.dba_gf("e")], [AU.dba_gf2()], [AU.dba_gf("e1"), AU.dba_gf("e2")]])
@@ -272,7 +202,7 @@ def test_brute_force_finds_no_aa_strategy_the_solver_misses_for_patrols():
     rng = random.Random(11)
     checked = found = 0
     for _ in range(500):
-        arena = _random_arena(rng, 6, ("a", "b", "g", "e"))
+        arena = random_arena(rng, 6, ("a", "b", "g", "e"))
         task = rng.choice([AU.dba_gf2("a", "b"), AU.dba_response("a", "b"), AU.dba_gf("g")])
         dbas = [AU.dba_gf("e")]
         _, cp, val = _checker_game(arena, task, dbas, frozenset())
@@ -312,7 +242,7 @@ def test_fused_product_game_with_a_dba_task_equals_the_reference(game, task, dba
     inits = [0, arena.num_vertices - 1] if two_inits else [0]
     fast = build_product_game(arena, task, dbas, initial=inits, exits=exits, read=read)
     ref = build_product_game_reference(arena, task, dbas, initial=inits, exits=exits, read=read)
-    assert _game_fields(fast) + (fast.accept, fast.infinite) == _game_fields(ref) + (ref.accept, ref.infinite)
+    assert game_fields(fast) + (fast.accept, fast.infinite) == game_fields(ref) + (ref.accept, ref.infinite)
     assert fast.infinite and ref.infinite
 
 

@@ -6,7 +6,7 @@ Checked against independent constructions, never against values copied from the 
     (a from-scratch re-implementation: good letters by stepping every DBA state, a naive
     attractor, plain reachability) and it is sound: wherever it holds the environment wins
     its Büchi assumption from every vertex of the full product, by the solver's values and
-    by the independent checker's (:mod:`tests.synthesis.checker`).
+    by the independent checker's (:mod:`tests.solver.checker`).
 (b) For every concept and random games with DFA tasks, the pruned solve and the full one
     agree: realizability, reason, the product's vertices before the task is done (same
     keys, same system values, same winning status for both copy bits), the memories of
@@ -33,85 +33,26 @@ from hrspec.games.arena import Arena
 from hrspec.games.product import build_product_game
 from hrspec.solver import assume_admissible as aa
 from hrspec.solver.assume_admissible import CONCEPTS, Memory, solve_assume_admissible
-from tests.synthesis import automata as AU
-from tests.synthesis import checker as CK
-from tests.synthesis.test_aa_buchi import buchi_tasks
-from tests.synthesis.test_aa_random import arenas, assumptions, tasks
-from tests.synthesis.test_perf_paths import _game_fields
+from tests.solver import automata as AU
+from tests.solver import checker as CK
+from tests.solver.strategies import F_G, GF_SO, LIVE_ASSUMPTIONS, arenas, assumptions, buchi_tasks, door, door_game, door_games, game_fields, histories, tasks
 
 SETTINGS = settings(max_examples=300, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
-OPEN = frozenset({"e", "e1", "e2"})  # a letter that takes every assumption below to acceptance
-LIVE_ASSUMPTIONS = ([AU.dba_gf("e")], [AU.dba_gf2()], [AU.dba_gf("e1"), AU.dba_gf("e2")])
 
 
 # --------------------------------------------------------------------------- generators
 
 
-def _door_game(pick):
-    """A random game with a door hub: rooms (random owners, successors, labels; rarely an
-    ``e`` atom), a door ``D`` (environment) that opens (``O``, labelled with every ``e``
-    atom) or stays closed (``C``); rooms often lead to the door; sometimes a lock sink a
-    room can enter and an exit.  ``pick(lo, hi)`` draws an integer in [lo, hi]."""
-    n = pick(2, 6)
-    door, opened, closed = n, n + 1, n + 2
-    owners = [pick(0, 1) for _ in range(n)] + [1, pick(0, 1), 1]
-    labels = []
-    for _ in range(n):
-        lab = {a for a in ("g", "a", "b") if pick(0, 2) == 0}
-        if pick(0, 5) == 0:
-            lab.add(("e", "e1", "e2")[pick(0, 2)])
-        labels.append(frozenset(lab))
-    labels += [frozenset(), OPEN, frozenset()]
-    succs = []
-    for _ in range(n):
-        out = {pick(0, n - 1) for _ in range(pick(1, 2))}
-        if pick(0, 2) > 0:
-            out.add(door)
-        succs.append(out)
-    succs.append({opened, closed})
-    succs.append({pick(0, n - 1) for _ in range(pick(1, 2))})
-    succs.append({pick(0, n - 1) for _ in range(pick(1, 2))})
-    m = n + 3
-    if pick(0, 2) == 0:  # a lock sink
-        owners.append(pick(0, 1))
-        labels.append(frozenset())
-        succs.append({m})
-        succs[pick(0, n - 1)].add(m)
-        m += 1
-    ex = frozenset([pick(1, m - 1)]) if pick(0, 2) == 0 else frozenset()
-    off, tgt = [0], []
-    for s in succs:
-        tgt.extend(sorted(s))
-        off.append(len(tgt))
-    return Arena.from_csr(owners, off, tgt, [f"v{i}" for i in range(m)], labels), ex
 
 
-@st.composite
-def door_games(draw):
-    return _door_game(lambda lo, hi: draw(st.integers(lo, hi)))
 
 
 games = st.one_of(arenas(), door_games())
 door_heavy = st.one_of(arenas(), door_games(), door_games(), door_games())
 
 
-@st.composite
-def histories(draw, arena, exits):
-    """1-3 histories from vertex 0 or the last vertex: random walks that stop at exits."""
-    out = set()
-    for _ in range(draw(st.integers(1, 3))):
-        v = draw(st.sampled_from([0, arena.num_vertices - 1]))
-        h = [v]
-        for _ in range(draw(st.integers(0, 6))):
-            if v in exits:
-                break
-            succ = list(arena.successors(v))
-            v = succ[draw(st.integers(0, len(succ) - 1))]
-            h.append(v)
-        out.add(tuple(h))
-    return out
 
 
 # --------------------------------------------------------------------------- references
@@ -254,7 +195,7 @@ def test_a_fixed_seed_loop_has_both_verdicts_and_is_sound():
     rng = random.Random(20261214)
     counts = Counter()
     for _ in range(300):
-        arena, exits = _door_game(rng.randint)
+        arena, exits = door_game(rng.randint)
         dbas = rng.choice(LIVE_ASSUMPTIONS)
         read = rng.choice(["all", "env"])
         ok = aa.environment_always_wins(arena, dbas, initial=[0], exits=exits, read=read)
@@ -292,7 +233,7 @@ def _compare(arena, task, dbas, concept, exits, read, hists):
     expect_stop = concept != "aa" or reference_always_wins(arena, dbas, [h[0] for h in hists],
                                                            exits, read)
     if not expect_stop:
-        assert not gp.stopped and _game_fields(gp) == _game_fields(gf)
+        assert not gp.stopped and game_fields(gp) == game_fields(gf)
     # The pruned product is the full one up to where the task is done.
     kf = _keymap(gf)
     kp = _keymap(gp)
@@ -408,7 +349,7 @@ def test_b_fixed_seed_loop_prunes_aa_often():
     rng = random.Random(5)
     counts = Counter()
     for _ in range(150):
-        arena, exits = _door_game(rng.randint)
+        arena, exits = door_game(rng.randint)
         dbas = rng.choice(LIVE_ASSUMPTIONS)
         dfa = rng.choice([AU.dfa_eventually("g"), AU.dfa_sequence("a", "b")])
         full, pruned = _compare(arena, dfa, dbas, "aa", exits, "all", {(0,)})
@@ -496,8 +437,7 @@ def test_c_lock_blocks_the_environment_and_aa_does_not_prune():
 
 
 def test_c_fixture_door_does_not_prune_for_aa():
-    from tests.synthesis.test_door import F_G, GF_SO, door
-
+    
     g = door()
     assert not aa.environment_always_wins(g.arena, GF_SO, initial=list(g.initial), read="all")
     sol = solve_assume_admissible(g.arena, F_G, GF_SO, concept="aa", initial=g.initial, read="all", prune_done=True)
@@ -516,13 +456,13 @@ def test_d_infinite_word_tasks_never_prune(game, task, dbas, read):
     g = build_product_game(arena, task, dbas, initial=[0], exits=exits, read=read,
                               stop_when_done=True)
     assert g.stopped == b""
-    assert _game_fields(g) == _game_fields(build_product_game(arena, task, dbas, initial=[0],
+    assert game_fields(g) == game_fields(build_product_game(arena, task, dbas, initial=[0],
                                                                  exits=exits, read=read))
     for concept in CONCEPTS:
         full = _solve(arena, task, dbas, concept, exits, read, False)
         pruned = _solve(arena, task, dbas, concept, exits, read, True)
         assert pruned.game.stopped == b""
-        assert _game_fields(pruned.game) == _game_fields(full.game)
+        assert game_fields(pruned.game) == game_fields(full.game)
         assert pruned.realizable == full.realizable and pruned.reason == full.reason
         assert pruned.env_region == full.env_region
 

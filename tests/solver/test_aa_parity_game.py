@@ -21,9 +21,8 @@ from hrspec.solver.admissibility import Admissibility
 from hrspec.solver import assume_admissible as aa
 from hrspec.solver.parity import solve_parity
 from hrspec.solver.assume_admissible import Memory, solve_assume_admissible
-from tests.synthesis import automata as AU
-from tests.synthesis.test_aa_buchi import _random_arena, buchi_tasks, door_rings
-from tests.synthesis.test_aa_random import arenas, assumptions, tasks
+from tests.solver import automata as AU
+from tests.solver.strategies import arenas, assumptions, buchi_tasks, door_rings, random_arena, tasks
 
 SETTINGS = settings(max_examples=200, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
@@ -188,7 +187,7 @@ def test_both_cases_occur_often_on_seeded_random_games():
                  AU.dba_gf("g")]
     dbas_pool = [None, [AU.dba_gf("e")], [AU.dba_gf2()], [AU.dba_gf("e1"), AU.dba_gf("e2")]]
     for i in range(300):
-        arena = _random_arena(rng) if i % 3 == 0 else _seeded_trap_arena(rng)
+        arena = random_arena(rng) if i % 3 == 0 else _seeded_trap_arena(rng)
         task, dbas = rng.choice(task_pool), rng.choice(dbas_pool)
         g = build_product_game(arena, task, dbas, initial=[0], read="all")
         counts[_check_pruned(g)] += 1
@@ -200,7 +199,7 @@ def test_both_cases_occur_often_on_seeded_random_games():
 # --------------------------------------------------------------------------- hand-built
 
 
-def _door_game(bad_branch: bool) -> Arena:
+def door_game(bad_branch: bool) -> Arena:
     """``s`` (system) -> door ``d`` (environment) -> ``good`` (labelled ``e`` and ``g``,
     looping) or, with ``bad_branch``, -> ``bad`` (no label, looping).  Under ``G F e`` the
     environment wins alone from ``d`` by going to ``good``; going to ``bad`` loses its
@@ -222,7 +221,7 @@ def _product_vertex(game: ProductGame, name: str) -> list[int]:
 
 
 def test_a_dominated_environment_move_keeps_copy_1():
-    arena = _door_game(bad_branch=True)
+    arena = door_game(bad_branch=True)
     task, dbas = AU.dfa_eventually("g"), [AU.dba_gf("e")]
     game = build_product_game(arena, task, dbas, initial=[0], read="all")
     n = game.num_vertices
@@ -252,7 +251,7 @@ def test_a_dominated_environment_move_keeps_copy_1():
 
 
 def test_no_dominated_environment_move_drops_copy_1():
-    arena = _door_game(bad_branch=False)
+    arena = door_game(bad_branch=False)
     task, dbas = AU.dfa_eventually("g"), [AU.dba_gf("e")]
     game = build_product_game(arena, task, dbas, initial=[0], read="all")
     n = game.num_vertices
@@ -270,7 +269,7 @@ def test_no_dominated_environment_move_drops_copy_1():
 def test_without_assumption_copy_1_is_dropped():
     """No assumption: ``goal`` is every vertex, the environment wins it alone everywhere
     (every vertex has a successor), so it has no dominated move."""
-    arena = _door_game(bad_branch=True)
+    arena = door_game(bad_branch=True)
     sol = solve_assume_admissible(arena, AU.dfa_eventually("g"), None, concept="aa", initial="s", read="all")
     assert sol.stats["parity_vertices"] == sol.game.num_vertices
     assert not sol.realizable  # the environment may go to 'bad'

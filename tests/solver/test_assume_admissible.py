@@ -1,7 +1,7 @@
 """Checks (a), (b), (d) of docs/design.md ("Solver checks") on random small games.
 
 The strategies returned by :func:`hrspec.solver.assume_admissible.solve_assume_admissible` are judged by the independent
-checker of :mod:`tests.synthesis.checker` (own product, own values, own cycle analysis).
+checker of :mod:`tests.solver.checker` (own product, own values, own cycle analysis).
 """
 
 from __future__ import annotations
@@ -10,62 +10,19 @@ import pytest
 import random
 
 from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
 
 from hrspec.games.arena import Arena
 from hrspec.solver.assume_admissible import solve_assume_admissible
-from tests.synthesis import automata as AU
-from tests.synthesis import checker as CK
-
-ATOMS = ("g", "a", "b", "e", "e1", "e2")
-
-
-@st.composite
-def arenas(draw, max_vertices=8, exits=True):
-    n = draw(st.integers(2, max_vertices))
-    owners = draw(st.lists(st.integers(0, 1), min_size=n, max_size=n))
-    succs = [sorted(set(draw(st.lists(st.integers(0, n - 1), min_size=1, max_size=3)))) for _ in range(n)]
-    labels = [draw(st.frozensets(st.sampled_from(ATOMS), max_size=3)) for _ in range(n)]
-    ex = frozenset(draw(st.sets(st.integers(1, n - 1), max_size=1))) if exits and n > 2 else frozenset()
-    off = [0]
-    tgt = []
-    for s in succs:
-        tgt.extend(s)
-        off.append(len(tgt))
-    arena = Arena.from_csr(owners, off, tgt, [f"v{i}" for i in range(n)], labels)
-    return arena, ex
+from tests.solver import automata as AU
+from tests.solver import checker as CK
+from tests.solver.strategies import ATOMS, arenas, assumptions, tasks
 
 
-@st.composite
-def tasks(draw):
-    kind = draw(st.sampled_from(["F g", "seq", "random"]))
-    if kind == "F g":
-        return AU.dfa_eventually("g")
-    if kind == "seq":
-        return AU.dfa_sequence("a", "b")
-    n = draw(st.integers(2, 3))
-    letters = AU.all_letters(("a", "g"))
-    table = [[draw(st.integers(0, n - 1)) for _ in letters] for _ in range(n)]
-    acc = draw(st.sets(st.integers(1, n - 1), min_size=1))
-    return AU.random_automaton(AU.DFA, ("a", "g"), n, table, acc, label="random DFA")
 
 
-@st.composite
-def assumptions(draw):
-    kind = draw(st.sampled_from(["none", "GF e", "GF e1 & GF e2", "list", "random"]))
-    if kind == "none":
-        return None
-    if kind == "GF e":
-        return [AU.dba_gf("e")]
-    if kind == "GF e1 & GF e2":
-        return [AU.dba_gf2()]
-    if kind == "list":
-        return [AU.dba_gf("e1"), AU.dba_gf("e2")]
-    n = draw(st.integers(2, 3))
-    letters = AU.all_letters(("e",))
-    table = [[draw(st.integers(0, n - 1)) for _ in letters] for _ in range(n)]
-    acc = draw(st.sets(st.integers(0, n - 1), min_size=1))
-    return [AU.random_automaton(AU.DBA, ("e",), n, table, acc, label="random DBA")]
+
+
+
 
 
 def _solve(arena, dfa, dbas, concept, exits, blocking=False):

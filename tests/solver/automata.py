@@ -1,4 +1,4 @@
-"""Hand-built automata for the synthesis tests (independent of the translators).
+"""Hand-built automata for the solver tests (independent of the translators).
 
 Each automaton is given by an explicit transition function over letters (sets of atoms);
 guards are assembled from minterms, which is fine at this size.
