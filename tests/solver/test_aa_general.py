@@ -133,18 +133,18 @@ def test_brute_force_finds_nothing_the_solver_misses():
 
 
 def test_the_environment_objective_matters_beyond_buchi():
-    """``F G e`` assumption: the environment at ``x`` keeps ``e`` only by going to ``win``
-    (``bad`` leaves ``e`` for good), so going to ``bad`` is dominated and AA wins ``F g``;
-    against ``G F !e`` (the negation) the environment would go to ``bad``."""
+    """Persistence ``F G ¬bad`` as the assumption: the environment at ``x`` meets it only by
+    moving to ``win``, so ``x -> bad`` is dominated and AA wins ``G F win``; under the
+    recurrence ``G F bad`` (its negation) the environment goes to ``bad`` and AA loses."""
     arena = Arena.from_edges([("x", 1), ("bad", 0), ("win", 0)],
                              [("x", "bad"), ("x", "win"), ("bad", "bad"), ("win", "win")])
-    g, e = frozenset({2}), frozenset({0, 2})
-    task = EL.EmersonLei((g,), EL.Inf(0), 0)
-    persist = EL.EmersonLei((frozenset({1}),), EL.Fin(0), 1)  # F G e: bad visited finitely often
-    assert solve_aa_el(arena, task, persist).winning[0] == 1
-    recur = EL.EmersonLei((frozenset({1}),), EL.Inf(0), 1)     # G F !e
+    task = EL.EmersonLei(({2},), EL.Inf(0), 0)
+    persist = EL.EmersonLei(({1},), EL.Fin(0), 1)
+    res = solve_aa_el(arena, task, persist)
+    assert res.winning[0] == 1 and (0, 1) in res.env_adm.dominated
+    recur = EL.EmersonLei(({1},), EL.Inf(0), 1)
     assert solve_aa_el(arena, task, recur).winning[0] == 0
-    assert e  # the labels of the story
+    assert solve_aa_el(arena, task, None).winning[0] == 0
 
 
 # --------------------------------------------------------------------------- on products
@@ -213,7 +213,8 @@ def _state_automaton(atom: str) -> DBA:
        st.sampled_from(["and", "or"]))
 def test_products_reduce_to_the_arena_game(seed, k1, k2, op):
     """With every letter read and automata that remember the last letter only, the product
-    is the arena itself: ``solve_aa_general`` must equal ``solve_aa_el`` on vertex sets."""
+    is the arena itself: ``solve_aa_general`` must equal ``solve_aa_el`` on vertex sets, and
+    its strategy must be AA-winning for the oracle on the arena."""
     rng = random.Random(seed)
     arena = _random_arena(rng)
     n = arena.num_vertices
@@ -223,9 +224,32 @@ def test_products_reduce_to_the_arena_game(seed, k1, k2, op):
     sets = [frozenset(v for v in range(n) if "e" in lab[v]), frozenset(v for v in range(n) if "f" in lab[v])]
     task = EL.EmersonLei((frozenset(v for v in range(n) if "g" in lab[v]),), EL.Inf(0), 0)
     flat = solve_aa_el(arena, task, EL.EmersonLei(tuple(sets), to_condition(cond), 1))
+    owner = list(arena.owner)
+    succ = [list(arena.successors(v)) for v in range(n)]
+    win1 = _win(([task.sets[0]], ("inf", 0)))
+    win2 = _win((sets, cond))
     for v in range(n):
         sol = solve_aa_general(arena, AU.dba_gf("g"), ass, initial=[v], read="all")
         assert sol.realizable == bool(flat.winning[v]), v
+        if sol.realizable:
+            ok, why = OR.check_aa(owner, succ, win1, win2, _FromHistory(sol.strategy), v)
+            assert ok, (v, why)
+
+
+class _FromHistory:
+    """A product-level strategy started from one vertex, as the oracle calls it."""
+
+    def __init__(self, strategy):
+        self.s = strategy
+
+    def start(self, v):
+        return self.s.start([v])
+
+    def advance(self, m, w):
+        return self.s.advance(m, w)
+
+    def choose(self, m):
+        return self.s.choose(m)
 
 
 # --------------------------------------------------------------------------- assumptions from LTL
@@ -265,3 +289,27 @@ def test_bad_assumptions_are_game_errors():
     arena = Arena.from_edges([("a", 0)], [("a", "a")])
     with pytest.raises(GameError, match="must be an Assumption"):
         solve_aa_general(arena, AU.dfa_eventually("g"), [AU.dba_gf("e")])
+
+
+def test_merged_products_give_the_same_answers_and_moves():
+    """A task product built with ``merge=True`` (equivalent vertices merged) is solved alike,
+    and the strategy, judged by the synthesis checker, still names the vertex entered."""
+    from hrspec.games.product import build_product_game
+    rng = random.Random(21)
+    merged_some = wins = 0
+    for _ in range(80):
+        arena = _random_arena(rng, 6)
+        dfa = AU.dfa_eventually("g")
+        ass = Assumption((AU.dba_gf("e"),), EL.Inf(0))
+        plain = solve_aa_general(arena, dfa, ass, initial=[0], read="all")
+        game = build_product_game(arena, dfa, None, initial=[0], read="all", merge=True)
+        merged_some += game.merged and game.num_vertices < plain.product.num_vertices
+        merged = solve_aa_general(game, None, ass)
+        assert plain.realizable == merged.realizable
+        if merged.realizable:
+            wins += 1
+            b, copy = merged.strategy.position(merged.strategy.start([0]))
+            assert copy == 0 and merged.result.sys_adm.value[b] >= 0
+            rep = CK.check_aa(arena, dfa, [AU.dba_gf("e")], merged.strategy, [0])
+            assert rep.ok, rep.reason
+    assert merged_some >= 5 and wins >= 10, (merged_some, wins)
