@@ -226,6 +226,8 @@ def _check_local_plays(s: _Spec, layering: Layering, play: Sequence[tuple],
     for layer in range(layering.top, -1, -1):
         pieces = local_projected_plays(layering, play, layer, own_first=True)
         times = _piece_times(layering, play, layer)
+        if layer >= layering.top and s.spec.infinite:
+            continue  # an (ltl) top task: hrspec.controller.laps reads the infinite top play
         for m, (context, piece) in enumerate(pieces):
             task = s.task(layer, context)
             here = s.context_name(layer, context)

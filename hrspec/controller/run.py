@@ -10,6 +10,7 @@ from enum import Enum
 from hrspec.controller.algorithm import Controller, StepRecord
 from hrspec.controller.assumptions import AssumptionReport, check_assumptions
 from hrspec.controller.environments import Environment, ScriptEvent, make_environment
+from hrspec.controller.laps import LassoWatch, TopLaps, check_top, top_laps
 from hrspec.controller.monitors import MonitorReport, check_play
 from hrspec.world.problem import WorldProblem
 from hrspec.world import LoadedSpec, Pose, open_atom
@@ -55,6 +56,7 @@ class RunResult:
     monitors: MonitorReport
     assumptions: AssumptionReport = AssumptionReport(True)
     internal: str = ""
+    laps: TopLaps | None = None  # an (ltl) top task: its laps and recorded lasso
 
     def __post_init__(self) -> None:
         if not isinstance(self.verdict, Verdict):
@@ -71,7 +73,9 @@ class RunResult:
         """The exit status of ``hrspec run`` (:func:`hrspec.controller.status.run_status`)."""
         from hrspec.controller.status import run_status
 
-        return int(run_status(self.verdict.name, self.monitors.ok))
+        lasso = self.laps.lasso if self.laps is not None else None
+        proved = lasso is not None and lasso.confirmed and lasso.accepting
+        return int(run_status(self.verdict.name, self.monitors.ok, accepting_lasso=proved))
 
     # ------------------------------------------------------------------ notebook display
     def _repr_text(self) -> str:
@@ -136,9 +140,11 @@ def _door_changes(spec: LoadedSpec, before, after) -> str:
 
 
 def verdict_line(controller: Controller, assumptions: AssumptionReport | None = None,
-                 records: Sequence[StepRecord] = ()) -> str:
+                 records: Sequence[StepRecord] = (), laps: TopLaps | None = None) -> str:
     """``verdict: DONE`` | ``verdict: STUCK (layer L, context C: reason)`` |
-    ``verdict: RUNNING (step limit)``; when the environment broke an assumption,
+    ``verdict: RUNNING (step limit)`` (with an ``(ltl)`` top task, ``verdict: RUNNING (step
+    limit; top task accepting 17 times, last at step 1912)``, :meth:`TopLaps.note`); when the
+    environment broke an assumption,
     ``verdict: ASSUMPTION BROKEN (assume … (file:line): what the environment did)`` instead of
     STUCK or RUNNING when it broke it within the play, else appended. The reason is in the
     spec's terms (:func:`stuck_reason`)."""
@@ -156,6 +162,8 @@ def verdict_line(controller: Controller, assumptions: AssumptionReport | None = 
                 f"{stuck_reason(controller, records)})" + note)
     if verdict is Verdict.STUCK:
         return "verdict: STUCK" + note
+    if laps is not None:
+        return f"verdict: RUNNING (step limit; {laps.note()})" + note
     return "verdict: RUNNING (step limit)" + note
 
 
@@ -176,11 +184,14 @@ def run_mission(spec: LoadedSpec, *, env: str = "random", seed: int = 0, steps: 
                            semantics=semantics)
     controller = Controller(problem, replan=replan)
     records = []
+    watch = LassoWatch() if spec.infinite else None
     for k in range(steps):
         if controller.finished:
             break
         record = controller.step(frozenset(open_atom(d) for d in environment.next(k)))
         records.append(record)
+        if watch is not None:
+            watch.observe(controller, environment)
         if progress is not None:
             progress(record)
     finished = controller.finished or "RUNNING"
@@ -191,9 +202,14 @@ def run_mission(spec: LoadedSpec, *, env: str = "random", seed: int = 0, steps: 
     admissible = kept.ok and (kept.decided or env in ("random", "admissible"))
     report = check_play(spec, problem.layering, controller.play, finished, records=records,
                         admissible=admissible, stuck=stuck, semantics=problem.semantics)
+    laps = None
+    if watch is not None:
+        laps = top_laps(spec, problem.layering, controller.play, watch.repeat)
+        if report.ok:
+            report = check_top(spec, laps, admissible)
     return RunResult(spec, env, seed, problem, controller, tuple(records),
-                     verdict_of(controller, kept), verdict_line(controller, kept, records),
-                     report, kept, stuck_reason(controller, records, internal=True))
+                     verdict_of(controller, kept), verdict_line(controller, kept, records, laps),
+                     report, kept, stuck_reason(controller, records, internal=True), laps)
 
 
 def _cell(y: Pose) -> dict:
@@ -221,12 +237,15 @@ def trace_of(result: RunResult) -> dict:
         else:
             entry["layers"] = []
         steps.append(entry)
-    return {"spec": result.spec.name, "env": result.env, "seed": result.seed,
+    out = {"spec": result.spec.name, "env": result.env, "seed": result.seed,
             "verdict": result.verdict_line.removeprefix("verdict: "),
             "monitors": result.monitors.line().removeprefix("monitors: "),
             "assumptions": result.assumptions.line(),
             "doors": doors, "solves": result.problem.solves, "shared": result.problem.reused,
             "steps": steps}
+    if result.laps is not None:
+        out["laps"] = result.laps.as_json()
+    return out
 
 
 def trace_json(result: RunResult) -> str:

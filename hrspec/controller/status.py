@@ -21,10 +21,12 @@ class RunStatus(IntEnum):
     ASSUMPTION_BROKEN = 5
 
 
-def run_status(verdict: str, monitors_ok: bool) -> RunStatus:
+def run_status(verdict: str, monitors_ok: bool, *, accepting_lasso: bool = False) -> RunStatus:
     """The status of a run from its verdict's name (``"DONE"``, ``"STUCK"``, ``"RUNNING"``,
     ``"ASSUMPTION_BROKEN"``) and its monitors: a failed monitor outranks every verdict (the
-    controller broke a guarantee, whatever the play's end).
+    controller broke a guarantee, whatever the play's end). A RUNNING run of an ``(ltl)`` top
+    task with a recorded lasso on which the infinite play satisfies the task
+    (``accepting_lasso``) is a success like DONE: status 0.
 
     Raises
     ------
@@ -35,4 +37,6 @@ def run_status(verdict: str, monitors_ok: bool) -> RunStatus:
         return RunStatus.MONITORS_FAILED
     if verdict in ("MONITORS_FAILED", "ERROR"):
         raise KeyError(verdict)
+    if verdict == "RUNNING" and accepting_lasso:
+        return RunStatus.DONE
     return RunStatus[verdict]
