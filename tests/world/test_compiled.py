@@ -347,3 +347,26 @@ def test_matches_ignores_the_task_semantics_only():
     c = compile_spec(spec)
     assert c.matches(spec) and c.matches(spec.with_semantics("prefix"))
     assert not c.matches(load_reference_spec())
+
+
+# ---------------------------------------------------------------------------- an (ltl) top task
+
+LTL_TOP = SMALL.replace("task w: F (at(f2) & holding(key)) | G at(f1)",
+                        "task w (ltl): G F at(f2) & G F at(f1)")
+
+
+def test_an_ltl_top_task_is_a_dba_and_has_no_local_spec(monkeypatch):
+    calls = _counting(monkeypatch)
+    spec = load_spec(LTL_TOP, "ltl_top.hrs")
+    c = compile_spec(spec, eager=True)
+    formula = spec.task("w")
+    assert c.infinite(2, "w") and not c.infinite(1, "f1")
+    dba = c.task_automaton(2, "w")
+    for p, loop in lassos(dba.atoms):
+        assert dba.accepts_lasso(p, loop) == ltl_holds_lasso(formula, p, loop), (p, loop)
+    assert calls["ltl"][formula] == 1 and formula not in calls["ltlf"]
+    assert c.task_automaton(1, "f1") is c.task_dfa(1, "f1")
+    with pytest.raises(ValueError, match="ltl"):
+        c.task_dfa(2, "w")
+    with pytest.raises(ValueError, match="ltl"):
+        c.local_spec(2, "w", None)
