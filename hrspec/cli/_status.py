@@ -62,7 +62,9 @@ EXIT_STATUS: dict[str, tuple[tuple[int, str], ...]] = {
     "ltlf2dfa": ((int(Status.OK), "every formula translated"),
                  (_ERROR[0], "a formula or the input is bad (the other formulas are still "
                              "translated), or a limit was reached")) + _SIGNALS,
-    "run": ((int(RunStatus.DONE), "verdict DONE: every task met"),
+    "run": ((int(RunStatus.DONE), "verdict DONE: every task met; or, with an `(ltl)` top "
+                                  "task, verdict RUNNING with a recorded lasso on which the "
+                                  "infinite play satisfies the top task"),
             (int(RunStatus.MONITORS_FAILED), "a monitor failed: the controller broke one of "
                                              "its guarantees (whatever the verdict)"),
             _ERROR,

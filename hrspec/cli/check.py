@@ -79,11 +79,24 @@ def run(args: argparse.Namespace) -> int:
             print(line, file=sys.stderr)
         return Status.ERROR
     print(loaded.summary())
+    if loaded.infinite:
+        print(_infinite_line(loaded))
     for line in lines:
         print(line, file=sys.stderr)
     if args.solve and _unrealizable(loaded, args.file, args.verbose):
         return Status.FAILED
     return Status.OK
+
+
+def _infinite_line(loaded: LoadedSpec) -> str:
+    """What an ``(ltl)`` top task means for a run: its automaton, and that it never ends."""
+    from hrspec.translators.ltl2dba import ltl_to_dba
+
+    name = loaded.world.name
+    dba = ltl_to_dba(loaded.task(name))
+    states = f"{dba.num_states} state" + ("" if dba.num_states == 1 else "s")
+    return (f"top task {name} (ltl): a deterministic Büchi automaton of {states}; the top "
+            f"layer is never done, so a run ends at its step limit (verdict RUNNING)")
 
 
 def _unrealizable(loaded: LoadedSpec, source: str, verbose: bool) -> bool:

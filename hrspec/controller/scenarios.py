@@ -10,17 +10,21 @@ the local games.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import cast
 
 from hrspec.automata.ops import co_reachable
 from hrspec.controller.environments import script_event
 from hrspec.controller.run import RunResult, run_mission
+from hrspec.logic.ast import Formula
+from hrspec.logic.evaluate import holds
 from hrspec.logic.printer import to_str
 from hrspec.world import LoadedSpec, Pose, ResolvedScenario, at_atom, holding_atom
+from hrspec.world.build import ResolvedVisits
 from hrspec.world.compiled import CompiledSpec, compile_spec
 
-__all__ = ["ScenarioResult", "run_scenario", "play_labels"]
+__all__ = ["ScenarioResult", "run_scenario", "play_labels", "visit_steps", "visits_failure"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -52,6 +56,31 @@ def play_labels(result: RunResult) -> list[frozenset[str]]:
     return out
 
 
+def visit_steps(formula: Formula, word: Sequence[frozenset[str]]) -> list[int]:
+    """The steps of ``word`` that are *visits* of the condition ``formula``: it holds there and
+    not at the step before (step 0 counts when it holds there)."""
+    out, before = [], False
+    for k, letter in enumerate(word):
+        now = holds(formula, (letter,))
+        if now and not before:
+            out.append(k)
+        before = now
+    return out
+
+
+def visits_failure(visits: ResolvedVisits, word: Sequence[frozenset[str]]) -> str | None:
+    """Why ``expect visits F at least N within M`` fails on the play's labels ``word`` (steps
+    0 … M count), or None when it holds."""
+    found = [k for k in visit_steps(visits.formula, word) if k <= visits.within]
+    if len(found) >= visits.count:
+        return None
+    ended = "" if len(word) - 1 >= visits.within else f", the play ended at step {len(word) - 1}"
+    seen = f"{len(found)} visit" + ("" if len(found) == 1 else "s")
+    last = f", the last at step {found[-1]}" if found else ""
+    return (f"expect visits {visits.text} at least {visits.count} within {visits.within}: "
+            f"{seen}{last}{ended}")
+
+
 def run_scenario(spec: LoadedSpec, scenario: ResolvedScenario, *, seed: int = 0,
                  steps: int = 500, semantics: str | None = None,
                  compiled: CompiledSpec | None = None) -> ScenarioResult:
@@ -73,7 +102,7 @@ def run_scenario(spec: LoadedSpec, scenario: ResolvedScenario, *, seed: int = 0,
         raise ValueError(f"the compiled automata are of spec {compiled.spec.name!r}, not of "
                          f"{spec.name!r}")
     events = [script_event(a.action, a.door, a.start, a.end) for a in scenario.env]
-    limit = max(steps, scenario.done_within or 0)
+    limit = max(steps, scenario.done_within or 0, *(v.within for v in scenario.visits))
     result = run_mission(spec.with_semantics(semantics), env="script", seed=seed, steps=limit,
                          script=events)
     word = play_labels(result)
@@ -92,6 +121,11 @@ def run_scenario(spec: LoadedSpec, scenario: ResolvedScenario, *, seed: int = 0,
         if failed_at is not None:
             return ScenarioResult(scenario.name, False, result.steps,
                                   f"expect {e.kind} {to_str(e.formula)}", failed_at, result)
+    for v in scenario.visits:
+        failure = visits_failure(v, word)
+        if failure is not None:
+            return ScenarioResult(scenario.name, False, result.steps, failure,
+                                  min(v.within, len(word) - 1), result)
     if scenario.done_within is not None:
         if result.controller.finished != "DONE" or result.steps > scenario.done_within:
             return ScenarioResult(scenario.name, False, result.steps,

@@ -1111,11 +1111,16 @@ class _Resolver:
                 elif isinstance(st, VisitsStmt):
                     f = None if st.formula is None else self.mangle_formula(
                         st.formula, st.atom_positions, (st.line, st.column))
-                    if f is None:
+                    if f is None or not self.state_formula(f, st):
                         ok = False
                         continue
                     visits.append(ResolvedVisits(f, st.count, st.within, st.text))
                 elif isinstance(st, DoneStmt):
+                    if self.infinite_top():
+                        self.err("`expect done within` cannot hold: the top task is an (ltl) "
+                                 "task, so the play never ends DONE", st.line, st.column,
+                                 "count laps instead: `expect visits FORMULA at least N within M`")
+                        ok = False
                     if done is not None:
                         self.err("a second `expect done within`", st.line, st.column)
                         ok = False
@@ -1124,6 +1129,22 @@ class _Resolver:
                 out.append(ResolvedScenario(s.name.text, tuple(env), tuple(expects), done,
                                             tuple(visits)))
         return out
+
+    def infinite_top(self) -> bool:
+        """Whether the spec's top task is written ``task WORLD (ltl): ...``."""
+        return any(t.logic == "ltl" and t.context.text == self.world_name
+                   for t in self.spec.tasks)
+
+    def state_formula(self, f: A.Formula, st: VisitsStmt) -> bool:
+        """Whether the formula of ``expect visits`` is a condition on one step (reported at
+        the line when not)."""
+        if not any(n.op in A.TEMPORAL_OPS for n in A.postorder(f)):
+            return True
+        self.err(f"`expect visits` counts the steps where a condition holds: `{st.text}` has "
+                 f"temporal operators", st.line, st.column,
+                 "write a formula without X, F, G, U, R, W, M and last, e.g. "
+                 "`expect visits at(f2) at least 3 within 2000`")
+        return False
 
     # ------------------------------------------------------------------ warnings
     def check_reachability(self, world: World, tasks: list[ResolvedTask]) -> None:
