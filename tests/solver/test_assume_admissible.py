@@ -12,7 +12,7 @@ import random
 from hypothesis import HealthCheck, given, settings
 
 from hrspec.games.arena import Arena
-from hrspec.solver.assume_admissible import solve_assume_admissible
+from hrspec.solver.assume_admissible import Memory, solve_assume_admissible
 from tests.solver import automata as AU
 from tests.solver import checker as CK
 from tests.solver.strategies import ATOMS, arenas, assumptions, tasks
@@ -45,8 +45,7 @@ def test_d_aa_strategies_pass_the_independent_checker(game, dfa, dbas):
         assert rep.ok, rep.reason
     # Every winning memory of copy 1 exists: the system always has an admissible strategy.
     n = sol.game.num_vertices
-    assert all((__import__("hrspec.solver.sol", fromlist=["Memory"]).Memory(p, 1) not in sol.env_region)
-               for p in range(n))
+    assert all(Memory(p, 1) not in sol.env_region for p in range(n))
 
 
 @pytest.mark.slow
