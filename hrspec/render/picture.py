@@ -467,6 +467,34 @@ def _draw_axis(svg: ET.Element, lay: _Layout, y: float, stuck: bool) -> None:
         x=lay.time_x, y=y + 30, class_="small")
 
 
+def _draw_laps(svg: ET.Element, lay: _Layout, y: float) -> float:
+    """An ``(ltl)`` top task's laps (``trace["laps"]``): a mark at every step where its
+    automaton accepted, numbered (every few when dense), the lasso's loop shaded; returns
+    the bottom."""
+    laps = lay.trace.get("laps")
+    if not isinstance(laps, Mapping):
+        return y
+    steps = [int(k) for k in laps.get("accepting_steps", ())]
+    row = _el(svg, "g", class_="laps")
+    _el(row, "text", "laps", x=PAD, y=y + LAYER_ROW_H / 2 + 4, class_="label")
+    _el(row, "rect", x=lay.time_x, y=y, width=lay.time_w, height=LAYER_ROW_H, fill="#f4f4f4")
+    lasso = laps.get("lasso")
+    if isinstance(lasso, Mapping) and lasso.get("confirmed"):
+        start, period = int(lasso["start"]), int(lasso["period"])
+        _el(row, "rect", title=f"lasso: steps {start}..{start + period - 1} repeat forever",
+            x=lay.tx(start), y=y, width=period * lay.dx, height=LAYER_ROW_H,
+            fill="#dfe9f5", class_="lasso")
+    labelled = -1e9  # numbers at least 18 px apart
+    for number, k in enumerate(steps, 1):
+        _el(row, "line", title=f"lap {number}: top task accepting at step {k}", x1=lay.tx(k),
+            y1=y, x2=lay.tx(k), y2=y + LAYER_ROW_H, stroke=OPEN, stroke_width=1.5,
+            class_="lap", data_k=k)
+        if lay.tx(k) - labelled >= 18:
+            _el(row, "text", str(number), x=lay.tx(k) + 2, y=y + 10, class_="small")
+            labelled = lay.tx(k)
+    return y + LAYER_ROW_H + LAYER_ROW_GAP
+
+
 def _draw_time(svg: ET.Element, lay: _Layout, y: float) -> float:
     """The door strips, the per-layer projected plays and the time axis; returns the bottom."""
     y = _draw_doors(svg, lay, y) + 10
@@ -478,6 +506,7 @@ def _draw_time(svg: ET.Element, lay: _Layout, y: float) -> float:
     for layer in _layer_numbers(lay.steps):
         _draw_layer(rows, lay, layer, y, stuck)
         y += LAYER_ROW_H + LAYER_ROW_GAP
+    y = _draw_laps(svg, lay, y)
     _draw_axis(svg, lay, y, stuck is not None)
     return y + 40
 
