@@ -9,7 +9,8 @@
     Boolean per door, liveness ``G F open(d)``; system: the robot cell, an integer variable
     ``pos`` (omega encodes it in binary), moves to a 4-neighbour of its room, through a door open
     in the *new* env state, along a stair, or stays. Reach: ``G F (pos = target cell)``;
-    patrol: one ``G F`` goal per floor (its patrol room) plus ``G F`` the start cell.
+    patrol: one ``G F`` goal per floor (its patrol room) plus ``G F`` the start cell;
+    patrol-forever: the same with the start room ``f1.r1`` instead of the start cell.
 
 Run one baseline as a child process with a timeout and peak memory (VmHWM of the child):
 
@@ -73,6 +74,7 @@ def flat_task_ltlf(p: BuildingParams) -> str:
 def solve_flat_aa(p: BuildingParams, max_states: int = AA_MAX_STATES) -> dict:
     """Build and solve the flat layer-0 AA game; sizes and seconds per stage."""
     from hrspec.games.arena import arena_from_game_graph
+    from hrspec.grammar.formula import parse_formula
     from hrspec.logic.ast import atoms_of
     from hrspec.solver.assume_admissible import solve_assume_admissible as solve
     from hrspec.translators.ltl2dba import ltl_to_dba
@@ -94,7 +96,7 @@ def solve_flat_aa(p: BuildingParams, max_states: int = AA_MAX_STATES) -> dict:
     out["arena_edges"] = arena.num_edges
     t1 = time.perf_counter()
     out["stage"] = "automata"
-    dfa = ltlf_to_dfa(flat_task_ltlf(p))
+    dfa = ltlf_to_dfa(parse_formula(flat_task_ltlf(p), logic="ltlf"))
     env = set(g.env_atoms)
     dbas = [ltl_to_dba(c) for c in spec.assumption_conjuncts if atoms_of(c) <= env]
     out["stage"] = "solve"
@@ -168,7 +170,10 @@ def solve_flat_gr1(p: BuildingParams) -> dict:
     else:
         goals = [OR.join(f"pos = {index[c]}" for c in sorted(w.rooms[q].cells))
                  for q in patrol_rooms(p)]
-        goals.append(f"pos = {index[w.start]}")
+        if p.mission == "patrol-forever":  # the hierarchy's goal is the start room
+            goals.append(OR.join(f"pos = {index[c]}" for c in sorted(w.rooms["f1.r1"].cells)))
+        else:
+            goals.append(f"pos = {index[w.start]}")
     aut.win["[]<>"] = aut.bdds_from(*goals)
     aut.qinit = r"\A \A"
     aut.plus_one = True
@@ -266,7 +271,7 @@ def main(argv=None) -> int:
     ap.add_argument("--cells", type=int, required=True)
     ap.add_argument("--doors-per-wall", type=int, default=1)
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--mission", default="reach", choices=("reach", "patrol"))
+    ap.add_argument("--mission", default="reach", choices=("reach", "patrol", "patrol-forever"))
     ap.add_argument("--doors", default="adjacent", choices=("adjacent", "serpentine"))
     ap.add_argument("--in-process", action="store_true", help="no child process (debugging)")
     args = ap.parse_args(argv)

@@ -125,7 +125,7 @@ def main(argv=None) -> int:
     ap.add_argument("--no-mona", action="store_true")
     args = ap.parse_args(argv)
     todo = formulas(set(filter(None, args.families.split(","))), args.max_n)
-    ltlf_to_dfa("F a & G b")  # imports, managers
+    ltlf_to_dfa(parse_formula("F a & G b", logic="ltlf"))  # imports, managers
     print(f"{'family':20} {'n':>3} {'atoms':>5} {'states':>7} {'hrspec s':>9} "
           f"{'mona st':>7} {'mona s':>8} {'ratio':>6}  note", flush=True)
     tot_h = tot_m = 0.0

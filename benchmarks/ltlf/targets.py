@@ -65,7 +65,7 @@ def _work(formulas: list[str], q, inner: int) -> None:
     from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 
     parsed = [parse_formula(f, logic="ltlf", next_mode="strong") for f in formulas]
-    ltlf_to_dfa("F a & G b")  # warm up imports and managers
+    ltlf_to_dfa(parse_formula("F a & G b", logic="ltlf"))  # warm up imports and managers
     out = []
     for f in parsed:
         times = []

@@ -14,14 +14,15 @@ minimised products of diagrams.
 
 No step enumerates the ``2^|AP|`` letters: the work is proportional to diagram sizes.
 
->>> dfa = ltlf_to_dfa("F a")
+>>> from hrspec.grammar.formula import parse_formula
+>>> dfa = ltlf_to_dfa(parse_formula("F a", logic="ltlf"))
 >>> dfa.num_states, dfa.accepts([]), dfa.accepts([{"a"}])
 (2, False, True)
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from hrspec.automata import bdd as _shared  # first: it imports dd without networkx
@@ -31,7 +32,6 @@ from hrspec.automata.diagram import (Diagram, DiagramEdges, NodeTable, minimize_
                                      product_pruned)
 from hrspec.automata.minimize import build_unchecked
 from hrspec.errors import LimitExceededError
-from hrspec.grammar.formula import NextMode, parse_formula
 from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula, Op
 
@@ -42,21 +42,31 @@ _cudd = cudd_module()
 _LEAF_LEVEL = 2 ** 31 - 1  # level CUDD reports for the constants
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class TranslationStats:
-    """Sizes observed by the last translation (for benchmarks)."""
+    """What one translation explored: pass an empty one as ``ltlf_to_dfa(..., stats=)``.
 
-    explored_states: int
-    minimal_states: int
-    state_variables: int
+    Attributes
+    ----------
+    progressions : list of (int, int)
+        ``(explored states, state variables)`` of each progression run (parts, operators
+        over operand automata, attempts that ran over their budget).
+    products : list of (int, int)
+        ``(states, diagram nodes)`` of each product of two parts, before minimisation.
+    """
 
+    progressions: list[tuple[int, int]] = field(default_factory=list)
+    products: list[tuple[int, int]] = field(default_factory=list)
 
-_last_stats: list[TranslationStats] = []
+    @property
+    def explored_states(self) -> int:
+        """States explored by all progressions together."""
+        return sum(n for n, _ in self.progressions)
 
-
-def last_stats() -> TranslationStats | None:
-    """Sizes of the most recent :func:`ltlf_to_dfa` call in this process (or None)."""
-    return _last_stats[-1] if _last_stats else None
+    @property
+    def state_variables(self) -> int:
+        """The most state variables of one progression."""
+        return max((v for _, v in self.progressions), default=0)
 
 
 # --------------------------------------------------------------------------------------------
@@ -228,8 +238,9 @@ class _Encoder:
             elif op is Op.ATOM and node.name in self.leaves:
                 e, c = self._leaf(node.name)
             elif op is Op.ATOM:
-                e = self._atom(node.name)
-                c = bdd.true if self.plan else bdd.var(node.name)
+                name = str(node.name)
+                e = self._atom(name)
+                c = bdd.true if self.plan else bdd.var(name)
             elif op is Op.NOT:
                 e, c = ~enc[node.args[0]], ~cur[node.args[0]]
             elif op is Op.AND:
@@ -366,17 +377,16 @@ class _Splitter:
         return ref[root]
 
 
-def ltlf_to_dfa(formula: Formula | str, *, next_mode: NextMode = None,
-                max_states: int = 10 ** 6, label: str | None = None,
-                minimal: bool = True, compositional: bool = True) -> DFA:
+def ltlf_to_dfa(formula: Formula, *, max_states: int = 10 ** 6, label: str | None = None,
+                minimal: bool = True, compositional: bool = True,
+                stats: TranslationStats | None = None) -> DFA:
     """The minimal complete DFA of an LTLf formula (docs/syntax.md convention, ε included).
 
     Parameters
     ----------
-    formula : Formula or str
-        The formula, or its text (parsed as LTLf with ``next_mode``).
-    next_mode : {"strong", "weak", None}
-        How a bare ``X`` in formula text is read (see :func:`parse_formula`).
+    formula : Formula
+        The formula (text is parsed by the caller:
+        ``parse_formula(text, logic="ltlf")``).
     max_states : int
         Abort when more states than this are explored.
     label : str, optional
@@ -388,6 +398,8 @@ def ltlf_to_dfa(formula: Formula | str, *, next_mode: NextMode = None,
         Translate the temporal operands of the top-level Boolean structure separately and
         combine them by minimised products (default; much smaller intermediate automata
         for conjunctions of requirements).  Ignored when ``minimal`` is False.
+    stats : TranslationStats, optional
+        Filled with the sizes this translation explored (for benchmarks).
 
     Returns
     -------
@@ -396,37 +408,29 @@ def ltlf_to_dfa(formula: Formula | str, *, next_mode: NextMode = None,
 
     Raises
     ------
-    SpecSyntaxError
-        When the text does not parse.
+    TypeError
+        When ``formula`` is not a :class:`Formula` (text included).
     LimitExceededError
         When more than ``max_states`` states are explored.
     """
-    if isinstance(formula, str):
-        formula = parse_formula(formula, logic="ltlf", next_mode=next_mode)
     if not isinstance(formula, Formula):
-        raise TypeError(f"formula or text expected, got {type(formula).__name__}")
+        hint = (" (parse text first: hrspec.grammar.formula.parse_formula(text, logic='ltlf'))"
+                if isinstance(formula, str) else "")
+        raise TypeError(f"a Formula is expected, got {type(formula).__name__}{hint}")
     if label is None:
         from hrspec.logic.printer import to_str
 
         label = to_str(formula)
-    _stats.clear()
     order = _atom_order(formula)
     if minimal and compositional:
-        final, accepting = _compositional(formula, max_states, order)
+        final, accepting = _compositional(formula, max_states, order, stats)
     else:
-        raw, acc_list = _explore(formula, max_states, order)
+        raw, acc_list = _explore(formula, max_states, order, stats=stats)
         final, accepting = minimize_diagram(raw, 0, acc_list.__getitem__, merge=minimal)
     _shared.declare(final.atoms)  # new atoms enter the shared manager in level order
     dfa = build_unchecked(DFA, tuple(sorted(final.atoms)), 0, accepting, DiagramEdges(final),
                           label)
-    _last_stats.clear()
-    _last_stats.append(TranslationStats(sum(n for n, _ in _stats), dfa.num_states,
-                                        max((v for _, v in _stats), default=0)))
     return dfa
-
-
-# (explored states, state variables) of each progression of the current translation
-_stats: list[tuple[int, int]] = []
 
 _BOOL = (Op.NOT, Op.AND, Op.OR, Op.IMPLIES, Op.IFF)
 
@@ -458,7 +462,8 @@ def _temporal_flags(formula: Formula) -> tuple[dict[Formula, bool], dict[Formula
     return temporal, size
 
 
-def _compositional(formula: Formula, max_states: int, order: list[str]) -> _Aut:
+def _compositional(formula: Formula, max_states: int, order: list[str],
+                   stats: TranslationStats | None) -> _Aut:
     """The minimal automaton of ``formula``, built part by part: small parts by one
     progression (with a state budget), Boolean combinations by products, temporal
     operators over the automata of their operands when the budget runs out."""
@@ -474,7 +479,7 @@ def _compositional(formula: Formula, max_states: int, order: list[str]) -> _Aut:
                                   and size[node] > _CHAIN_MIN_SIZE):
             # propositional; or a long chain of unary operators, where one automaton per
             # level would cost quadratic time: one progression
-            done[node] = _minimal(node, max_states, order, canon=canon)
+            done[node] = _minimal(node, max_states, order, canon=canon, stats=stats)
             continue
         if not expanded:
             # a small formula is cheaper to translate in one go than in parts: try that first
@@ -483,7 +488,7 @@ def _compositional(formula: Formula, max_states: int, order: list[str]) -> _Aut:
             if size[node] <= _TRY_MAX_SIZE or node.op not in _BOOL:
                 try:
                     done[node] = _minimal(node, max_states, order, budget=_TRY_BUDGET,
-                                          canon=canon)
+                                          canon=canon, stats=stats)
                     continue
                 except _OverBudget:
                     pass
@@ -492,9 +497,9 @@ def _compositional(formula: Formula, max_states: int, order: list[str]) -> _Aut:
             continue
         if node.op in _BOOL:
             res = _combine(node, [done[k] for k in _operands(node, temporal)], order,
-                           max_states, canon)
+                           max_states, canon, stats)
         else:
-            res = _over_operands(node, done, temporal, max_states, order, canon)
+            res = _over_operands(node, done, temporal, max_states, order, canon, stats)
         done[node] = res
     return done[formula]
 
@@ -517,7 +522,8 @@ def _operands(node: Formula, temporal: dict[Formula, bool]) -> list[Formula]:
 
 
 def _over_operands(node: Formula, done: dict[Formula, _Aut], temporal: dict[Formula, bool],
-                   max_states: int, order: list[str], canon: bool) -> _Aut:
+                   max_states: int, order: list[str], canon: bool,
+                   stats: TranslationStats | None) -> _Aut:
     """The automaton of a temporal operator whose temporal operands are given by their
     minimal automata (each a placeholder atom during the progression)."""
     leaves: dict[str, _Aut] = {}
@@ -530,11 +536,11 @@ def _over_operands(node: Formula, done: dict[Formula, _Aut], temporal: dict[Form
         else:
             args.append(k)
     return _minimal(A.make(node.op, tuple(args)), max_states, order, leaves=leaves,
-                    canon=canon)
+                    canon=canon, stats=stats)
 
 
 def _combine(node: Formula, kids: list[_Aut], order: list[str], max_states: int,
-             canon: bool) -> _Aut:
+             canon: bool, stats: TranslationStats | None) -> _Aut:
     """The minimal automaton of a Boolean operator over the minimal automata of its
     operands (products; ``and``/``or`` the two smallest first, as in a Huffman code)."""
     if node.op is Op.NOT:  # the complement keeps the numbering, canonical or not
@@ -544,13 +550,14 @@ def _combine(node: Formula, kids: list[_Aut], order: list[str], max_states: int,
         parts = list(kids)
         while len(parts) > 1:
             i, j = _next_pair(parts)
-            z = _product(parts[i], parts[j], how, order, max_states, canon and len(parts) == 2)
+            z = _product(parts[i], parts[j], how, order, max_states, canon and len(parts) == 2,
+                         stats)
             parts[i] = z
             del parts[j]
         return parts[0]
     if node.op is Op.IMPLIES:
-        return _product(_complement(kids[0]), kids[1], "or", order, max_states, canon)
-    return _complement(_product(kids[0], kids[1], "xor", order, max_states, canon))
+        return _product(_complement(kids[0]), kids[1], "or", order, max_states, canon, stats)
+    return _complement(_product(kids[0], kids[1], "xor", order, max_states, canon, stats))
 
 
 _PAIRING_MAX_PARTS = 64
@@ -575,9 +582,11 @@ def _next_pair(parts: list[_Aut]) -> tuple[int, int]:
             if apart not in best or key < best[apart]:
                 best[apart] = key
     near, far = best.get(False), best.get(True)
-    pick = far if near is None or (far is not None
-                                   and _UNRELATED_GAIN * far[0] <= near[0]) else near
-    return pick[1], pick[2]
+    if far is not None and (near is None or _UNRELATED_GAIN * far[0] <= near[0]):
+        return far[1], far[2]
+    if near is None:  # pragma: no cover - two or more parts make a pair
+        raise AssertionError("no pair")
+    return near[1], near[2]
 
 
 def _complement(x: _Aut) -> _Aut:
@@ -586,9 +595,11 @@ def _complement(x: _Aut) -> _Aut:
 
 
 def _product(x: _Aut, y: _Aut, how: str, order: list[str], max_states: int,
-             canon: bool = False) -> _Aut:
+             canon: bool = False, stats: TranslationStats | None = None) -> _Aut:
     (a, acc_a), (b, acc_b) = x, y
     d, accepting = product_pruned(a, acc_a, b, acc_b, how, levels=order)
+    if stats is not None:
+        stats.products.append((len(d.roots), len(d.nodes)))
     res = _minimize(d, accepting, canon)
     if len(res[0].roots) > max_states:
         raise LimitExceededError(f"LTLf to DFA: more than {max_states} states; raise "
@@ -613,14 +624,16 @@ class _OverBudget(Exception):
 
 
 def _minimal(formula: Formula, max_states: int, order: list[str], budget: int | None = None,
-             leaves: dict[str, _Aut] | None = None, canon: bool = False) -> _Aut:
-    raw, accepting = _explore(formula, max_states, order, budget, leaves)
+             leaves: dict[str, _Aut] | None = None, canon: bool = False,
+             stats: TranslationStats | None = None) -> _Aut:
+    raw, accepting = _explore(formula, max_states, order, budget, leaves, stats)
     return _minimize(raw, accepting, canon)
 
 
 def _explore(formula: Formula, max_states: int, atom_order: list[str],
              budget: int | None = None,
-             leaves: dict[str, _Aut] | None = None) -> tuple[Diagram, list[bool]]:
+             leaves: dict[str, _Aut] | None = None,
+             stats: TranslationStats | None = None) -> tuple[Diagram, list[bool]]:
     """The progression automaton of ``formula`` (its states numbered as explored) and
     which states accept."""
     leaves = leaves or {}
@@ -658,6 +671,8 @@ def _explore(formula: Formula, max_states: int, atom_order: list[str],
         if q is None:
             q = len(states)
             if budget is not None and q >= budget:
+                if stats is not None:
+                    stats.progressions.append((q, enc.nvars))
                 raise _OverBudget
             if q >= max_states:
                 raise LimitExceededError(
@@ -679,7 +694,8 @@ def _explore(formula: Formula, max_states: int, atom_order: list[str],
         roots.append(splitter.split(succ))
         q += 1
     diagram = Diagram.unchecked(tuple(levels), splitter.build.nodes, roots)
-    _stats.append((len(states), enc.nvars))
+    if stats is not None:
+        stats.progressions.append((len(states), enc.nvars))
     del splitter, subst
     states.clear()
     ids.clear()

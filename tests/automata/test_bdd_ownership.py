@@ -27,7 +27,7 @@ from hrspec.formats.automaton import from_json, to_hoa, to_json
 from hrspec.render import to_dot
 from hrspec.grammar.formula import parse_formula
 from hrspec.translators.ltl2dba import ltl_to_dba
-from hrspec.translators.ltlf2dfa import ltlf_to_dfa
+from tests.ltlf_text import ltlf_to_dfa
 
 F8 = " & ".join(f"F(p{i})" for i in range(1, 9))
 RESPONSE6 = " & ".join(f"G(p{i} -> F q{i})" for i in range(1, 7))
@@ -174,8 +174,9 @@ def exports():
         import json
         from hrspec.formats.automaton import to_hoa, to_json
         from hrspec.render import to_dot
+        from hrspec.grammar.formula import parse_formula
         from hrspec.translators.ltlf2dfa import ltlf_to_dfa
-        d = ltlf_to_dfa({RESPONSE6!r})
+        d = ltlf_to_dfa(parse_formula({RESPONSE6!r}, logic="ltlf"))
         print(json.dumps({{"json": to_json(d), "dot": to_dot(d), "hoa": to_hoa(d)}}))
         """)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     out = {}
@@ -327,6 +328,7 @@ def test_a_long_translate_and_export_run_leaves_nothing_referenced_at_shutdown()
         from hrspec.formats.automaton import from_json, to_hoa, to_json
         from hrspec.render import to_dot
         from hrspec.errors import LimitExceededError
+        from hrspec.grammar.formula import parse_formula
         from hrspec.translators.ltlf2dfa import ltlf_to_dfa
         rng = random.Random(15)
         UN = ["!", "X[!] ", "WX ", "F ", "G "]
@@ -343,7 +345,7 @@ def test_a_long_translate_and_export_run_leaves_nothing_referenced_at_shutdown()
             atoms = [f"p{k}" for k in range(1, rng.randint(1, 8) + 1)]
             f = " & ".join(formula(atoms, 3) for _ in range(rng.randint(1, 3)))
             try:
-                d = ltlf_to_dfa(f, max_states=500)
+                d = ltlf_to_dfa(parse_formula(f, logic="ltlf"), max_states=500)
             except LimitExceededError:
                 continue
             to_dot(d), to_hoa(d)

@@ -14,7 +14,7 @@ from hrspec.automata.bdd import evaluate
 from hrspec.automata.dfa import DFA
 from hrspec.automata.diagram import Diagram, DiagramEdges, from_rows, minimize_diagram
 from hrspec.automata.minimize import minimize
-from hrspec.translators.ltlf2dfa import ltlf_to_dfa
+from tests.ltlf_text import ltlf_to_dfa
 from tests.oracles.semantics import ltlf_holds
 from tests.oracles.strategies import formulas, traces
 

@@ -15,7 +15,7 @@ from hrspec.formats.automaton import AutomatonFormatError, from_json, to_hoa, to
 from hrspec.render import to_dot
 from hrspec.automata.interop import from_automata_lib, to_automata_lib
 from hrspec.errors import HrspecError
-from hrspec.translators.ltlf2dfa import ltlf_to_dfa
+from tests.ltlf_text import ltlf_to_dfa
 from tests.oracles.semantics import ltlf_holds
 from tests.oracles.strategies import formulas
 

@@ -11,7 +11,7 @@ from hypothesis import HealthCheck, given, settings
 from hrspec.automata import ops
 from hrspec.grammar.formula import parse_formula
 from hrspec.translators.ltl2dba import ltl_to_dba
-from hrspec.translators.ltlf2dfa import ltlf_to_dfa
+from tests.ltlf_text import ltlf_to_dfa
 from tests.oracles.semantics import ltl_holds_lasso, ltlf_holds
 from tests.oracles.strategies import formulas
 from tests.test_equiv import _two_atoms, lassos_by_size

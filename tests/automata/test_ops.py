@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from hrspec.automata import ops
 from hrspec.automata.minimize import canonical, minimize
 from hrspec.logic import ast as A
-from hrspec.translators.ltlf2dfa import ltlf_to_dfa
+from tests.ltlf_text import ltlf_to_dfa
 from tests.oracles.semantics import ltlf_holds
 from tests.oracles.strategies import formulas, traces
 

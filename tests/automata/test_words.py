@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from hrspec.automata import words as W
 from hrspec.errors import SpecSyntaxError
 from hrspec.translators.ltl2dba import ltl_to_dba
-from hrspec.translators.ltlf2dfa import ltlf_to_dfa
+from tests.ltlf_text import ltlf_to_dfa
 from tests.oracles.semantics import ltl_holds_lasso, ltlf_holds
 from tests.oracles.strategies import formulas, lassos, traces
 

@@ -222,7 +222,9 @@ def test_product_limit():
 
 def test_product_with_translated_dfa_if_available():
     ltlf = pytest.importorskip("hrspec.translators.ltlf2dfa")
-    dfa = ltlf.ltlf_to_dfa("F goal")
+    from hrspec.grammar.formula import parse_formula
+
+    dfa = ltlf.ltlf_to_dfa(parse_formula("F goal", logic="ltlf"))
 
     def sys(x, y):
         return [min(y + 1, 2)] if x else [y]

@@ -12,7 +12,7 @@ from hrspec.automata.bdd import evaluate, manager
 from hrspec.errors import LimitExceededError, SpecSyntaxError
 from hrspec.grammar.formula import parse_formula
 from hrspec.logic import ast as A
-from hrspec.translators.ltlf2dfa import ltlf_to_dfa
+from tests.ltlf_text import ltlf_to_dfa
 from tests.oracles.semantics import ltlf_holds
 from tests.oracles.strategies import formulas, traces
 

@@ -6,7 +6,7 @@ import json
 
 from hrspec.formats.automaton import from_json
 from hrspec.cli import main
-from hrspec.translators.ltlf2dfa import ltlf_to_dfa
+from tests.ltlf_text import ltlf_to_dfa
 
 
 def test_formula_to_dot(capsys):

@@ -11,9 +11,9 @@ from hypothesis import HealthCheck, given, settings
 
 from hrspec.grammar.formula import parse_formula
 from hrspec.translators import ltlf2dfa as L
-from hrspec.translators.ltlf2dfa import ltlf_to_dfa
+from tests.ltlf_text import ltlf_to_dfa
 from tests.oracles.semantics import ltlf_holds
-from tests.oracles.strategies import formulas
+from tests.oracles.strategies import formulas, traces
 
 SETTINGS = settings(max_examples=80, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow])
@@ -93,3 +93,62 @@ def test_max_states_still_enforced_with_budget():
 
     with pytest.raises(LimitExceededError, match="max_states"):
         ltlf_to_dfa(" & ".join(f"F p{i}" for i in range(8)), max_states=100)
+
+
+# More than six atoms: the levels follow the order of first occurrence (not sorted), so the
+# canonical numbering orders new targets by lightest diagram paths; checked against the
+# guards' own least letters (guard_key) and the reference semantics.
+_LEFT = ("z", "y", "x", "w")
+_RIGHT = ("v", "u", "t", "s")
+
+
+def _many_atoms(f, g):
+    from hrspec.logic import ast as A
+
+    mention = A.make(A.Op.OR, tuple(A.atom(a) for a in _LEFT + _RIGHT))  # every atom occurs
+    return A.make(A.Op.AND, (f, g, A.eventually(mention)))
+
+
+@SETTINGS
+@given(formulas(_LEFT, max_depth=3), formulas(_RIGHT, max_depth=3),
+       traces(_LEFT + _RIGHT, max_len=5))
+def test_unsorted_levels_accept_per_reference_and_number_canonically(f, g, trace):
+    from hrspec.automata.bdd import guard_key
+
+    formula = _many_atoms(f, g)
+    dfa = L.ltlf_to_dfa(formula)
+    assert dfa.edges.diagram.atoms != tuple(sorted(dfa.atoms))  # the path under test
+    assert dfa.accepts(trace) == ltlf_holds(formula, trace)
+    expected = {0: 0}
+    for q in range(dfa.num_states):
+        row = dfa.edges[q]
+        fresh = sorted((guard_key(gd, dfa.atoms), t) for t, gd in row if t not in expected)
+        for _, t in fresh:
+            expected[t] = len(expected)
+    assert expected == {q: q for q in range(dfa.num_states)}
+    _same(dfa, L.ltlf_to_dfa(formula, compositional=False))
+
+
+@SETTINGS
+@given(formulas(("a", "b", "c"), max_depth=4))
+def test_stats_count_the_progression(f):
+    """The unminimised automaton has exactly the explored states."""
+    stats = L.TranslationStats()
+    raw = L.ltlf_to_dfa(f, minimal=False, stats=stats)
+    assert len(stats.progressions) == 1
+    assert stats.explored_states == raw.num_states
+    assert stats.products == []
+
+
+def test_stats_count_products_of_parts():
+    text = " & ".join(f"G (p{i} -> q{i})" for i in range(20))  # too large to try whole
+    stats = L.TranslationStats()
+    dfa = ltlf_to_dfa(text, stats=stats)
+    assert dfa.num_states == 2
+    assert len(stats.products) == 19  # 20 parts, combined two at a time
+    assert len(stats.progressions) == 20
+
+
+def test_text_is_not_a_formula():
+    with pytest.raises(TypeError, match="parse_formula"):
+        L.ltlf_to_dfa("F a")
