@@ -97,30 +97,41 @@ def test_the_trace_carries_the_users_verdict(tmp_path, capsys):
 # --------------------------------------------------------------------------- check rejects what run would
 
 
-FG = reference_spec_text().replace("assume forall d in doors: G F open(d)",
-                                   "assume forall d in doors: F G open(d)")
+BAD = reference_spec_text().replace("assume forall d in doors: G F open(d)",
+                                    "assume forall d in doors: G (!open(d) -> F G open(d))")
 
 
 @pytest.mark.parametrize("command", ["check", "run", "test", "compile"])
 def test_an_assumption_run_cannot_use_is_rejected_at_its_line(tmp_path, capsys, command):
-    path = write(tmp_path, FG)
+    path = write(tmp_path, BAD)
     argv = [command, path] + (["-O", tmp_path / "out"] if command == "compile" else [])
     status, out, err = run_cli(capsys, *argv)
     assert status == 2 and out == ""
     first = err.splitlines()[0]
-    assert first == (f"{path}:{ASSUME_LINE}:1: assumption `forall d in doors: F G open(d)` is "
-                     f"not supported: F G open(d) has no deterministic Büchi automaton: it is a "
-                     f"persistence property")
-    assert "G F open(d)" in err  # the hint names a shape that works
+    assert first == (f"{path}:{ASSUME_LINE}:1: assumption `forall d in doors: G (!open(d) -> "
+                     f"F G open(d))` is not supported: G (open(d) | F G open(d)): neither it "
+                     f"nor its negation has a deterministic Büchi automaton, and it is not a "
+                     f"conjunction or disjunction; assumptions must be Boolean combinations of "
+                     f"safety, recurrence (G F) and persistence (F G) properties")
+    assert "G F open(d)" in err and "F G open(d)" in err  # the hint names shapes that work
 
 
 def test_an_assumption_without_forall_is_checked_too():
     text = reference_spec_text().replace("assume forall d in doors: G F open(d)",
-                                         "assume G F open(d1) & F G open(d2)")
+                                         "assume G F open(d1) & G (open(d1) -> F G open(d2))")
     with pytest.raises(SpecError) as info:
         load_spec(text, "s.hrs")
-    assert str(info.value).startswith(f"s.hrs:{ASSUME_LINE}:1: assumption `G F open(d1) & F G "
-                                      f"open(d2)` is not supported: F G open(d2) has no")
+    assert str(info.value).startswith(f"s.hrs:{ASSUME_LINE}:1: assumption `G F open(d1) & G "
+                                      f"(open(d1) -> F G open(d2))` is not supported: G "
+                                      f"(!open(d1) | F G open(d2)): neither")
+
+
+def test_persistence_and_boolean_combinations_load():
+    for formula in ("forall d in doors: F G open(d)", "G F open(d1) & F G open(d2)",
+                    "forall d in doors: G F open(d) | F G open(d)", "G open(d1) | F G open(d3)"):
+        spec = load_spec(reference_spec_text().replace(
+            "assume forall d in doors: G F open(d)", f"assume {formula}"), "s.hrs")
+        assert len(spec.assumptions) == 1
 
 
 def test_recurrence_assumptions_still_load():

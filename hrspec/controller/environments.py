@@ -121,12 +121,13 @@ class DrivenComponent:
     trans : tuple of tuple of int
         ``trans[s][i]``: the product state after letter i from state s.
     accepting : tuple of frozenset of int
-        Per conjunct, the product states in which that conjunct's automaton is accepting.
+        Per conjunct, the product states in which that conjunct's automaton is accepting
+        (beyond DBA: the sets of :func:`hrspec.controller.general_env.general_product`).
     winning : frozenset of int
         The product states from which every conjunct can still be accepted infinitely often.
     dist : tuple of tuple of int
-        ``dist[c][s]``: the fewest letters, staying in ``winning``, after which conjunct c is
-        accepting (0 if it is in s; -1 outside ``winning``).
+        ``dist[c][s]``: the fewest letters, staying in ``winning``, after which accepting set
+        c is visited (0 if it is in s; -1 outside ``winning``).
     """
 
     doors: tuple[str, ...]
@@ -144,8 +145,8 @@ class DrivenComponent:
         n = 1 << len(self.doors)
         if not self.trans or any(len(row) != n for row in self.trans):
             raise ValueError(f"every product state needs one successor per letter ({n})")
-        if len(self.accepting) != len(self.conjuncts) or len(self.dist) != len(self.conjuncts):
-            raise ValueError("one accepting set and one distance row per conjunct")
+        if len(self.dist) != len(self.accepting):
+            raise ValueError("one distance row per accepting set")
 
     @property
     def name(self) -> str:
@@ -198,7 +199,7 @@ def undriven_conjuncts(doors: Iterable[str], assumptions: Sequence) -> tuple[For
 
 def driven_components(doors: Iterable[str], assumptions: Sequence, *,
                       max_doors: int = MAX_COMPONENT_DOORS,
-                      max_transitions: int = MAX_COMPONENT_TRANSITIONS
+                      max_transitions: int = MAX_COMPONENT_TRANSITIONS, commit: int = 6
                       ) -> tuple[DrivenComponent, ...]:
     """The components of the assumption conjuncts over door atoms only, with their products.
 
@@ -213,6 +214,9 @@ def driven_components(doors: Iterable[str], assumptions: Sequence, *,
         The spec's assumptions (their ``conjuncts`` are read).
     max_doors, max_transitions : int
         Limits per component on its doors and on its product transitions.
+    commit : int
+        Steps after which a component with conjuncts beyond DBA (persistence) commits to
+        the behaviour that satisfies them (:mod:`hrspec.controller.general_env`).
 
     Returns
     -------
@@ -261,20 +265,27 @@ def driven_components(doors: Iterable[str], assumptions: Sequence, *,
     out = []
     for root, cs in groups.items():
         comp_doors = tuple(members[root]) if root is not None else ()
-        out.append(_build_component(comp_doors, tuple(cs), max_doors, max_transitions))
+        out.append(_build_component(comp_doors, tuple(cs), max_doors, max_transitions, commit))
     out.sort(key=lambda c: (c.doors[:1], c.doors))
     return tuple(out)
 
 
 def _build_component(doors: tuple[str, ...], conjuncts: tuple[Formula, ...], max_doors: int,
-                     max_transitions: int) -> DrivenComponent:
+                     max_transitions: int, commit: int = 6) -> DrivenComponent:
+    from hrspec.controller.general_env import general_product
     from hrspec.translators.ltl2dba import ltl_to_dba
+    from hrspec.world.general_aa import is_recurrence
 
     name = _component_name(doors, conjuncts)
     if len(doors) > max_doors:
         raise LimitExceededError(f"the environment's assumption component {name} has "
                                  f"{len(doors)} doors (limit {max_doors}): its 2^{len(doors)} "
                                  f"letters are too many to enumerate")
+    if not all(is_recurrence(c) for c in conjuncts):  # persistence: commit after some steps
+        rows, acc, region = general_product(doors, conjuncts, commit, max_transitions, name,
+                                            _generalised_buchi_region)
+        return DrivenComponent(doors, conjuncts, rows, acc, region,
+                               tuple(_distances(rows, region, a) for a in acc))
     dbas = []
     for c in conjuncts:
         try:
@@ -418,7 +429,7 @@ class _DrivenEnv(Environment):
         self.doors = tuple(sorted(set(doors)))
         self.bound = bound
         self.rng = random.Random(seed)
-        self.components = driven_components(self.doors, assumptions)
+        self.components = driven_components(self.doors, assumptions, commit=bound)
         covered = {d for c in self.components for d in c.doors}
         #: doors no conjunct constrains
         self.free = tuple(d for d in self.doors if d not in covered)
@@ -528,7 +539,7 @@ class RandomEnv(_DrivenEnv):
         super().__init__(doors, seed, bound, assumptions)
 
     def _first_deadlines(self, comp: DrivenComponent) -> list[int]:
-        return [self.bound + 1] * len(comp.conjuncts)
+        return [self.bound + 1] * len(comp.accepting)
 
     def _proposal_initial(self) -> frozenset[str]:
         return frozenset(self.doors)
@@ -573,7 +584,7 @@ class AdmissibleEnv(_DrivenEnv):
 
     def _first_deadlines(self, comp: DrivenComponent) -> list[int]:
         period = self.bound + 1
-        return [(-self.rng.randrange(period)) % period + 1 for _ in comp.conjuncts]
+        return [(-self.rng.randrange(period)) % period + 1 for _ in comp.accepting]
 
     def _proposal_initial(self) -> None:
         return None

@@ -142,6 +142,8 @@ class AAResult:
         Its objective ``Ω``.
     sys_adm, env_adm : Admissibility
     stats : dict
+    game_winner : bytes
+        Per vertex of ``game`` (both copies), the player who wins from there.
     """
 
     winning: bytes
@@ -151,6 +153,7 @@ class AAResult:
     sys_adm: Admissibility
     env_adm: Admissibility
     stats: dict = field(default_factory=dict)
+    game_winner: bytes = b""
 
 
 def solve_aa_el(arena: Arena, phi1: EmersonLei, phi2: EmersonLei | None = None, *,
@@ -181,7 +184,8 @@ def solve_aa_el(arena: Arena, phi1: EmersonLei, phi2: EmersonLei | None = None, 
     n = arena.num_vertices
     winning = bytes(1 if sol.winner[v] == SYSTEM else 0 for v in range(n))
     stats = {"aa_vertices": game.num_vertices, **sol.stats}
-    return AAResult(winning, sol.strategies[SYSTEM], game, omega, sys_adm, env_adm, stats)
+    return AAResult(winning, sol.strategies[SYSTEM], game, omega, sys_adm, env_adm, stats,
+                    bytes(sol.winner))
 
 
 # --------------------------------------------------------------------------- assumptions

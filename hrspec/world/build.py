@@ -1026,25 +1026,25 @@ class _Resolver:
         return out
 
     def supported_assumption(self, a: AssumeDecl) -> bool:
-        """Whether the assumption has a deterministic Büchi automaton (what every run needs);
-        reported at the ``assume`` line, in the user's formula, when not. Decided conjunct by
-        conjunct (the class is closed under conjunction), each up to the names of its atoms."""
+        """Whether the assumption is a Boolean combination of safety, recurrence and
+        persistence properties (what :func:`hrspec.solver.aa_general.assumption_from_ltl`
+        takes); reported at the ``assume`` line, in the user's formula, when not. Decided
+        conjunct by conjunct (the class is closed under conjunction), each up to the names of
+        its atoms."""
         from hrspec.errors import UnsupportedFormulaError
-        from hrspec.translators.ltl2dba import ltl_to_dba
 
         assert a.formula is not None
         for c in _conjuncts(a.formula):
-            if _recurrence(_canonical(c)):
+            if not _unsupported(_canonical(c)):
                 continue
             try:
-                ltl_to_dba(c)
+                _general_assumption(c)
             except UnsupportedFormulaError as exc:  # the same verdict, naming the user's atoms
-                why = _QUOTED_ATOM.sub(r"\1", str(exc))
+                why = _QUOTED_ATOM.sub(r"\1", str(exc)).removeprefix("assumption ")
                 text = f"forall {a.variable.text} in doors: {a.text}" if a.variable else a.text
                 self.err(f"assumption `{text}` is not supported: {why}", a.line, a.column,
-                         "an assumption needs a deterministic Büchi automaton: use recurrence "
-                         "formulas such as G F open(d), G (p -> F q), G safe, F goal and "
-                         "conjunctions of them")
+                         "use recurrence (G F open(d), G (p -> F q)), safety (G safe), "
+                         "persistence (F G open(d)) and conjunctions and disjunctions of them")
                 return False
         return True
 
@@ -1225,19 +1225,26 @@ def _canonical(f: A.Formula) -> A.Formula:
 
 
 @functools.lru_cache(maxsize=1024)
-def _recurrence(f: A.Formula) -> bool:
-    """Whether :func:`hrspec.translators.ltl2dba.ltl_to_dba` accepts ``f`` (a size limit
-    counts as accepted: a run meets it in the contexts' own conjuncts, with its message)."""
+def _unsupported(f: A.Formula) -> bool:
+    """Whether :func:`hrspec.solver.aa_general.assumption_from_ltl` refuses ``f`` (a size
+    limit counts as accepted: a run meets it in the contexts' own conjuncts, with its
+    message)."""
     from hrspec.errors import UnsupportedFormulaError
-    from hrspec.translators.ltl2dba import ltl_to_dba
 
     try:
-        ltl_to_dba(f)
+        _general_assumption(f)
     except UnsupportedFormulaError:
-        return False
-    except HrspecError:
         return True
-    return True
+    except HrspecError:
+        return False
+    return False
+
+
+def _general_assumption(f: A.Formula) -> object:
+    """:func:`hrspec.solver.aa_general.assumption_from_ltl` of ``f``."""
+    from hrspec.solver.aa_general import assumption_from_ltl
+
+    return assumption_from_ltl(f)
 
 
 def _conjuncts(f: A.Formula) -> tuple[A.Formula, ...]:

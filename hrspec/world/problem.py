@@ -27,7 +27,7 @@ import functools
 import itertools
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
-from typing import TypeVar
+from typing import Any, TypeVar
 
 from hrspec.automata.dfa import DBA, DFA
 from hrspec.automata.ops import co_reachable, ignoring
@@ -35,6 +35,7 @@ from hrspec.errors import HrspecError
 from hrspec.hierarchy.plays import Layering
 from hrspec.hierarchy.specs import check_semantics, context_atom, local_spec
 from hrspec.logic.ast import and_, atoms_of
+from hrspec.solver.aa_general import Assumption
 from hrspec.solver.assume_admissible import AASolution, Memory, solve_assume_admissible
 from hrspec.translators.ltl2dba import ltl_to_dba
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
@@ -43,6 +44,7 @@ from hrspec.world.arenas import (AUTO_EXPLICIT_MOVES, GAMES, STAY_ATOM, Explicit
                                  local_assumptions, reduced_arena)
 from hrspec.world.build import LoadedSpec, ResolvedTask
 from hrspec.world.congruence import Congruence, congruence, state_map
+from hrspec.world.general_aa import GeneralSolution, is_recurrence, local_assumption, solve_general
 from hrspec.world.layering import TOP_LAYER, WorldLayering, context_of, initial_state
 from hrspec.world.local_games import WorldLocalGame, local_game
 from hrspec.world.model import Pose, closed_atom, open_atom
@@ -60,7 +62,7 @@ class WorldStrategy:
     layer: int
     context: str
     target: str | None
-    solution: AASolution
+    solution: AASolution | GeneralSolution
     ids: dict
     states: dict
     graph: WorldLocalGame
@@ -138,7 +140,7 @@ class WorldStrategy:
         st = self.solution.strategy
         last = self._seen
         if last and last[0] is history and step == last[2] + 1 and self._memory is not None:
-            mem = self._memory
+            mem: Any = self._memory  # a Memory, or an ELMemory of a GeneralSolution
             x_prev = self._x(last[3])
             y = history[last[1] - 1][1]
             vm, here = self.vertices, self._arena_vertex(mem)
@@ -513,6 +515,8 @@ class WorldProblem:
         """Whether the local game of ``ctx`` is solved reduced (see ``games``)."""
         if self.games == "explicit" or layer >= TOP_LAYER:
             return False
+        if isinstance(self._assumption(layer, ctx), Assumption):
+            return False  # reduced arenas fold Büchi assumptions only: explicit games
         return (self.games == "reduced"
                 or explicit_moves(self.world, layer, ctx) > AUTO_EXPLICIT_MOVES)
 
@@ -541,11 +545,16 @@ class WorldProblem:
         return data
 
     def _assumption(self, layer: int, ctx: str):
-        """One DBA for the conjunction of the context's assumptions (None without any)."""
+        """One DBA for the conjunction of the context's assumptions (None without any), or an
+        :class:`~hrspec.solver.aa_general.Assumption` when some conjunct has no DBA
+        (:func:`hrspec.world.general_aa.local_assumption`)."""
         key = (layer, ctx)
         if key not in self._dbas:
             conjuncts = local_assumptions(self.spec, layer, ctx)
-            self._dbas[key] = _dba(and_(*conjuncts)) if conjuncts else None
+            if all(is_recurrence(c) for c in conjuncts):
+                self._dbas[key] = _dba(and_(*conjuncts)) if conjuncts else None
+            else:
+                self._dbas[key] = local_assumption(tuple(conjuncts))
         return self._dbas[key]
 
     def _solve(self, layer: int, ctx: str, target: str | None,
@@ -563,6 +572,8 @@ class WorldProblem:
             if layer > 0:  # a stay adds no letter to the projected play
                 spec_dfa = ignoring(spec_dfa, STAY_ATOM)
         dba = self._assumption(layer, ctx)
+        if isinstance(dba, Assumption):
+            return self._solve_general(layer, ctx, target, held, task, spec_dfa, dba)
         concept = self.concept if dba else "winning"
         if dba is not None and self._reduces(layer, ctx):  # the arena's letters say where it accepts
             dba = accept_dba()
@@ -573,6 +584,28 @@ class WorldProblem:
             solution = solve_assume_admissible(arena, spec_dfa, dba, concept=concept,
                                                initial=starts, exits=exits, prune_done=True,
                                                read=read)
+        return WorldStrategy(layer, ctx, target, solution, vertices.ids, states, g, task,
+                             solution.realizable, solution.reason, vertices, self.semantics,
+                             "", frozenset(g.env_atoms))
+
+    def _solve_general(self, layer: int, ctx: str, target: str | None,
+                       held: frozenset[str] | None, task, spec, assumption: Assumption
+                       ) -> WorldStrategy:
+        """The local game under an assumption beyond DBA, on the explicit arena
+        (:func:`hrspec.world.general_aa.solve_general`); the concepts that ignore the
+        assumption take the usual path."""
+        arena, vertices, g, states, exits, starts = self._arena(layer, ctx, held)
+        if self.concept == "naive":
+            raise HrspecError(f"the concept 'naive' needs assumptions with deterministic Büchi "
+                              f"automata; the local game of {ctx} assumes {assumption.label}")
+        solution: AASolution | GeneralSolution
+        if self.concept == "aa":
+            solution = solve_general(arena, spec, assumption, initial=starts, exits=exits,
+                                     read=vertices.read)
+        else:  # winning, cooperative: the assumption plays no part
+            solution = solve_assume_admissible(arena, spec, None, concept=self.concept,
+                                               initial=starts, exits=exits, prune_done=True,
+                                               merge=True, read=vertices.read)
         return WorldStrategy(layer, ctx, target, solution, vertices.ids, states, g, task,
                              solution.realizable, solution.reason, vertices, self.semantics,
                              "", frozenset(g.env_atoms))
