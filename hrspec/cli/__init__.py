@@ -86,6 +86,28 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Terminated:
         _last_words(f"{name}: terminated")
         return 143
+    except RuntimeError as exc:
+        signal_exc = _signal_cause(exc)
+        if signal_exc is None:
+            raise
+        interrupted = isinstance(signal_exc, KeyboardInterrupt)
+        _last_words(f"{name}: {'interrupted' if interrupted else 'terminated'}")
+        return 130 if interrupted else 143
+
+
+def _signal_cause(exc: BaseException) -> BaseException | None:
+    """The KeyboardInterrupt or Terminated that ``exc`` wraps: Python turns one raised while a
+    class body is set up during an import into a ``RuntimeError`` (``__set_name__``)."""
+    from hrspec.output import Terminated
+
+    seen: set[int] = set()
+    cause: BaseException | None = exc
+    while cause is not None and id(cause) not in seen:
+        if isinstance(cause, (KeyboardInterrupt, Terminated)):
+            return cause
+        seen.add(id(cause))
+        cause = cause.__cause__ or cause.__context__
+    return None
 
 
 def _command_name(argv: list[str]) -> str:
