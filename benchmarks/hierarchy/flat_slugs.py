@@ -5,7 +5,7 @@ door with the liveness ``G F open(d)``, one integer output ``pos`` (the robot's 
 moves to a 4-neighbour of its room, through a door open in the *new* input, along a stair, or
 stays (the system reads the new inputs: slugs' default, omega's ``moore = False``); the start
 cell initially; reach: ``G F (pos = target cell)``, patrol: one ``G F`` goal per floor (its
-patrol room) plus ``G F`` the start cell. Realizable from the start cell for every initial input.
+patrol room) plus ``G F`` the start cell (patrol-forever: the start room). Realizable from the start cell for every initial input.
 
 The game is written in slugs' structured format, compiled to ``slugsin`` with slugs' own
 ``tools/StructuredSlugsParser/compiler.py`` and solved with ``slugs`` (no strategy option:
@@ -72,9 +72,11 @@ def structured_spec(p: BuildingParams) -> tuple[str, dict]:
     if p.mission == "reach":
         lines.append(f"pos = {index[w.items['target'].cell]}")
     else:
-        for q in patrol_rooms(p):
+        rooms = patrol_rooms(p) + (["f1.r1"] if p.mission == "patrol-forever" else [])
+        for q in rooms:
             lines.append(" | ".join(f"pos = {index[c]}" for c in sorted(w.rooms[q].cells)))
-        lines.append(f"pos = {index[w.start]}")
+        if p.mission == "patrol":
+            lines.append(f"pos = {index[w.start]}")
     return "\n".join(lines) + "\n", {"doors": len(doors), "cells": len(cells)}
 
 
@@ -145,7 +147,7 @@ def main(argv=None) -> int:
     ap.add_argument("--cells", type=int, required=True)
     ap.add_argument("--doors-per-wall", type=int, default=1)
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--mission", default="reach", choices=("reach", "patrol"))
+    ap.add_argument("--mission", default="reach", choices=("reach", "patrol", "patrol-forever"))
     ap.add_argument("--doors", default="adjacent", choices=("adjacent", "serpentine"))
     ap.add_argument("--timeout", type=float, default=TIMEOUT)
     ap.add_argument("--slugs", type=Path, default=None, help="slugs checkout (built)")

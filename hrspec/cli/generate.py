@@ -18,7 +18,7 @@ def register(subparsers) -> None:
                          description="A building of F floors, each with R rooms of C×C cells in a "
                          "serpentine grid, K doors on every wall between adjacent rooms, stairs "
                          "alternating ends between consecutive floors, the assumption G F open(d) "
-                         "for every door, and a reach or patrol mission.")
+                         "for every door, and a reach, patrol or patrol-forever mission.")
     b.add_argument("--floors", type=int, required=True, metavar="F")
     b.add_argument("--rooms", type=int, required=True, metavar="R", help="rooms per floor (2..52)")
     b.add_argument("--cells", type=int, required=True, metavar="C", help="room side in cells (>= 2)")
@@ -27,9 +27,10 @@ def register(subparsers) -> None:
                    help="doors on every wall between grid-adjacent rooms (default) or only "
                         "between rooms consecutive along the serpentine")
     b.add_argument("--seed", type=int, default=0, metavar="S", help="door positions (default 0)")
-    b.add_argument("--mission", default="reach", choices=("reach", "patrol"),
-                   help="reach a target cell on the top floor, or visit one room per floor and "
-                        "return (default reach)")
+    b.add_argument("--mission", default="reach", choices=("reach", "patrol", "patrol-forever"),
+                   help="reach a target cell on the top floor, visit one room per floor and "
+                        "return, or patrol those rooms and the start room forever (an (ltl) "
+                        "top task G F at(f1) & ... & G F at(fF); needs 2+ floors) (default reach)")
     b.add_argument("-O", "--output", metavar="FILE.hrs", help="output file (default stdout)")
     b.set_defaults(func=run)
     p.set_defaults(func=lambda args: (p.print_help(sys.stderr), 2)[1])

@@ -26,6 +26,12 @@ Missions (tasks use only the layer tasks of docs/dsl.md; every other context get
   floors ``f2 … fF`` get ``F at(fi.rP)``; floor ``f1`` gets ``F (at(f1.rP) & F at(f1.r1))``, which
   makes the robot visit the patrol room and come back to the start room each time it is on
   floor 1 (on its way out and on its return; the mission is done back in ``f1.r1``).
+* ``patrol-forever`` — the same rooms, again and again: the building task is the LTL
+  recurrence ``building (ltl): G F at(f1) & … & G F at(fF)`` (the building layer sees floors
+  only), and the floor tasks are those of ``patrol``, so that every visit of a floor visits its
+  patrol room and every visit of ``f1`` also the start room ``f1.r1``. The play never ends; a
+  lap visits every patrol room and ``f1.r1``. It needs at least two floors (on one floor the
+  building task would be met without leaving the floor, and the floor's task only once).
 
 The output always carries ``assume forall d in doors: G F open(d)``. :func:`generate_building`
 returns the text; :func:`building_spec` loads it.
@@ -45,7 +51,7 @@ if TYPE_CHECKING:
 
 __all__ = ["BuildingParams", "generate_building", "building_spec", "room_grid", "MISSIONS"]
 
-MISSIONS = ("reach", "patrol")
+MISSIONS = ("reach", "patrol", "patrol-forever")
 
 _ROOM_LETTERS = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
 _UP, _DOWN, _START, _ITEM = "^", "~", "@", "*"
@@ -78,7 +84,11 @@ class BuildingParams:
             raise HrspecError(f"--doors-per-wall must be between 1 and --cells ({self.cells}), "
                               f"not {self.doors_per_wall}")
         if self.mission not in MISSIONS:
-            raise HrspecError(f"unknown mission {self.mission!r}; choose {' or '.join(MISSIONS)}")
+            raise HrspecError(f"unknown mission {self.mission!r}; choose "
+                              f"{', '.join(MISSIONS[:-1])} or {MISSIONS[-1]}")
+        if self.mission == "patrol-forever" and self.floors < 2:
+            raise HrspecError("--mission patrol-forever needs --floors 2 or more: the building "
+                              "task sees floors only, so one floor would be patrolled once")
         if self.doors not in ("adjacent", "serpentine"):
             raise HrspecError(f"unknown door layout {self.doors!r}; choose adjacent or serpentine")
 
@@ -87,7 +97,8 @@ class BuildingParams:
         """Spec name ``building_F_R_C_<mission>`` (plus ``_kK`` / ``_s`` when not default)."""
         extra = (f"_k{self.doors_per_wall}" if self.doors_per_wall != 1 else "") + (
             "_s" if self.doors == "serpentine" else "")
-        return f"building_{self.floors}_{self.rooms}_{self.cells}_{self.mission}{extra}"
+        mission = self.mission.replace("-", "_")
+        return f"building_{self.floors}_{self.rooms}_{self.cells}_{mission}{extra}"
 
 
 def room_grid(rooms: int) -> tuple[int, int, list[tuple[int, int]]]:
@@ -261,8 +272,15 @@ def _mission_lines(p: BuildingParams) -> list[str]:
         out.append(f"task f{top}.r{target_room + 1}: F holding(target)")
         return out
     patrol_room = p.rooms // 2
-    out.append(f"// patrol: visit room r{patrol_room + 1} of every floor, then return to f1.r1")
-    if p.floors > 1:
+    if p.mission == "patrol-forever":
+        out.append(f"// patrol-forever: visit room r{patrol_room + 1} of every floor and f1.r1, "
+                   "again and again")
+        out.append("task building (ltl): "
+                   + " & ".join(f"G F at(f{f})" for f in range(1, p.floors + 1)))
+    else:
+        out.append(f"// patrol: visit room r{patrol_room + 1} of every floor, then return to "
+                   "f1.r1")
+    if p.floors > 1 and p.mission == "patrol":
         inner = "at(f1)"
         for f in range(p.floors, 1, -1):
             inner = f"at(f{f}) & F " + (f"({inner})" if "&" in inner else inner)
