@@ -9,7 +9,8 @@ the one place where the spec's formulas become automata:
 * the DBA of every assumption conjunct (:attr:`LoadedSpec.assumption_conjuncts`), and the one
   DBA of the conjunction of the conjuncts a local game is solved under
   (:func:`hrspec.world.arenas.local_assumptions`: those over the context's own variables,
-  read on observed doors on a floor);
+  read on observed doors on a floor), or, when some conjunct has no DBA (``F G open(d)``), the
+  general assumption of :func:`hrspec.world.general_aa.local_assumption`;
 * the local specification φ·ψ^l_ν(ν') of every (layer, context, target) under either task
   semantics (:func:`hrspec.hierarchy.specs.local_spec`), as written by ``hrspec compile`` or,
   with ``stays=True``, as the world problem solves it (stay letters read as no letter);
@@ -35,15 +36,20 @@ True
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, cast
 
 from hrspec.automata.dfa import DBA, DFA
 from hrspec.automata.ops import ignoring
-from hrspec.world.arenas import STAY_ATOM, local_assumptions
+from hrspec.errors import UnsupportedFormulaError
 from hrspec.hierarchy.specs import check_semantics, local_spec
 from hrspec.logic import ast as A
 from hrspec.translators.ltl2dba import ltl_to_dba
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 from hrspec.world import LAYERS, TOP_LAYER, LoadedSpec, ResolvedExpectation, contexts, post
+from hrspec.world.arenas import STAY_ATOM, local_assumptions
+
+if TYPE_CHECKING:
+    from hrspec.solver.aa_general import Assumption
 
 __all__ = ["CompiledSpec", "compile_spec", "expectation_formula", "EXPECTATION_KINDS"]
 
@@ -74,12 +80,14 @@ def expectation_formula(expectation: ResolvedExpectation) -> A.Formula:
 class _Built:
     """The automata a :class:`CompiledSpec` has built so far (owned by that object alone)."""
 
-    __slots__ = ("dfas", "dbas", "local_dbas", "specs", "translations")
+    __slots__ = ("dfas", "dbas", "no_dba", "local_dbas", "general", "specs", "translations")
 
     def __init__(self) -> None:
         self.dfas: dict[A.Formula, DFA] = {}  # LTLf formula -> minimal DFA
         self.dbas: dict[A.Formula, DBA] = {}  # LTL formula -> DBA
+        self.no_dba: dict[A.Formula, str] = {}  # LTL without a DBA -> why
         self.local_dbas: dict[tuple[int, str], DBA | None] = {}
+        self.general: dict[tuple[int, str], Assumption] = {}
         self.specs: dict[tuple[int, str, str, str, bool], DFA] = {}
         self.translations = 0
 
@@ -129,13 +137,30 @@ class CompiledSpec:
         return dfa
 
     def _dba(self, formula: A.Formula) -> DBA:
+        """The DBA of ``formula``; UnsupportedFormulaError (kept as its message, so that no
+        traceback keeps this object alive) when it has none."""
         built = self._built
         dba = built.dbas.get(formula)
-        if dba is None:
-            dba = built.dbas[formula] = (ltl_to_dba(formula) if self.max_states is None else
-                                         ltl_to_dba(formula, max_states=self.max_states))
-            built.translations += 1
+        if dba is not None:
+            return dba
+        if formula in built.no_dba:
+            raise UnsupportedFormulaError(built.no_dba[formula])
+        try:
+            dba = (ltl_to_dba(formula) if self.max_states is None else
+                   ltl_to_dba(formula, max_states=self.max_states))
+        except UnsupportedFormulaError as exc:
+            built.no_dba[formula] = str(exc)
+            raise
+        built.dbas[formula] = dba
+        built.translations += 1
         return dba
+
+    def _has_dba(self, formula: A.Formula) -> bool:
+        try:
+            self._dba(formula)
+        except UnsupportedFormulaError:
+            return False
+        return True
 
     @property
     def translations(self) -> int:
@@ -193,8 +218,20 @@ class CompiledSpec:
 
     def conjunct_dbas(self) -> tuple[DBA, ...]:
         """The DBA of every assumption conjunct, in the order of
-        :attr:`LoadedSpec.assumption_conjuncts`."""
+        :attr:`LoadedSpec.assumption_conjuncts`.
+
+        Raises
+        ------
+        UnsupportedFormulaError
+            If a conjunct has no DBA (a persistence property such as ``F G open(d)``; see
+            :meth:`conjunct_dba`).
+        """
         return tuple(self._dba(c) for c in self.spec.assumption_conjuncts)
+
+    def conjunct_dba(self, index: int) -> DBA | None:
+        """The DBA of the ``index``-th assumption conjunct, None when it has none."""
+        formula = self.spec.assumption_conjuncts[index]
+        return self._dba(formula) if self._has_dba(formula) else None
 
     def local_assumptions(self, layer: int, context: str) -> tuple[A.Formula, ...]:
         """The assumption conjuncts the local game of ``context`` is solved under."""
@@ -203,13 +240,42 @@ class CompiledSpec:
     def assumption_dba(self, layer: int, context: str) -> DBA | None:
         """One DBA of the conjunction of :meth:`local_assumptions` (None without any): for
         ``G F`` conjunctions it has k + 1 states, where separate DBAs would give a product of
-        2^k states times a counter."""
+        2^k states times a counter.
+
+        Raises
+        ------
+        UnsupportedFormulaError
+            If some conjunct has no DBA (see :meth:`local_assumption`).
+        """
         key = (layer, context)
         built = self._built
         if key not in built.local_dbas:
             conjuncts = self.local_assumptions(layer, context)
             built.local_dbas[key] = self._dba(A.and_(*conjuncts)) if conjuncts else None
         return built.local_dbas[key]
+
+    def local_assumption(self, layer: int, context: str) -> DBA | Assumption | None:
+        """The assumption the local game of ``context`` is solved under: None without
+        conjuncts, :meth:`assumption_dba` when every conjunct has a DBA, else the
+        :class:`~hrspec.solver.aa_general.Assumption` of
+        :func:`hrspec.world.general_aa.local_assumption` (the DBA of the recurrence conjuncts'
+        conjunction, then automata of the rest).
+
+        Raises
+        ------
+        UnsupportedFormulaError
+            For a conjunct outside the Boolean closure of recurrence and persistence.
+        """
+        conjuncts = self.local_assumptions(layer, context)
+        if not conjuncts or self._has_dba(A.and_(*conjuncts)):
+            return self.assumption_dba(layer, context)
+        key = (layer, context)
+        built = self._built
+        if key not in built.general:
+            from hrspec.world.general_aa import local_assumption
+
+            built.general[key] = cast("Assumption", local_assumption(conjuncts))
+        return built.general[key]
 
     def local_spec(self, layer: int, context: str, target: str | None,
                    semantics: str | None = None, *, stays: bool = False) -> DFA:
@@ -251,15 +317,16 @@ class CompiledSpec:
         return self._dfa(expectation_formula(expectation))
 
     def build_all(self, semantics: str | None = None) -> CompiledSpec:
-        """Build every automaton now: tasks, conjunct and local assumption DBAs, the local
+        """Build every automaton now: tasks, conjunct DBAs, local assumptions, the local
         specifications of every (layer, context, target) under ``semantics`` (default the
         spec's own; with ``stays`` above layer 0 as well) and the scenario expectations.
         Returns ``self``."""
-        self.conjunct_dbas()
+        for formula in self.spec.assumption_conjuncts:
+            self._has_dba(formula)
         for layer in LAYERS:
             for context in contexts(self.spec.world, layer):
                 self.task_automaton(layer, context)
-                self.assumption_dba(layer, context)
+                self.local_assumption(layer, context)
                 if self.infinite(layer, context):
                     continue
                 for target in self.targets(layer, context):

@@ -370,3 +370,29 @@ def test_an_ltl_top_task_is_a_dba_and_has_no_local_spec(monkeypatch):
         c.task_dfa(2, "w")
     with pytest.raises(ValueError, match="ltl"):
         c.local_spec(2, "w", None)
+
+
+# ---------------------------------------------------------------------------- beyond DBA
+
+PERSISTENT = SMALL.replace("assume G (!open(d1) -> X open(d1))", "assume F G open(d2)")
+
+
+def test_assumptions_beyond_dba_are_general_assumptions():
+    from hrspec.errors import UnsupportedFormulaError
+    from hrspec.solver.aa_general import Assumption
+    from hrspec.world.general_aa import local_assumption
+
+    spec = load_spec(PERSISTENT, "persistent.hrs")
+    c = compile_spec(spec, eager=True)
+    fg = spec.assumption_conjuncts.index(next(f for f in spec.assumption_conjuncts
+                                              if "F G" in str(f)))
+    assert c.conjunct_dba(fg) is None
+    with pytest.raises(UnsupportedFormulaError):
+        c.conjunct_dbas()
+    general = c.local_assumption(0, "f1.c")                  # G F open(d2) & F G open(d2)
+    assert isinstance(general, Assumption) and general is c.local_assumption(0, "f1.c")
+    assert general == local_assumption(c.local_assumptions(0, "f1.c"))
+    with pytest.raises(UnsupportedFormulaError):
+        c.assumption_dba(0, "f1.c")
+    assert c.local_assumption(0, "f1.b") is c.assumption_dba(0, "f1.b")   # G F open(d1) only
+    assert c.local_assumption(2, "w") is None
