@@ -80,9 +80,14 @@ def expectation_formula(expectation: ResolvedExpectation) -> A.Formula:
 class _Built:
     """The automata a :class:`CompiledSpec` has built so far (owned by that object alone)."""
 
-    __slots__ = ("dfas", "dbas", "no_dba", "local_dbas", "general", "specs", "translations")
+    __slots__ = ("tasks", "targets", "conjuncts", "dfas", "dbas", "no_dba", "local_dbas",
+                 "general", "specs", "translations")
 
     def __init__(self) -> None:
+        # per (layer, context), filled on its first request (which checks the context)
+        self.tasks: dict[tuple[int, str], tuple[A.Formula, bool]] = {}  # formula, (ltl)?
+        self.targets: dict[tuple[int, str], tuple[str, ...]] = {}
+        self.conjuncts: dict[tuple[int, str], tuple[A.Formula, ...]] = {}
         self.dfas: dict[A.Formula, DFA] = {}  # LTLf formula -> minimal DFA
         self.dbas: dict[A.Formula, DBA] = {}  # LTL formula -> DBA
         self.no_dba: dict[A.Formula, str] = {}  # LTL without a DBA -> why
@@ -180,22 +185,36 @@ class CompiledSpec:
             raise ValueError(f"{context!r} is not a context of layer {layer}")
         return context
 
+    def _task(self, layer: int, context: str) -> tuple[A.Formula, bool]:
+        """The task formula of ``context`` and whether it is an ``(ltl)`` top task."""
+        key = (layer, context)
+        entry = self._built.tasks.get(key)
+        if entry is None:
+            self._context(layer, context)
+            entry = (self.spec.task(context), self.spec.task_logic(context) == "ltl")
+            self._built.tasks[key] = entry
+        return entry
+
     def targets(self, layer: int, context: str) -> tuple[str, ...]:
         """The targets of ``context``: its neighbours (``Post``) and the context itself
         (stay); at the top layer the context only."""
-        self._context(layer, context)
-        if layer >= TOP_LAYER:
-            return (context,)
-        return (*post(self.spec.world, layer, context), context)
+        key = (layer, context)
+        out = self._built.targets.get(key)
+        if out is None:
+            self._context(layer, context)
+            out = ((context,) if layer >= TOP_LAYER else
+                   (*post(self.spec.world, layer, context), context))
+            self._built.targets[key] = out
+        return out
 
     # ------------------------------------------------------------------ automata
     def task_formula(self, layer: int, context: str) -> A.Formula:
         """φ^layer_context as a formula (``true`` without a task line)."""
-        return self.spec.task(self._context(layer, context))
+        return self._task(layer, context)[0]
 
     def infinite(self, layer: int, context: str) -> bool:
         """Whether ``context``'s task is an ``(ltl)`` top task (a DBA, not a DFA)."""
-        return self.spec.task_logic(self._context(layer, context)) == "ltl"
+        return self._task(layer, context)[1]
 
     def task_dfa(self, layer: int, context: str) -> DFA:
         """The minimal DFA of the task of ``context``.
@@ -235,7 +254,12 @@ class CompiledSpec:
 
     def local_assumptions(self, layer: int, context: str) -> tuple[A.Formula, ...]:
         """The assumption conjuncts the local game of ``context`` is solved under."""
-        return local_assumptions(self.spec, layer, self._context(layer, context))
+        key = (layer, context)
+        out = self._built.conjuncts.get(key)
+        if out is None:
+            out = local_assumptions(self.spec, layer, self._context(layer, context))
+            self._built.conjuncts[key] = out
+        return out
 
     def assumption_dba(self, layer: int, context: str) -> DBA | None:
         """One DBA of the conjunction of :meth:`local_assumptions` (None without any): for
