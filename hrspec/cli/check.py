@@ -90,10 +90,11 @@ def run(args: argparse.Namespace) -> int:
 
 def _infinite_line(loaded: LoadedSpec) -> str:
     """What an ``(ltl)`` top task means for a run: its automaton, and that it never ends."""
-    from hrspec.translators.ltl2dba import ltl_to_dba
+    from hrspec.world import TOP_LAYER
+    from hrspec.world.compiled import compile_spec
 
     name = loaded.world.name
-    dba = ltl_to_dba(loaded.task(name))
+    dba = compile_spec(loaded).task_automaton(TOP_LAYER, name)
     states = f"{dba.num_states} state" + ("" if dba.num_states == 1 else "s")
     return (f"top task {name} (ltl): a deterministic Büchi automaton of {states}; the top "
             f"layer is never done, so a run ends at its step limit (verdict RUNNING)")
