@@ -22,15 +22,12 @@ import errno
 import json
 import os
 import shutil
-import signal
 import stat
 import tempfile
-import threading
-from collections.abc import Iterator
-from typing import Any
 from pathlib import Path
 
 from hrspec.errors import HrspecError
+from hrspec.signals import Terminated, deferred_signals, handle_termination
 
 __all__ = ["OutputError", "Terminated", "AtomicFile", "write_text", "write_bytes",
            "check_writable_path", "deferred_signals", "handle_termination", "OutputTree",
@@ -38,15 +35,6 @@ __all__ = ["OutputError", "Terminated", "AtomicFile", "write_text", "write_bytes
 
 class OutputError(HrspecError):
     """An output file or directory could not be written (the message names it)."""
-
-
-class Terminated(BaseException):
-    """Raised in the main thread when the process receives SIGTERM (see
-    :func:`handle_termination`); like :class:`KeyboardInterrupt`, not an ``Exception``."""
-
-    def __init__(self, signum: int = signal.SIGTERM) -> None:
-        super().__init__(signum)
-        self.signum = signum
 
 
 def _reason(exc: OSError) -> str:
@@ -190,57 +178,6 @@ def _umask() -> int:
         _UMASK = os.umask(0o022)
         os.umask(_UMASK)
     return _UMASK
-
-
-# --------------------------------------------------------------------------- signals
-
-_SIGNALS = (signal.SIGINT, signal.SIGTERM)
-
-
-@contextlib.contextmanager
-def deferred_signals() -> Iterator[None]:
-    """Hold SIGINT and SIGTERM back until the block ends, then act on the first one received
-    (raise :class:`KeyboardInterrupt` / :class:`Terminated` as its handler would). Outside the
-    main thread the block runs unprotected."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    received: list[int] = []
-    old: dict[int, Any] = {}
-    for s in _SIGNALS:
-        old[s] = signal.signal(s, lambda signum, frame: received.append(signum))
-    try:
-        yield
-    finally:
-        for sig, h in old.items():
-            signal.signal(sig, h)
-        if received:
-            handler = old[received[0]]
-            if callable(handler):
-                handler(received[0], None)
-            elif received[0] == signal.SIGINT and handler == signal.default_int_handler:
-                raise KeyboardInterrupt  # pragma: no cover - default_int_handler is callable
-            elif received[0] == signal.SIGTERM and handler == signal.SIG_DFL:
-                raise Terminated(received[0])
-
-
-def _raise_terminated(signum, frame) -> None:
-    raise Terminated(signum)
-
-
-@contextlib.contextmanager
-def handle_termination() -> Iterator[None]:
-    """While the block runs, SIGTERM raises :class:`Terminated`, as SIGINT raises
-    :class:`KeyboardInterrupt`, so ``finally`` clauses remove temporary files; the previous
-    handler is restored afterwards. Outside the main thread nothing changes."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    old_term = signal.signal(signal.SIGTERM, _raise_terminated)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, old_term)
 
 
 # --------------------------------------------------------------------------- output trees

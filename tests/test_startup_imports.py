@@ -18,7 +18,7 @@ def _modules_after(code: str) -> set[str]:
 def test_a_run_does_not_import_networkx():
     loaded = _modules_after("import hrspec.cli, hrspec.controller.run\n"
                             "hrspec.cli.build_parser()")
-    assert "dd.cudd" in loaded or "dd.autoref" in loaded
+    assert "dd.cudd" in loaded
     assert "networkx" not in loaded
 
 

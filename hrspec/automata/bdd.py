@@ -1,4 +1,4 @@
-"""The process-wide BDD manager for guards (``dd.cudd`` when importable, else ``dd.autoref``).
+"""The process-wide BDD manager for guards, on CUDD (``dd.cudd``, shipped in dd's wheels).
 
 Guards of every automaton live in one manager so that products and comparisons need no
 transfer. Atom names are BDD variable names; internal variables of translators use names
@@ -52,47 +52,47 @@ import sys
 from collections.abc import Iterable
 from typing import Any
 
+from hrspec.signals import deferred_signals
+
 __all__ = ["manager", "var", "declare", "Guard", "BACKEND", "guard_key", "pick_letter",
            "letter_to_guard", "evaluate", "cube_literals", "cudd_module"]
 
 # dd imports networkx (0.15-0.25 s of every start) only for graph exports hrspec does not use:
-# dd is imported with networkx hidden, and later imports of networkx work as usual
+# dd is imported with networkx hidden, and later imports of networkx work as usual.  Signals
+# wait until the import ends: dd.cudd's module setup runs code strings whose interruption
+# Cython reports as a warning and forgets.
 _hide = "networkx" not in sys.modules
 if _hide:
     sys.modules["networkx"] = None  # type: ignore[assignment]
-try:  # pragma: no cover - depends on the wheel
-    from dd import cudd as _backend
-
-    BACKEND = "cudd"
-except ImportError:  # pragma: no cover
-    from dd import autoref as _backend
-
-    BACKEND = "autoref"
+try:
+    with deferred_signals():
+        from dd import cudd as _backend
+except ImportError as exc:  # pragma: no cover - depends on the installation
+    raise ImportError("hrspec needs dd with its CUDD module (dd.cudd): reinstall dd from a "
+                      "wheel, or build it with CUDD") from exc
 finally:
     if _hide:
         del sys.modules["networkx"]
+
+BACKEND = "cudd"
 
 Guard = Any  # a dd Function of the manager
 
 
 def cudd_module() -> Any:
     """``dd.cudd``, imported as above (for translators that need CUDD's own operations)."""
-    if BACKEND != "cudd":  # pragma: no cover - depends on the wheel
-        raise ImportError("dd.cudd is not available")
     return _backend
 
 
 @functools.cache
 def manager() -> Any:
     """The shared BDD manager (created on first use)."""
-    if BACKEND == "cudd":
-        # dd's default (a 1 GiB memory estimate, CUDD's default first cache) takes ~8 ms to
-        # start; a small estimate and first cache start in under 1 ms, and the unique table's
-        # fast-growth limit is set back to what 1 GiB gives (memory stays unlimited)
-        bdd = _backend.BDD(memory_estimate=2**26, initial_cache_size=2**14)
-        bdd.configure(loose_up_to=2**30 // 160)
-        return bdd
-    return _backend.BDD()
+    # dd's default (a 1 GiB memory estimate, CUDD's default first cache) takes ~8 ms to
+    # start; a small estimate and first cache start in under 1 ms, and the unique table's
+    # fast-growth limit is set back to what 1 GiB gives (memory stays unlimited)
+    bdd = _backend.BDD(memory_estimate=2**26, initial_cache_size=2**14)
+    bdd.configure(loose_up_to=2**30 // 160)
+    return bdd
 
 
 def declare(names: Iterable[str]) -> None:

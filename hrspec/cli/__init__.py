@@ -19,6 +19,7 @@ import sys
 from collections.abc import Sequence
 
 from hrspec.errors import HrspecError
+from hrspec.signals import Terminated, handle_termination
 
 __all__ = ["main", "build_parser", "add_semantics_option"]
 
@@ -55,11 +56,10 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``hrspec`` command; returns the exit status."""
-    from hrspec.output import Terminated, handle_termination
-
     words = sys.argv[1:] if argv is None else list(argv)
-    name = _command_name(words)
+    name = "hrspec"
     try:
+        name = _command_name(words)
         with handle_termination():  # from the start: a signal while importing is clean too
             parser = build_parser(words[0] if name != "hrspec" else None)
             args = parser.parse_args(argv)
@@ -98,8 +98,6 @@ def main(argv: Sequence[str] | None = None) -> int:
 def _signal_cause(exc: BaseException) -> BaseException | None:
     """The KeyboardInterrupt or Terminated that ``exc`` wraps: Python turns one raised while a
     class body is set up during an import into a ``RuntimeError`` (``__set_name__``)."""
-    from hrspec.output import Terminated
-
     seen: set[int] = set()
     cause: BaseException | None = exc
     while cause is not None and id(cause) not in seen:
