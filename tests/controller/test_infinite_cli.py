@@ -4,6 +4,7 @@ line, the exit statuses, the trace, and ``expect visits`` scenarios."""
 from __future__ import annotations
 
 import json
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
@@ -102,3 +103,17 @@ def test_a_visit_count_beyond_what_the_window_allows_fails(tmp_path, capsys, con
     assert out[0] == (f"FAIL s: expect visits at(f2) at least 2 within 0: {count} visits "
                       f"(step 0)")
     assert status == 1
+
+
+def test_the_picture_draws_one_numbered_mark_per_lap_and_the_lasso(tmp_path, capsys):
+    svg_path = tmp_path / "play.svg"
+    status, _, _ = run_cli(capsys, "run", write(tmp_path, PATROL), "--steps", "60", "--env",
+                           "admissible", "--svg", str(svg_path), "--trace",
+                           str(tmp_path / "t.json"))
+    trace = json.loads((tmp_path / "t.json").read_text(encoding="utf-8"))
+    root = ET.fromstring(svg_path.read_text(encoding="utf-8"))
+    ns = "{http://www.w3.org/2000/svg}"
+    marks = [int(e.get("data-k")) for e in root.iter(f"{ns}line") if e.get("class") == "lap"]
+    assert marks == trace["laps"]["accepting_steps"] and marks
+    lasso = [e for e in root.iter(f"{ns}rect") if e.get("class") == "lasso"]
+    assert len(lasso) == 1 and status == 0
