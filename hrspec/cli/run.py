@@ -24,7 +24,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("file", nargs="?", metavar="FILE.hrs", help="the spec (default: bundled example)")
     p.add_argument("--env", default="random", metavar="KIND",
                    help="random | admissible | spiteful | script:FILE (default random)")
-    p.add_argument("--steps", type=int, default=500, help="step limit (default 500)")
+    p.add_argument("--steps", type=int, default=500,
+                   help="step limit (default 500); a spec whose top task is `task WORLD (ltl): "
+                        "...` is never done and always runs to it, then counts the top task's "
+                        "laps")
     p.add_argument("--seed", type=int, default=0, help="environment seed (default 0)")
     p.add_argument("--concept", default="aa", choices=("aa", "winning", "cooperative", "naive"),
                    help="solution concept of the local games (default aa)")
