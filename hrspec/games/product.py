@@ -593,14 +593,14 @@ def _explore(aug: _Augmented, table: _StateTable, vkey: Sequence[int], nkeys: in
     kv, kq = found.kv, found.kq
     index: dict[int, int] = {}
     acls, ncls, asucc = table.cls, table.ncls, aug.succs
-    tget, iget = table.trans.get, index.get
+    tget, iget, step = table.trans.get, index.get, table.step
     for v in inits:
         if not isinstance(v, int) or not 0 <= v < aug.num_vertices:
             raise GameError(f"product: initial vertex {v!r} is not a vertex")
         c = acls[v]
         q = 0 if c < 0 else tget(c, -1)
         if q < 0:
-            q = table.step(0, c)
+            q = step(0, c)
         key = q * nkeys + vkey[v]
         p = iget(key)
         if p is None:
@@ -635,7 +635,7 @@ def _explore(aug: _Augmented, table: _StateTable, vkey: Sequence[int], nkeys: in
             else:
                 q2 = tget(qb + c, -1)
                 if q2 < 0:
-                    q2 = table.step(q, c)
+                    q2 = step(q, c)
             key = q2 * nkeys + vkey[w]
             p = iget(key)
             if p is None:
