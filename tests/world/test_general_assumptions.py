@@ -259,3 +259,104 @@ def test_a_lasso_decides_persistence():
     later = ScriptEnv(doors, [ScriptEvent("d3", False, 0, 12)])  # open for good from 13
     xs = [later.initial()] + [later.next(k) for k in range(20)]
     assert check_assumptions(spec, [_atoms(x) for x in xs], later).ok
+
+
+# --------------------------------------------------------------------------- the oracle on tiny worlds
+
+TINY = '''spec t
+world w {
+  floor f1 {
+    map """
+      ######
+      #a@1b#
+      ######
+    """
+    legend {
+      a = room alpha
+      b = room beta
+      1 = door d1
+      @ = start in alpha
+    }
+  }
+}
+assume ASSUME
+task f1: F at(beta)
+'''
+
+
+def _oracle_condition(cond):
+    """An Emerson–Lei condition in the oracle's nested-tuple form."""
+    from hrspec.solver import emerson_lei as EL
+
+    if isinstance(cond, EL.Inf):
+        return ("inf", cond.index)
+    if isinstance(cond, EL.Fin):
+        return ("fin", cond.index)
+    if isinstance(cond, EL.Const):
+        return ("true",) if cond.value else ("false",)
+    tag = "and" if isinstance(cond, EL.And) else "or"
+    return (tag, [_oracle_condition(p) for p in cond.parts])
+
+
+class _OnProduct:
+    """The solver's AA strategy on the assumption product's vertices, as the oracle calls it."""
+
+    def __init__(self, result, n):
+        self.s, self.n, self.dom = result.strategy, n, result.env_adm.dominated
+        self.owner = result.game.owner
+
+    def start(self, v):
+        return self.s.start(v)
+
+    def advance(self, m, w):
+        copy, v = divmod(self.s.base[m], self.n)
+        if self.owner[v] == 1 and (v, w) in self.dom:
+            copy = 1
+        return self.s.advance(m, copy * self.n + w)
+
+    def choose(self, m):
+        c = self.s.choose(m)
+        return None if c is None else c % self.n
+
+
+@pytest.mark.parametrize("assume", [
+    "F G open(d1)", "G F open(d1) | F G open(d1)", "G open(d1) | F G open(d1)",
+    pytest.param("F G !open(d1)", marks=pytest.mark.slow),  # unrealizable: the brute force runs
+    pytest.param("F G open(d1) & G F !open(d1)", marks=pytest.mark.slow)])
+def test_tiny_world_strategies_are_aa_winning_for_the_oracle(assume):
+    """Every room game of a tiny world (the oracle's Muller regions over vertex sets are
+    exponential: products of at most 16 vertices): from every start the solver wins, its
+    strategy on the product is AA-winning by the brute-force oracle's definitions; from every
+    other start the oracle finds no positional AA-winning strategy (when the class is small
+    enough)."""
+    from hrspec.solver.aa_general import _objectives
+    from tests.oracles import aa_general as OR
+
+    spec = load_spec(TINY.replace("ASSUME", assume), "t.hrs")
+    problem = WorldProblem(spec, share=False)
+    checked = 0
+    for layer, ctx, target in _games(problem):
+        sol = problem.strategy(layer, ctx, target).solution
+        if not isinstance(sol, GeneralSolution):
+            continue
+        g = sol.general
+        ap = g.assumption_product.arena
+        n = ap.num_vertices
+        if n > 16:
+            continue
+        phi1, phi2 = _objectives(g.product, g.assumption_product,
+                                 problem._assumption(layer, ctx))
+        win1 = lambda inf, s=phi1: OR.holds(_oracle_condition(s.condition), s.sets, inf)  # noqa: E731
+        win2 = lambda inf, s=phi2: OR.holds(_oracle_condition(s.condition), s.sets, inf)  # noqa: E731
+        owner = list(ap.owner)
+        succ = [list(ap.successors(v)) for v in range(n)]
+        adm1, adm2 = OR.Adm(owner, succ, OR.SYS, win1), OR.Adm(owner, succ, OR.ENV, win2)
+        for v, b in sorted(g.entry.items()):
+            if v in g.winning:
+                ok, why = OR.check_aa(owner, succ, win1, win2, _OnProduct(g.result, n), b,
+                                      adm1, adm2)
+                assert ok, (layer, ctx, target, v, why)
+            else:
+                assert OR.brute_force_aa(owner, succ, win1, win2, b) in (None, "too many")
+            checked += 1
+    assert checked > 0
