@@ -1,7 +1,7 @@
 """Timing of the issue-2 targets for hrspec's LTLf → minimal DFA (medians of repeats).
 
 Each measurement runs in a child process with a time limit (the machine may be shared), the
-formula parsed beforehand (the timer covers ``ltlf_to_dfa`` only).  Small formulas ("each"
+formula parsed beforehand (the timer covers ``ltlf_to_dfa`` only, CPU time of the child).  Small formulas ("each"
 rows) are translated 5 times per process (median); every row is the median over
 ``--repeat`` processes.
 
@@ -70,9 +70,9 @@ def _work(formulas: list[str], q, inner: int) -> None:
     for f in parsed:
         times = []
         for _ in range(inner):
-            t = time.perf_counter()
+            t = time.process_time()
             d = ltlf_to_dfa(f)
-            times.append(time.perf_counter() - t)
+            times.append(time.process_time() - t)
             if times[-1] > 0.5:
                 break
         out.append((statistics.median(times), d.num_states))
