@@ -7,6 +7,7 @@ missing winning strategy is never an exception: solvers return it as a result.
 from __future__ import annotations
 
 __all__ = [
+    "excerpt", "make_error",
     "HrspecError",
     "SpecSyntaxError",
     "SpecError",
@@ -99,3 +100,23 @@ class InputError(HrspecError):
         self.line = line
         where = source if line is None else f"{source}:{line}"
         super().__init__(f"{where}: {reason}")
+
+
+def excerpt(text: str, line: int, column: int) -> str:
+    """The 1-based ``line`` of ``text`` and a caret under ``column``."""
+    lines = text.splitlines()
+    if not 1 <= line <= len(lines):
+        return ""
+    src = lines[line - 1].rstrip("\r")
+    if len(src) > 160:  # keep a window around the column
+        start = max(0, column - 80)
+        src = src[start:start + 160]
+        column -= start
+    return f"  {src}\n  {' ' * (max(column, 1) - 1)}^"
+
+
+def make_error(message: str, text: str, source: str, line: int, column: int,
+               hint: str = "") -> SpecSyntaxError:
+    """A :class:`SpecSyntaxError` with an excerpt of ``text`` at (line, column)."""
+    return SpecSyntaxError(message, source=source, line=line, column=column,
+                           excerpt=excerpt(text, line, column), hint=hint)

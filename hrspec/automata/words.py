@@ -46,7 +46,7 @@ class _Reader:
         self.text, self.pos, self.source, self.letters = text, 0, source, 0
 
     def error(self, message: str, pos: int | None = None, hint: str = "") -> SpecSyntaxError:
-        from hrspec.grammar._load import excerpt
+        from hrspec.errors import excerpt
 
         col = (self.pos if pos is None else pos) + 1
         return SpecSyntaxError(message, source=self.source, line=1, column=col,

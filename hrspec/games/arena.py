@@ -367,13 +367,35 @@ def arena_from_game_graph(initial: Iterable[tuple[Hashable, Hashable]],
     if name is None:
         def name(kind: str, x: Hashable, y: Hashable) -> str:
             return f"{kind}({x!r},{y!r})"
-    index: dict[tuple[str, Hashable, Hashable], int] = {}
-    keys: list[tuple[str, Hashable, Hashable]] = []
+    keys, index, succs = _explore(initial, env_moves, sys_moves, max_vertices=max_vertices,
+                                  dead_ends=dead_ends, distinct=distinct)
+    owners = bytes([1 if k[0] == "env" else 0 for k in keys])
+    names = [name(k[0], k[1], k[2]) for k in keys]
+    empty: frozenset[str] = frozenset()
+    labels = [frozenset(label(k[1], k[2])) if label is not None else empty for k in keys]
+    off, tgt = csr_from_lists(succs)
+    # serial and in range by construction; only the names come from the caller
+    arena = Arena.trusted(owners, off, tgt, names, labels)
+    if len(arena._index) != len(keys):  # two equal names: the checked constructor says which
+        Arena.from_csr(owners, off, tgt, names, labels)
+    return arena, index
 
+
+_Key = tuple[str, Hashable, Hashable]
+
+
+def _explore(initial: Iterable[tuple[Hashable, Hashable]],
+             env_moves: Callable[[Hashable, Hashable], Iterable[Hashable]],
+             sys_moves: Callable[[Hashable, Hashable], Iterable[Hashable]], *,
+             max_vertices: int, dead_ends: str, distinct: bool,
+             ) -> tuple[list[_Key], dict[_Key, int], list[list[int]]]:
+    """Breadth-first exploration of a game graph: vertex keys in order, their ids, successors."""
+    index: dict[_Key, int] = {}
+    keys: list[_Key] = []
     get = index.get
     unique = (lambda moves: moves) if distinct else _unique
 
-    def add(key: tuple[str, Hashable, Hashable]) -> int:
+    def add(key: _Key) -> int:
         v = get(key)
         if v is None:
             if len(keys) >= max_vertices:
@@ -402,16 +424,7 @@ def arena_from_game_graph(initial: Iterable[tuple[Hashable, Hashable]],
             nxt = [head]
         succs.append(nxt)
         head += 1
-    owners = bytes([1 if k[0] == "env" else 0 for k in keys])
-    names = [name(k[0], k[1], k[2]) for k in keys]
-    empty: frozenset[str] = frozenset()
-    labels = [frozenset(label(k[1], k[2])) if label is not None else empty for k in keys]
-    off, tgt = csr_from_lists(succs)
-    # serial and in range by construction; only the names come from the caller
-    arena = Arena.trusted(owners, off, tgt, names, labels)
-    if len(arena._index) != len(keys):  # two equal names: the checked constructor says which
-        Arena.from_csr(owners, off, tgt, names, labels)
-    return arena, index
+    return keys, index, succs
 
 
 def _unique(items: Iterable[Hashable]) -> list[Hashable]:

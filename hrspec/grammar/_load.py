@@ -1,4 +1,4 @@
-"""Lazy loading of the package's ``.lark`` grammars and shared error helpers."""
+"""Lazy loading of the package's ``.lark`` grammars."""
 
 from __future__ import annotations
 
@@ -8,9 +8,9 @@ from importlib import resources
 import lark.lexer as _lexer
 from lark import Lark
 
-from hrspec.errors import SpecSyntaxError
+from hrspec.errors import excerpt, make_error
 
-__all__ = ["grammar_text", "excerpt", "make_error"]
+__all__ = ["grammar_text", "lalr", "excerpt", "make_error"]
 
 
 @functools.cache
@@ -33,23 +33,3 @@ def lalr(name: str, start: str = "start") -> Lark:
                     maybe_placeholders=False)
     finally:
         _lexer.has_interegular = checked
-
-
-def excerpt(text: str, line: int, column: int) -> str:
-    """The 1-based ``line`` of ``text`` and a caret under ``column``."""
-    lines = text.splitlines()
-    if not 1 <= line <= len(lines):
-        return ""
-    src = lines[line - 1].rstrip("\r")
-    if len(src) > 160:  # keep a window around the column
-        start = max(0, column - 80)
-        src = src[start:start + 160]
-        column -= start
-    return f"  {src}\n  {' ' * (max(column, 1) - 1)}^"
-
-
-def make_error(message: str, text: str, source: str, line: int, column: int,
-               hint: str = "") -> SpecSyntaxError:
-    """A :class:`SpecSyntaxError` with an excerpt of ``text`` at (line, column)."""
-    return SpecSyntaxError(message, source=source, line=line, column=column,
-                           excerpt=excerpt(text, line, column), hint=hint)

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 
 from hrspec.diagnostics import SPEC_WARNINGS
 from hrspec.errors import HrspecError, InputError, SpecError, SpecSyntaxError
-from hrspec.grammar._load import make_error
+from hrspec.errors import make_error
 from hrspec.grammar.hrs import (RESERVED_WORDS, SEMANTICS_WORDS, AssumeDecl, DoneStmt, EnvStmt,
                                 ExpectStmt, FloorDecl, LegendEntry, MapBlock, Name, Spec,
                                 TaskDecl, VisitsStmt, WorldDecl, parse_spec_collect)
