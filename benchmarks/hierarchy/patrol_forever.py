@@ -11,7 +11,8 @@ each in a fresh child process:
   (building and solving local games) until laps 1, 3 and 10 complete, the steps and solves at
   each, and the CPU time of every step (``time.process_time`` around ``Controller.step``) of
   the ``--window`` steps after lap 1: p50, p99 and max over all of them, p99 over those that
-  asked for no new local strategy (solved or shared), and how many did. Building the spec is outside the clock.
+  asked for no new local strategy (solved or shared), and how many did; the same over every
+  step after lap 1 until the run stops (``after_lap1``: at lap 10, or at the window's end). Building the spec is outside the clock.
 * ``omega``: the flat GR(1) game of :mod:`flat` (``solve_flat_gr1``, mission
   ``patrol-forever``: ``G F`` each patrol room and ``G F`` the start room under ``G F open(d)``
   for every door) with omega over dd.cudd; CPU seconds of building the spec, the BDDs and
@@ -26,6 +27,7 @@ JSON. Results go to ``results_patrol_forever.json`` next to this script::
 
     SLUGS_DIR=~/src/slugs python benchmarks/hierarchy/patrol_forever.py --repeat 3
     python benchmarks/hierarchy/patrol_forever.py --quick          # three small rows, no slugs
+    python benchmarks/hierarchy/patrol_forever.py --latency-ab 6x8x5 # step CPU, patrol vs forever
 """
 
 from __future__ import annotations
@@ -120,7 +122,7 @@ def hier_measure(p: BuildingParams, window: int = WINDOW) -> dict:
         ctl.step(x)
         cpu = time.process_time() - started
         run_cpu += cpu
-        if laps and len(steady) < window:
+        if laps:
             steady.append((cpu, len(problem.cache) > known))
         pose: Any = ctl.play[-1][1]
         if w.room_of(pose.cell) == goals[nxt]:
@@ -132,7 +134,8 @@ def hier_measure(p: BuildingParams, window: int = WINDOW) -> dict:
     out.update(finished=ctl.finished or "RUNNING", steps=len(ctl.play) - 1,
                laps=[lap for lap in laps if lap["lap"] in LAPS], solves=problem.solves,
                shared=problem.reused, solve_cpu=clock.seconds)
-    out.update(_latency(steady))
+    out.update(_latency(steady[:window]))
+    out["after_lap1"] = _latency(steady)
     return out
 
 
@@ -143,6 +146,36 @@ def _latency(steady: list[tuple[float, bool]]) -> dict:
     return {"window": len(ms), "p50_ms": pct(ms, .5), "p99_ms": pct(ms, .99),
             "max_ms": max(ms, default=None), "p99_calm_ms": pct(calm, .99),
             "solving_steps": len(ms) - len(calm)}
+
+
+def latency_ab(size: tuple[int, int, int], steps: int = 3000) -> dict:
+    """Step CPU (ms) of the finite ``patrol`` and of ``patrol-forever`` on one building, the two
+    controllers stepped alternately in this process (same machine phase): every step after
+    step 50 that asked for no new local strategy, until the finite patrol is DONE (its
+    steps) and up to ``steps`` (patrol-forever)."""
+    from hrspec.controller.algorithm import Controller
+    from hrspec.controller.environments import make_environment
+    from hrspec.world import open_atom
+    from hrspec.world.generate import building_spec
+    from hrspec.world.problem import WorldProblem
+
+    runs: dict[str, tuple[Any, Any, Any, list[float]]] = {}
+    for mission in ("patrol", MISSION):
+        spec = building_spec(BuildingParams(*size, mission=mission))
+        env = make_environment("random", tuple(spec.world.doors), 0, (), spec.assumptions)
+        problem: Any = WorldProblem(spec, open_doors=env.initial())
+        runs[mission] = (problem, Controller(problem), env, [])
+    for k in range(steps):
+        for problem, ctl, env, ms in runs.values():
+            if ctl.finished:
+                continue
+            x = frozenset(open_atom(d) for d in env.next(k))
+            known, started = len(problem.cache), time.process_time()
+            ctl.step(x)
+            if k > 50 and len(problem.cache) == known:
+                ms.append((time.process_time() - started) * 1000)
+    return {m: {"n": len(ms), "p50_ms": pct(ms, .5), "p99_ms": pct(ms, .99),
+                "finished": ctl.finished or "RUNNING"} for m, (_, ctl, _, ms) in runs.items()}
 
 
 def omega_measure(p: BuildingParams) -> dict:
@@ -230,18 +263,16 @@ def _cpu(r: dict | None, which: str) -> str:
     if r is None:
         return "skip"
     if r.get("status") == "timeout":
-        return f">{TIMEOUT[which]:.0f}"
+        return f">{r.get('wall', TIMEOUT[which]):.0f} wall"
     return "—" if r.get("cpu") is None else f"{r['cpu']:.2f}"
 
 
 def _ratio(h: dict | None, flat: dict | None) -> str:
-    """First-lap solving / flat CPU, as ``1/N``; ``< 1/N`` against a timeout."""
+    """First-lap solving / flat CPU, as ``1/N`` (``—`` against a timeout: its CPU is unknown)."""
     if not h or not h.get("laps") or not flat:
         return "—"
     lap1 = h["laps"][0]["solve_cpu"]
-    if flat.get("status") == "timeout":
-        return f"< 1/{flat.get('wall', 0) / lap1:.0f}"
-    if not flat.get("cpu"):
+    if flat.get("status") != "ok" or not flat.get("cpu"):
         return "—"
     r = lap1 / flat["cpu"]
     return f"1/{1 / r:.0f}" if r < 0.5 else f"{r:.2f}"
@@ -286,6 +317,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--window", type=int, default=WINDOW, metavar="STEPS",
                     help=f"steps after lap 1 whose CPU time is sampled (default {WINDOW})")
     ap.add_argument("--sizes", metavar="FxRxC,…", help="only these buildings")
+    ap.add_argument("--timeout", action="append", default=[], metavar="METHOD=SECONDS",
+                    help="wall-clock limit of one method's child "
+                         f"(default {', '.join(f'{m}={t:.0f}' for m, t in TIMEOUT.items())})")
+    ap.add_argument("--latency-ab", metavar="FxRxC",
+                    help="only compare the step CPU of patrol and patrol-forever on this "
+                         "building, the two stepped alternately in one process")
+    ap.add_argument("--table", metavar="JSON", help="only print the table of a results file")
     ap.add_argument("--child", choices=("hier", "omega"), help=argparse.SUPPRESS)
     ap.add_argument("--size", help=argparse.SUPPRESS)
     ap.add_argument("--out", default=str(HERE / "results_patrol_forever.json"))
@@ -295,6 +333,15 @@ def main(argv: list[str] | None = None) -> int:
         p = BuildingParams(f, r, c, mission=MISSION)
         res = hier_measure(p, args.window) if args.child == "hier" else omega_measure(p)
         print(json.dumps({"status": "ok", **res}), flush=True)
+        return 0
+    for item in args.timeout:
+        method, _, seconds = item.partition("=")
+        TIMEOUT[method] = float(seconds)
+    if args.table:
+        print(table(json.loads(Path(args.table).read_text(encoding="utf-8"))["rows"]), end="")
+        return 0
+    if args.latency_ab:
+        print(json.dumps(latency_ab(_size(args.latency_ab))), flush=True)
         return 0
     sizes = QUICK if args.quick else SIZES
     if args.sizes:
