@@ -31,7 +31,7 @@ from typing import Any, TypeVar
 
 from hrspec.automata.dfa import DBA, DFA
 from hrspec.automata.ops import co_reachable, ignoring
-from hrspec.errors import HrspecError
+from hrspec.errors import HrspecError, LimitExceededError
 from hrspec.hierarchy.plays import Layering
 from hrspec.hierarchy.specs import check_semantics, context_atom, local_spec
 from hrspec.logic.ast import and_, atoms_of
@@ -600,8 +600,12 @@ class WorldProblem:
                               f"automata; the local game of {ctx} assumes {assumption.label}")
         solution: AASolution | GeneralSolution
         if self.concept == "aa":
-            solution = solve_general(arena, spec, assumption, initial=starts, exits=exits,
-                                     read=vertices.read)
+            try:
+                solution = solve_general(arena, spec, assumption, initial=starts, exits=exits,
+                                         read=vertices.read)
+            except LimitExceededError as exc:
+                raise LimitExceededError(f"the local game of {ctx} (layer {layer}) under the "
+                                         f"assumption {assumption.label}: {exc}") from exc
         else:  # winning, cooperative: the assumption plays no part
             solution = solve_assume_admissible(arena, spec, None, concept=self.concept,
                                                initial=starts, exits=exits, prune_done=True,
