@@ -300,16 +300,32 @@ def _write_assumptions(compiled: CompiledSpec, all_ctx: list[tuple[int, str]],
     items: list[tuple[CompiledItem, str, list[str]]] = []
     for n, c in enumerate(conjuncts):
         say(f"assumption {n + 1}/{len(conjuncts)}")
-        dba = compiled.conjunct_dbas()[n]
-        stem = f"assumptions/{n}"
         text = to_str(c, "ltl")
-        write(f"{stem}.json", _aut_json(dba, {"assumption": n, "formula": text}))
-        dot = automaton_dot(dba, label=text)
-        write(f"{stem}.dot", dot)
         users = [f"l{layer}:{ctx}" for layer, ctx in all_ctx
                  if atoms_of(c) <= set(local_game(spec.world, layer, ctx).env_atoms)]
-        items.append((_aut_item("assumption", stem, text, dba, dot, "automaton"), text, users))
+        for stem, aut, meta, label in _conjunct_automata(compiled, n, c, text):
+            write(f"{stem}.json", _aut_json(aut, meta))
+            dot = automaton_dot(aut, label=label)
+            write(f"{stem}.dot", dot)
+            items.append((_aut_item("assumption", stem, label, aut, dot, "automaton"), label,
+                          users))
     return items
+
+
+def _conjunct_automata(compiled: CompiledSpec, n: int, c, text: str) -> list[tuple]:
+    """``(stem, automaton, JSON fields, title)`` of conjunct ``n``: its DBA, or for a conjunct
+    beyond DBA (persistence) the automata of its Emerson–Lei condition
+    (:func:`hrspec.solver.aa_general.assumption_from_ltl`), ``assumptions/N.I``."""
+    dba = compiled.conjunct_dba(n)
+    if dba is not None:
+        return [(f"assumptions/{n}", dba, {"assumption": n, "formula": text}, text)]
+    from hrspec.solver.aa_general import assumption_from_ltl
+
+    general = assumption_from_ltl(c)
+    cond = str(general.condition)
+    return [(f"assumptions/{n}.{i}", aut,
+             {"assumption": n, "formula": text, "condition": cond, "automaton": i},
+             f"{text} [automaton {i} of {cond}]") for i, aut in enumerate(general.automata)]
 
 
 def _write_context(compiled: CompiledSpec, layer: int, ctx: str,

@@ -29,6 +29,7 @@ from hrspec.solver.assume_admissible import AASolution
 from hrspec.solver.emerson_lei import Inf, and_
 from hrspec.world import load_reference_spec, load_spec
 from hrspec.world.arenas import local_assumptions
+from hrspec.world.compiled import CompiledSpec
 from hrspec.world.general_aa import GeneralSolution, local_assumption
 from hrspec.world.layering import contexts
 from hrspec.world.problem import WorldProblem
@@ -118,17 +119,26 @@ def _gf_as_emerson_lei(conjuncts):
     return Assumption(automata, and_(*(Inf(i) for i in range(len(automata)))))
 
 
+class _EmersonLeiSpec(CompiledSpec):
+    """The compile stage with every local assumption given as an Emerson–Lei assumption."""
+
+    __slots__ = ()
+
+    def local_assumption(self, layer, context):
+        conjuncts = self.local_assumptions(layer, context)
+        return _gf_as_emerson_lei(conjuncts) if conjuncts else None
+
+
 def _compare_reductions(spec) -> int:
     """Both reductions on every local game of ``spec`` (explicit arenas): equal realizability
     from every start. Returns how many games had an assumption."""
     old = WorldProblem(spec, share=False, games="explicit")
-    new = WorldProblem(spec, share=False, games="explicit")
+    new = WorldProblem(spec, share=False, games="explicit", compiled=_EmersonLeiSpec(spec))
     compared = 0
     for layer, ctx, target in _games(old):
         conjuncts = local_assumptions(spec, layer, ctx)
         if not conjuncts:
             continue
-        new._dbas[(layer, ctx)] = _gf_as_emerson_lei(conjuncts)
         a, b = old.strategy(layer, ctx, target), new.strategy(layer, ctx, target)
         assert isinstance(b.solution, GeneralSolution)
         assert a.solution.realizable == b.solution.realizable, (layer, ctx, target)
@@ -360,3 +370,18 @@ def test_tiny_world_strategies_are_aa_winning_for_the_oracle(assume):
                 assert OR.brute_force_aa(owner, succ, win1, win2, b) in (None, "too many")
             checked += 1
     assert checked > 0
+
+
+def test_compile_writes_the_automata_of_a_persistence_conjunct(tmp_path):
+    import json
+
+    from hrspec.cli import main
+
+    src = tmp_path / "s.hrs"
+    src.write_text(_text().replace(GF_LINE, f"assume {SPECS['mixed']}"))
+    assert main(["compile", str(src), "-O", str(tmp_path / "out")]) == 0
+    first = json.loads((tmp_path / "out" / "assumptions" / "0.json").read_text())
+    assert first["formula"] == "G F open_d1" and "condition" not in first
+    fg = json.loads((tmp_path / "out" / "assumptions" / "2.0.json").read_text())
+    assert fg["formula"] == "F G open_d3" and fg["condition"] == "Fin(0)"
+    assert not (tmp_path / "out" / "assumptions" / "2.json").exists()
