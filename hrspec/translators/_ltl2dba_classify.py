@@ -16,6 +16,7 @@ Syntactic classes (Manna & Pnueli; Černá & Pelánek 2003), on NNF formulas:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from hrspec.automata.bdd import manager, var
 from hrspec.errors import UnsupportedFormulaError
@@ -24,7 +25,7 @@ from hrspec.logic.ast import FALSE, TRUE, Formula, Op
 from hrspec.logic.nnf import nnf, simplify
 from hrspec.logic.printer import to_str
 
-__all__ = ["prepare", "Prepared", "COS", "SAF", "REC", "is_gf"]
+__all__ = ["prepare", "Prepared", "COS", "SAF", "REC", "is_gf", "is_propositional", "prop_guard"]
 
 COS, SAF, REC = 1, 2, 4
 _BOOL = (Op.AND, Op.OR)
@@ -73,7 +74,7 @@ def _class_name(flags: int) -> str:
 def _propositional_constants(f: Formula) -> Formula:
     """Replace each propositional subformula that is valid or unsatisfiable by its constant."""
     bdd = manager()
-    guards: dict[Formula, object] = {}
+    guards: dict[Formula, Any] = {}
 
     def step(node: Formula, kids: tuple[Formula, ...]) -> Formula:
         op = node.op
@@ -120,11 +121,12 @@ def _persistence_error(sub: Formula, whole: Formula, reason: str, klass: str,
     return err
 
 
-def _is_propositional(f: Formula) -> bool:
+def is_propositional(f: Formula) -> bool:
+    """Whether ``f`` has no temporal operator."""
     return all(n.op in _LIT or n.op in _BOOL for n in A.postorder(f))
 
 
-def _prop_guard(f: Formula):
+def prop_guard(f: Formula) -> Any:
     """The BDD of a propositional formula."""
     bdd = manager()
 
@@ -150,15 +152,15 @@ def _absorb_into_eventually(kids: tuple[Formula, ...]) -> tuple[Formula, ...]:
     """Drop propositional disjuncts x implied by a propositional y of a disjunct F y
     (``x | F y`` is ``F y`` when x implies y; so ``G (!o -> F o)`` becomes ``G F o``)."""
     targets = [k.args[0] for k in kids
-               if k.op is Op.EVENTUALLY and _is_propositional(k.args[0])]
+               if k.op is Op.EVENTUALLY and is_propositional(k.args[0])]
     if not targets:
         return kids
     bdd = manager()
-    tg = [_prop_guard(y) for y in targets]
+    tg = [prop_guard(y) for y in targets]
     keep = []
     for k in kids:
-        if k.op is not Op.EVENTUALLY and _is_propositional(k):
-            g = _prop_guard(k)
+        if k.op is not Op.EVENTUALLY and is_propositional(k):
+            g = prop_guard(k)
             if any((g & ~t) == bdd.false for t in tg):
                 continue
         keep.append(k)
@@ -265,7 +267,7 @@ class _Classifier:
             self.flags[out] = COS | REC
             return out
         inner = k.args[0] if k.op is Op.ALWAYS else None
-        exact = inner is not None and _is_propositional(inner)
+        exact = inner is not None and is_propositional(inner)
         if fk & SAF:
             raise _persistence_error(
                 out, self.whole, f"F is applied to the safety formula {_show(k)}, which makes "

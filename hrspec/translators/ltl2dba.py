@@ -50,10 +50,10 @@ from hrspec.logic.printer import to_str
 from hrspec.translators._ltl2dba_classify import (
     COS,
     Prepared,
-    _is_propositional,
-    _prop_guard,
     is_gf,
+    is_propositional,
     prepare,
+    prop_guard,
 )
 
 __all__ = ["ltl_to_dba", "DEFAULT_MAX_STATES"]
@@ -553,9 +553,9 @@ def _recurrence_goals(f: Formula) -> list[Guard] | None:
     """The guards ``g_i`` of a normal form ``G F g_1 & … & G F g_k`` with propositional
     ``g_i`` (in conjunct order), else None."""
     conj = _conjuncts(f)
-    if not all(is_gf(c) and _is_propositional(c.args[0].args[0]) for c in conj):
+    if not all(is_gf(c) and is_propositional(c.args[0].args[0]) for c in conj):
         return None
-    return [_prop_guard(c.args[0].args[0]) for c in conj]
+    return [prop_guard(c.args[0].args[0]) for c in conj]
 
 
 def _round_robin(goals: list[Guard]) -> tuple[list[bool], list[dict[int, Guard]]]:
