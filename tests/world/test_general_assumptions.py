@@ -33,7 +33,7 @@ from hrspec.world.compiled import CompiledSpec
 from hrspec.world.general_aa import GeneralSolution, local_assumption
 from hrspec.world.layering import contexts
 from hrspec.world.problem import WorldProblem
-from tests.controller.random_worlds import check_tasks, random_world, run_env
+from tests.controller.random_worlds import ENV_KINDS, check_tasks, random_world, run_env
 
 REFERENCE = load_reference_spec()
 GF_LINE = "assume forall d in doors: G F open(d)"
@@ -92,8 +92,11 @@ def test_what_stays_out_is_a_positioned_error_naming_the_class(assume, bad):
 # --------------------------------------------------------------------------- solving
 
 
-def test_dba_assumptions_keep_todays_path():
-    problem = WorldProblem(REFERENCE)
+@pytest.mark.parametrize("seed", [None, 0, 1, 2])
+def test_dba_assumptions_keep_todays_path(seed):
+    spec = REFERENCE if seed is None else load_spec(random_world(random.Random(seed)).text,
+                                                    "random.hrs")
+    problem = WorldProblem(spec)
     for layer, ctx, target in _games(problem):
         assert not isinstance(problem._assumption(layer, ctx), Assumption)
         assert isinstance(problem.strategy(layer, ctx, target).solution, AASolution)
@@ -213,7 +216,7 @@ def test_random_worlds_with_persistence_against_every_env_kind(seed):
     plan = random_world(rng)
     text = _persistent(plan.text, rng)
     spec = load_spec(text, "random.hrs")
-    for env in ("random", "admissible"):
+    for env in ENV_KINDS:  # the scripted kinds open every door for good after the run
         result = run_env(spec, plan, env, seed=seed, steps=300)
         assert result.monitors.ok, (env, result.monitors)
         assert result.assumptions.ok
