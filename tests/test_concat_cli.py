@@ -16,7 +16,7 @@ from hrspec.cli import main
 from hrspec.logic.printer import to_str
 from hrspec.world import contexts, load_reference_spec, post
 from tests.oracles.semantics import ltlf_holds
-from tests.oracles.strategies import formulas
+from tests.strategies import formulas
 
 SETTINGS = settings(max_examples=30, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow,

@@ -14,8 +14,7 @@ from hrspec.automata.words import parse_lasso, parse_word
 from hrspec.cli import main
 from hrspec.logic.printer import to_str
 from tests.oracles.semantics import ltl_holds_lasso, ltlf_holds
-from tests.oracles.strategies import formulas
-from tests.translators.test_ltl2dba import recurrence
+from tests.strategies import c_as_b, formulas, lassos_by_size, recurrence
 
 SETTINGS = settings(max_examples=50, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow,
@@ -49,15 +48,6 @@ def shortest_finite(f, g, max_len):
     return None
 
 
-def lassos_by_size(max_size):
-    """Every lasso (u, v) with |u| + |v| = n, for n = 1 .. max_size, in order of n."""
-    for n in range(1, max_size + 1):
-        for k in range(n):
-            for u in itertools.product(LETTERS, repeat=k):
-                for v in itertools.product(LETTERS, repeat=n - k):
-                    yield u, v
-
-
 def shortest_lasso(f, g, max_size):
     return next(((u, v) for u, v in lassos_by_size(max_size)
                  if ltl_holds_lasso(f, u, v) != ltl_holds_lasso(g, u, v)), None)
@@ -89,7 +79,7 @@ def test_a_formula_is_equivalent_to_its_double_negation(capsys, f):
 @SETTINGS
 @given(recurrence(1), recurrence(1))
 def test_ltl_witness_is_a_shortest_lasso(capsys, f, g):
-    f, g = _two_atoms(f), _two_atoms(g)
+    f, g = c_as_b(f), c_as_b(g)
     code, out = run(capsys, "--ltl", "-f", to_str(f, "ltl"), "-g", to_str(g, "ltl"))
     assert code in (0, 1), out
     brute = shortest_lasso(f, g, 3)
@@ -102,14 +92,6 @@ def test_ltl_witness_is_a_shortest_lasso(capsys, f, g):
     assert accepted_by == ("-f" if ltl_holds_lasso(f, u, v) else "-g")
     size = len(u) + len(v)
     assert size == len(brute[0]) + len(brute[1]) if brute is not None else size > 3
-
-
-def _two_atoms(f):
-    """``f`` with the atom c read as b (the recurrence strategy draws from a, b, c)."""
-    from hrspec.logic import ast as A
-
-    return A.fold(f, lambda node, kids: A.atom("b") if node.op is A.Op.ATOM and node.name == "c"
-                  else (node if not kids else A.make(node.op, kids, node.name)))
 
 
 @pytest.mark.parametrize("a, b, expected", [

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from hrspec.logic import ast as A
 from tests.oracles import ltl_holds_lasso, ltlf_holds
-from tests.oracles.strategies import formulas, lassos, traces
+from tests.strategies import formulas, lassos, traces
 
 a, b, c = A.atom("a"), A.atom("b"), A.atom("c")
 E = frozenset()

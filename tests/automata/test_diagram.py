@@ -16,7 +16,7 @@ from hrspec.automata.diagram import Diagram, DiagramEdges, from_rows, minimize_d
 from hrspec.automata.minimize import minimize
 from tests.ltlf_text import ltlf_to_dfa
 from tests.oracles.semantics import ltlf_holds
-from tests.oracles.strategies import formulas, traces
+from tests.strategies import formulas, traces
 
 SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 ABC = ("a", "b", "c")

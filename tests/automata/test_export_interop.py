@@ -17,7 +17,7 @@ from hrspec.automata.interop import from_automata_lib, to_automata_lib
 from hrspec.errors import HrspecError
 from tests.ltlf_text import ltlf_to_dfa
 from tests.oracles.semantics import ltlf_holds
-from tests.oracles.strategies import formulas
+from tests.strategies import formulas
 
 SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 

@@ -13,9 +13,7 @@ from hrspec.grammar.formula import parse_formula
 from hrspec.translators.ltl2dba import ltl_to_dba
 from tests.ltlf_text import ltlf_to_dfa
 from tests.oracles.semantics import ltl_holds_lasso, ltlf_holds
-from tests.oracles.strategies import formulas
-from tests.test_equiv import _two_atoms, lassos_by_size
-from tests.translators.test_ltl2dba import recurrence
+from tests.strategies import c_as_b, formulas, lassos_by_size, recurrence
 
 SETTINGS = settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
@@ -23,7 +21,7 @@ SETTINGS = settings(max_examples=50, deadline=None, suppress_health_check=[Healt
 @SETTINGS
 @given(recurrence(1), recurrence(1))
 def test_difference_is_a_shortest_lasso_of_a_minus_b(f, g):
-    f, g = _two_atoms(f), _two_atoms(g)
+    f, g = c_as_b(f), c_as_b(g)
     w = ops.omega_difference(ltl_to_dba(f), ltl_to_dba(g))
     brute = next(((u, v) for u, v in lassos_by_size(3)
                   if ltl_holds_lasso(f, u, v) and not ltl_holds_lasso(g, u, v)), None)

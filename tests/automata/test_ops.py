@@ -13,7 +13,7 @@ from hrspec.automata.minimize import canonical, minimize
 from hrspec.logic import ast as A
 from tests.ltlf_text import ltlf_to_dfa
 from tests.oracles.semantics import ltlf_holds
-from tests.oracles.strategies import formulas, traces
+from tests.strategies import formulas, traces
 
 SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 SMALL = formulas(("a", "b"), max_depth=3)

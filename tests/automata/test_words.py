@@ -12,7 +12,7 @@ from hrspec.errors import SpecSyntaxError
 from hrspec.translators.ltl2dba import ltl_to_dba
 from tests.ltlf_text import ltlf_to_dfa
 from tests.oracles.semantics import ltl_holds_lasso, ltlf_holds
-from tests.oracles.strategies import formulas, lassos, traces
+from tests.strategies import formulas, lassos, traces
 
 SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 ODD = ("a", "at(f1.hall)", "ctx:f1.kitchen", "my atom", "f(x,y)", "_b2")

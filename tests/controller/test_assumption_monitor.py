@@ -19,7 +19,7 @@ from hrspec.controller.environments import (FOREVER, Environment, ScriptEnv, Scr
 from hrspec.logic import ast as A
 from hrspec.world import load_spec
 from tests.oracles.semantics import ltl_holds_lasso
-from tests.oracles.strategies import formulas, lassos
+from tests.strategies import formulas, lassos
 
 pytest.importorskip("hrspec.logic.evaluate")
 from hrspec.controller.assumptions import (AssumptionReport, check_assumptions,  # noqa: E402

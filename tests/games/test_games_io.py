@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from hypothesis import given, settings
 
-from games_strategies import games
+from tests.strategies import games
 from hrspec.cli import main
 from hrspec.errors import GameError, LimitExceededError
 from hrspec.games.arena import Arena, arena_from_game_graph

@@ -1,5 +1,5 @@
 """The numpy and compiled Zielonka kernels equal the pure-Python reference; priority promotion
-agrees on regions (its strategies are checked by the solver suite in test_games_solvers.py)."""
+agrees on regions (its strategies are checked by the solver suite in tests/solver/test_parity.py)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from games_strategies import games
+from tests.strategies import games
 from hrspec.errors import GameError
 from hrspec.games.arena import Arena
 from hrspec.solver.objectives import Parity

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from games_strategies import games
+from tests.strategies import games
 from hrspec.errors import GameError
 from hrspec.formats.pgsolver import parse_pgsolver, parse_pgsolver_reference, write_pgsolver
 from hrspec.formats.pgsolver_fast import parse_well_formed

@@ -22,7 +22,7 @@ from hrspec.grammar.formula import parse_formula
 from hrspec.logic import ast as A
 from hrspec.logic.printer import to_str
 from tests.oracles.semantics import ltlf_holds
-from tests.oracles.strategies import formulas
+from tests.strategies import formulas
 
 a, b, c, d = (A.atom(n) for n in "abcd")
 NOT, AND, OR, IMP, IFF = A.not_, A.and_, A.or_, A.implies, A.iff

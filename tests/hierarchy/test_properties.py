@@ -33,7 +33,7 @@ from hrspec.hierarchy.specs import SEMANTICS, context_atom, local_spec, psi_form
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 from hrspec.world import context_of, flat_game, load_spec, local_game
 from tests.oracles.semantics import ltlf_holds
-from tests.oracles.strategies import formulas
+from tests.strategies import formulas
 
 SETTINGS = settings(max_examples=60, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])

@@ -7,7 +7,7 @@ from hypothesis import given, settings, strategies as st
 from hrspec.hierarchy.specs import SEMANTICS, context_atom, local_spec
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 from tests.oracles.semantics import ltlf_holds
-from tests.oracles.strategies import formulas
+from tests.strategies import formulas
 
 HERE, NEXT, OTHER = "here", "next", "other"
 CTX = st.sampled_from([context_atom(HERE), context_atom(NEXT), context_atom(OTHER)])

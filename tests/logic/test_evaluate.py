@@ -11,7 +11,7 @@ from hrspec.logic import ast as A
 from hrspec.errors import LimitExceededError
 from hrspec.logic.evaluate import can_extend, holds, holds_lasso, prefix_holds, witness
 from tests.oracles import ltl_holds_lasso, ltlf_holds
-from tests.oracles.strategies import formulas, lassos, traces
+from tests.strategies import formulas, lassos, traces
 
 a, b, c = A.atom("a"), A.atom("b"), A.atom("c")
 E = frozenset()

@@ -9,7 +9,7 @@ from hrspec.errors import UnsupportedFormulaError
 from hrspec.logic import ast as A
 from hrspec.logic.nnf import empty_trace_value, is_nnf, nnf, simplify
 from tests.oracles import ltl_holds_lasso, ltlf_holds
-from tests.oracles.strategies import formulas, lassos, traces
+from tests.strategies import formulas, lassos, traces
 
 a, b, c = A.atom("a"), A.atom("b"), A.atom("c")
 T, F_ = A.TRUE, A.FALSE

@@ -1,4 +1,4 @@
-"""Test oracles: brute-force reference semantics and hypothesis strategies.
+"""Test oracles: brute-force reference semantics (formulas, games, assume-admissible games).
 
 The semantics in :mod:`tests.oracles.semantics` are written directly from the
 textbook definitions and share no code with :mod:`hrspec` (they only read the

@@ -1,26 +1,13 @@
-"""Hypothesis strategies and a brute-force oracle for game tests (no solver code used)."""
+"""A brute-force oracle for games: the winner by enumerating positional strategies (no
+solver code used). Random games are drawn by :func:`tests.strategies.games`."""
 
 from __future__ import annotations
 
 import itertools
 
-from hypothesis import strategies as st
+from hrspec.games.arena import Arena
 
-from hrspec.games.arena import Arena, csr_from_lists
-
-
-@st.composite
-def games(draw, max_vertices: int = 30, max_degree: int = 3, max_priority: int = 6, min_vertices: int = 1):
-    """(arena, priorities): a random serial game."""
-    n = draw(st.integers(min_vertices, max_vertices))
-    owners = draw(st.lists(st.integers(0, 1), min_size=n, max_size=n))
-    succs = []
-    for _ in range(n):
-        s = draw(st.lists(st.integers(0, n - 1), min_size=1, max_size=max_degree, unique=True))
-        succs.append(sorted(s))
-    prios = draw(st.lists(st.integers(0, max_priority), min_size=n, max_size=n))
-    off, tgt = csr_from_lists(succs)
-    return Arena.from_csr(owners, off, tgt), prios
+__all__ = ["lasso", "all_positional", "oracle_winner"]
 
 
 def lasso(start: int, move: dict[int, int]) -> tuple[list[int], list[int]]:

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from hrspec.solver.buchi import solve_generalized_buchi
 from hrspec.solver.objectives import Buchi, solve_zero_sum
 from hrspec.solver.verify import verify
-from tests.games.games_strategies import games
+from tests.strategies import games
 
 FAST = settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
@@ -32,7 +32,7 @@ def _reach_closure(n, succ):
 def _genbuchi_oracle(arena, sets):
     """Player 1 wins from v iff some positional strategy of player 1 leaves player 0
     no reachable cycle meeting every set (player 1 is positional; player 0 is free)."""
-    from tests.games.games_strategies import all_positional
+    from tests.oracles.games import all_positional
 
     n = arena.num_vertices
     won1 = [False] * n

@@ -14,7 +14,8 @@ from hrspec.solver.objectives import (Buchi, CoBuchi, Parity, Reach, Safety, as_
 from hrspec.solver.parity import PARITY_ALGORITHMS, solve_parity
 from hrspec.solver.verify import verify
 from hrspec.solver.zero_sum import TargetSolver
-from tests.games.games_strategies import games, oracle_winner
+from tests.oracles.games import oracle_winner
+from tests.strategies import games
 
 TARGET_SOLVERS: dict[type, TargetSolver] = {Reach: solve_reachability, Safety: solve_safety,
                                             Buchi: solve_buchi, CoBuchi: solve_cobuchi}

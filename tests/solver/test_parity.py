@@ -12,7 +12,8 @@ from hrspec.solver.objectives import Parity
 from hrspec.solver.parity import PARITY_ALGORITHMS, compress_priorities, solve_parity, zielonka
 from hrspec.solver.verify import verify
 from hrspec.solver.zero_sum import ParitySolver
-from tests.games.games_strategies import games, oracle_winner
+from tests.oracles.games import oracle_winner
+from tests.strategies import games
 
 SOLVERS: dict[str, ParitySolver] = dict(PARITY_ALGORITHMS)
 PARITY = sorted(SOLVERS)

@@ -13,62 +13,13 @@ from hrspec.grammar.formula import parse_formula
 from hrspec.logic import ast as A
 from hrspec.translators.ltl2dba import ltl_to_dba
 from tests.oracles.semantics import ltl_holds_lasso
-from tests.oracles.strategies import lassos
+from tests.strategies import cosafety, lassos, recurrence, safety
 
 ATOMS = ("a", "b", "c")
 
 
 def P(text: str) -> A.Formula:
     return parse_formula(text, logic="ltl")
-
-
-# ----------------------------------------------------------------- formula strategies
-
-_lits = st.sampled_from([A.atom(x) for x in ATOMS] + [A.not_(A.atom(x)) for x in ATOMS]
-                        + [A.TRUE, A.FALSE])
-
-
-def _grow(leaves, unary, binary, depth):
-    level = leaves
-    for _ in range(depth):
-        sub = level
-        level = st.one_of(
-            leaves,
-            st.tuples(st.sampled_from(unary), sub).map(lambda t: t[0](t[1])),
-            st.tuples(st.sampled_from(binary), sub, sub).map(lambda t: t[0](t[1], t[2])),
-        )
-    return level
-
-
-def cosafety(depth: int = 2):
-    return _grow(_lits, (A.next_, A.eventually),
-                 (A.and_, A.or_, A.until, A.srelease), depth)
-
-
-def safety(depth: int = 2):
-    return _grow(_lits, (A.next_, A.always), (A.and_, A.or_, A.release, A.wuntil), depth)
-
-
-def recurrence(depth: int = 2):
-    """Only shapes of the syntactic recurrence class (some written with ! and ->)."""
-    leaves = st.one_of(cosafety(2), safety(2))
-    level = leaves
-    for _ in range(depth):
-        sub = level
-        level = st.one_of(
-            leaves,
-            st.tuples(st.sampled_from((A.next_, A.always, A.wnext)), sub).map(lambda t: t[0](t[1])),
-            st.tuples(st.sampled_from((A.and_, A.or_, A.release, A.wuntil)), sub, sub)
-            .map(lambda t: t[0](t[1], t[2])),
-            st.tuples(sub, cosafety(1)).map(lambda t: A.until(t[0], t[1])),
-            st.tuples(cosafety(1), sub).map(lambda t: A.srelease(t[0], t[1])),
-            # !safety is co-safety; safety -> rec is !safety | rec
-            st.tuples(safety(1), sub).map(lambda t: A.implies(t[0], t[1])),
-            st.tuples(cosafety(1), sub).map(lambda t: A.or_(A.not_(A.always(A.not_(t[0]))), t[1])),
-            sub.map(lambda f: A.not_(A.not_(f))),
-            cosafety(1).map(lambda f: A.always(A.eventually(f))),
-        )
-    return level
 
 
 def _check(f, prefix, loop):

@@ -96,8 +96,8 @@ from hypothesis import strategies as st  # noqa: E402
 
 from hrspec.automata.words import format_lasso  # noqa: E402
 from hrspec.logic.printer import to_str  # noqa: E402
-from tests.oracles.strategies import lassos  # noqa: E402
-from tests.translators.test_ltl2dba import recurrence  # noqa: E402
+from tests.strategies import lassos  # noqa: E402
+from tests.strategies import recurrence  # noqa: E402
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow,

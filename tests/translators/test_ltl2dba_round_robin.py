@@ -15,7 +15,7 @@ from hrspec.translators import ltl2dba as M
 from hrspec.translators._ltl2dba_classify import prepare
 from hrspec.translators.ltl2dba import ltl_to_dba
 from tests.oracles.semantics import ltl_holds_lasso
-from tests.oracles.strategies import lassos
+from tests.strategies import lassos
 
 
 def P(text: str) -> A.Formula:

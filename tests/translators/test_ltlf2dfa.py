@@ -14,7 +14,7 @@ from hrspec.grammar.formula import parse_formula
 from hrspec.logic import ast as A
 from tests.ltlf_text import ltlf_to_dfa
 from tests.oracles.semantics import ltlf_holds
-from tests.oracles.strategies import formulas, traces
+from tests.strategies import formulas, traces
 
 ATOMS = ("a", "b", "c")
 SETTINGS = settings(max_examples=150, deadline=None,

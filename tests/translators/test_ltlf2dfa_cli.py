@@ -73,7 +73,7 @@ from hypothesis import strategies as st  # noqa: E402
 from hrspec.automata.words import format_word  # noqa: E402
 from hrspec.logic.printer import to_str  # noqa: E402
 from tests.oracles.semantics import ltlf_holds  # noqa: E402
-from tests.oracles.strategies import formulas, traces  # noqa: E402
+from tests.strategies import formulas, traces  # noqa: E402
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow,

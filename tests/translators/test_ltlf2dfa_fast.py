@@ -13,7 +13,7 @@ from hrspec.grammar.formula import parse_formula
 from hrspec.translators import ltlf2dfa as L
 from tests.ltlf_text import ltlf_to_dfa
 from tests.oracles.semantics import ltlf_holds
-from tests.oracles.strategies import formulas, traces
+from tests.strategies import formulas, traces
 
 SETTINGS = settings(max_examples=80, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow])

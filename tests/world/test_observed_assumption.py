@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from hrspec.grammar.formula import parse_formula
 from hrspec.world import observed_assumption
 from tests.oracles.semantics import ltl_holds_lasso
-from tests.oracles.strategies import formulas
+from tests.strategies import formulas
 
 DOORS = ("a", "b")
 ATOMS = tuple(f"open_{d}" for d in DOORS)

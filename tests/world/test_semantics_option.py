@@ -22,7 +22,7 @@ from hrspec.world.generate import BuildingParams, generate_building
 from hrspec.world import contexts, local_game
 from hrspec.world.model import Cell, Pose
 from tests.oracles.semantics import ltlf_holds
-from tests.oracles.strategies import formulas
+from tests.strategies import formulas
 
 # Floor f1: alpha (start at 6:9), door d1, beta with the stair to f2, door d2, ward.
 # Floor f2: the stair lands in cellar.
