@@ -210,7 +210,8 @@ def _task_text(spec: LoadedSpec) -> str:
     raise ValueError(f"{spec.name} has no top task")  # pragma: no cover - spec.infinite
 
 
-def check_top(spec: LoadedSpec, laps: TopLaps, admissible: bool) -> MonitorReport:
+def check_top(spec: LoadedSpec, laps: TopLaps, admissible: bool, *,
+              stopped_at_start: bool = False) -> MonitorReport:
     """The monitors of an infinite top play (:func:`top_laps`).
 
     * ``thm:SoundnessRecursivePlay`` — the top play's automaton never enters a rejecting sink
@@ -220,9 +221,13 @@ def check_top(spec: LoadedSpec, laps: TopLaps, admissible: bool) -> MonitorRepor
       the top task;
     * ``recorded lasso`` — the recorded play after the repeated state repeats the loop (a
       wrong lasso would make the previous check meaningless).
+
+    A task that cannot be met from the initial letter on is a property of the problem, not of
+    the controller: with ``stopped_at_start`` (the play ended STUCK at step 0) a sink at step 0
+    is no failure.
     """
     where = f"top layer, building {spec.world.name}"
-    if laps.sink_step is not None:
+    if laps.sink_step is not None and not (stopped_at_start and laps.sink_step == 0):
         return MonitorReport(False, "thm:SoundnessRecursivePlay", laps.sink_step,
                              f"{where}: the projected play can no longer satisfy "
                              f"{_task_text(spec)} (its automaton entered a rejecting sink)")

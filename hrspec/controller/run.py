@@ -206,7 +206,8 @@ def run_mission(spec: LoadedSpec, *, env: str = "random", seed: int = 0, steps: 
     if watch is not None:
         laps = top_laps(spec, problem.layering, controller.play, watch.repeat)
         if report.ok:
-            report = check_top(spec, laps, admissible)
+            report = check_top(spec, laps, admissible,
+                               stopped_at_start=finished == "STUCK" and len(controller.play) == 1)
     return RunResult(spec, env, seed, problem, controller, tuple(records),
                      verdict_of(controller, kept), verdict_line(controller, kept, records, laps),
                      report, kept, stuck_reason(controller, records, internal=True), laps)
