@@ -21,7 +21,7 @@ from hrspec.errors import HrspecError, SpecError
 from hrspec.logic import ast as A
 from hrspec.world import load_spec, reference_spec_text
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 INTERNAL = re.compile(r"\b(?:at|open|closed|holding)_[a-z0-9_]+|ctx:|\b(?:env|sys)\(|·|\[whole\]"
                       r"|\[prefix\]|#")
 F1_TASK = "task f1:       holding(bottle) -> F at(kitchen)"

@@ -19,7 +19,7 @@ from hrspec.cli import main
 from hrspec.cli._status import EXIT_STATUS, GameStatus, RunStatus, Status, run_status
 from hrspec.controller.run import Verdict
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 LINE = """\
 spec line
