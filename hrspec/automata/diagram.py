@@ -20,7 +20,7 @@ from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from hrspec.automata.bdd import Guard, guard_key, manager, var
+from hrspec.automata.bdd import Guard, manager, var
 from hrspec.errors import LimitExceededError
 
 __all__ = ["Diagram", "DiagramEdges", "NodeTable", "from_rows", "product", "product_pruned",
@@ -401,10 +401,7 @@ class _PairWalk:
             memo[key] = r
             return r
 
-        try:
-            return go(*top)
-        finally:
-            del go  # the closure refers to itself
+        return go(*top)  # a reference cycle (go's closure), of plain data only
 
     def _root_iterative(self, top: tuple[int, int],
                         leaf: Callable[[int, int], int | None]) -> int:
