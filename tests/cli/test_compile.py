@@ -187,7 +187,7 @@ def test_byte_identical(no_dot_tree, tmp_path, monkeypatch):
     write_compile_output(SPEC, again)
     assert tree(again) == tree(root)
     # recompiling into a used directory gives the same tree (files hrspec did not write
-    # are kept: tests/test_safe_output.py)
+    # are kept: tests/test_output.py)
     write_compile_output(SPEC, again)
     assert tree(again) == tree(root)
 
