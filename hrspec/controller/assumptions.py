@@ -32,6 +32,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from itertools import combinations, product
 from math import gcd
+from typing import Literal
 
 from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula, Op
@@ -231,7 +232,7 @@ def _robot_labels(spec: LoadedSpec, poses: Sequence[Pose], n: int) -> tuple[
 
 
 def _robot_conjunct(c: Formula, prefix: list[Letter], cont, robot, door_of: dict[str, str]
-                    ) -> _Violation | bool | None:
+                    ) -> _Violation | Literal[True] | None:
     """A conjunct over door and robot atoms on the play and the environment's future (``cont``;
     None: unknown): True when it holds whatever the robot (and an unknown environment) does
     next, a violation when it fails whatever they do, None when that depends on them (or on
@@ -242,7 +243,7 @@ def _robot_conjunct(c: Formula, prefix: list[Letter], cont, robot, door_of: dict
     n = len(prefix)
     if cont is None:
         env = list(prefix)
-        loop = [frozenset()]
+        loop: list[frozenset[str]] = [frozenset()]
         later = atoms | frozenset(door_of)  # unknown in the loop
     else:
         env = prefix + [frozenset(open_atom(d) for d in x) for x in cont[0]]
@@ -286,77 +287,88 @@ def holds_lasso3(formula: Formula, prefix: Sequence[tuple[frozenset[str], frozen
         raise ValueError("the loop of a lasso word must be non-empty")
     n, start = len(letters), len(prefix)
     succ = list(range(1, n)) + [start]
-
-    def and3(x, y):
-        if x is False or y is False:
-            return False
-        return None if x is None or y is None else True
-
-    def or3(x, y):
-        if x is True or y is True:
-            return True
-        return None if x is None or y is None else False
-
-    def not3(x):
-        return None if x is None else not x
-
-    def until(a, b):
-        # least fixpoint of r = b | (a & X r) in the order False < None < True
-        r: list = [False] * n
-        changed = True
-        while changed:
-            changed = False
-            for p in range(n - 1, -1, -1):
-                v = or3(b[p], and3(a[p], r[succ[p]]))
-                if v != r[p]:
-                    r[p], changed = v, True
-        return r
-
-    def neg(a):
-        return [not3(x) for x in a]
-
-    true = [True] * n
-    val: dict[Formula, list] = {}
+    val: dict[Formula, list[Tri]] = {}
     for node in A.postorder(formula):
-        op = node.op
-        k = [val[c] for c in node.args]
-        if op is Op.TRUE:
-            r = true
-        elif op in (Op.FALSE, Op.LAST):
-            r = [False] * n
-        elif op is Op.ATOM:
-            r = [None if node.name in unknown else node.name in known
-                 for known, unknown in letters]
-        elif op is Op.NOT:
-            r = neg(k[0])
-        elif op in (Op.AND, Op.OR):
-            f = and3 if op is Op.AND else or3
-            r = list(k[0])
-            for other in k[1:]:
-                r = [f(x, y) for x, y in zip(r, other)]
-        elif op is Op.IMPLIES:
-            r = [or3(not3(x), y) for x, y in zip(k[0], k[1])]
-        elif op is Op.IFF:
-            r = [None if x is None or y is None else x == y for x, y in zip(k[0], k[1])]
-        elif op in (Op.NEXT, Op.WNEXT):
-            r = [k[0][succ[p]] for p in range(n)]
-        elif op is Op.EVENTUALLY:
-            r = until(true, k[0])
-        elif op is Op.ALWAYS:
-            r = neg(until(true, neg(k[0])))
-        elif op is Op.UNTIL:
-            r = until(k[0], k[1])
-        elif op is Op.RELEASE:
-            r = neg(until(neg(k[0]), neg(k[1])))
-        elif op is Op.WUNTIL:
-            g = neg(until(true, neg(k[0])))
-            r = [or3(x, y) for x, y in zip(until(k[0], k[1]), g)]
-        elif op is Op.SRELEASE:
-            r = until(k[1], [and3(x, y) for x, y in zip(k[0], k[1])])
-        else:  # pragma: no cover
-            raise AssertionError(op)
-        val[node] = r
+        val[node] = _values3(node, [val[c] for c in node.args], letters, succ)
     return val[formula][0]
+
+
+Tri = bool | None  # Kleene's three values: True, False, None (unknown)
+
+
+def _and3(x: Tri, y: Tri) -> Tri:
+    if x is False or y is False:
+        return False
+    return None if x is None or y is None else True
+
+
+def _or3(x: Tri, y: Tri) -> Tri:
+    if x is True or y is True:
+        return True
+    return None if x is None or y is None else False
+
+
+def _not3(x: Tri) -> Tri:
+    return None if x is None else not x
+
+
+def _neg3(a: list[Tri]) -> list[Tri]:
+    return [_not3(x) for x in a]
+
+
+def _until3(a: list[Tri], b: list[Tri], succ: list[int]) -> list[Tri]:
+    """The least fixpoint of ``r = b | (a & X r)`` in the order False < None < True."""
+    n = len(succ)
+    r: list[Tri] = [False] * n
+    changed = True
+    while changed:
+        changed = False
+        for p in range(n - 1, -1, -1):
+            v = _or3(b[p], _and3(a[p], r[succ[p]]))
+            if v != r[p]:
+                r[p], changed = v, True
+    return r
+
+
+def _values3(node: Formula, k: list[list[Tri]],
+             letters: list[tuple[frozenset[str], frozenset[str]]], succ: list[int]) -> list[Tri]:
+    """The three-valued value of ``node`` at each position, from its arguments' values ``k``."""
+    op, n = node.op, len(succ)
+    true: list[Tri] = [True] * n
+    if op is Op.TRUE:
+        return true
+    if op in (Op.FALSE, Op.LAST):
+        return [False] * n
+    if op is Op.ATOM:
+        return [None if node.name in unknown else node.name in known for known, unknown in letters]
+    if op is Op.NOT:
+        return _neg3(k[0])
+    if op in (Op.AND, Op.OR):
+        f = _and3 if op is Op.AND else _or3
+        r = list(k[0])
+        for other in k[1:]:
+            r = [f(x, y) for x, y in zip(r, other)]
+        return r
+    if op is Op.IMPLIES:
+        return [_or3(_not3(x), y) for x, y in zip(k[0], k[1])]
+    if op is Op.IFF:
+        return [None if x is None or y is None else x == y for x, y in zip(k[0], k[1])]
+    if op in (Op.NEXT, Op.WNEXT):
+        return [k[0][succ[p]] for p in range(n)]
+    if op is Op.EVENTUALLY:
+        return _until3(true, k[0], succ)
+    if op is Op.ALWAYS:
+        return _neg3(_until3(true, _neg3(k[0]), succ))
+    if op is Op.UNTIL:
+        return _until3(k[0], k[1], succ)
+    if op is Op.RELEASE:
+        return _neg3(_until3(_neg3(k[0]), _neg3(k[1]), succ))
+    if op is Op.WUNTIL:
+        g = _neg3(_until3(true, _neg3(k[0]), succ))
+        return [_or3(x, y) for x, y in zip(_until3(k[0], k[1], succ), g)]
+    if op is Op.SRELEASE:
+        return _until3(k[1], [_and3(x, y) for x, y in zip(k[0], k[1])], succ)
+    raise AssertionError(op)  # pragma: no cover
 
 
 # ====================================================================== describing a violation

@@ -403,7 +403,7 @@ def _distances(trans: Sequence[Sequence[int]], winning: frozenset[int],
             if w in winning:
                 pred[w].append(v)
     dist = [-1] * n
-    todo = deque()
+    todo: deque[int] = deque()
     for s in sorted(acc & winning):
         dist[s] = 0
         todo.append(s)
@@ -491,7 +491,7 @@ class _DrivenEnv(Environment):
             s = self.state[ci]
             row = comp.trans[s]
             deadline = self.deadline[ci]
-            cands = moves[s]
+            cands: Sequence[int] = moves[s]
             if self.committed[ci] is None:
                 slack = [d - t for d in deadline]
                 ok = [i for i in cands

@@ -9,14 +9,16 @@ gives the abstraction maps. :class:`hrspec.world.problem.WorldProblem` is the pr
 from __future__ import annotations
 
 from collections.abc import Hashable, Sequence
-from typing import Protocol
+from typing import Any, Protocol
 
 from hrspec.hierarchy.plays import Layering
 
 __all__ = ["Letter", "Layering", "LocalStrategy", "HierarchicalProblem"]
 
-#: A letter of a play: (environment state, system state).
-Letter = tuple[Hashable, Hashable]
+#: A letter of a play: (environment state, system state). The state types differ from layer to
+#: layer (a world's layer 0 has door settings and poses, its upper layers names), so the
+#: protocols leave them open.
+Letter = tuple[Any, Any]
 
 
 class LocalStrategy(Protocol):
@@ -27,12 +29,20 @@ class LocalStrategy(Protocol):
     also offer ``alternatives(history, x_new, step)``: its other moves that keep its value.
     """
 
-    realizable: bool
-    reason: str
-    cause: str
+    @property
+    def realizable(self) -> bool:
+        """Whether the strategy wins from the history of the last :meth:`move` call."""
 
-    def move(self, history: Sequence[Letter], x_new: Hashable, step: int,
-             prefer: Hashable | None = None) -> Hashable | None:
+    @property
+    def reason(self) -> str:
+        """Why not, in words (empty when realizable)."""
+
+    @property
+    def cause(self) -> str:
+        """Why there is no move: ``"unrealizable"``, ``"environment"`` or ``"system"``."""
+
+    def move(self, history: Sequence[Letter], x_new: Any, step: int,
+             prefer: Hashable | None = None) -> Any:
         """The next system state after ``history`` when the environment moved to ``x_new``
         at time ``step``; ``None`` where the strategy blocks (no move, or the finite-word task
         is already won). Consecutive calls at consecutive steps with an unchanged history
@@ -41,7 +51,7 @@ class LocalStrategy(Protocol):
         that keeps it winning. ``cause`` says why there is no move: ``"unrealizable"``,
         ``"environment"`` or ``"system"``."""
 
-    def options(self, history: Sequence[Letter], x_new: Hashable, step: int) -> list[Hashable]:
+    def options(self, history: Sequence[Letter], x_new: Any, step: int) -> list[Any]:
         """The moves that keep the local play possibly winning, best first (the controller
         plays another one when the gate refuses the strategy's move)."""
 
@@ -52,8 +62,13 @@ class LocalStrategy(Protocol):
 class HierarchicalProblem(Protocol):
     """What the controller needs from a hierarchical reactive game."""
 
-    layering: Layering
-    initial: Letter
+    @property
+    def layering(self) -> Layering:
+        """The abstraction maps of the problem's layers."""
+
+    @property
+    def initial(self) -> Letter:
+        """The first letter of every play."""
 
     def admits(self, layer: int, context: Hashable, letter: Letter) -> bool:
         """Whether a local play of ``context`` starting with ``letter`` can still meet the
