@@ -21,6 +21,7 @@ import time
 from hrspec.controller.run import run_mission
 from hrspec.errors import LimitExceededError
 from hrspec.world import load_spec, post
+from hrspec.world.compiled import CompiledSpec
 from hrspec.world.layering import contexts
 from hrspec.world.problem import WorldProblem
 
@@ -41,22 +42,23 @@ VARIANTS = {
 }
 
 
-def _solve_all(spec, general: bool = False) -> tuple[float, int, int]:
-    """CPU seconds to solve every local game; solves and the largest product."""
-    problem = WorldProblem(spec)
-    if general:  # one DBA of the G F conjuncts as Emerson-Lei Inf(0) (the general path)
-        from hrspec.logic import ast as A
+class _EmersonLeiSpec(CompiledSpec):
+    """The compile stage with one DBA of the G F conjuncts as Emerson-Lei Inf(0) (the general
+    path)."""
+
+    __slots__ = ()
+
+    def local_assumption(self, layer, context):
         from hrspec.solver.aa_general import Assumption
         from hrspec.solver.emerson_lei import Inf
-        from hrspec.translators.ltl2dba import ltl_to_dba
-        from hrspec.world.arenas import local_assumptions
 
-        for layer in (0, 1, 2):
-            for ctx in contexts(spec.world, layer):
-                cs = local_assumptions(spec, layer, str(ctx))
-                if cs:
-                    problem._dbas[(layer, str(ctx))] = Assumption((ltl_to_dba(A.and_(*cs)),),
-                                                                  Inf(0))
+        dba = self.assumption_dba(layer, context)
+        return None if dba is None else Assumption((dba,), Inf(0))
+
+
+def _solve_all(spec, general: bool = False) -> tuple[float, int, int]:
+    """CPU seconds to solve every local game; solves and the largest product."""
+    problem = WorldProblem(spec, compiled=_EmersonLeiSpec(spec) if general else None)
     biggest = 0
     t0 = time.process_time()
     for layer in (0, 1, 2):

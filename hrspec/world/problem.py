@@ -23,28 +23,26 @@ Modelling choices (documented in ``docs/semantics.md``):
 from __future__ import annotations
 
 import dataclasses
-import functools
 import itertools
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
 from hrspec.automata.dfa import DBA, DFA
-from hrspec.automata.ops import co_reachable, ignoring
+from hrspec.automata.ops import co_reachable
 from hrspec.errors import HrspecError, LimitExceededError
 from hrspec.hierarchy.plays import Layering
-from hrspec.hierarchy.specs import check_semantics, context_atom, local_spec
-from hrspec.logic.ast import and_, atoms_of
+from hrspec.hierarchy.specs import check_semantics, context_atom
+from hrspec.logic.ast import atoms_of
 from hrspec.solver.aa_general import Assumption
 from hrspec.solver.assume_admissible import AASolution, Memory, solve_assume_admissible
-from hrspec.translators.ltl2dba import ltl_to_dba
-from hrspec.translators.ltlf2dfa import ltlf_to_dfa
-from hrspec.world.arenas import (AUTO_EXPLICIT_MOVES, GAMES, STAY_ATOM, ExplicitVertices,
+from hrspec.world.arenas import (AUTO_EXPLICIT_MOVES, GAMES, ExplicitVertices,
                                  Stay, accept_dba, explicit_moves, held_atoms, local_arena,
-                                 local_assumptions, reduced_arena)
+                                 reduced_arena)
 from hrspec.world.build import LoadedSpec, ResolvedTask
 from hrspec.world.congruence import Congruence, congruence, state_map
-from hrspec.world.general_aa import GeneralSolution, is_recurrence, local_assumption, solve_general
+from hrspec.world.compiled import CompiledSpec, compile_spec
+from hrspec.world.general_aa import GeneralSolution, solve_general
 from hrspec.world.layering import TOP_LAYER, WorldLayering, context_of, initial_state
 from hrspec.world.local_games import WorldLocalGame, local_game
 from hrspec.world.model import Pose, closed_atom, open_atom
@@ -415,15 +413,22 @@ class WorldProblem:
         (``"auto"``, default) explicitly while that game is small
         (:data:`hrspec.world.arenas.AUTO_EXPLICIT_MOVES`). Both give the same answers; the
         explicit games are the reference the tests compare with.
+    compiled : CompiledSpec, optional
+        The spec's automata (:func:`hrspec.world.compiled.compile_spec`; compiled here when
+        None): every task automaton, assumption and local specification is read from it.
     """
 
     def __init__(self, spec: LoadedSpec, *, concept: str = "aa", open_doors=None,
                  share: bool = True, semantics: str | None = None,
-                 games: str = "auto") -> None:
+                 games: str = "auto", compiled: CompiledSpec | None = None) -> None:
         if games not in GAMES:
             raise HrspecError(f"games must be one of {', '.join(GAMES)}, not {games!r}")
+        if compiled is not None and not compiled.matches(spec):
+            raise ValueError(f"the compiled automata are of spec {compiled.spec.name!r}, not "
+                             f"of {spec.name!r}")
         self.games = games
         self.spec = spec
+        self.compiled = compile_spec(spec) if compiled is None else compiled
         self.semantics = check_semantics(semantics or spec.semantics)
         self.world = spec.world
         self.concept = concept
@@ -433,7 +438,6 @@ class WorldProblem:
         self.initial = (x0, initial_state(self.world))
         self.cache: dict[tuple, WorldStrategy | CongruentStrategy] = {}
         self._arenas: dict[tuple, tuple] = {}
-        self._dbas: dict[tuple, object] = {}
         self._classes: dict[tuple, tuple[WorldStrategy, Congruence]] = {}
         self._door_atoms = {a: d for d in self.world.doors for a in (open_atom(d), closed_atom(d))}
         self.share = share
@@ -489,7 +493,7 @@ class WorldProblem:
         letter observes (up to 2^10 door states; beyond that, True). Items in hand and doors
         the letter does not observe stay as they are."""
         ctx = self._context_name(layer, context)
-        task = _task_dfa(self.spec.task(ctx))
+        task = self.compiled.task_dfa(layer, ctx)
         g = local_game(self.world, layer, ctx)
         x, y = letter
         x = frozenset(x) & frozenset(g.env_atoms)
@@ -548,14 +552,7 @@ class WorldProblem:
         """One DBA for the conjunction of the context's assumptions (None without any), or an
         :class:`~hrspec.solver.aa_general.Assumption` when some conjunct has no DBA
         (:func:`hrspec.world.general_aa.local_assumption`)."""
-        key = (layer, ctx)
-        if key not in self._dbas:
-            conjuncts = local_assumptions(self.spec, layer, ctx)
-            if all(is_recurrence(c) for c in conjuncts):
-                self._dbas[key] = _dba(and_(*conjuncts)) if conjuncts else None
-            else:
-                self._dbas[key] = local_assumption(tuple(conjuncts))
-        return self._dbas[key]
+        return self.compiled.local_assumption(layer, ctx)
 
     def _solve(self, layer: int, ctx: str, target: str | None,
                held: frozenset[str] | None = None) -> WorldStrategy:
@@ -565,12 +562,12 @@ class WorldProblem:
         if layer >= TOP_LAYER and self.spec.infinite:
             # an (ltl) top task: a stay reads the current letter again (the top play up to
             # repetitions of a letter, which an X-free formula does not tell apart)
-            task = spec_dfa = _dba(self.spec.task(ctx))
+            task = spec_dfa = self.compiled.task_automaton(layer, ctx)
         else:
-            task = _task_dfa(self.spec.task(ctx))
-            spec_dfa = local_spec(task, ctx, target, self.semantics)
-            if layer > 0:  # a stay adds no letter to the projected play
-                spec_dfa = ignoring(spec_dfa, STAY_ATOM)
+            task = self.compiled.task_dfa(layer, ctx)
+            # above layer 0 a stay adds no letter to the projected play
+            spec_dfa = self.compiled.local_spec(layer, ctx, target, self.semantics,
+                                                stays=layer > 0)
         dba = self._assumption(layer, ctx)
         if isinstance(dba, Assumption):
             return self._solve_general(layer, ctx, target, held, task, spec_dfa, dba)
@@ -626,17 +623,6 @@ def _state(y: Hashable) -> Hashable:
     """The system state of an arena vertex's state (a stay's copy is the state itself)."""
     return y.state if isinstance(y, Stay) else y
 
-
-@functools.lru_cache(maxsize=1024)
-def _task_dfa(formula):
-    return ltlf_to_dfa(formula)
-
-
-@functools.lru_cache(maxsize=1024)
-def _dba(formula):
-    """One DBA for the conjunction of a context's assumptions: for ``G F`` conjunctions it
-    has k + 1 states, where separate DBAs would give a product of 2^k states times a counter."""
-    return ltl_to_dba(formula)
 
 
 def task_realizability(spec: LoadedSpec, *, concept: str = "aa", semantics: str | None = None
