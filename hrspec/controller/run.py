@@ -14,6 +14,7 @@ from hrspec.controller.laps import LassoWatch, TopLaps, check_top, top_laps
 from hrspec.controller.monitors import MonitorReport, check_play
 from hrspec.world.problem import WorldProblem
 from hrspec.world import LoadedSpec, Pose, open_atom
+from hrspec.world.compiled import CompiledSpec
 
 __all__ = ["Verdict", "RunResult", "run_mission", "solves_text", "trace_of", "trace_json",
            "verdict_of", "verdict_line", "stuck_reason"]
@@ -170,18 +171,20 @@ def verdict_line(controller: Controller, assumptions: AssumptionReport | None = 
 def run_mission(spec: LoadedSpec, *, env: str = "random", seed: int = 0, steps: int = 500,
                 concept: str = "aa", script: Sequence[ScriptEvent] = (), replan: bool = False,
                 progress: Callable[[StepRecord], None] | None = None,
-                share: bool = True, semantics: str | None = None) -> RunResult:
+                share: bool = True, semantics: str | None = None,
+                compiled: CompiledSpec | None = None) -> RunResult:
     """Run Algorithm 1 on the spec's world for at most ``steps`` steps.
 
     ``env`` is ``random``, ``admissible``, ``spiteful`` or ``script`` (with ``script`` events);
     ``share=False`` solves every context itself (no congruent-context sharing);
     ``semantics`` (``"whole"`` or ``"prefix"``) is how tasks read local plays, by default the
-    spec's own.
+    spec's own; ``compiled`` the spec's automata (:func:`hrspec.world.compiled.compile_spec`),
+    shared by runs of one spec so that each formula is translated once (compiled here when None).
     """
     doors = tuple(spec.world.doors)
     environment: Environment = make_environment(env, doors, seed, script, spec.assumptions)
     problem = WorldProblem(spec, concept=concept, open_doors=environment.initial(), share=share,
-                           semantics=semantics)
+                           semantics=semantics, compiled=compiled)
     controller = Controller(problem, replan=replan)
     records = []
     watch = LassoWatch() if spec.infinite else None

@@ -2,10 +2,10 @@
 
 An expectation is checked on the layer-0 play with the DFA of its formula
 (:func:`hrspec.world.compiled.expectation_formula`) taken from the spec's
-:class:`~hrspec.world.compiled.CompiledSpec`. Sharing that object with the controller keeps the
-check independent of it: the expectation automata are of formulas no local game is solved for,
-and the letters they read are recomputed from the play (:func:`play_labels`), not taken from
-the local games.
+:class:`~hrspec.world.compiled.CompiledSpec`, the object the run's world problem takes its task
+and assumption automata from. Sharing it keeps the check independent of the controller: the
+expectation automata are of formulas no local game is solved for, and the letters they read are
+recomputed from the play (:func:`play_labels`), not taken from the local games.
 """
 
 from __future__ import annotations
@@ -104,7 +104,7 @@ def run_scenario(spec: LoadedSpec, scenario: ResolvedScenario, *, seed: int = 0,
     events = [script_event(a.action, a.door, a.start, a.end) for a in scenario.env]
     limit = max(steps, scenario.done_within or 0, *(v.within for v in scenario.visits))
     result = run_mission(spec.with_semantics(semantics), env="script", seed=seed, steps=limit,
-                         script=events)
+                         script=events, compiled=compiled)
     word = play_labels(result)
     for e in scenario.expectations:
         dfa = compiled.expectation_dfa(e)
