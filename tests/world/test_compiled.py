@@ -396,3 +396,30 @@ def test_assumptions_beyond_dba_are_general_assumptions():
         c.assumption_dba(0, "f1.c")
     assert c.local_assumption(0, "f1.b") is c.assumption_dba(0, "f1.b")   # G F open(d1) only
     assert c.local_assumption(2, "w") is None
+
+
+# ---------------------------------------------------------------------------- consumers
+
+
+def test_runs_read_their_automata_from_one_compile_stage(monkeypatch):
+    from hrspec.controller.run import run_mission
+    from hrspec.controller.scenarios import run_scenario
+    from hrspec.world.problem import WorldProblem, WorldStrategy
+
+    spec = load_spec(SMALL, "small.hrs")
+    alone = run_mission(spec, env="random", seed=3)      # compiles for itself
+    calls = _counting(monkeypatch)
+    c = compile_spec(spec)
+    runs = [run_mission(spec, env="random", seed=seed, compiled=c) for seed in (3, 4)]
+    result = run_scenario(spec, spec.scenarios[0], compiled=c)
+    assert runs[0].controller.play == alone.controller.play
+    assert runs[0].verdict_line == alone.verdict_line
+    assert result.run is not None and result.run.problem.compiled is c
+    assert all(r.problem.compiled is c for r in runs)
+    assert calls["ltlf"] and set(calls["ltlf"].values()) == {1}
+    assert calls["ltl"] and set(calls["ltl"].values()) == {1}
+    for (layer, ctx, _, _), strategy in runs[0].problem.cache.items():
+        if isinstance(strategy, WorldStrategy):
+            assert strategy.task is c.task_dfa(layer, ctx)
+    with pytest.raises(ValueError, match="compiled"):
+        WorldProblem(load_reference_spec(), compiled=c)
