@@ -12,6 +12,7 @@ import sys
 import time
 from array import array
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 from hrspec.errors import GameError
 from hrspec.games.arena import Arena
@@ -20,12 +21,15 @@ from hrspec.solver.priority_promotion import (priority_promotion, priority_promo
                                               priority_promotion_reference)
 from hrspec.solver.zero_sum import ZeroSumSolution as Solution
 
+if TYPE_CHECKING:
+    import numpy as np
+
 __all__ = ["solve_parity", "zielonka", "zielonka_reference", "zielonka_numpy", "zielonka_jit",
            "small_progress_measures", "compress_priorities", "check_priorities", "PARITY_ALGORITHMS",
            "NUMPY_MIN_VERTICES"]
 
 #: Games with at least this many vertices are solved by the numpy kernel
-#: (:func:`hrspec.solver.parity_fast.zielonka_numpy`), which gives the same solution.
+#: (:func:`hrspec.solver.parity_fast.zielonka_arrays`), which gives the same solution.
 NUMPY_MIN_VERTICES = 2000
 
 
@@ -69,7 +73,7 @@ def zielonka(arena: Arena, priorities: Sequence[int]) -> Solution:
 
     Once the compiled kernel (:func:`zielonka_jit`) has been loaded in this process, every
     game goes to it.  Before that, games of at least :data:`NUMPY_MIN_VERTICES` vertices go
-    to the numpy kernel (:func:`hrspec.solver.parity_fast.zielonka_numpy`), smaller ones --
+    to the numpy kernel (:func:`hrspec.solver.parity_fast.zielonka_arrays`), smaller ones --
     and games the numpy kernel finds to consist of many small subproblems -- to
     :func:`zielonka_reference`.  All of them return the same solution (the tie-breaking is
     described in :mod:`hrspec.solver.parity_fast`).
@@ -93,7 +97,7 @@ def zielonka(arena: Arena, priorities: Sequence[int]) -> Solution:
         from hrspec.solver import parity_fast
 
         prio = parity_fast.compress_priorities_numpy(priorities)
-        sol = parity_fast.zielonka_numpy(arena, prio, bail=True)
+        sol = parity_fast.zielonka_arrays(arena, prio, bail=True)
         if sol is not None:
             return sol
     return zielonka_reference(arena, priorities)
@@ -352,11 +356,15 @@ def zielonka_numpy(arena: Arena, priorities: Sequence[int]) -> Solution:
     """Zielonka's algorithm on the numpy kernel whatever the game's size (same solution as
     :func:`zielonka_reference`)."""
     check_priorities(arena, priorities)
+    return _on_arrays(arena, priorities)
+
+
+def _on_arrays(arena: Arena, priorities: Sequence[int] | np.ndarray) -> Solution:
     from hrspec.solver import parity_fast
 
-    sol = parity_fast.zielonka_numpy(arena, parity_fast.compress_priorities_numpy(priorities))
+    sol = parity_fast.zielonka_arrays(arena, parity_fast.compress_priorities_numpy(priorities))
     if sol is None:  # only with bail=True
-        raise RuntimeError("zielonka_numpy gave up without bail")
+        raise RuntimeError("zielonka_arrays gave up without bail")
     return sol
 
 
@@ -381,12 +389,7 @@ def zielonka_jit(arena: Arena, priorities: Sequence[int]) -> Solution:
     try:
         jit = importlib.import_module("hrspec.solver.parity_jit")
     except ImportError:
-        from hrspec.solver import parity_fast
-
-        sol = parity_fast.zielonka_numpy(arena, parity_fast.compress_priorities_numpy(prio))
-        if sol is None:
-            raise RuntimeError("zielonka_numpy gave up without bail") from None
-        return sol
+        return _on_arrays(arena, prio)
     return jit.zielonka_compiled(arena, prio)
 
 

@@ -1,6 +1,6 @@
 """Zielonka's algorithm over numpy CSR arrays, equal to the pure-Python reference.
 
-:func:`zielonka_numpy` performs exactly the computation of
+:func:`zielonka_arrays` performs exactly the computation of
 :func:`hrspec.solver.parity.zielonka_reference`: the same recursion, the same attractors
 and the same choices, so both return the same :class:`~hrspec.solver.solution.Solution`
 (winners, strategies and statistics).  The tie-breaking both follow:
@@ -30,7 +30,7 @@ import numpy as np
 from hrspec.games.arena import Arena
 from hrspec.solver.zero_sum import ZeroSumSolution as Solution
 
-__all__ = ["zielonka_numpy", "compress_priorities_numpy", "PromotionSearch", "SMALL_LAYER"]
+__all__ = ["zielonka_arrays", "compress_priorities_numpy", "PromotionSearch", "SMALL_LAYER"]
 
 #: Attractor layers with fewer predecessor edges than this use the plain loop.
 SMALL_LAYER = 48
@@ -195,7 +195,7 @@ def _flat(w: tuple[list, int]) -> np.ndarray:
     return w[0][0] if len(w[0]) == 1 else np.concatenate(w[0])
 
 
-#: With ``bail=True``, :func:`zielonka_numpy` gives up after this many recursive calls if
+#: With ``bail=True``, :func:`zielonka_arrays` gives up after this many recursive calls if
 #: their attractors average fewer predecessor edges than :data:`BAIL_EDGES` (a game of many
 #: small subproblems, where the plain loops are faster).
 BAIL_CALLS = 256
@@ -294,7 +294,7 @@ class _Recursion:
         return True
 
 
-def zielonka_numpy(arena: Arena, prio: np.ndarray | Sequence[int], *, small: int = SMALL_LAYER,
+def zielonka_arrays(arena: Arena, prio: np.ndarray | Sequence[int], *, small: int = SMALL_LAYER,
                    bail: bool = False) -> Solution | None:
     """Zielonka's algorithm on numpy arrays; the same result as the reference.
 

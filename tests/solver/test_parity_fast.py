@@ -13,7 +13,7 @@ from hrspec.games.arena import Arena
 from hrspec.solver.objectives import Parity
 from hrspec.solver.parity import (NUMPY_MIN_VERTICES, compress_priorities, solve_parity, zielonka,
                                   zielonka_jit, zielonka_reference)
-from hrspec.solver.parity_fast import BAIL_CALLS, compress_priorities_numpy, zielonka_numpy
+from hrspec.solver.parity_fast import BAIL_CALLS, compress_priorities_numpy, zielonka_arrays
 from hrspec.solver.priority_promotion import (priority_promotion, priority_promotion_jit,
                                               priority_promotion_reference)
 from hrspec.solver.verify import verify
@@ -30,7 +30,7 @@ def _stats(sol):
 def test_numpy_kernel_equals_reference(g, small):
     arena, prios = g
     ref = zielonka_reference(arena, prios)
-    fast = zielonka_numpy(arena, compress_priorities(prios), small=small)
+    fast = zielonka_arrays(arena, compress_priorities(prios), small=small)
     assert fast.winner == ref.winner
     assert fast.choice == ref.choice
     assert _stats(fast) == _stats(ref)
@@ -196,10 +196,10 @@ def test_solvers_on_the_ladder_ring(n):
     prios = list(range(n))
     ref = zielonka_reference(arena, prios)
     assert ref.winner == bytes(v % 2 for v in range(n))
-    assert zielonka_numpy(arena, prios, small=0).choice == ref.choice
+    assert zielonka_arrays(arena, prios, small=0).choice == ref.choice
     assert _same(zielonka_jit(arena, prios), ref)
     # many tiny subproblems: with bail=True the kernel hands the game back (to the reference)
-    bailed = zielonka_numpy(arena, prios, bail=True)
+    bailed = zielonka_arrays(arena, prios, bail=True)
     if ref.stats["calls"] >= BAIL_CALLS:
         assert bailed is None
     else:
