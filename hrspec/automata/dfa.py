@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Self
 
 from hrspec.automata.bdd import Guard, cube_literals, declare, manager, var
 from hrspec.automata.diagram import Diagram, DiagramEdges, from_rows
@@ -56,9 +56,35 @@ class SymbolicAutomaton:
     accepting: frozenset[int]
     edges: Edges
     label: str = ""
-    _cache: dict = field(default_factory=dict, compare=False, repr=False, hash=False)
+    # memos of values derived from the fields above, set by _start_memos
+    _diagram: Diagram | None = field(init=False, compare=False, repr=False)
+    _atom_set: frozenset[str] = field(init=False, compare=False, repr=False)
+    _rows: dict[int, list[_RowEntry]] = field(init=False, compare=False, repr=False)
+    _steps: dict[tuple[int, frozenset[str]], int] = field(init=False, compare=False, repr=False)
+
+    @classmethod
+    def unchecked(cls, atoms: tuple[str, ...], initial: int, accepting: frozenset[int],
+                  edges: Edges, label: str = "") -> Self:
+        """An automaton built without validating it (for constructions that are complete and
+        deterministic by design); equal to ``cls(atoms, initial, accepting, edges, label)``."""
+        obj = object.__new__(cls)
+        object.__setattr__(obj, "atoms", atoms)
+        object.__setattr__(obj, "initial", initial)
+        object.__setattr__(obj, "accepting", accepting)
+        object.__setattr__(obj, "edges", edges)
+        object.__setattr__(obj, "label", label)
+        obj._start_memos()
+        return obj
+
+    def _start_memos(self) -> None:
+        """Empty memos: nothing derived yet."""
+        object.__setattr__(self, "_diagram", None)
+        object.__setattr__(self, "_atom_set", frozenset(self.atoms))
+        object.__setattr__(self, "_rows", {})
+        object.__setattr__(self, "_steps", {})
 
     def __post_init__(self) -> None:
+        self._start_memos()
         n = len(self.edges)
         if n == 0:
             raise ValueError("an automaton needs at least one state")
@@ -110,13 +136,14 @@ class SymbolicAutomaton:
         the edges are a tuple)."""
         if isinstance(self.edges, DiagramEdges):
             return self.edges.diagram
-        d = self._cache.get("diagram")
+        d = self._diagram
         if d is None:
             # the shared manager's variable order (kept good by its reordering) as levels
             declare(self.atoms)
             bdd = manager()
             order = tuple(sorted(self.atoms, key=bdd.level_of_var))
-            d = self._cache["diagram"] = from_rows(order, self.edges)
+            d = from_rows(order, self.edges)
+            object.__setattr__(self, "_diagram", d)
         return d
 
     def step(self, state: int, letter: Iterable[str]) -> int:
@@ -124,8 +151,8 @@ class SymbolicAutomaton:
         if isinstance(self.edges, DiagramEdges):
             return self.edges.diagram.step(state, letter)
         seen = letter if isinstance(letter, frozenset) else frozenset(letter)
-        key = (state, seen & self._atom_set())
-        cache = self._cache
+        key = (state, seen & self._atom_set)
+        cache = self._steps
         cached = cache.get(key)
         if cached is not None:
             return cached
@@ -145,9 +172,7 @@ class SymbolicAutomaton:
         """``edges[state]`` as ``(target, pos, neg, guard)``: a guard that is a conjunction of
         literals as its positive and negative atoms (``guard`` None), else no atoms and the
         guard itself."""
-        rows: dict[int, list[_RowEntry]] | None = self._cache.get("rows")
-        if rows is None:
-            rows = self._cache["rows"] = {}
+        rows = self._rows
         row = rows.get(state)
         if row is None:
             row = rows[state] = []
@@ -162,12 +187,6 @@ class SymbolicAutomaton:
     def _holds(self, guard: Guard, true: frozenset[str]) -> bool:
         bdd = manager()
         return bdd.let({a: (a in true) for a in self.atoms}, guard) == bdd.true
-
-    def _atom_set(self) -> frozenset[str]:
-        s = self._cache.get("atoms")
-        if s is None:
-            s = self._cache["atoms"] = frozenset(self.atoms)
-        return s
 
     def run(self, word: Sequence[Iterable[str]], state: int | None = None) -> int:
         """The state reached from ``state`` (default: initial) after reading ``word``."""

@@ -28,14 +28,7 @@ def build_unchecked(cls: type[Aut], atoms: tuple[str, ...], initial: int,
                     accepting: frozenset[int], edges: Edges, label: str = "") -> Aut:
     """An automaton built without re-validating it (for constructions that are complete and
     deterministic by design); equal to ``cls(atoms, initial, accepting, edges, label)``."""
-    obj = object.__new__(cls)
-    object.__setattr__(obj, "atoms", atoms)
-    object.__setattr__(obj, "initial", initial)
-    object.__setattr__(obj, "accepting", accepting)
-    object.__setattr__(obj, "edges", edges)
-    object.__setattr__(obj, "label", label)
-    object.__setattr__(obj, "_cache", {})
-    return obj
+    return cls.unchecked(atoms, initial, accepting, edges, label)
 
 
 def partition_refinement(n: int, initial: Sequence[Hashable], predecessors: Sequence[Sequence[int]],
