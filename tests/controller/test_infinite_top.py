@@ -2,7 +2,7 @@
 by an independent oracle, and monitors that fail when the guarantee fails.
 
 The oracle reads the raw layer-0 play through the tests' own geometry
-(``tests/controller/random_worlds.py``: which floor each cell is on, the top letters of
+(``tests/worlds.py``: which floor each cell is on, the top letters of
 ``local_plays``), counts the laps of ``G F a & G F b`` by its round-robin definition (a lap ends
 at the letter that completes the goals in conjunct order; goals a letter meets are completed
 together, in order) and decides a recorded lasso with the reference LTL semantics of
@@ -27,9 +27,9 @@ from hrspec.grammar.formula import parse_formula
 from hrspec.translators.ltl2dba import ltl_to_dba
 from hrspec.world import WorldLayering, load_spec
 from hrspec.world.problem import WorldStrategy
-from tests.controller.random_worlds import (
-    ENV_KINDS, check_tasks, geometry_of_plan, local_plays, random_world, run_env)
 from tests.oracles.semantics import ltl_holds_lasso
+from tests.worlds import (
+    ENV_KINDS, TOWER, check_tasks, geometry_of_plan, local_plays, random_world, run_env)
 
 PATROL = "G F at(f1) & G F at(f2)"
 GOALS = ("at_f1", "at_f2")
@@ -142,40 +142,8 @@ def test_the_oracle_counts_laps_by_hand():
 
 # --------------------------------------------------------------------------- a hand world
 
-WORLD = '''spec tower
-world w {
-  floor f1 {
-    map """
-      ########
-      #a@1bb^#
-      ########
-    """
-    legend {
-      a = room alpha
-      b = room beta
-      1 = door d1
-      ^ = stair st in beta
-      @ = start in alpha
-    }
-  }
-  floor f2 {
-    map """
-      #####
-      #^cc#
-      #####
-    """
-    legend {
-      c = room cellar
-      ^ = stair st in cellar
-    }
-  }
-}
-assume G F open(d1)
-'''
-
-
 def hand(task: str):
-    return load_spec(WORLD + f"task w (ltl): {task}\n", "tower.hrs")
+    return load_spec(TOWER + f"task w (ltl): {task}\n", "tower.hrs")
 
 
 def test_a_patrol_is_never_done_and_proves_its_lasso():

@@ -3,7 +3,7 @@
 The worlds, tasks, assumptions and the two scripted environments (``adversary``: a door closes
 when the robot stands next to it; ``stingy``: doors open as rarely as the assumptions allow) come
 from
-``tests/controller/random_worlds.py``; task truth is decided there from the raw layer-0 play by the
+``tests/worlds.py``; task truth is decided there from the raw layer-0 play by the
 direct LTLf semantics of ``tests/oracles/semantics.py``, without the controller's histories,
 :mod:`hrspec.hierarchy.plays` or the monitors. The checker itself is tested first on plays whose
 verdict is known by hand, so that it can fail.
@@ -20,7 +20,7 @@ from hrspec.controller.environments import ScriptEvent
 from hrspec.controller.run import run_mission
 from hrspec.world import Pose, load_spec
 from hrspec.world.model import Cell
-from tests.controller.random_worlds import (
+from tests.worlds import (
     ENV_KINDS, assumption_broken, check_tasks, geometry_of_plan, geometry_of_world, local_plays,
     random_world, replan_worlds, run_adversary, run_env, stingy_script, worlds)
 

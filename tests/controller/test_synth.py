@@ -18,7 +18,7 @@ from hrspec.world.problem import WorldProblem, task_realizability
 from hrspec.errors import LimitExceededError
 from hrspec.world import Pose, holding_atom, load_reference_spec, load_spec, reference_spec_text
 from hrspec.world.generate import BuildingParams, building_spec
-from tests.controller.random_worlds import ENV_KINDS, replan_worlds, run_env, worlds
+from tests.worlds import ENV_KINDS, replan_worlds, run_env, worlds
 
 
 def _answers(report) -> dict:

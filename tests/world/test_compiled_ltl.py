@@ -9,12 +9,12 @@ import pytest
 from hrspec.automata.dfa import DBA, DFA
 from hrspec.world import load_spec
 from hrspec.world.compiled import compile_spec
-from tests.controller.test_infinite_top import WORLD
 from tests.oracles.semantics import ltl_holds_lasso
+from tests.worlds import TOWER
 
 
 def test_the_top_entry_is_the_dba_of_the_formula_and_the_rest_stays_dfas():
-    spec = load_spec(WORLD + "task w (ltl): G F at(f1) & G F at(f2)\ntask f1: F at(alpha)\n",
+    spec = load_spec(TOWER + "task w (ltl): G F at(f1) & G F at(f2)\ntask f1: F at(alpha)\n",
                      "t.hrs")
     compiled = compile_spec(spec, eager=True)
     top = compiled.task_automaton(2, "w")

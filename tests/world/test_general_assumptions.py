@@ -1,14 +1,14 @@
 """Assumptions beyond DBA in specs: persistence ``F G open(d)`` and Boolean combinations.
 
 * spec side: what :func:`hrspec.solver.aa_general.assumption_from_ltl` takes loads, the rest is
-  a positioned error naming the class (the message texts are also in ``tests/test_messages.py``);
+  a positioned error naming the class (the message texts are also in ``tests/cli/test_messages.py``);
 * solving: an assumption whose conjuncts all have DBAs keeps today's path (one DBA, the
   4-priority reduction); otherwise the local game is solved by the Emerson–Lei reduction, and
   on every local game both reductions give the same realizability where they can be compared
   (``G F`` assumptions read as Emerson–Lei ``Inf`` conditions); reduced games fall back to
   explicit ones;
 * runs: against every environment kind the plays meet their tasks by the independent checker of
-  ``tests/controller/random_worlds.py``, and the environments keep the assumptions;
+  ``tests/worlds.py``, and the environments keep the assumptions;
 * the assumption monitor: a finite prefix never proves ``F G p`` broken; a lasso decides it.
 """
 
@@ -33,7 +33,7 @@ from hrspec.world.compiled import CompiledSpec
 from hrspec.world.general_aa import GeneralSolution, local_assumption
 from hrspec.world.layering import contexts
 from hrspec.world.problem import WorldProblem
-from tests.controller.random_worlds import ENV_KINDS, check_tasks, random_world, run_env
+from tests.worlds import ENV_KINDS, check_tasks, random_world, run_env
 
 REFERENCE = load_reference_spec()
 GF_LINE = "assume forall d in doors: G F open(d)"

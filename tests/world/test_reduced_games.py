@@ -23,7 +23,7 @@ from hrspec.translators.ltl2dba import ltl_to_dba
 from hrspec.world import contexts, load_reference_spec, load_spec, local_game, open_atom, post
 from hrspec.world.generate import BuildingParams, building_spec
 from hrspec.world.model import closed_atom
-from tests.controller.random_worlds import random_world
+from tests.worlds import random_world
 
 SETTINGS = settings(max_examples=12, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])

@@ -1,4 +1,5 @@
-"""Random small worlds, adversarial scripted environments and an independent play checker.
+"""Random small worlds, adversarial scripted environments and an independent play checker,
+shared by the controller, world and CLI tests; also a small hand-drawn world (:data:`TOWER`).
 
 Three parts, none of which reads the controller's bookkeeping, :mod:`hrspec.hierarchy.plays` or
 the monitors:
@@ -46,7 +47,7 @@ from tests.oracles.semantics import ltlf_holds
 __all__ = ["WorldPlan", "random_world", "worlds", "Geometry", "geometry_of_plan",
            "geometry_of_world", "local_plays", "check_tasks", "TaskViolation",
            "assumption_broken", "run_adversary", "stingy_script", "run_env", "plan_of_spec",
-           "ENV_KINDS", "FIRST_LETTER", "replan_world", "replan_worlds"]
+           "ENV_KINDS", "FIRST_LETTER", "replan_world", "replan_worlds", "TOWER"]
 
 ENV_KINDS = ("random", "admissible", "adversary", "stingy")
 
@@ -693,3 +694,39 @@ def run_env(spec, plan: WorldPlan, env: str, *, seed: int = 0, steps: int = 300,
         return run_mission(spec, env="script", script=stingy_script(plan, seed, steps),
                            steps=steps, **kwargs)
     return run_mission(spec, env=env, seed=seed, steps=steps, **kwargs)
+
+
+# --------------------------------------------------------------------------- a hand world
+
+#: Two floors without tasks: f1 is alpha (start) | d1 | beta with the stair, f2 the cellar;
+#: ``G F open(d1)`` assumed. Tests append the tasks.
+TOWER = '''spec tower
+world w {
+  floor f1 {
+    map """
+      ########
+      #a@1bb^#
+      ########
+    """
+    legend {
+      a = room alpha
+      b = room beta
+      1 = door d1
+      ^ = stair st in beta
+      @ = start in alpha
+    }
+  }
+  floor f2 {
+    map """
+      #####
+      #^cc#
+      #####
+    """
+    legend {
+      c = room cellar
+      ^ = stair st in cellar
+    }
+  }
+}
+assume G F open(d1)
+'''

@@ -14,7 +14,7 @@ from hrspec.cli import main
 from hrspec.cli._status import RunStatus, run_status
 from hrspec.controller.scenarios import visit_steps
 from hrspec.logic import ast as A
-from tests.controller.test_infinite_top import WORLD
+from tests.worlds import TOWER
 
 
 def write(tmp_path: Path, text: str, name: str = "s.hrs") -> str:
@@ -29,7 +29,7 @@ def run_cli(capsys, *argv: str) -> tuple[int, list[str], str]:
     return status, out.out.splitlines(), out.err
 
 
-PATROL = WORLD + "task w (ltl): G F at(f1) & G F at(f2)\n"
+PATROL = TOWER + "task w (ltl): G F at(f1) & G F at(f2)\n"
 
 
 def floor_changes(trace: dict) -> list[int]:
