@@ -103,6 +103,11 @@ class Controller:
         self._banned: list[set] = [set() for _ in range(self.top + 1)]
         self._entered = [True] * (self.top + 1)  # context entered since the layer last solved
 
+    def replan_flags(self, layer: int) -> tuple[bool, frozenset]:
+        """Whether ``layer``'s context was entered since the layer last solved, and the
+        targets ``--replan`` has banned at that layer."""
+        return self._entered[layer], frozenset(self._banned[layer])
+
     def _context(self, layer: int, y: Hashable) -> Hashable:
         if layer >= self.top:
             return None

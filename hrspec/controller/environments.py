@@ -612,7 +612,9 @@ class AdmissibleEnv(_DrivenEnv):
         sim._played = []
         return sim
 
-    def _snapshot(self) -> tuple:
+    def snapshot(self) -> tuple:
+        """The play state its next letters depend on (besides its random generator):
+        component states, deadlines relative to now, and commitments."""
         t = self.time
         return (tuple(self.state), tuple(tuple(d - t for d in ds) for ds in self.deadline),
                 tuple(self.committed))
@@ -627,11 +629,11 @@ class AdmissibleEnv(_DrivenEnv):
         while sim.time < n:
             sim.next(sim.time)
         given = tuple(self._played[n + 1:])
-        seen = {sim._snapshot(): 0}
+        seen = {sim.snapshot(): 0}
         letters: list[frozenset[str]] = []
         while len(letters) < MAX_CONTINUATION:
             letters.append(sim.next(sim.time))
-            key = sim._snapshot()
+            key = sim.snapshot()
             if key in seen:
                 start = seen[key]
                 return given + tuple(letters[:start]), tuple(letters[start:])

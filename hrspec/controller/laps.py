@@ -251,14 +251,7 @@ def check_top(spec: LoadedSpec, laps: TopLaps, admissible: bool, *,
 
 def _strategy_key(strategy: Any, history: list) -> Hashable:
     """What a local strategy's future answers depend on besides the letters it is given."""
-    if strategy is None:
-        return None
-    base = getattr(strategy, "base", strategy)  # a congruent context's strategy wraps one
-    mapped = strategy._history(history) if base is not strategy else history
-    seen = base._seen
-    same = bool(seen) and seen[0] is mapped
-    memory = (base._memory, seen[3], len(history) - seen[1]) if same else tuple(history)
-    return (id(base), memory, base._task_state(mapped))
+    return None if strategy is None else strategy.run_key(history)
 
 
 def controller_key(controller: Any) -> Hashable:
@@ -266,7 +259,7 @@ def controller_key(controller: Any) -> Hashable:
     equal keys, fed the same environment states from then on, play the same moves."""
     layers = tuple(
         (layer.context, layer.target, _strategy_key(layer.strategy, layer.history),
-         controller._entered[l], frozenset(controller._banned[l]))
+         *controller.replan_flags(l))
         for l, layer in enumerate(controller.layers))
     return (controller.play[-1], controller.finished, layers)
 
@@ -282,7 +275,7 @@ def environment_key(environment: Any, k: int) -> Hashable | None:
         future = environment.continuation(k)
         return ("script",) if future is not None and not future[0] else None
     if isinstance(environment, AdmissibleEnv) and k >= 1:
-        return ("admissible", environment._snapshot())
+        return ("admissible", environment.snapshot())
     return None
 
 

@@ -26,7 +26,9 @@ class LocalStrategy(Protocol):
 
     ``realizable`` says whether the strategy wins from the history of the last :meth:`move`
     call (the paper's ``Sol(G, {γ}, …)``), ``reason`` why not. For ``--replan`` a strategy may
-    also offer ``alternatives(history, x_new, step)``: its other moves that keep its value.
+    also offer ``alternatives(history, x_new, step)``: its other moves that keep its value,
+    and for lasso detection on infinite plays ``run_key(history)``: a hashable value that
+    decides its future answers together with the letters it is then given.
     """
 
     @property

@@ -55,7 +55,13 @@ __all__ = ["CongruentStrategy", "WorldLayering", "WorldProblem", "WorldStrategy"
 
 @dataclass(slots=True)
 class WorldStrategy:
-    """A solved local game, answering in the world's states (``LocalStrategy`` protocol)."""
+    """A solved local game, answering in the world's states (``LocalStrategy`` protocol).
+
+    ``_seen`` and ``_read`` memo the strategy memory and task state of the history list of
+    the last call, recognised by identity (``is``) and length; they hold the list, so its id
+    is not reused. That is sound because a controller's layer history only grows by
+    ``append`` and is otherwise replaced by a new list (which misses the memo).
+    """
 
     layer: int
     context: str
@@ -114,6 +120,15 @@ class WorldStrategy:
             met = met or q in task.accepting
         self._read = (history, len(history), q, met)
         return q, met
+
+    def run_key(self, history: Sequence[tuple]) -> Hashable:
+        """What the answers to future calls depend on besides the letters given then: the
+        memory kept from the last move (when it was on ``history`` itself, growing) or else
+        the whole history, and the task state after ``history``."""
+        seen = self._seen
+        same = bool(seen) and seen[0] is history
+        memory = (self._memory, seen[3], len(history) - seen[1]) if same else tuple(history)
+        return (id(self), memory, self._task_state(history))
 
     def won(self, history: Sequence[tuple]) -> bool:
         """Whether the local history meets the task (``Win``, ``equ:F:Win``): it is in the
@@ -348,11 +363,18 @@ class CongruentStrategy:
         return self._x(x), self._y(y, self.states, self._ys)
 
     def _history(self, history: Sequence[tuple]) -> list:
-        """The mapped history; the same list while ``history`` grows (strategy memory)."""
+        """The mapped history; the same list while ``history`` grows (strategy memory).
+
+        ``history`` is recognised by identity: sound for a list that only grows by
+        ``append`` (a shorter or another list starts the mapping afresh)."""
         if history is not self._src or len(history) < len(self._mapped):
             self._src, self._mapped = history, []
         self._mapped.extend(map(self._letter, history[len(self._mapped):]))
         return self._mapped
+
+    def run_key(self, history: Sequence[tuple]) -> Hashable:
+        """The solved context's :meth:`WorldStrategy.run_key` of the mapped history."""
+        return self.base.run_key(self._history(history))
 
     def won(self, history: Sequence[tuple]) -> bool:
         try:
