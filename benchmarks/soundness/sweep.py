@@ -1,12 +1,12 @@
 """Soundness sweep (issue 14): many runs over random worlds, judged independently of the code.
 
-Worlds, tasks and assumptions come from ``tests/controller/random_worlds.py`` (its plain
+Worlds, tasks and assumptions come from ``tests/worlds.py`` (its plain
 generator, seeded by ``random.Random``): 1-2 floors, 2-4 rooms each, tasks at every layer
 (reach, avoid, ordered visits, door- and item-conditioned), per-door liveness or recovery
 assumptions and sometimes a joint ``G F (open(d1) & open(d2))``; then a fixed sample of
 ``hrspec generate building`` buildings (1-3 floors, 2-4 rooms of 2-3 cells, reach and patrol
 missions, ``G F open(d)`` for every door: the family of issue 14's livelock); then worlds made
-for ``--replan`` (``random_worlds.replan_world``: two ways out of the start room, one of them
+for ``--replan`` (``worlds.replan_world``: two ways out of the start room, one of them
 unrealizable for the room game). Each is run against
 every environment kind (``random``, ``admissible``, the scripted ``adversary`` that closes a
 door whenever the robot stands next to it, within the assumption, and the scripted ``stingy``
@@ -14,7 +14,7 @@ that opens each door as rarely as its assumption allows) × env seeds, and once
 against ``spiteful`` (every door shut: it breaks the assumptions), × ``--replan`` off/on ×
 semantics ``whole``/``prefix``. A run is classified by its verdict (DONE, STUCK with
 its cause, RUNNING at the step limit), its monitors line, the independent checker of
-``random_worlds.check_tasks`` (finished local plays' inside parts and, at DONE, every current
+``worlds.check_tasks`` (finished local plays' inside parts and, at DONE, every current
 play against the tasks by the direct LTLf semantics) and whether the environment broke a
 recovery assumption ``G (!open(d) -> X open(d))`` on the play.
 
@@ -49,7 +49,7 @@ if str(ROOT) not in sys.path:
 
 from hrspec.world import load_spec  # noqa: E402
 from hrspec.world.generate import BuildingParams, building_spec  # noqa: E402
-from tests.controller.random_worlds import (  # noqa: E402
+from tests.worlds import (  # noqa: E402
     ENV_KINDS, assumption_broken, check_tasks, geometry_of_plan, plan_of_spec, random_world,
     replan_world, run_env)
 
