@@ -19,8 +19,8 @@ from hrspec.hierarchy.specs import context_atom
 from hrspec.logic.ast import Formula, atoms_of
 from hrspec.world.build import LoadedSpec
 from hrspec.world.envclasses import DoorClasses
-from hrspec.world.layering import (TOP_LAYER, context_of, neighbour_rooms, observed_assumption,
-                                   other_room)
+from hrspec.world.layering import (TOP_LAYER, context_of, layering_of, neighbour_rooms,
+                                   observed_assumption, other_room)
 from hrspec.world.local_games import WorldLocalGame, local_game, pose_moves
 from hrspec.world.model import World, closed_atom, holding_atom, open_atom
 
@@ -55,7 +55,6 @@ class Stay:
 MAX_ENV_MOVES = 5_000_000
 
 
-@functools.lru_cache(maxsize=1024)
 def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_000,
                 max_env_moves: int = MAX_ENV_MOVES, held: frozenset[str] | None = None,
                 stays: bool = False) -> tuple[Arena, dict, WorldLocalGame]:
@@ -72,6 +71,18 @@ def local_arena(world: World, layer: int, ctx: str, max_vertices: int = 1_000_00
     LimitExceededError
         When the environment's moves alone would exceed ``max_env_moves`` edges.
     """
+    key = (layer, ctx, max_vertices, max_env_moves, held, stays)
+    arenas = layering_of(world).arenas  # built once per world and arguments
+    out = arenas.get(key)
+    if out is None:
+        out = arenas[key] = _local_arena(world, layer, ctx, max_vertices, max_env_moves, held,
+                                         stays)
+    return out
+
+
+def _local_arena(world: World, layer: int, ctx: str, max_vertices: int, max_env_moves: int,
+                 held: frozenset[str] | None, stays: bool) -> tuple[Arena, dict, WorldLocalGame]:
+    """:func:`local_arena`, built."""
     g = local_game(world, layer, ctx)
     _check_env_moves(g, max_env_moves)
     codes = _Codes(g)
@@ -366,6 +377,14 @@ def reduced_arena(world: World, layer: int, ctx: str, dba, task_atoms: frozenset
     return arena, b.vertices(), b.g
 
 
+def _ranked(targets: tuple) -> tuple[tuple, tuple[int, ...]]:
+    """``((rank, guard), ...)`` and ``(target, ...)``: ``targets`` = ``((target, guard),
+    ...)`` with each target named by its position (a diagram over the ranks serves every
+    DBA state whose guards agree up to the targets they name)."""
+    return (tuple((i, f) for i, (_, f) in enumerate(targets)),
+            tuple(t for t, _ in targets))
+
+
 class _Reduced(_Codes):
     """The move, label and start functions of :func:`reduced_arena` (over coded states);
     :class:`_ReducedRoom` and :class:`_ReducedFloor` are its layers."""
@@ -521,12 +540,20 @@ class _Reduced(_Codes):
         y = self.base_of[by]
         doors, groups = self.doors(y), self.groups(y)
         key = ("root", p, doors, groups, rest)
-        ref = self.memo.get(key)
-        if ref is None:
+        found = self.memo.get(key)
+        if found is None:
             dc = self.door_classes
-            res = (dc.targets(p, doors, rest), dc.cells(groups))
-            ref = self.memo[key] = self.node_of(res, 0, False, doors, rest)
-        return self.instance(ref, by)
+            targets = dc.targets(p, doors, rest)
+            # the diagram is built over the targets' ranks, shared by DBA states whose
+            # guards on these doors agree up to the target they name
+            ranked, tmap = _ranked(targets)
+            rkey = ("ranked", ranked, doors, groups, rest)
+            ref = self.memo.get(rkey)
+            if ref is None:
+                ref = self.memo[rkey] = self.node_of((ranked, dc.cells(groups)), 0, False,
+                                                     doors, rest)
+            found = self.memo[key] = (ref, tmap)
+        return self.instance(found[0], by, found[1])
 
     def node_of(self, res: tuple, i: int, skipped: bool, doors: tuple[str, ...],
                 rest: frozenset[str]) -> tuple:
@@ -535,7 +562,8 @@ class _Reduced(_Codes):
         system vertex (``n`` = 1) or a choice of its two system vertices (``n`` = 2: the
         path stands for several door states, as a door was left free). ``res`` is two
         partitions of the door states left: by DBA target and by signature (a class is one
-        part of each)."""
+        part of each), the targets named by their ranks (:func:`_ranked`); a node's children
+        are ``(child, ranks)``: the child's diagram and its ranks' ranks here."""
         bdd = manager()
         supports = self.supports
         support: set = set()
@@ -559,12 +587,15 @@ class _Reduced(_Codes):
         aid = self.abstract.get(key)
         if aid is None:
             a = atoms[j]
-            lo = tuple(self._cofactor(part, a, False) for part in res)
-            hi = tuple(self._cofactor(part, a, True) for part in res)
             aid = self.abstract[key] = len(self.anodes)
             self.anodes.append(None)
-            self.anodes[aid] = (a, self.node_of(lo, j + 1, skipped, doors, rest),
-                                self.node_of(hi, j + 1, skipped, doors, rest))
+            children = []
+            for value in (False, True):
+                ranked, ranks = _ranked(self._cofactor(res[0], a, value))
+                cells = self._cofactor(res[1], a, value)
+                children.append((self.node_of((ranked, cells), j + 1, skipped, doors, rest),
+                                 ranks))
+            self.anodes[aid] = (a, children[0], children[1])
         return ("node", aid)
 
     def _cofactor(self, res: tuple, atom: str, value: bool) -> tuple:
@@ -587,13 +618,15 @@ class _Reduced(_Codes):
             out = self.door_atoms[doors] = tuple(self.door_classes.atom(d) for d in doors)
         return out
 
-    def instance(self, ref: tuple | None, by: int):
-        """The vertex key of diagram node ``ref`` at the state coded ``by``."""
+    def instance(self, ref: tuple | None, by: int, tmap: tuple[int, ...]):
+        """The vertex key of diagram node ``ref`` at the state coded ``by``, its leaves'
+        target ranks read as the DBA states ``tmap``."""
         if ref is None:
             return None
         if ref[0] == "node":
-            return ("node", ref[1], by)
-        _, c, n, rest = ref
+            return ("node", ref[1], by, tmap)
+        _, (rank, sig), n, rest = ref
+        c = (tmap[rank], sig)
         leaves = self.leaves(c, by, rest, n)
         return leaves[0] if len(leaves) == 1 else ("split", c, by, rest)
 
@@ -660,9 +693,10 @@ class _Reduced(_Codes):
                 out = [add(("env", xi, y2)) for y2 in sys_moves(key[1], key[2])] or [head]
             else:
                 if kind == "node":  # a choice of the door of BDD variable atom
-                    atom, if_false, if_true = self.anodes[key[1]]
-                    if_false = self.instance(if_false, key[2])
-                    if_true = self.instance(if_true, key[2])
+                    atom, (if_false, lo), (if_true, hi) = self.anodes[key[1]]
+                    tmap = key[3]
+                    if_false = self.instance(if_false, key[2], tuple(tmap[r] for r in lo))
+                    if_true = self.instance(if_true, key[2], tuple(tmap[r] for r in hi))
                 else:  # a class's two system vertices
                     atom, (if_false, if_true) = None, self.leaves(key[1], key[2], key[3], 2)
                 fv, tv = add(if_false), add(if_true)

@@ -232,13 +232,17 @@ def _observations_at(world: World, room: str) -> tuple[frozenset[str], ...]:
 class WorldLayering:
     """The cell < room < floor layering of a world (the
     :class:`~hrspec.hierarchy.plays.Layering` protocol), with what it computes once per world:
-    the env atoms of each context, the observations at each room and, in ``games``, the local
-    game graphs (:func:`hrspec.world.local_games.local_game`). :func:`layering_of` gives the
-    one shared by every caller; the caches do not take part in ``==``."""
+    the env atoms of each context, the observations at each room, in ``games`` the local
+    game graphs (:func:`hrspec.world.local_games.local_game`) and in ``arenas`` their explicit
+    arenas (:func:`hrspec.world.arenas.local_arena`, by its arguments after the world).
+    :func:`layering_of` gives the one shared by every caller; the caches do not take part in
+    ``==``."""
 
     world: World
     games: dict[tuple[int, str], Any] = field(default_factory=dict, init=False, repr=False,
                                               compare=False)
+    arenas: dict[tuple, Any] = field(default_factory=dict, init=False, repr=False,
+                                     compare=False)
     _env_sets: dict[tuple[int, str], frozenset[str]] = field(
         default_factory=dict, init=False, repr=False, compare=False)
     _observed: dict[str, tuple[frozenset[str], ...]] = field(
