@@ -1,13 +1,18 @@
-"""Fast internal paths of the game engine give exactly what the checked paths give."""
+"""Arenas: construction from edges and from game graphs (errors, limits, a door example), and
+the fast internal paths, which give exactly what the checked paths give."""
 
 from __future__ import annotations
 
 from array import array
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from hrspec.games.arena import Arena, csr_from_lists
+from hrspec.errors import GameError, LimitExceededError
+from hrspec.games.arena import Arena, arena_from_game_graph, csr_from_lists
+from hrspec.solver.objectives import Reach
+from hrspec.solver.objectives import solve_zero_sum as solve_objective
 
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
@@ -154,3 +159,51 @@ def test_reverse_csr_lists_sorted_predecessors(data):
         for v in range(n):
             assert list(psrc[poff[v]:poff[v + 1]]) == [u for u in range(n) if v in succs[u]]
         assert poff[n] == len(tgt)
+
+
+# ---------------------------------------------------------------- construction
+
+def test_from_edges_errors():
+    with pytest.raises(GameError, match="duplicate vertex 'a'"):
+        Arena.from_edges([("a", 0), ("a", 1)], [])
+    with pytest.raises(GameError, match="unknown target vertex 'z'"):
+        Arena.from_edges([("a", 0)], [("a", "z")])
+    with pytest.raises(GameError, match="duplicate edge"):
+        Arena.from_edges([("a", 0)], [("a", "a"), ("a", "a")])
+    with pytest.raises(GameError, match="vertex 'b' has no successor"):
+        Arena.from_edges([("a", 0), ("b", 1)], [("a", "b")])
+    with pytest.raises(GameError, match="owner must be 0"):
+        Arena.from_edges([("a", 3)], [("a", "a")])
+
+
+def test_door_example_reachability():
+    a = Arena.from_edges(
+        [("s0", 0), ("e", 1), ("so", 0), ("g", 0, {"goal"}), ("lk", 0)],
+        [("s0", "e"), ("s0", "lk"), ("e", "so"), ("e", "s0"), ("so", "g"), ("so", "e"), ("g", "g"),
+         ("lk", "lk")])
+    sol = solve_objective(a, Reach({a.index("g")}))
+    assert sol.win0 == {a.index("so"), a.index("g")}  # the door may stay closed forever
+    assert sol.strategy0.move(a.index("so")) == a.index("g")
+    assert sol.strategy1.move(a.index("e")) == a.index("s0")
+
+
+def test_game_graph_arena_and_limit():
+    # x: door open (1) / closed (0), chosen by the env; y: robot position 0..2, moves through open door
+    def env(x, y):
+        return [0, 1]
+
+    def sys(x, y):
+        return [y, min(y + 1, 2)] if x else [y]
+
+    arena, index = arena_from_game_graph([(0, 0)], env, sys, lambda x, y: {f"at{y}"} | ({"open"} if x else set()))
+    assert arena.owner[0] == 1 and arena.names[0] == "env(0,0)"
+    v = index[("sys", 1, 0)]
+    assert arena.owner[v] == 0
+    assert sorted(arena.names[w] for w in arena.successors(v)) == ["env(1,0)", "env(1,1)"]
+    assert len(index) == arena.num_vertices == 12
+    with pytest.raises(LimitExceededError):
+        arena_from_game_graph([(0, 0)], env, sys, max_vertices=5)
+    with pytest.raises(GameError, match="the system has no move"):
+        arena_from_game_graph([(0, 0)], env, lambda x, y: [])
+    looped, _ = arena_from_game_graph([(0, 0)], env, lambda x, y: [], dead_ends="loop")
+    assert all(looped.successors(v) for v in range(looped.num_vertices))
