@@ -285,7 +285,7 @@ def _ms(v: float | None) -> str:
 def table(rows: list[dict]) -> str:
     """The markdown table of the results."""
     out = ["| building | doors | lap 1: steps, solves (+shared), solve CPU s | lap 3 solve s | "
-           "lap 10 solve s | steady p50 / p99 / max ms (p99 w/o solves; steps solving) | "
+           "lap 10 solve s | steady p50 / p99 / max ms (p99 w/o new strategy; steps with one) | "
            "omega CPU s | slugs CPU s | lap 1 / omega | lap 1 / slugs |",
            "|---|---|---|---|---|---|---|---|---|---|"]
     for row in rows:
