@@ -424,19 +424,6 @@ def _describe_token(token: Token) -> str:
     return f"'{token.value}'"
 
 
-def _describe_expected(expected: set[str]) -> str:
-    words = []
-    if expected & _OPERAND:
-        words.append("a formula (an atom, a constant, a unary operator or '(')")
-    if expected & _BINOPS:
-        words.append("a binary operator")
-    if "RPAR" in expected:
-        words.append("')'")
-    if "$END" in expected:
-        words.append("the end of the formula")
-    return " or ".join(words) or "something else"
-
-
 def _word_at(text: str, pos: int) -> str:
     end = pos
     while end < len(text) and (text[end].isalnum() or text[end] in "_."):
