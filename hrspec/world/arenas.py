@@ -247,10 +247,11 @@ def held_atoms(layer: int, x: frozenset[str], y: Hashable) -> frozenset[str]:
     return frozenset(a for a in x if a.startswith("holding_"))
 
 
-@functools.lru_cache(maxsize=4096)
 def local_assumptions(spec: LoadedSpec, layer: int, ctx: str) -> tuple[Formula, ...]:
     """The assumption conjuncts over the context's own variables (split by locality); on a
-    floor (layer 1) read on observed doors (:func:`hrspec.world.observed_assumption`)."""
+    floor (layer 1) read on observed doors (:func:`hrspec.world.observed_assumption`).
+    Not memoised here: :meth:`hrspec.world.compiled.CompiledSpec.local_assumptions` keeps
+    them per context."""
     local_vars = set(local_game(spec.world, layer, ctx).env_atoms)
     own = (c for c in spec.assumption_conjuncts if _atoms(c) <= local_vars)
     return tuple(observed_assumption(c) if layer == 1 else c for c in own)
