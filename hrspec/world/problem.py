@@ -45,7 +45,7 @@ from hrspec.world.compiled import CompiledSpec, compile_spec
 from hrspec.world.general_aa import GeneralSolution, solve_general
 from hrspec.world.layering import TOP_LAYER, WorldLayering, context_of, initial_state
 from hrspec.world.local_games import WorldLocalGame, local_game
-from hrspec.world.model import Pose, closed_atom, open_atom
+from hrspec.world.model import Pose, closed_atom, holding_atom, open_atom
 
 _T = TypeVar("_T")
 
@@ -313,16 +313,24 @@ class CongruentStrategy:
     env_atoms : frozenset of str
         This context's env variables: an env state is read restricted to them (a local
         history's first letter still carries the previous context's doors).
+    held : (frozenset of str, frozenset of str)
+        Items held throughout this game and, in their place, throughout the solved one:
+        items neither game can pick up or read (:meth:`WorldProblem.unread_items`), swapped
+        in every letter (poses' items, observed ``holding_*`` atoms) both ways.
     """
 
-    __slots__ = ("base", "layer", "context", "target", "states", "atoms", "env_atoms", "_back",
-                 "_src", "_mapped", "_xs", "_ys", "_yb")
+    __slots__ = ("base", "layer", "context", "target", "states", "atoms", "env_atoms", "held",
+                 "_held_atoms", "_back", "_src", "_mapped", "_xs", "_ys", "_yb")
 
     def __init__(self, base: WorldStrategy, layer: int, context: str, target: str | None,
-                 states: dict, atoms: dict, env_atoms: frozenset[str]) -> None:
+                 states: dict, atoms: dict, env_atoms: frozenset[str],
+                 held: tuple[frozenset[str], frozenset[str]] = (frozenset(), frozenset())
+                 ) -> None:
         self.base = dataclasses.replace(base, _memory=None, _seen=(), _read=())
         self.layer, self.context, self.target = layer, context, target
         self.states, self.atoms, self.env_atoms = states, atoms, env_atoms
+        self.held = held
+        self._held_atoms = tuple(frozenset(map(holding_atom, h)) for h in held)
         self._back = {v: k for k, v in states.items()}
         self._src: Sequence | None = None
         self._mapped: list = []
@@ -349,13 +357,23 @@ class CongruentStrategy:
     def _y(self, y, table: dict, memo: dict):
         out = memo.get(y)
         if out is None:
-            out = memo[y] = Pose(table[y.cell], y.held) if isinstance(y, Pose) else table[y]
+            if isinstance(y, Pose):
+                src, dst = self.held if table is self.states else self.held[::-1]
+                held = (y.held - src) | dst if (src or dst) and src <= y.held else y.held
+                out = Pose(table[y.cell], held)
+            else:
+                out = table[y]
+            memo[y] = out
         return out
 
     def _x(self, x: frozenset[str]) -> frozenset[str]:
         mx = self._xs.get(x)
         if mx is None:
-            mx = self._xs[x] = frozenset(self.atoms.get(a, a) for a in x & self.env_atoms)
+            src, dst = self._held_atoms
+            seen = x & self.env_atoms
+            if (src or dst) and src <= seen:
+                seen = (seen - src) | dst
+            mx = self._xs[x] = frozenset(self.atoms.get(a, a) for a in seen)
         return mx
 
     def _letter(self, letter: tuple) -> tuple:
@@ -460,7 +478,9 @@ class WorldProblem:
         self.initial = (x0, initial_state(self.world))
         self.cache: dict[tuple, WorldStrategy | CongruentStrategy] = {}
         self._arenas: dict[tuple, tuple] = {}
-        self._classes: dict[tuple, tuple[WorldStrategy, Congruence]] = {}
+        self._classes: dict[tuple, tuple[WorldStrategy, Congruence, frozenset[str]]] = {}
+        self._congruences: dict[tuple, Congruence | None] = {}
+        self._unread: dict[tuple, frozenset[str]] = {}
         self._door_atoms = {a: d for d in self.world.doors for a in (open_atom(d), closed_atom(d))}
         self.share = share
         self.solves = 0
@@ -489,21 +509,52 @@ class WorldProblem:
 
     def _strategy(self, layer: int, ctx: str, target: str | None,
                   held: frozenset[str] | None) -> WorldStrategy | CongruentStrategy:
-        """A new solve, or the solve of a congruent context read through the isomorphism."""
-        cong = congruence(self.spec, layer, ctx, target) if self.share else None
+        """A new solve, or the solve of a congruent context read through the isomorphism
+        (held items the games neither pick up nor read swapped for the solved game's)."""
+        cong = self._congruence(layer, ctx, target) if self.share else None
         if cong is None:
             return self._solve(layer, ctx, target, held)
-        klass = (cong.signature, held)
+        unread = self.unread_items(layer, ctx) if held is not None else frozenset()
+        items = frozenset(i for i in unread if holding_atom(i) in held) if held else frozenset()
+        seen = None if held is None else held - {holding_atom(i) for i in items}
+        klass = (cong.signature, seen)
         base = self._classes.get(klass)
         if base is not None:
             self.reused += 1
             states, atoms = state_map(cong, base[1])
             return CongruentStrategy(base[0], layer, ctx, target, states, atoms,
-                                     frozenset(local_game(self.world, layer, ctx).env_atoms))
+                                     frozenset(local_game(self.world, layer, ctx).env_atoms),
+                                     (items, base[2]))
         solved = self._solve(layer, ctx, target, held)
         if solved.solution.realizable:
-            self._classes[klass] = (solved, cong)
+            self._classes[klass] = (solved, cong, items)
         return solved
+
+    def _congruence(self, layer: int, ctx: str, target: str | None) -> Congruence | None:
+        key = (layer, ctx, target)
+        if key not in self._congruences:
+            self._congruences[key] = congruence(self.spec, layer, ctx, target)
+        return self._congruences[key]
+
+    def unread_items(self, layer: int, ctx: str) -> frozenset[str]:
+        """The world's items that the local game of ``ctx`` neither picks up (none lies in
+        the context) nor reads (no ``holding`` atom of them in the context's task or
+        assumptions): holding one or not, the game is the same up to that ``holding`` atom.
+        Empty at the top layer."""
+        key = (layer, ctx)
+        out = self._unread.get(key)
+        if out is None:
+            out = frozenset()
+            if layer < TOP_LAYER:
+                read = set(atoms_of(self.compiled.task_formula(layer, ctx)))
+                for f in self.compiled.local_assumptions(layer, ctx):
+                    read |= atoms_of(f)
+                rooms = [ctx] if layer == 0 else [str(r) for r in local_game(self.world, 1, ctx).inside]
+                here = {i for r in rooms for i in self.world.room_items(r)}
+                out = frozenset(i for i in self.world.items
+                                if i not in here and holding_atom(i) not in read)
+            self._unread[key] = out
+        return out
 
     def admits(self, layer: int, context: Hashable, letter: tuple, *, any_env: bool = False
                ) -> bool:
