@@ -421,7 +421,10 @@ _AUG_CACHE_SIZE = 64
 
 
 def _augmented(arena: Arena, ex: list[int], rmask: bytes) -> _Augmented:
-    """The augmented arena of ``(arena, exits, read mask)``, cached per arena object."""
+    """The augmented arena of ``(arena, exits, read mask)``, cached per arena object.
+
+    The memo keeps the last 64, keyed by ``id(arena)``; each entry holds its arena (checked
+    with ``is``), so no other object takes that id while the entry lives."""
     key = (id(arena), tuple(ex), rmask)
     hit = _AUG_CACHE.get(key)
     if hit is not None and hit[0] is arena:
