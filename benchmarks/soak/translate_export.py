@@ -107,7 +107,6 @@ def _random_words(atoms, rng, count=20, max_len=10):
 def child(args: argparse.Namespace) -> int:
     import gc
 
-    from hrspec.automata import ops
     from hrspec.automata.bdd import manager
     from hrspec.formats.automaton import from_json, to_hoa, to_json
     from hrspec.render import to_dot
@@ -172,7 +171,6 @@ def child(args: argparse.Namespace) -> int:
                   flush=True)
     dfa = f = out = back = None  # noqa: F841 - drop the last automaton before counting
     del dfa, f, out, back
-    ops.co_reachable.cache_clear()
     gc.collect()
     import dd.cudd
 

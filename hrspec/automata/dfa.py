@@ -61,6 +61,7 @@ class SymbolicAutomaton:
     _atom_set: frozenset[str] = field(init=False, compare=False, repr=False)
     _rows: dict[int, list[_RowEntry]] = field(init=False, compare=False, repr=False)
     _steps: dict[tuple[int, frozenset[str]], int] = field(init=False, compare=False, repr=False)
+    _co_reachable: frozenset[int] | None = field(init=False, compare=False, repr=False)
 
     @classmethod
     def unchecked(cls, atoms: tuple[str, ...], initial: int, accepting: frozenset[int],
@@ -82,6 +83,7 @@ class SymbolicAutomaton:
         object.__setattr__(self, "_atom_set", frozenset(self.atoms))
         object.__setattr__(self, "_rows", {})
         object.__setattr__(self, "_steps", {})
+        object.__setattr__(self, "_co_reachable", None)
 
     def __post_init__(self) -> None:
         self._start_memos()
@@ -194,6 +196,26 @@ class SymbolicAutomaton:
         for letter in word:
             q = self.step(q, letter)
         return q
+
+    def co_reachable(self) -> frozenset[int]:
+        """States from which an accepting state is reachable (for a DFA: a word leads into
+        one iff it is a prefix of an accepted word)."""
+        out = self._co_reachable
+        if out is None:
+            preds: dict[int, list[int]] = {q: [] for q in range(self.num_states)}
+            for q, row in enumerate(self.edges):
+                for t, _ in row:
+                    preds[t].append(q)
+            seen = set(self.accepting)
+            stack = list(seen)
+            while stack:
+                for p in preds[stack.pop()]:
+                    if p not in seen:
+                        seen.add(p)
+                        stack.append(p)
+            out = frozenset(seen)
+            object.__setattr__(self, "_co_reachable", out)
+        return out
 
     def successors(self, state: int) -> tuple[int, ...]:
         """The targets of ``state``'s edges, increasing."""

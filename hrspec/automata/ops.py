@@ -245,22 +245,11 @@ def concatenate_plain(a: DFA, b: DFA, *, max_states: int = 10 ** 6) -> DFA:
                   lambda s: bool(s[1] & b.accepting), label, max_states)
 
 
-@functools.lru_cache(maxsize=1024)
 def co_reachable(dfa: DFA) -> frozenset[int]:
     """States from which an accepting state is reachable: a word leads into one iff it is a
-    prefix of an accepted word."""
-    preds: dict[int, list[int]] = {q: [] for q in range(dfa.num_states)}
-    for q, out in enumerate(dfa.edges):
-        for t, _ in out:
-            preds[t].append(q)
-    seen = set(dfa.accepting)
-    stack = list(seen)
-    while stack:
-        for p in preds[stack.pop()]:
-            if p not in seen:
-                seen.add(p)
-                stack.append(p)
-    return frozenset(seen)
+    prefix of an accepted word (:meth:`~hrspec.automata.dfa.SymbolicAutomaton.co_reachable`,
+    kept by the automaton)."""
+    return dfa.co_reachable()
 
 
 @functools.lru_cache(maxsize=4096)
