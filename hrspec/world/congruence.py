@@ -19,7 +19,7 @@ one, read through the maps, is one of the other.
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Mapping
+from collections.abc import Hashable, Mapping, Sequence
 from dataclasses import dataclass
 
 from hrspec.world.arenas import local_assumptions
@@ -31,7 +31,7 @@ from hrspec.world.layering import neighbour_rooms, other_room
 from hrspec.world.local_games import local_game
 from hrspec.world.model import Cell, at_atom, closed_atom, open_atom
 
-__all__ = ["Congruence", "congruence", "state_map"]
+__all__ = ["Congruence", "congruence", "room_congruences", "state_map"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -57,10 +57,17 @@ def congruence(spec: LoadedSpec, layer: int, ctx: str, target: str | None) -> Co
     """The canonical description of ``G^layer_ctx`` with the spec for ``target`` (None for
     the context's own task); None at the top layer, where there is one context."""
     if layer == 0:
-        return _room(spec, ctx, target)
+        return _room(spec, ctx, (target,))[target]
     if layer == 1:
         return _floor(spec, ctx, target)
     return None
+
+
+def room_congruences(spec: LoadedSpec, room: str, targets: Sequence[str | None]
+                     ) -> dict[str | None, Congruence]:
+    """``{target: congruence(spec, 0, room, target)}`` for each of ``targets``, the
+    description of the room computed once."""
+    return _room(spec, room, targets)
 
 
 def state_map(a: Congruence, b: Congruence) -> tuple[dict, dict]:
@@ -102,7 +109,8 @@ def _first_seen(names: list[str], prefix: str) -> dict[str, str]:
     return out
 
 
-def _room(spec: LoadedSpec, room: str, target: str | None) -> Congruence:
+def _room(spec: LoadedSpec, room: str, targets: Sequence[str | None]
+          ) -> dict[str | None, Congruence]:
     w = spec.world
     g = local_game(w, 0, room)
     cells, exits = g.inside.cells, g.exits.cells  # type: ignore[attr-defined]
@@ -132,9 +140,12 @@ def _room(spec: LoadedSpec, room: str, target: str | None) -> Congruence:
                        keys[w.stairs[s].other(c)] if s is not None else None,
                        tuple(sorted(w.items_at(c)))))
     outside = tuple((keys[c], rooms[w.room_of(c)]) for c in order)
-    aim = None if target is None else rooms.get(target, ("?", target))
-    signature = (0, tuple(inside), outside, len(doors), aim, _specs(spec, 0, room, atoms))
-    return Congruence(signature, keys, atoms)
+    specs = _specs(spec, 0, room, atoms)
+    out = {}
+    for target in targets:
+        aim = None if target is None else rooms.get(target, ("?", target))
+        out[target] = Congruence((0, tuple(inside), outside, len(doors), aim, specs), keys, atoms)
+    return out
 
 
 def _grid_neighbours(c: Cell) -> list[Cell]:

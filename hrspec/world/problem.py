@@ -40,10 +40,10 @@ from hrspec.world.arenas import (AUTO_EXPLICIT_MOVES, GAMES, ExplicitVertices,
                                  Stay, accept_dba, explicit_moves, held_atoms, local_arena,
                                  reduced_arena)
 from hrspec.world.build import LoadedSpec, ResolvedTask
-from hrspec.world.congruence import Congruence, congruence, state_map
+from hrspec.world.congruence import Congruence, congruence, room_congruences, state_map
 from hrspec.world.compiled import CompiledSpec, compile_spec
 from hrspec.world.general_aa import GeneralSolution, solve_general
-from hrspec.world.layering import TOP_LAYER, WorldLayering, context_of, initial_state
+from hrspec.world.layering import TOP_LAYER, WorldLayering, context_of, initial_state, post
 from hrspec.world.local_games import WorldLocalGame, local_game
 from hrspec.world.model import Pose, closed_atom, holding_atom, open_atom
 
@@ -533,7 +533,12 @@ class WorldProblem:
     def _congruence(self, layer: int, ctx: str, target: str | None) -> Congruence | None:
         key = (layer, ctx, target)
         if key not in self._congruences:
-            self._congruences[key] = congruence(self.spec, layer, ctx, target)
+            if layer == 0:  # every target of the room at once: one description of it
+                targets = (None, ctx, *post(self.world, 0, ctx), target)
+                for t, c in room_congruences(self.spec, ctx, targets).items():
+                    self._congruences[(0, ctx, t)] = c
+            else:
+                self._congruences[key] = congruence(self.spec, layer, ctx, target)
         return self._congruences[key]
 
     def unread_items(self, layer: int, ctx: str) -> frozenset[str]:
