@@ -198,3 +198,42 @@ def test_a_signature_over_too_many_door_groups_fails_with_a_message():
     with pytest.raises(LimitExceededError, match="groups of doors"):
         DoorClasses(None).cells(groups)
     assert len(DoorClasses(None).cells(groups[:3])) == 8
+
+
+def test_dba_states_that_share_a_door_diagram_keep_their_own_targets():
+    """A floor's door diagrams are built once per guard shape over the targets' ranks; every
+    path still ends at the class of the DBA state the explicit letter leads to."""
+    from hrspec.world.arenas import _REDUCED
+
+    spec = building_spec(BuildingParams(1, 4, 3, doors_per_wall=2))
+    w = spec.world
+    ctx = next(iter(contexts(w, 1)))
+    dba = ltl_to_dba(and_(*local_assumptions(spec, 1, ctx)))
+    b = _REDUCED[1](w, ctx, dba, frozenset(), None)
+    b.build(True, 10**6)
+    roots = [k for k in b.memo if k[0] == "root"]
+    ranked = [k for k in b.memo if k[0] == "ranked"]
+    assert len(ranked) < len(roots)  # several DBA states share one diagram
+    assert len({k[1] for k in roots}) == dba.num_states
+    vertices = b.vertices()
+    rng = random.Random(0)
+    checked = 0
+    for (kind, (p, bits, _), y), v in sorted(vertices.ids.items(), key=lambda kv: kv[1]):
+        room = str(y.state if isinstance(y, Stay) else y)
+        if kind != "env" or g_exit(b, y):
+            continue
+        doors = sorted(w.room_doors(room))
+        for _ in range(4):
+            opened = {d for d in doors if rng.random() < 0.5}
+            x = frozenset(open_atom(d) if d in opened else closed_atom(d) for d in doors)
+            path = vertices.after_env(v, x | (bits & b.hold))
+            assert path is not None
+            t = vertices.states[path[-1]][1][0]
+            assert t == dba.step(p, x | (bits & b.hold)), (p, sorted(opened))
+            checked += 1
+    assert checked > 0
+
+
+def g_exit(b, y) -> bool:
+    """Whether ``y`` is an exit of the local game ``b`` reduces."""
+    return b.g.is_exit(y.state if isinstance(y, Stay) else y)
