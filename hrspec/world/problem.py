@@ -326,7 +326,9 @@ class CongruentStrategy:
                  states: dict, atoms: dict, env_atoms: frozenset[str],
                  held: tuple[frozenset[str], frozenset[str]] = (frozenset(), frozenset())
                  ) -> None:
-        self.base = dataclasses.replace(base, _memory=None, _seen=(), _read=())
+        # staying inside and the own task share a class: the base answers as this target
+        aim = base.context if target == context else None if target is None else base.target
+        self.base = dataclasses.replace(base, target=aim, _memory=None, _seen=(), _read=())
         self.layer, self.context, self.target = layer, context, target
         self.states, self.atoms, self.env_atoms = states, atoms, env_atoms
         self.held = held
@@ -510,8 +512,11 @@ class WorldProblem:
     def _strategy(self, layer: int, ctx: str, target: str | None,
                   held: frozenset[str] | None) -> WorldStrategy | CongruentStrategy:
         """A new solve, or the solve of a congruent context read through the isomorphism
-        (held items the games neither pick up nor read swapped for the solved game's)."""
-        cong = self._congruence(layer, ctx, target) if self.share else None
+        (held items the games neither pick up nor read swapped for the solved game's).
+        Staying inside (target ``ctx``) is the game of the context's own task (target None):
+        the same arena and local specification, so one class."""
+        aim = None if target == ctx else target
+        cong = self._congruence(layer, ctx, aim) if self.share else None
         if cong is None:
             return self._solve(layer, ctx, target, held)
         unread = self.unread_items(layer, ctx) if held is not None else frozenset()

@@ -1,4 +1,5 @@
-"""Local games that differ only in held items they neither pick up nor read share one solve.
+"""Local games that differ only in held items they neither pick up nor read share one solve,
+and so do a context's own task and staying inside it (the same game).
 
 :meth:`WorldProblem.unread_items` names the items a local game can neither pick up (none
 lies in the context) nor read (its task and assumptions have no ``holding`` atom of them);
@@ -27,6 +28,17 @@ def _swapped(problem: WorldProblem) -> list[tuple]:
     """The cache keys whose strategy was read from another game with held items swapped."""
     return [k for k, s in problem.cache.items()
             if isinstance(s, CongruentStrategy) and (s.held[0] or s.held[1])]
+
+
+def _crossed(problem: WorldProblem) -> list[tuple]:
+    """The cache keys of staying inside read from the same context's own-task solve."""
+    out = []
+    for (layer, ctx, target, held), s in problem.cache.items():
+        own = problem.cache.get((layer, ctx, None, held))
+        if (target == ctx and isinstance(s, CongruentStrategy) and own is not None
+                and not isinstance(own, CongruentStrategy) and s.solution is own.solution):
+            out.append((layer, ctx, target, held))
+    return out
 
 
 def _walks(shared, direct, rng: random.Random, walks: int = 6, steps: int = 12) -> int:
@@ -69,21 +81,22 @@ def _walks(shared, direct, rng: random.Random, walks: int = 6, steps: int = 12) 
 
 
 def check_swapped_answers(spec, seed: int = 0) -> tuple[int, int]:
-    """Every game synthesis reads with held items swapped answers as its direct solve;
-    returns (games, letters) compared."""
+    """Every game synthesis reads from another's solve (held items swapped, staying inside
+    read from the own task, or a congruent context) answers as its direct solve; returns
+    (games with held items swapped or staying read from the own task, letters) compared."""
     problem = WorldProblem(spec)
     synthesize(spec, problem=problem)
     direct = WorldProblem(spec, share=False)
     rng = random.Random(seed)
     letters = 0
-    keys = _swapped(problem)
+    keys = [k for k, s in problem.cache.items() if isinstance(s, CongruentStrategy)]
     for layer, ctx, target, held in keys:
         items = tuple(sorted(i for i in spec.world.items if holding_atom(i) in held))
         mine = direct.strategy(layer, ctx, target, _start(spec, layer, ctx, items))
         shared = problem.cache[(layer, ctx, target, held)]
         assert bool(shared.realizable) == bool(mine.realizable), (layer, ctx, target, held)
         letters += _walks(shared, mine, rng)
-    return len(keys), letters
+    return len(set(_swapped(problem)) | set(_crossed(problem))), letters
 
 
 def test_unread_items_are_outside_the_context_and_its_task():
@@ -122,7 +135,7 @@ def test_swapping_saves_solves():
     spec = building_spec(BuildingParams(2, 4, 2))
     problem = WorldProblem(spec)
     report = synthesize(spec, problem=problem)
-    assert _swapped(problem)
+    assert _swapped(problem) and _crossed(problem)
     # without the swap every held set is solved apart: one solve per class and held set
     classes = {(problem._congruence(l, c, t).signature if l < 2 else c,  # noqa: E741
                 h) for l, c, t, h in problem.cache}
