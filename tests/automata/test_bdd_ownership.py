@@ -321,6 +321,7 @@ def test_no_bdd_is_left_in_a_reference_cycle():
     assert leaked == []
 
 
+@pytest.mark.slow
 def test_a_long_translate_and_export_run_leaves_nothing_referenced_at_shutdown():
     res = _run("""
         import gc, random

@@ -133,7 +133,7 @@ def test_valid_diagram_and_automaton_checks():
         Diagram(("a", "a"), (), (-1,))
 
 
-@pytest.mark.parametrize("k", [1, 5, 30, 120])
+@pytest.mark.parametrize("k", [1, 5, 30, pytest.param(120, marks=pytest.mark.slow)])
 def test_refinement_of_long_chains(k):
     """A chain splits one state per round (the incremental refinement path)."""
     text = "X[!] " * k + "a"

@@ -205,6 +205,7 @@ def test_oversized_game_not_drawn(tmp_path, monkeypatch):
     assert "too large to draw" in index and "not built" in index
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz dot is not installed")
 def test_with_dot_embeds_svg_and_is_deterministic(tmp_path):
     a, b = tmp_path / "a", tmp_path / "b"

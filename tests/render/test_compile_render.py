@@ -132,6 +132,7 @@ def test_progress(tmp_path, slow_dot, capsys):
     assert err == "" and out.count("\n") == 1
 
 
+@pytest.mark.slow  # tests/cli/test_compile.py::test_independent_of_hash_seed runs by default
 def test_byte_identical_across_hash_seeds(tmp_path):
     """The real command, twice, with different hash seeds (and Graphviz if installed)."""
     env = dict(os.environ)

@@ -148,7 +148,8 @@ def test_compiled_priority_promotion_equals_reference(g):
     assert ref.winner == zielonka_reference(arena, prios).winner
 
 
-@pytest.mark.parametrize("n,seed", [(300, 1), (3000, 2), (3000, 3)])
+@pytest.mark.parametrize("n,seed", [(300, 1), pytest.param(3000, 2, marks=pytest.mark.slow),
+                                    pytest.param(3000, 3, marks=pytest.mark.slow)])
 @pytest.mark.parametrize("few", [False, True])
 def test_compiled_priority_promotion_on_medium_games(n, seed, few):
     arena, prios = _random_arena(n, seed)
