@@ -498,12 +498,18 @@ def ltl_to_dba(formula: Formula, *, max_states: int = DEFAULT_MAX_STATES,
 
     Raises
     ------
+    TypeError
+        When ``formula`` is not a :class:`Formula` (text included).
     UnsupportedFormulaError
         If ``formula`` is outside the supported class; the message names the offending
         subformula and its class (``F G p``: no deterministic Büchi automaton exists).
     LimitExceededError
         If more than ``max_states`` states are needed.
     """
+    if not isinstance(formula, Formula):
+        hint = (" (parse text first: hrspec.grammar.formula.parse_formula(text, logic='ltl'))"
+                if isinstance(formula, str) else "")
+        raise TypeError(f"a Formula is expected, got {type(formula).__name__}{hint}")
     own = A.atoms_of(formula)
     alphabet = tuple(sorted(set(atoms) | own if atoms is not None else own))
     for a in alphabet:

@@ -305,3 +305,10 @@ def test_shared_translation_with_more_than_ten_atoms():
 def test_errors_name_the_users_atoms_not_the_shared_ones():
     with pytest.raises(UnsupportedFormulaError, match="door_open"):
         ltl_to_dba(P("G F x & F G door_open"))
+
+
+@pytest.mark.parametrize("bad", ["G F a", None, 3])
+def test_only_formulas_are_translated(bad):
+    with pytest.raises(TypeError, match="a Formula is expected") as info:
+        ltl_to_dba(bad)
+    assert ("parse_formula" in str(info.value)) == isinstance(bad, str)
