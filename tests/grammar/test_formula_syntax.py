@@ -299,6 +299,7 @@ def test_deep_unary_and_implication():
     _round_trip(" -> ".join(["b"] * (DEPTH - 1) + ["a"]), imp)
 
 
+@pytest.mark.slow
 def test_flat_conjunction_and_disjunction():
     atoms = [A.atom(f"p{i}") for i in range(ATOMS)]
     _round_trip(" & ".join(a_.name for a_ in atoms), AND(*atoms))

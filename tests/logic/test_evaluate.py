@@ -172,6 +172,7 @@ def _deep(ctor, leaf=a, depth=DEPTH):
     return f
 
 
+@pytest.mark.slow
 def test_deep_formulas():
     """10,000 nested operators: no recursion limit, same answers as the oracle."""
     xs = _deep(A.next_)                  # X[!]^10000 a

@@ -95,6 +95,7 @@ def test_solve_parity_runs_the_named_member_of_the_family(algorithm, g):
 
 
 # ---------------------------------------------------------------- big / deep games
+@pytest.mark.slow
 def test_zielonka_without_recursion_on_many_priorities():
     import sys
 
