@@ -12,6 +12,7 @@ from hrspec.errors import SpecError
 from hrspec.grammar.hrs import VisitsStmt, parse_spec
 from hrspec.logic import ast as A
 from hrspec.world import load_spec
+from tests.worlds import TOWER
 
 #  1 spec t
 #  2 world w {
@@ -42,36 +43,7 @@ from hrspec.world import load_spec
 # 27   }
 # 28 }
 # 29 assume G F open(d1)
-HEAD = '''spec t
-world w {
-  floor f1 {
-    map """
-      ########
-      #a@1bb^#
-      ########
-    """
-    legend {
-      a = room alpha
-      b = room beta
-      1 = door d1
-      ^ = stair st in beta
-      @ = start in alpha
-    }
-  }
-  floor f2 {
-    map """
-      #####
-      #^cc#
-      #####
-    """
-    legend {
-      c = room cellar
-      ^ = stair st in cellar
-    }
-  }
-}
-assume G F open(d1)
-'''
+HEAD = TOWER  # its line numbers are the ones counted above
 
 
 def spec_error(tail: str) -> SpecError:
