@@ -42,6 +42,9 @@ State = Pose | str
 #: The highest layer L of a world's layering (the building).
 TOP_LAYER = 2
 
+#: Entries a :class:`WorldLayering` remembers of its abstractions before it starts afresh.
+MEMO_LIMIT = 1 << 16
+
 #: The layers of a world, bottom (cells) to top (the building).
 LAYERS = (0, 1, 2)
 
@@ -247,6 +250,12 @@ class WorldLayering:
         default_factory=dict, init=False, repr=False, compare=False)
     _observed: dict[str, tuple[frozenset[str], ...]] = field(
         default_factory=dict, init=False, repr=False, compare=False)
+    _up: dict[tuple[int, Hashable], Hashable] = field(
+        default_factory=dict, init=False, repr=False, compare=False)
+    _seen: dict[tuple[str, frozenset[str]], frozenset[str]] = field(
+        default_factory=dict, init=False, repr=False, compare=False)
+    _room_doors: dict[str, tuple[frozenset[str], tuple[tuple[str, str], ...]]] = field(
+        default_factory=dict, init=False, repr=False, compare=False)
 
     def env_atom_set(self, layer: int, context: str) -> frozenset[str]:
         """The set of :func:`env_atoms` of ``context``."""
@@ -269,18 +278,46 @@ class WorldLayering:
         return TOP_LAYER
 
     def alpha_s(self, layer: int, y: Hashable) -> Hashable:
-        """α_s^layer (:func:`alpha_s`)."""
-        return alpha_s(self.world, layer, y)  # type: ignore[arg-type]
+        """α_s^layer (:func:`alpha_s`), remembered per state."""
+        key = (layer, y)
+        out = self._up.get(key)
+        if out is None:
+            out = alpha_s(self.world, layer, y)  # type: ignore[arg-type]
+            if len(self._up) >= MEMO_LIMIT:
+                self._up.clear()
+            self._up[key] = out
+        return out
 
     def alpha_e(self, layer: int, x: Hashable, y: Hashable) -> Hashable:
-        """α_e^layer (:func:`alpha_e`)."""
-        return alpha_e(self.world, layer, x, y)  # type: ignore[arg-type]
+        """α_e^layer (:func:`alpha_e`); a room's door observations are remembered per set
+        of open doors."""
+        if layer != 1 or not isinstance(y, Pose):
+            return alpha_e(self.world, layer, x, y)  # type: ignore[arg-type]
+        room = self.alpha_s(1, y)
+        opened, pairs = self._doors_of(str(room))
+        key = (str(room), opened & x)  # type: ignore[operator]
+        seen = self._seen.get(key)
+        if seen is None:
+            seen = frozenset(o if o in key[1] else c for o, c in pairs)
+            if len(self._seen) >= MEMO_LIMIT:
+                self._seen.clear()
+            self._seen[key] = seen
+        return seen | frozenset(holding_atom(i) for i in y.held) if y.held else seen
+
+    def _doors_of(self, room: str) -> tuple[frozenset[str], tuple[tuple[str, str], ...]]:
+        """The ``open_*`` atoms of ``room``'s doors, and each door's (open, closed) atoms."""
+        out = self._room_doors.get(room)
+        if out is None:
+            doors = self.world.room_doors(room)
+            pairs = tuple((open_atom(d), closed_atom(d)) for d in doors)
+            out = self._room_doors[room] = (frozenset(o for o, _ in pairs), pairs)
+        return out
 
     def restrict(self, layer: int, context: Hashable, x: Hashable) -> Hashable:
         """r^layer_context (:func:`restrict`); the identity at the top layer."""
         if layer >= TOP_LAYER:
             return x
-        return restrict(self.world, layer, str(context), x)  # type: ignore[arg-type]
+        return frozenset(x) & self.env_atom_set(layer, str(context))  # type: ignore[arg-type]
 
 
 @functools.lru_cache(maxsize=256)

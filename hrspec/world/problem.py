@@ -317,6 +317,8 @@ class CongruentStrategy:
         Items held throughout this game and, in their place, throughout the solved one:
         items neither game can pick up or read (:meth:`WorldProblem.unread_items`), swapped
         in every letter (poses' items, observed ``holding_*`` atoms) both ways.
+    back : dict, optional
+        The inverse of ``states`` (computed when not given).
     """
 
     __slots__ = ("base", "layer", "context", "target", "states", "atoms", "env_atoms", "held",
@@ -324,8 +326,8 @@ class CongruentStrategy:
 
     def __init__(self, base: WorldStrategy, layer: int, context: str, target: str | None,
                  states: dict, atoms: dict, env_atoms: frozenset[str],
-                 held: tuple[frozenset[str], frozenset[str]] = (frozenset(), frozenset())
-                 ) -> None:
+                 held: tuple[frozenset[str], frozenset[str]] = (frozenset(), frozenset()),
+                 back: dict | None = None) -> None:
         # staying inside and the own task share a class: the base answers as this target
         aim = base.context if target == context else None if target is None else base.target
         self.base = dataclasses.replace(base, target=aim, _memory=None, _seen=(), _read=())
@@ -333,7 +335,7 @@ class CongruentStrategy:
         self.states, self.atoms, self.env_atoms = states, atoms, env_atoms
         self.held = held
         self._held_atoms = tuple(frozenset(map(holding_atom, h)) for h in held)
-        self._back = {v: k for k, v in states.items()}
+        self._back = {v: k for k, v in states.items()} if back is None else back
         self._src: Sequence | None = None
         self._mapped: list = []
         self._xs: dict = {}  # memoised maps of env states and local states, both ways
@@ -482,6 +484,9 @@ class WorldProblem:
         self._arenas: dict[tuple, tuple] = {}
         self._classes: dict[tuple, tuple[WorldStrategy, Congruence, frozenset[str]]] = {}
         self._congruences: dict[tuple, Congruence | None] = {}
+        self._numbers: dict[tuple, int] = {}
+        self._signatures: dict[tuple, int] = {}
+        self._room_maps: dict[tuple[str, str], tuple[dict, dict, dict]] = {}
         self._unread: dict[tuple, frozenset[str]] = {}
         self._door_atoms = {a: d for d in self.world.doors for a in (open_atom(d), closed_atom(d))}
         self.share = share
@@ -522,18 +527,45 @@ class WorldProblem:
         unread = self.unread_items(layer, ctx) if held is not None else frozenset()
         items = frozenset(i for i in unread if holding_atom(i) in held) if held else frozenset()
         seen = None if held is None else held - {holding_atom(i) for i in items}
-        klass = (cong.signature, seen)
+        klass = (self._class_number(layer, ctx, aim, cong), seen)
         base = self._classes.get(klass)
         if base is not None:
             self.reused += 1
-            states, atoms = state_map(cong, base[1])
+            states, atoms, back = self._maps(layer, ctx, cong, base[0].context, base[1])
             return CongruentStrategy(base[0], layer, ctx, target, states, atoms,
-                                     frozenset(local_game(self.world, layer, ctx).env_atoms),
-                                     (items, base[2]))
+                                     self._env_atoms(layer, ctx), (items, base[2]), back)
         solved = self._solve(layer, ctx, target, held)
         if solved.solution.realizable:
             self._classes[klass] = (solved, cong, items)
         return solved
+
+    def _class_number(self, layer: int, ctx: str, aim: str | None, cong: Congruence) -> int:
+        """One number per distinct :attr:`Congruence.signature` (a signature is a large
+        tuple, so it is hashed once per context and target)."""
+        key = (layer, ctx, aim)
+        out = self._numbers.get(key)
+        if out is None:
+            out = self._numbers[key] = self._signatures.setdefault(cong.signature,
+                                                                    len(self._signatures))
+        return out
+
+    def _maps(self, layer: int, ctx: str, cong: Congruence, base_ctx: str,
+              base: Congruence) -> tuple[dict, dict, dict]:
+        """:func:`~hrspec.world.congruence.state_map` from ``ctx`` to ``base_ctx`` and the
+        inverse state map. A room's maps do not depend on the target (its description is
+        the room's, :func:`~hrspec.world.congruence.room_congruences`), so they are kept per
+        pair of rooms."""
+        key = (ctx, base_ctx)
+        out = self._room_maps.get(key) if layer == 0 else None
+        if out is None:
+            states, atoms = state_map(cong, base)
+            out = (states, atoms, {v: k for k, v in states.items()})
+            if layer == 0:
+                self._room_maps[key] = out
+        return out
+
+    def _env_atoms(self, layer: int, ctx: str) -> frozenset[str]:
+        return self.layering.env_atom_set(layer, ctx)  # type: ignore[attr-defined]
 
     def _congruence(self, layer: int, ctx: str, target: str | None) -> Congruence | None:
         key = (layer, ctx, target)
