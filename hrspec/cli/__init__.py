@@ -13,8 +13,9 @@ not at all (:mod:`hrspec.output`).
 from __future__ import annotations
 
 import argparse
+import functools
 import importlib
-import pkgutil
+import os
 import sys
 from collections.abc import Sequence
 
@@ -44,10 +45,10 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
 
     parser.add_argument("--version", action="version", version=f"hrspec {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for info in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
-        if info.name.startswith("_") or (only is not None and info.name != only):
+    for name in _command_modules():
+        if only is not None and name != only:
             continue
-        module = importlib.import_module(f"{__name__}.{info.name}")
+        module = importlib.import_module(f"{__name__}.{name}")
         register = getattr(module, "register", None)
         if register is not None:
             register(sub)
@@ -108,10 +109,27 @@ def _signal_cause(exc: BaseException) -> BaseException | None:
     return None
 
 
+@functools.cache
+def _command_modules() -> tuple[str, ...]:
+    """The names of this package's public modules (the subcommands), sorted."""
+    names = set()
+    for folder in __path__:
+        try:
+            entries = os.listdir(folder)
+        except OSError:
+            continue
+        for entry in entries:
+            stem, _, ext = entry.rpartition(".")
+            if ext != "py":
+                stem = entry if os.path.isfile(os.path.join(folder, entry, "__init__.py")) else ""
+            if stem.isidentifier() and not stem.startswith("_"):
+                names.add(stem)
+    return tuple(sorted(names))
+
+
 def _command_name(argv: list[str]) -> str:
     """``hrspec COMMAND`` for messages, known before the parser is built."""
-    names = {m.name for m in pkgutil.iter_modules(__path__) if not m.name.startswith("_")}
-    return f"hrspec {argv[0]}" if argv and argv[0] in names else "hrspec"
+    return f"hrspec {argv[0]}" if argv and argv[0] in _command_modules() else "hrspec"
 
 
 def _os_error_text(exc: OSError) -> str:

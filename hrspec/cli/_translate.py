@@ -139,8 +139,6 @@ def output_plan(args: argparse.Namespace, command: str, *, lasso: bool = False) 
     HrspecError
         On conflicting options, an unknown ``--stats`` directive or a bad ``--word``.
     """
-    from hrspec.automata.words import parse_lasso, parse_word
-
     fmt = "stats" if args.stats_format is not None else args.format
     outfile = args.output
     if outfile in FORMATS:
@@ -154,8 +152,12 @@ def output_plan(args: argparse.Namespace, command: str, *, lasso: bool = False) 
         raise HrspecError(f"hrspec {command}: two output files (-o {outfile} and "
                           f"-O {args.outfile}); give one")
     outfile = outfile if outfile is not None else args.outfile
-    read = parse_lasso if lasso else parse_word
-    words = tuple((w, read(w)) for w in args.word)
+    words: tuple[tuple[str, Word | Lasso], ...] = ()
+    if args.word:
+        from hrspec.automata.words import parse_lasso, parse_word
+
+        read = parse_lasso if lasso else parse_word
+        words = tuple((w, read(w)) for w in args.word)
     if fmt is None and not words:
         fmt = "dot"
     stats = _parse_stats(args.stats_format) if args.stats_format else None
@@ -218,9 +220,6 @@ def render(plan: OutputPlan, aut: _Aut, default_stats: Callable[[_Aut], str], *,
     (``WORD: accepted`` or ``WORD: rejected``). With ``-F`` (``line`` given) statistics
     and word lines start ``FILE:LINE: ``. Atoms of a word the automaton does not read are
     noted on standard error."""
-    from hrspec.formats.automaton import to_hoa, to_json
-    from hrspec.render.dot import automaton_dot
-
     where = f"{source}:{line}: " if line is not None else ""
     parts = []
     if plan.format == "stats":
@@ -232,12 +231,19 @@ def render(plan: OutputPlan, aut: _Aut, default_stats: Callable[[_Aut], str], *,
                     "cpu": cpu}
             parts.append(_stats_line(plan.stats, aut, info))
     elif plan.format == "dot":
+        from hrspec.render.dot import automaton_dot
+
         parts.append(automaton_dot(aut))
     elif plan.format == "hoa":
+        from hrspec.formats.automaton import to_hoa
+
         parts.append(to_hoa(aut))
     elif plan.format == "json":
+        from hrspec.formats.automaton import to_json
+
         parts.append(to_json(aut) + "\n")
-    parts.extend(_word_lines(plan, aut, where))
+    if plan.words:
+        parts.extend(_word_lines(plan, aut, where))
     return "".join(parts)
 
 
@@ -259,17 +265,12 @@ def _word_lines(plan: OutputPlan, aut: DFA | DBA, where: str) -> Iterator[str]:
 
 
 def parse(text: str, *, syntax: str | None = None, **kw: Any) -> Formula:
-    """:func:`hrspec.grammar.formula.parse_formula`, passing ``syntax`` on when the parser
-    knows that keyword."""
-    import inspect
-
+    """:func:`hrspec.grammar.formula.parse_formula` in the ``--syntax`` dialect (None: the
+    default one)."""
     from hrspec.grammar.formula import parse_formula
 
     if syntax is not None:
-        if "syntax" in inspect.signature(parse_formula).parameters:
-            kw["syntax"] = syntax
-        elif syntax != "spot":
-            raise HrspecError(f"--syntax {syntax} is not supported by this version's parser")
+        kw["syntax"] = syntax
     return parse_formula(text, **kw)
 
 

@@ -16,14 +16,10 @@ import re
 from collections.abc import Callable
 from typing import Literal
 
-from lark import Transformer
-from lark.tree import Meta
-from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
-
 from hrspec import limits
-from hrspec.errors import SpecSyntaxError
-from hrspec.grammar._lark import Token, Tree, char_offset, parsed
-from hrspec.grammar._load import lalr, make_error
+from hrspec.errors import SpecSyntaxError, make_error
+from hrspec.grammar._lalr import (Token, Tree, UnexpectedCharacters, UnexpectedInput,
+                                  UnexpectedToken, parser_for)
 from hrspec.logic import ast as A
 
 __all__ = ["parse_formula", "Logic", "NextMode", "Syntax"]
@@ -59,12 +55,12 @@ _BARE_X_HINT = ("write X[!] for strong next (a next position must exist) or WX (
                 "every bare X one way")
 
 
-class _Build(Transformer):
-    """Builds the hash-consed AST while LALR reduces (no recursion over the tree)."""
+class _Build:
+    """Builds the hash-consed AST from the parse tree, one node a call (:func:`_transform`
+    walks the tree without recursion)."""
 
     def __init__(self, logic: Logic, next_mode: NextMode, syntax: Syntax, text: str,
                  source: str, positions: dict[str, tuple[int, int]] | None) -> None:
-        super().__init__()
         self.logic = logic
         self.next_mode = next_mode
         self.syntax = syntax
@@ -213,14 +209,14 @@ def _parse(text: str, logic: Logic, next_mode: NextMode, syntax: Syntax,
                          "split it into several formulas (a task per part) or shorten atom names")
     if not text.strip():
         raise make_error("empty formula", text, "", 1, 1, "write a formula such as F goal")
-    parser = lalr(_GRAMMARS[syntax])
+    parser = parser_for(_GRAMMARS[syntax])
     builder = _Build(logic, next_mode, syntax, text, "", positions)
     try:
-        tree = parser.parse(text, on_error=None)
+        tree = parser.parse(text)
     except UnexpectedInput as exc:
         raise _describe(exc, text, syntax) from None
-    # The tree is shallow to walk iteratively: transform bottom-up with an explicit stack.
-    return _transform(parsed(tree), builder)
+    # The tree may be deep: transform it bottom-up with an explicit stack.
+    return _transform(tree, builder)
 
 
 def _position_of(text: str, offset: int) -> tuple[int, int]:
@@ -247,11 +243,9 @@ class _Measure:
             d = self.depth[f]
         return d
 
-    def add(self, f: A.Formula, meta: Meta) -> None:
+    def add(self, f: A.Formula, line: int, column: int) -> None:
         if f in self.depth:
             return
-        line = getattr(meta, "line", None) or 1
-        column = getattr(meta, "column", None) or 1
         d = 1 + max((self._depth(a) for a in f.args), default=0)
         if d > limits.MAX_FORMULA_DEPTH:
             raise make_error(f"formula nested deeper than {limits.MAX_FORMULA_DEPTH} levels (the "
@@ -272,8 +266,6 @@ class _Measure:
 
 
 def _transform(tree: Tree, builder: _Build) -> A.Formula:
-    from lark import Tree
-
     measure = _Measure(builder.text)
     stack: list[tuple[object, bool]] = [(tree, False)]
     out: list[object] = []
@@ -292,7 +284,7 @@ def _transform(tree: Tree, builder: _Build) -> A.Formula:
         del out[len(out) - n:]
         value = getattr(builder, str(node.data))(children)
         if isinstance(value, A.Formula):
-            measure.add(value, node.meta)
+            measure.add(value, node.line, node.column)
         out.append(value)
     (result,) = out
     assert isinstance(result, A.Formula)
@@ -307,13 +299,12 @@ _OPERATOR_CHARS = "<>=-!&|~"
 
 def _describe(exc: UnexpectedInput, text: str, syntax: Syntax) -> SpecSyntaxError:
     base_hint = _SYNTAX_HINTS[syntax]
-    line = getattr(exc, "line", 1) or 1
-    column = getattr(exc, "column", 1) or 1
+    line, column = exc.line, exc.column
     if isinstance(exc, UnexpectedCharacters):
-        return _describe_character(char_offset(exc), text, line, column, syntax)
-    if isinstance(exc, (UnexpectedToken, UnexpectedEOF)):
-        found_token = getattr(exc, "token", None)
-        expected = set(getattr(exc, "expected", ()) or ())
+        return _describe_character(exc.pos_in_stream, text, line, column, syntax)
+    if isinstance(exc, UnexpectedToken):
+        found_token = exc.token
+        expected = set(exc.expected)
         token: Token | None = None  # None at the end of the input
         if found_token is not None and found_token.type != "$END":
             token = found_token

@@ -32,3 +32,38 @@ def test_networkx_still_imports_after_hrspec():
 def test_monitors_import_no_translator():
     loaded = _modules_after("import hrspec.controller.monitors")
     assert not {m for m in loaded if m.startswith("hrspec.translators")}
+
+
+def _command_modules(*argv: str) -> set[str]:
+    """The modules loaded by a whole ``hrspec`` run with ``argv`` (its output discarded)."""
+    code = ("import contextlib, io, sys\nfrom hrspec.cli import main\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n"
+            f"    status = main({list(argv)!r})\n"
+            "assert status == 0, status\n"
+            "print(' '.join(sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    return set(out.split())
+
+
+@pytest.mark.parametrize("syntax", ["spot", "lydia"])
+def test_a_one_formula_translation_imports_no_lark_numba_or_networkx(syntax):
+    loaded = _command_modules("ltlf2dfa", "-f", "G (a -> F b)", "--syntax", syntax)
+    assert "hrspec.translators.ltlf2dfa" in loaded
+    assert "hrspec.grammar.formula" in loaded
+    assert not {m for m in loaded if m.split(".")[0] in ("lark", "numba", "networkx")}
+
+
+def test_the_output_format_decides_which_writer_is_imported():
+    dot = _command_modules("ltlf2dfa", "-f", "F a")
+    hoa = _command_modules("ltlf2dfa", "-f", "F a", "-H")
+    stats = _command_modules("ltlf2dfa", "-f", "F a", "--stats")
+    assert "hrspec.render.dot" in dot and "hrspec.formats.automaton" not in dot
+    assert "hrspec.formats.automaton" in hoa and "hrspec.render.dot" not in hoa
+    assert not {"hrspec.render.dot", "hrspec.formats.automaton"} & stats
+
+
+def test_a_run_imports_only_its_own_command_module():
+    loaded = _command_modules("ltlf2dfa", "-f", "F a")
+    commands = {m for m in loaded if m.startswith("hrspec.cli.") and "._" not in m}
+    assert commands == {"hrspec.cli.ltlf2dfa"}
