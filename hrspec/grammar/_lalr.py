@@ -170,7 +170,9 @@ class Parser:
         if keep is not None:
             kept: list[Any] = []
             for i, splice in keep:
-                if splice:
+                if splice and not kept:  # a left-recursive list: grow it in place
+                    kept = children[i].children
+                elif splice:
                     kept.extend(children[i].children)
                 else:
                     kept.append(children[i])
