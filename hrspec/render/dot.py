@@ -12,9 +12,9 @@ from typing import TYPE_CHECKING, Any
 
 from hrspec.automata.dfa import SymbolicAutomaton
 from hrspec.automata.guards import GuardText
-from hrspec.games.arena import SYSTEM, Arena
 
 if TYPE_CHECKING:
+    from hrspec.games.arena import Arena
     from hrspec.solver.assume_admissible import AASolution
 
 __all__ = ["dot_quote", "automaton_dot", "arena_dot", "strategy_dot", "product_game_dot",
@@ -52,6 +52,8 @@ def automaton_dot(aut: SymbolicAutomaton, label: str | None = None) -> str:
 def arena_dot(arena: Arena) -> str:
     """An arena: boxes for system vertices, ellipses for environment vertices, each labelled
     with its name and its atoms."""
+    from hrspec.games.arena import SYSTEM  # hrspec.games only when a game is drawn
+
     lines = ["digraph arena {", "  rankdir=LR;", "  node [fontsize=10];"]
     for v in range(arena.num_vertices):
         shape = "box" if arena.owner[v] == SYSTEM else "ellipse"
@@ -94,6 +96,8 @@ def product_game_dot(sol: AASolution, title: str = "game") -> str:
     (:func:`hrspec.solver.assume_admissible.solve_assume_admissible`): values
     ``Val=(system, environment)``, the strategy in bold, dominated moves dotted (system) or
     dashed (environment)."""
+    from hrspec.games.arena import SYSTEM
+
     g = sol.game
     v1 = sol.sys_adm.value
     v2 = sol.env_adm.value if sol.env_adm is not None else None
@@ -117,6 +121,8 @@ def product_game_dot(sol: AASolution, title: str = "game") -> str:
 
 
 def _product_vertices(sol: AASolution, v1: Sequence[int], v2: Sequence[int] | None) -> list[str]:
+    from hrspec.games.arena import SYSTEM
+
     g = sol.game
     names = g.source.names
     env_won = {m.vertex for m in sol.env_region if m.copy == 0}
@@ -207,6 +213,8 @@ def to_dot(obj: Any, **options: Any) -> str:
     """
     if isinstance(obj, SymbolicAutomaton):
         return automaton_dot(obj, **options)
+    from hrspec.games.arena import Arena
+
     if isinstance(obj, Arena):
         return arena_dot(obj, **options)
     from hrspec.solver.assume_admissible import AASolution

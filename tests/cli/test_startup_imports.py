@@ -59,6 +59,7 @@ def test_the_output_format_decides_which_writer_is_imported():
     hoa = _command_modules("ltlf2dfa", "-f", "F a", "-H")
     stats = _command_modules("ltlf2dfa", "-f", "F a", "--stats")
     assert "hrspec.render.dot" in dot and "hrspec.formats.automaton" not in dot
+    assert "hrspec.games" not in dot  # drawing an automaton needs no game module
     assert "hrspec.formats.automaton" in hoa and "hrspec.render.dot" not in hoa
     assert not {"hrspec.render.dot", "hrspec.formats.automaton"} & stats
 
