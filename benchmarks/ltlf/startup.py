@@ -1,26 +1,72 @@
 """Start-up of a one-formula ``hrspec ltlf2dfa`` process against ``python -c pass``.
 
-Runs the installed ``hrspec`` entry point (``hrspec ltlf2dfa -f "F a"``) and the same
-interpreter with ``-c pass`` alternately, ``--repeat`` times each, and prints the median CPU
-time (user + system, from ``RUSAGE_CHILDREN``) of each and their ratio.  By default the
+Runs the installed ``hrspec`` entry point (``hrspec ltlf2dfa -f "F a"``), ``python -m hrspec``
+with the same words and the same interpreter with ``-c pass`` alternately, ``--repeat`` times
+each, and prints the median CPU time (user + system, from ``RUSAGE_CHILDREN``) of each and its
+ratio to ``python -c pass``.  By default the
 children may write and use bytecode caches (``PYTHONDONTWRITEBYTECODE`` removed, one warm-up
 run of each first), as an installed package does; ``--no-bytecode-cache`` keeps the
 caller's environment.
 
+``--against DIR`` also runs the command from the ``hrspec`` package in ``DIR`` (for example an
+older commit unpacked with ``git archive COMMIT hrspec | tar -x -C DIR``), interleaved with
+the others, through the same launcher as this checkout's package (``python -P -c`` calling
+``hrspec.cli.main``), so that both are measured alike.  ``--breakdown`` prints where the CPU
+time of one process goes (median over ``--repeat`` fresh processes): the imports and steps of
+the command, in the order the command takes them.
+
 Usage::
 
     python benchmarks/ltlf/startup.py [--repeat 15] [--no-bytecode-cache] [--formula "F a"]
+                                      [--against DIR] [--breakdown]
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import resource
 import shutil
 import statistics
 import subprocess
 import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+LAUNCH = "import sys\nfrom hrspec.cli import main\nsys.exit(main())"
+
+# One fresh process: CPU seconds of each step of ``hrspec ltlf2dfa -f FORMULA`` (as
+# hrspec.cli.main takes them), printed as JSON.
+PHASES = r"""
+import json, sys, time, io, contextlib
+clock = time.process_time
+marks = [("interpreter start-up", clock())]
+def mark(name):
+    marks.append((name, clock()))
+import argparse, dataclasses
+mark("argparse, dataclasses (stdlib)")
+import hrspec.cli as cli
+mark("hrspec.cli")
+args = cli.build_parser("ltlf2dfa").parse_args(["ltlf2dfa", "-f", sys.argv[1]])
+mark("command module, argument parser")
+import hrspec.automata.bdd
+mark("dd.cudd (hrspec.automata.bdd)")
+from hrspec.translators.ltlf2dfa import ltlf_to_dfa
+mark("translator modules")
+from hrspec.cli._translate import parse
+formula = parse(sys.argv[1], logic="ltlf")
+mark("formula parser, parse")
+aut = ltlf_to_dfa(formula, label=sys.argv[1])
+mark("translation")
+from hrspec.render.dot import automaton_dot
+text = automaton_dot(aut)
+mark("DOT writer, output")
+out, last = {}, 0.0
+for name, t in marks:
+    out[name], last = t - last, t
+print(json.dumps(out))
+"""
 
 
 def cpu_of(cmd: list[str], env: dict[str, str]) -> float:
@@ -31,34 +77,72 @@ def cpu_of(cmd: list[str], env: dict[str, str]) -> float:
     return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
+def _env(args: argparse.Namespace, path: str | None = None) -> dict[str, str]:
+    env = dict(os.environ)
+    if not args.no_bytecode_cache:
+        env.pop("PYTHONDONTWRITEBYTECODE", None)
+    if path is not None:
+        env["PYTHONPATH"] = path
+    return env
+
+
+def compare(args: argparse.Namespace, exe: str) -> None:
+    """Print the interleaved medians of the commands and their ratios to ``python -c pass``."""
+    words = ["ltlf2dfa", "-f", args.formula]
+    here = _env(args)
+    cmds = {"python -c pass": ([sys.executable, "-c", "pass"], here),
+            f"hrspec ltlf2dfa -f {args.formula!r}": ([exe, *words], here),
+            "python -m hrspec (same words)": ([sys.executable, "-m", "hrspec", *words], here)}
+    if args.against:
+        cmds["this checkout (launcher)"] = ([sys.executable, "-P", "-c", LAUNCH, *words],
+                                            _env(args, str(ROOT)))
+        cmds[f"{args.against} (launcher)"] = ([sys.executable, "-P", "-c", LAUNCH, *words],
+                                              _env(args, str(Path(args.against).resolve())))
+    for cmd, env in cmds.values():  # warm-up: bytecode caches, file system caches
+        cpu_of(cmd, env)
+    times: dict[str, list[float]] = {k: [] for k in cmds}
+    for _ in range(args.repeat):
+        for name, (cmd, env) in cmds.items():
+            times[name].append(cpu_of(cmd, env))
+    med = {k: statistics.median(v) for k, v in times.items()}
+    base = med["python -c pass"]
+    for name, m in med.items():
+        print(f"{name:32} median {m * 1000:7.1f} ms CPU  (min {min(times[name]) * 1000:.1f}, "
+              f"max {max(times[name]) * 1000:.1f}; {args.repeat} runs)  "
+              f"ratio {m / base:.2f}, +{(m - base) * 1000:.1f} ms")
+
+
+def breakdown(args: argparse.Namespace) -> None:
+    """Print the median CPU milliseconds of each step of one process."""
+    cmd = [sys.executable, "-c", PHASES, args.formula]
+    env = _env(args)
+    subprocess.run(cmd, env=env, capture_output=True, check=True)  # warm-up
+    runs = [json.loads(subprocess.run(cmd, env=env, capture_output=True, text=True,
+                                      check=True).stdout) for _ in range(args.repeat)]
+    total = statistics.median(sum(r.values()) for r in runs)
+    for name in runs[0]:
+        print(f"{name:34} {statistics.median(r[name] for r in runs) * 1000:7.1f} ms")
+    print(f"{'total (median of sums)':34} {total * 1000:7.1f} ms")
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=15)
     ap.add_argument("--formula", default="F a")
     ap.add_argument("--no-bytecode-cache", action="store_true")
+    ap.add_argument("--against", metavar="DIR",
+                    help="also run the hrspec package in DIR (its parent of hrspec/)")
+    ap.add_argument("--breakdown", action="store_true",
+                    help="print where one process's CPU time goes instead")
     args = ap.parse_args(argv)
+    if args.breakdown:
+        breakdown(args)
+        return 0
     exe = shutil.which("hrspec", path=os.path.dirname(sys.executable)) or shutil.which("hrspec")
     if exe is None:
         print("the hrspec entry point is not installed (pip install -e .)", file=sys.stderr)
         return 1
-    env = dict(os.environ)
-    if not args.no_bytecode_cache:
-        env.pop("PYTHONDONTWRITEBYTECODE", None)
-    cmds = {"python -c pass": [sys.executable, "-c", "pass"],
-            f"hrspec ltlf2dfa -f {args.formula!r}": [exe, "ltlf2dfa", "-f", args.formula]}
-    for cmd in cmds.values():  # warm-up: bytecode caches, file system caches
-        cpu_of(cmd, env)
-    times: dict[str, list[float]] = {k: [] for k in cmds}
-    for _ in range(args.repeat):
-        for name, cmd in cmds.items():
-            times[name].append(cpu_of(cmd, env))
-    med = {k: statistics.median(v) for k, v in times.items()}
-    for name, m in med.items():
-        print(f"{name:32} median {m * 1000:7.1f} ms CPU  (min {min(times[name]) * 1000:.1f}, "
-              f"max {max(times[name]) * 1000:.1f}; {args.repeat} runs)")
-    base, ours = med.values()
-    print(f"ratio hrspec / python: {ours / base:.2f}; hrspec minus python: "
-          f"{(ours - base) * 1000:.1f} ms")
+    compare(args, exe)
     return 0
 
 
