@@ -6,8 +6,9 @@ fresh child process:
 
 * **hier** — the run of ``run_mission(env="random", seed=0)``: CPU seconds of the whole online run
   (every local solve and every step; ``time.process_time`` in the child), verdict, solves;
-  the local games as ``WorldProblem`` builds them by default (``games="auto"``: reduced, or
-  explicit where that is small); with ``--explicit`` also every local game explicit
+  the local games as ``WorldProblem`` builds them by default (``games="auto"``: marked
+  where the assumption is ``G F`` of doors, else reduced, explicit where that is small;
+  ``--games`` another kind); with ``--explicit`` also every local game explicit
   (``games="explicit"``, every door state a vertex), which stops at its size limit from 3
   doors per wall;
 * **gr1** — the flat GR(1) game with omega over dd.cudd (``flat.solve_flat_gr1``): CPU
@@ -138,6 +139,8 @@ def main(argv=None) -> int:
     ap.add_argument("--doors", default="1,2,3,4", help="doors-per-wall values (comma list)")
     ap.add_argument("--timeout", type=float, default=900, help="wall seconds per child")
     ap.add_argument("--explicit", action="store_true", help="also the explicit local games")
+    ap.add_argument("--games", default="auto", choices=("auto", "reduced", "marked"),
+                    help="how the hier run builds its local games (default auto)")
     ap.add_argument("--no-gr1", action="store_true")
     ap.add_argument("--json", metavar="OUT")
     ap.add_argument("--child", help=argparse.SUPPRESS)
@@ -155,7 +158,7 @@ def main(argv=None) -> int:
     for k in ks:
         p = BuildingParams(args.floors, args.rooms, args.cells, doors_per_wall=k,
                            mission=args.mission)
-        h = run("hier", p, args.timeout)
+        h = run("hier" if args.games == "auto" else args.games, p, args.timeout)
         e = run("explicit", p, args.timeout) if args.explicit else None
         g = run("gr1", p, args.timeout) if gr1 else {"status": "missing"}
         rows.append({"k": k, "hier": h, "explicit": e, "gr1": g})

@@ -16,7 +16,7 @@ from hrspec.automata.bdd import manager
 from hrspec.errors import LimitExceededError
 from hrspec.games.arena import Arena, arena_from_game_graph, csr_from_lists
 from hrspec.hierarchy.specs import context_atom
-from hrspec.logic.ast import Formula, atoms_of
+from hrspec.logic.ast import Formula, Op, atoms_of
 from hrspec.world.build import LoadedSpec
 from hrspec.world.envclasses import DoorClasses
 from hrspec.world.layering import (TOP_LAYER, context_of, layering_of, neighbour_rooms,
@@ -26,7 +26,8 @@ from hrspec.world.model import World, closed_atom, holding_atom, open_atom
 
 __all__ = ["STAY_ATOM", "ACCEPT_ATOM", "Stay", "held_atoms", "local_arena",
            "local_assumptions", "reduced_arena", "accept_dba", "ExplicitVertices",
-           "ReducedVertices", "explicit_moves", "GAMES", "AUTO_EXPLICIT_MOVES"]
+           "ReducedVertices", "explicit_moves", "GAMES", "AUTO_EXPLICIT_MOVES", "marked_arena",
+           "assumed_doors", "MarkedVertices"]
 
 
 #: The atom of the letters a stay move enters (above layer 0, with ``stays=True``): a stay is
@@ -326,13 +327,28 @@ class ReducedVertices(ExplicitVertices):
         return self.ids.get(("env", (t, rep & self._keep, j), y))
 
 
+class MarkedVertices(ReducedVertices):
+    """The vertex map of a marked arena (:func:`marked_arena`), with ``marks`` (per
+    vertex, the conjuncts it meets) and ``k`` (the number of conjuncts)."""
+
+    __slots__ = ("marks", "k")
+
+    def __init__(self, base: ReducedVertices, marks: tuple[frozenset[int], ...], k: int
+                 ) -> None:
+        ReducedVertices.__init__(self, base.ids, base._start, base._roots, base._tests,
+                                 base._hold, base._keep, base.read, base.starts)  # type: ignore[arg-type]
+        self.marks, self.k = marks, k
+
+
 #: :data:`GAMES` ``"auto"`` solves a local game explicitly up to this many environment moves
 #: (:func:`explicit_moves`), where the explicit arena is the smaller one.
 AUTO_EXPLICIT_MOVES = 20_000
 
 #: How local games of layers 0 and 1 are built: ``"explicit"`` (:func:`local_arena`),
-#: ``"reduced"`` (:func:`reduced_arena`) or ``"auto"`` (explicit when small).
-GAMES = ("auto", "explicit", "reduced")
+#: ``"reduced"`` (:func:`reduced_arena`), ``"marked"`` (:func:`marked_arena` where the
+#: assumption is ``G F`` of doors, else reduced) or ``"auto"`` (explicit when small, else
+#: marked where it applies, else reduced).
+GAMES = ("auto", "explicit", "reduced", "marked")
 
 
 def explicit_moves(world: World, layer: int, ctx: str) -> int:
@@ -693,20 +709,26 @@ class _Reduced(_Codes):
                 xi = self.x_of((t, rep & keep, j))
                 out = [add(("env", xi, y2)) for y2 in sys_moves(key[1], key[2])] or [head]
             else:
-                if kind == "node":  # a choice of the door of BDD variable atom
-                    atom, (if_false, lo), (if_true, hi) = self.anodes[key[1]]
-                    tmap = key[3]
-                    if_false = self.instance(if_false, key[2], tuple(tmap[r] for r in lo))
-                    if_true = self.instance(if_true, key[2], tuple(tmap[r] for r in hi))
-                else:  # a class's two system vertices
-                    atom, (if_false, if_true) = None, self.leaves(key[1], key[2], key[3], 2)
-                fv, tv = add(if_false), add(if_true)
+                atom, if_false, if_true = self.choice(key)
+                fv = add(if_false)
+                tv = fv if if_true is None else add(if_true)  # None: one successor
                 self.tests[head] = (atom, fv, tv)
-                out = [fv, tv]
+                out = [fv] if if_true is None else [fv, tv]
             succs.append(out)
             head += 1
         self.keys, self.index = keys, index
         return self._arena(keys, succs)
+
+    def choice(self, key: tuple) -> tuple:
+        """``(atom, if_false, if_true)`` of a diagram vertex: the BDD variable it chooses
+        (None: a choice of two system vertices, or of none when ``if_true`` is None) and its
+        successors' keys."""
+        if key[0] == "node":  # a choice of the door of BDD variable atom
+            atom, (if_false, lo), (if_true, hi) = self.anodes[key[1]]
+            tmap = key[3]
+            return (atom, self.instance(if_false, key[2], tuple(tmap[r] for r in lo)),
+                    self.instance(if_true, key[2], tuple(tmap[r] for r in hi)))
+        return (None, *self.leaves(key[1], key[2], key[3], 2))  # a class's two system vertices
 
     def _arena(self, keys: list, succs: list) -> Arena:
         owners = bytes(0 if k[0] == "sys" else 1 for k in keys)
@@ -851,6 +873,146 @@ class _ReducedFloor(_Reduced):
 
 
 _REDUCED: dict[int, type[_Reduced]] = {0: _ReducedRoom, 1: _ReducedFloor}
+
+
+# --------------------------------------------------------------------------- marked arenas
+
+
+class _Marked(_Reduced):
+    """:class:`_Reduced` without the assumption automaton: every door of an environment move
+    is chosen (the path is one door state), and the branch that opens an assumed door passes
+    a vertex marked with its conjunct (:func:`marked_arena`)."""
+
+    def __init__(self, world: World, ctx: str, assumed: tuple[str, ...],
+                 task_atoms: frozenset[str], held: frozenset[str] | None) -> None:
+        _Reduced.__init__(self, world, ctx, None, task_atoms, held)
+        self.assumed = {d: i for i, d in enumerate(assumed)}
+
+    def root(self, p: int, by: int, rest: frozenset[str]):
+        y = self.base_of[by]
+        doors, groups = self.doors(y), self.groups(y)
+        key = ("marked", doors, groups, rest)
+        ref = self.memo.get(key)
+        if ref is None:
+            ref = self.memo[key] = self.mnode_of(self.door_classes.cells(groups), 0, doors, rest)
+        return self.minstance(ref, by)
+
+    def mnode_of(self, cells: tuple, i: int, doors: tuple[str, ...], rest: frozenset[str]
+                 ) -> tuple:
+        """The diagram node choosing door ``i`` on, as ``("mnode", id)``, or ``("mleaf",
+        signature, rest)`` after the last door; ``cells`` are the signatures' door states
+        left (:meth:`~hrspec.world.envclasses.DoorClasses.cells`)."""
+        if i == len(doors):
+            if len(cells) != 1:  # pragma: no cover - the cells partition the door states
+                raise RuntimeError("door diagram: signatures overlap")
+            return ("mleaf", cells[0][0], rest)
+        key = ("marked", cells, i, doors, rest)
+        aid = self.abstract.get(key)
+        if aid is None:
+            atom = self.atoms_of(doors)[i]
+            kids = [self.mnode_of(self._cofactor(cells, atom, v), i + 1, doors, rest)
+                    for v in (False, True)]
+            aid = self.abstract[key] = len(self.anodes)
+            self.anodes.append((atom, kids[0], kids[1], doors[i]))
+        return ("mnode", aid)
+
+    def minstance(self, ref: tuple, by: int) -> tuple:
+        """The vertex key of diagram node ``ref`` at the state coded ``by``."""
+        if ref[0] == "mnode":
+            return ("mnode", ref[1], by)
+        return self.leaves((0, ref[1]), by, ref[2], 1)[0]
+
+    def choice(self, key: tuple) -> tuple:
+        if key[0] == "mark":
+            return (None, key[3], None)
+        atom, if_false, if_true, door = self.anodes[key[1]]
+        kids = [self.minstance(if_false, key[2]), self.minstance(if_true, key[2])]
+        if door in self.assumed:  # the branch that opens the door passes its mark
+            opens = 0 if self.observed else 1
+            kids[opens] = ("mark", door, key[2], kids[opens])
+        return (atom, kids[0], kids[1])
+
+    def marks(self) -> tuple[frozenset[int], ...]:
+        """Per vertex of the built arena, the conjuncts (indices into the assumed doors) it
+        meets: a mark vertex its door's; at a floor a system vertex those of the doors of
+        other rooms (unobserved, so not closed)."""
+        every = frozenset(self.assumed.values())
+        outside: dict = {}
+        out = []
+        for k in self.keys:
+            if k[0] == "mark":
+                out.append(frozenset((self.assumed[k[1]],)))
+            elif k[0] == "sys" and self.observed:
+                found = outside.get(k[2])
+                if found is None:
+                    here = {self.assumed[d] for d in self.doors(self.base_of[k[2]])
+                            if d in self.assumed}
+                    found = outside[k[2]] = every - here
+                out.append(found)
+            else:
+                out.append(frozenset())
+        return tuple(out)
+
+
+class _MarkedRoom(_Marked, _ReducedRoom):
+    """:class:`_Marked` of a room game."""
+
+
+class _MarkedFloor(_Marked, _ReducedFloor):
+    """:class:`_Marked` of a floor game."""
+
+
+_MARKED: dict[int, type[_Marked]] = {0: _MarkedRoom, 1: _MarkedFloor}
+
+
+def assumed_doors(world: World, layer: int, conjuncts: Sequence[Formula]
+                  ) -> tuple[str, ...] | None:
+    """The doors ``d`` of conjuncts that are all ``G F open(d)`` (at layer 1 as
+    :func:`~hrspec.world.observed_assumption` reads them, ``G F !closed_d``), sorted; None
+    when some conjunct has another shape (or there is none)."""
+    out = set()
+    for c in conjuncts:
+        inner = c.args[0].args[0] if (c.op is Op.ALWAYS and c.args[0].op is Op.EVENTUALLY) \
+            else None
+        if inner is None:
+            return None
+        if layer == 0 and inner.op is Op.ATOM and str(inner.name).startswith("open_"):
+            door = str(inner.name)[len("open_"):]
+        elif (layer == 1 and inner.op is Op.NOT and inner.args[0].op is Op.ATOM
+              and str(inner.args[0].name).startswith("closed_")):
+            door = str(inner.args[0].name)[len("closed_"):]
+        else:
+            return None
+        if door not in world.doors:
+            return None
+        out.add(door)
+    return tuple(sorted(out)) or None
+
+
+def marked_arena(world: World, layer: int, ctx: str, assumed: Sequence[str],
+                 task_atoms: frozenset[str], *, max_vertices: int = 1_000_000,
+                 held: frozenset[str] | None = None, stays: bool = False):
+    """``(arena, vertices, g)``: the local game of :func:`local_arena` (layers 0 and
+    1) under the assumption ``∧_{d ∈ assumed} G F open(d)`` (on a floor ``G F !closed_d``)
+    with the environment's moves taken one door at a time and no automaton state.
+
+    An environment move is a path of unread environment vertices that choose every door of
+    the move in turn (its vertices shared by the moves at the same robot state); it ends at
+    the system's vertex of the door state's signature (what the system's moves and the task
+    read, :mod:`hrspec.world.envclasses`), and the branch that opens door ``assumed[i]``
+    passes a vertex whose entry in ``vertices.marks`` is ``{i}``; at a floor the system vertices also
+    carry the conjuncts of the doors of other rooms. Each path is one door state, so plays
+    of this arena and of the explicit one correspond one to one, with the same task letters
+    and with ``G F`` of conjunct ``i`` holding iff the play visits marks ``i`` infinitely
+    often: solved with :func:`hrspec.solver.aa_genbuchi.solve_aa_genbuchi`, it gives the
+    explicit arena's values, AA-winning region and AA-winning strategies.
+    """
+    if layer not in _MARKED:
+        raise ValueError(f"marked arenas are built for layers 0 and 1, not {layer}")
+    b = _MARKED[layer](world, ctx, tuple(assumed), task_atoms, held)
+    arena = b.build(stays, max_vertices)
+    marks = b.marks()
+    return arena, MarkedVertices(b.vertices(), marks, len(b.assumed)), b.g
 
 
 def _joins(world: World, a: str, b: str) -> tuple[str, ...] | None:

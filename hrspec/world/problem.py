@@ -35,9 +35,11 @@ from hrspec.hierarchy.plays import Layering
 from hrspec.hierarchy.specs import check_semantics, context_atom
 from hrspec.logic.ast import atoms_of
 from hrspec.solver.aa_general import Assumption
+from hrspec.solver.aa_genbuchi import solve_aa_genbuchi
 from hrspec.solver.assume_admissible import AASolution, Memory, solve_assume_admissible
 from hrspec.world.arenas import (AUTO_EXPLICIT_MOVES, GAMES, ExplicitVertices,
-                                 Stay, accept_dba, explicit_moves, held_atoms, local_arena,
+                                 MarkedVertices, Stay, accept_dba, assumed_doors,
+                                 explicit_moves, held_atoms, local_arena, marked_arena,
                                  reduced_arena)
 from hrspec.world.build import LoadedSpec, ResolvedTask
 from hrspec.world.congruence import Congruence, congruence, room_congruences, state_map
@@ -449,14 +451,18 @@ class WorldProblem:
     semantics : {"whole", "prefix"}, optional
         How a task reads a local play (:mod:`hrspec.hierarchy.specs`); default the spec's own
         (``LoadedSpec.semantics``), else ``"whole"``.
-    games : {"auto", "explicit", "reduced"}
+    games : {"auto", "explicit", "reduced", "marked"}
         How the local games of rooms and floors are built: explicitly (every door state a
         vertex, ``2^doors`` environment moves at each; :func:`hrspec.world.arenas.local_arena`),
         reduced (door states quotiented by what the assumption, the moves and the task tell
-        apart, one door chosen at a time; :func:`hrspec.world.arenas.reduced_arena`), or
-        (``"auto"``, default) explicitly while that game is small
-        (:data:`hrspec.world.arenas.AUTO_EXPLICIT_MOVES`). Both give the same answers; the
-        explicit games are the reference the tests compare with.
+        apart, one door chosen at a time; :func:`hrspec.world.arenas.reduced_arena`), marked
+        (for concept ``aa`` under ``G F`` door conjuncts only, else reduced: every door chosen
+        in turn, the conjuncts as marks, no automaton state;
+        :func:`hrspec.world.arenas.marked_arena`), or (``"auto"``, default) explicitly while
+        that game is small (:data:`hrspec.world.arenas.AUTO_EXPLICIT_MOVES`), else marked
+        where it applies, else reduced. All give the same values and regions (AA-winning
+        moves may differ where several are); the explicit games are the reference the tests
+        compare with.
     compiled : CompiledSpec, optional
         The spec's automata (:func:`hrspec.world.compiled.compile_spec`; compiled here when
         None): every task automaton, assumption and local specification is read from it.
@@ -482,6 +488,7 @@ class WorldProblem:
         self.initial = (x0, initial_state(self.world))
         self.cache: dict[tuple, WorldStrategy | CongruentStrategy] = {}
         self._arenas: dict[tuple, tuple] = {}
+        self._unmarked: set[tuple[int, str]] = set()  # marked games that were unrealizable
         self._classes: dict[tuple, tuple[WorldStrategy, Congruence, frozenset[str]]] = {}
         self._congruences: dict[tuple, Congruence | None] = {}
         self._numbers: dict[tuple, int] = {}
@@ -639,13 +646,29 @@ class WorldProblem:
         return (self.games == "reduced"
                 or explicit_moves(self.world, layer, ctx) > AUTO_EXPLICIT_MOVES)
 
+    def _marked(self, layer: int, ctx: str) -> tuple[str, ...] | None:
+        """The assumed doors when the local game of ``ctx`` is solved on a marked arena
+        (AA under ``G F`` door conjuncts only; see ``games``), else None."""
+        if (self.games not in ("auto", "marked") or layer >= TOP_LAYER or self.concept != "aa"
+                or (layer, ctx) in self._unmarked):
+            return None
+        if self.games == "auto" and explicit_moves(self.world, layer, ctx) <= AUTO_EXPLICIT_MOVES:
+            return None
+        return assumed_doors(self.world, layer, self.compiled.local_assumptions(layer, ctx))
+
     def _arena(self, layer: int, ctx: str, held: frozenset[str] | None = None) -> tuple:
         """``(arena, vertices, g, states, exits, starts)`` of G^layer_ctx (the part reached
         from the starts holding ``held``, when given), built once; reduced
         (:meth:`_reduces`) or explicit."""
         data = self._arenas.get((layer, ctx, held))
         if data is None:
-            if self._reduces(layer, ctx):
+            doors = self._marked(layer, ctx)
+            if doors is not None:
+                arena, vertices, g = marked_arena(
+                    self.world, layer, ctx, doors, frozenset(atoms_of(self.spec.task(ctx))),
+                    held=held, stays=True)
+                starts = vertices.starts
+            elif self._reduces(layer, ctx):
                 task_atoms = frozenset(atoms_of(self.spec.task(ctx)))
                 arena, vertices, g = reduced_arena(self.world, layer, ctx,
                                                    self._assumption(layer, ctx), task_atoms,
@@ -683,6 +706,19 @@ class WorldProblem:
             # above layer 0 a stay adds no letter to the projected play
             spec_dfa = self.compiled.local_spec(layer, ctx, target, self.semantics,
                                                 stays=layer > 0)
+        if isinstance(vertices, MarkedVertices):  # G F door conjuncts as marks
+            solution = solve_aa_genbuchi(arena, spec_dfa, vertices.marks, vertices.k,
+                                         initial=starts, exits=exits,
+                                         read=vertices.read,  # type: ignore[arg-type]
+                                         prune_done=True)
+            if not solution.realizable:  # solved again reduced, for the reason's words
+                self._unmarked.add((layer, ctx))
+                del self._arenas[(layer, ctx, held)]
+                self.solves -= 1
+                return self._solve(layer, ctx, target, held)
+            return WorldStrategy(layer, ctx, target, solution, vertices.ids, states, g, task,
+                                 True, "", vertices, self.semantics, "",
+                                 frozenset(g.env_atoms))
         dba = self._assumption(layer, ctx)
         if isinstance(dba, Assumption):
             return self._solve_general(layer, ctx, target, held, task, spec_dfa, dba)

@@ -15,8 +15,8 @@ from hypothesis import strategies as st
 
 from hrspec.world.problem import WorldProblem
 from hrspec.errors import HrspecError
-from hrspec.world.arenas import (Stay, explicit_moves, local_arena, local_assumptions,
-                                     reduced_arena)
+from hrspec.world.arenas import (Stay, assumed_doors, explicit_moves, local_arena,
+                                 local_assumptions, marked_arena, reduced_arena)
 from hrspec.world.envclasses import env_classes, signature
 from hrspec.logic.ast import and_
 from hrspec.translators.ltl2dba import ltl_to_dba
@@ -54,12 +54,13 @@ def _same_step(se, sr, history, x, where, step=-1) -> object:
     return a
 
 
-def compare(spec, rng: random.Random, plays: int = 2, length: int = 4) -> int:
-    """Every local game of layers 0 and 1, every target: explicit and reduced solutions
-    agree; returns the number of compared answers."""
+def compare(spec, rng: random.Random, plays: int = 2, length: int = 4,
+            games: str = "reduced") -> int:
+    """Every local game of layers 0 and 1, every target: explicit and reduced (or
+    ``games``) solutions agree; returns the number of compared answers."""
     w = spec.world
     explicit = WorldProblem(spec, games="explicit", share=False)
-    reduced = WorldProblem(spec, games="reduced", share=False)
+    reduced = WorldProblem(spec, games=games, share=False)
     n = 0
     for layer in (0, 1):
         for ctx in contexts(w, layer):
@@ -115,6 +116,98 @@ def test_buildings_with_several_doors_per_wall_solve_alike(size, mission, seed):
     f, r, c, k = size
     spec = building_spec(BuildingParams(f, r, c, doors_per_wall=k, seed=seed, mission=mission))
     compare(spec, random.Random(seed), plays=1)
+
+
+def test_the_reference_spec_solves_alike_marked_and_explicit():
+    assert compare(load_reference_spec(), random.Random(1), plays=4, games="marked") > 100
+
+
+@pytest.mark.slow
+@SETTINGS
+@given(st.integers(0, 2**32 - 1))
+def test_random_worlds_solve_alike_marked_and_explicit(seed):
+    spec = load_spec(random_world(random.Random(seed)).text, "<random world>")
+    compare(spec, random.Random(seed), games="marked")
+
+
+@pytest.mark.slow
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.sampled_from([(1, 2, 2, 2), (1, 2, 3, 3), (1, 3, 3, 2), (2, 2, 3, 2), (1, 4, 3, 2),
+                        (2, 2, 2, 2)]),
+       st.sampled_from(["reach", "patrol"]), st.integers(0, 3))
+def test_buildings_with_several_doors_per_wall_solve_alike_marked(size, mission, seed):
+    f, r, c, k = size
+    spec = building_spec(BuildingParams(f, r, c, doors_per_wall=k, seed=seed, mission=mission))
+    compare(spec, random.Random(seed), plays=1, games="marked")
+
+
+def test_a_marked_path_is_one_door_state_and_passes_the_marks_of_its_open_doors():
+    """Every path of a marked arena's environment move chooses every door of the move; it
+    passes the mark of conjunct i iff the door state leaves door i open (at a floor: not
+    closed), and ends at the system vertex of the letter's signature."""
+    spec = building_spec(BuildingParams(1, 4, 3, doors_per_wall=2))
+    w = spec.world
+    rng = random.Random(3)
+    checked = 0
+    for layer in (0, 1):
+        ctx = contexts(w, layer)[0]
+        doors = assumed_doors(w, layer, local_assumptions(spec, layer, ctx))
+        arena, vertices, g = marked_arena(w, layer, ctx, doors, frozenset(), stays=True)
+        assert len(vertices.marks) == arena.num_vertices and vertices.k == len(doors)
+        for (kind, (_, bits, _), y), v in sorted(vertices.ids.items(), key=lambda kv: kv[1]):
+            base = y.state if isinstance(y, Stay) else y
+            if kind != "env" or g.is_exit(base):
+                continue
+            room = ctx if layer == 0 else str(base)
+            here = sorted(w.room_doors(room))
+            for _ in range(3):
+                opened = {d for d in here if rng.random() < 0.5}
+                x = frozenset(open_atom(d) for d in opened)
+                if layer == 1:
+                    x |= {closed_atom(d) for d in here if d not in opened}
+                path = vertices.after_env(v, x | (bits & frozenset(g.env_atoms)
+                                                  - {open_atom(d) for d in w.doors}
+                                                  - {closed_atom(d) for d in w.doors}))
+                assert path is not None and arena.owner[path[-1]] == 0
+                met = set().union(*(vertices.marks[u] for u in path))
+                want = {i for i, d in enumerate(doors)
+                        if d in opened or (layer == 1 and d not in here)}
+                assert met == want, (layer, room, sorted(opened))
+                assert all(arena.owner[u] == 1 for u in path[:-1])
+                checked += 1
+    assert checked > 20
+
+
+def test_a_room_with_many_doors_keeps_no_automaton_state_marked():
+    spec = building_spec(BuildingParams(1, 4, 5, doors_per_wall=4))
+    w = spec.world
+    room = max(contexts(w, 0), key=lambda r: len(w.room_doors(r)))
+    doors = assumed_doors(w, 0, local_assumptions(spec, 0, room))
+    assert len(doors) == 8
+    arena, vertices, g = marked_arena(w, 0, room, doors, frozenset(), stays=True)
+    dba = ltl_to_dba(and_(*local_assumptions(spec, 0, room)))
+    reduced, _, _ = reduced_arena(w, 0, room, dba, frozenset(), stays=True)
+    # a door chain (two vertices per door) per signature, no copy per DBA state
+    assert arena.num_vertices < 30 * len(g.inside)
+    assert 3 * arena.num_vertices < reduced.num_vertices
+
+
+def test_only_g_f_door_conjuncts_are_marked():
+    from hrspec.grammar.formula import parse_formula
+
+    def parse_ltl(text):
+        return parse_formula(text, logic="ltl")
+
+    spec = load_reference_spec()
+    w = spec.world
+    d = sorted(w.doors)[0]
+    assert assumed_doors(w, 0, (parse_ltl(f"G F open_{d}"),)) == (d,)
+    assert assumed_doors(w, 1, (parse_ltl(f"G F !closed_{d}"),)) == (d,)
+    for text in (f"G F !closed_{d}", f"F G open_{d}", f"G (open_{d} -> F open_{d})",
+                 "G F open_nodoor"):
+        assert assumed_doors(w, 0, (parse_ltl(text),)) is None, text
+    assert assumed_doors(w, 1, (parse_ltl(f"G F open_{d}"),)) is None
+    assert assumed_doors(w, 0, ()) is None
 
 
 def _brute_classes(dba, state, doors, rest, groups, observed, require):
