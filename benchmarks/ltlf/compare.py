@@ -1,19 +1,24 @@
-"""hrspec's LTLf → minimal DFA against MONA (through LTLf2DFA's MONA encoding), formula by
-formula, interleaved in one run.
+"""hrspec's LTLf → minimal DFA against MONA (through LTLf2DFA's MONA encoding) and Lydia,
+formula by formula, interleaved in one run.
 
 For every formula: hrspec's in-process CPU time for ``ltlf_to_dfa`` (parsing excluded; the
 translator is warmed up once), then the CPU time of the ``mona`` process on the program
-LTLf2DFA writes for the formula (its Python side excluded: "the MONA call"), both state
-counts (MONA's count less its extra initial state) and the ratio.  Formulas come from the
-files of ``families/`` (one per line, bare ``X`` strong) and from :mod:`generated`; the
-formulas are printed in LTLf2DFA's syntax for MONA (``W``, ``M``, ``N`` rewritten).
+LTLf2DFA writes for the formula (its Python side excluded: "the MONA call"), then the CPU
+time of a ``lydia`` process on the formula (optional, ``--lydia PATH`` or ``LYDIA=PATH``),
+the state counts and the ratios hrspec / tool.  MONA's count is less its extra initial
+state; Lydia's (``lydia -s``) is that of its minimal complete DFA, sink included, as
+hrspec's.  Formulas come from the files of ``families/`` (one per line, bare ``X`` strong)
+and from :mod:`generated`; they are printed in LTLf2DFA's syntax for MONA (``W``, ``M``,
+``N`` rewritten) and in Lydia's syntax for Lydia (:func:`to_lydia`).
 
 Usage::
 
     python benchmarks/ltlf/compare.py [--families a,b] [--max-n N] [--timeout S] [--no-mona]
+                                      [--lydia PATH] [--lydia-mem GB] [--check-lydia-syntax]
 
 Needs ``pip install ltlf2dfa`` and the ``mona`` binary (Debian package ``mona``) for the
-MONA column; without them only hrspec is timed.
+MONA columns, a ``lydia`` binary for the Lydia columns; missing tools print ``-``.  Every
+row has the same columns (``-`` for none), so :mod:`summarize` can read it.
 """
 
 from __future__ import annotations
@@ -62,6 +67,94 @@ def to_ltlf2dfa(f: Formula) -> str:
     if op is Op.SRELEASE:
         return f"(({a[1]}) U (({a[0]}) & ({a[1]})))"
     raise ValueError(op)
+
+
+_LYDIA_NAME = re.compile(r"[a-z_][a-z0-9_]*")
+_LYDIA_WORDS = frozenset({"tt", "ff", "true", "false", "last", "end"})
+
+
+def lydia_atom(name: str) -> str:
+    """``name`` as a Lydia atom: bare if Lydia's lexer reads it as one, else quoted."""
+    if _LYDIA_NAME.fullmatch(name) and name not in _LYDIA_WORDS:
+        return name
+    for quote in ('"', "'"):
+        if not any(c in name for c in quote + "\t\r\n"):
+            return f"{quote}{name}{quote}"
+    raise ValueError(f"atom {name!r} cannot be written in Lydia's syntax")
+
+
+def to_lydia(f: Formula) -> str:
+    """``f`` in Lydia's LTLf syntax, fully parenthesised, with the same meaning on every
+    trace, the empty one included.
+
+    Lydia's ``true`` and ``last`` are false on the empty trace where hrspec's are true, so
+    ``true`` is written ``!(false)`` and ``last`` ``X(false)`` (Lydia's bare ``X`` is weak);
+    ``W`` and ``M`` are rewritten (Lydia has neither).
+    """
+    a = [to_lydia(k) for k in f.args]
+    op = f.op
+    simple = {Op.TRUE: "!(false)", Op.FALSE: "false", Op.LAST: "X(false)"}
+    if op in simple:
+        return simple[op]
+    if op is Op.ATOM:
+        return lydia_atom(f.name)  # type: ignore[arg-type]
+    if op is Op.NOT:
+        return f"!({a[0]})"
+    infix = {Op.AND: " & ", Op.OR: " | ", Op.IMPLIES: " -> ", Op.IFF: " <-> ",
+             Op.UNTIL: " U ", Op.RELEASE: " R "}
+    if op in infix:
+        return "(" + infix[op].join(f"({x})" for x in a) + ")"
+    prefix = {Op.NEXT: "X[!]", Op.WNEXT: "X", Op.EVENTUALLY: "F", Op.ALWAYS: "G"}
+    if op in prefix:
+        return f"{prefix[op]}({a[0]})"
+    if op is Op.WUNTIL:
+        return f"((({a[0]}) U ({a[1]})) | G({a[0]}))"
+    if op is Op.SRELEASE:
+        return f"(({a[1]}) U (({a[0]}) & ({a[1]})))"
+    raise ValueError(op)
+
+
+def child_cpu(cmd: list[str], timeout: float, mem_gb: float | None = None
+              ) -> tuple[str | None, float, int]:
+    """Run ``cmd``: ``(stdout and stderr, or None on timeout; CPU seconds; exit status)``.
+    ``mem_gb`` bounds the child's address space."""
+    def limit() -> None:
+        if mem_gb:
+            size = int(mem_gb * 2 ** 30)
+            resource.setrlimit(resource.RLIMIT_AS, (size, size))
+
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            preexec_fn=limit)
+    try:
+        out, _ = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        out = None
+        proc.communicate()
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return out, cpu, proc.returncode
+
+
+def lydia_time(formula: Formula, exe: str, timeout: float, mem_gb: float
+               ) -> tuple[int | None, float | None, str]:
+    """``(states, CPU seconds of the lydia process, note)``: ``lydia -l ltlf -s`` on
+    :func:`to_lydia` of ``formula`` (read from a file; parsing included)."""
+    with tempfile.NamedTemporaryFile("w", suffix=".ltlf", delete=False) as fh:
+        fh.write(to_lydia(formula))  # no newline: Lydia's parser rejects one
+    try:
+        out, cpu, rc = child_cpu([exe, "-l", "ltlf", "-s", "-f", fh.name], timeout, mem_gb)
+    finally:
+        os.unlink(fh.name)
+    if out is None:
+        return None, None, f"lydia timeout {timeout:.0f}s"
+    m = re.search(r"Number of states (\d+)", out)
+    if m is None or rc != 0:
+        last = out.strip().splitlines()[-1:] or [f"exit status {rc}"]
+        why = "out of memory" if "bad_alloc" in out or "memory" in out.lower() else last[0]
+        return None, None, f"lydia failed (rc={rc}: {why[:60]})"
+    return int(m.group(1)), cpu, ""
 
 
 def mona_time(formula: Formula, timeout: float) -> tuple[int | None, float | None, str]:
@@ -117,39 +210,91 @@ def formulas(families: set[str], max_n: int) -> list[tuple[str, int, Formula]]:
     return out
 
 
+def check_lydia_syntax(todo: list[tuple[str, int, Formula]]) -> int:
+    """Read every :func:`to_lydia` text back with hrspec's ``syntax="lydia"`` and check that
+    its DFA is equivalent to the formula's; print the failures, return their number."""
+    from hrspec.automata.ops import equivalent
+
+    bad = 0
+    for name, n, f in todo:
+        back = parse_formula(to_lydia(f), logic="ltlf", syntax="lydia")
+        same, word = equivalent(ltlf_to_dfa(f), ltlf_to_dfa(back))
+        if not same:
+            bad += 1
+            print(f"{name} {n}: to_lydia changes the meaning (word {word})", flush=True)
+    print(f"# to_lydia: {len(todo) - bad} of {len(todo)} formulas read back equivalent")
+    return bad
+
+
+HEADER = ("family", "n", "atoms", "states", "hrspec_s", "mona_st", "mona_s", "m_ratio",
+          "lydia_st", "lydia_s", "l_ratio")
+
+
+class Total:
+    """Totals of hrspec against one tool over the formulas both finished."""
+
+    def __init__(self, tool: str) -> None:
+        self.tool, self.hrspec, self.other, self.both, self.slower = tool, 0.0, 0.0, 0, 0
+
+    def add(self, secs: float, other: float | None) -> str:
+        """Count one formula; its ratio as text (``-`` when the tool did not finish)."""
+        if other is None:
+            return "-"
+        self.both += 1
+        self.hrspec += secs
+        self.other += other
+        self.slower += secs > 1.2 * max(other, 1e-3)
+        return f"{secs / max(other, 1e-3):.2f}"
+
+    def line(self) -> str:
+        return (f"# {self.both} formulas with both: hrspec {self.hrspec:.2f} s, {self.tool} "
+                f"{self.other:.2f} s; hrspec slower than 1.2x {self.tool} ({self.tool} time "
+                f"floored at 1 ms) on {self.slower}")
+
+
+def _cell(value: object, fmt: str = "") -> str:
+    return "-" if value is None else format(value, fmt)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--families", default="")
     ap.add_argument("--max-n", type=int, default=10 ** 9)
     ap.add_argument("--timeout", type=float, default=60.0)
     ap.add_argument("--no-mona", action="store_true")
+    ap.add_argument("--lydia", default=os.environ.get("LYDIA"),
+                    help="the lydia binary (default: $LYDIA; none: no Lydia columns)")
+    ap.add_argument("--lydia-mem", type=float, default=6.0,
+                    help="address-space bound of a lydia process, GB")
+    ap.add_argument("--check-lydia-syntax", action="store_true",
+                    help="only check to_lydia on the formulas (no timing)")
     args = ap.parse_args(argv)
     todo = formulas(set(filter(None, args.families.split(","))), args.max_n)
+    if args.check_lydia_syntax:
+        return 1 if check_lydia_syntax(todo) else 0
     ltlf_to_dfa(parse_formula("F a & G b", logic="ltlf"))  # imports, managers
-    print(f"{'family':20} {'n':>3} {'atoms':>5} {'states':>7} {'hrspec s':>9} "
-          f"{'mona st':>7} {'mona s':>8} {'ratio':>6}  note", flush=True)
-    tot_h = tot_m = 0.0
-    slower = compared = 0
+    print(" ".join(f"{h:>9}" if k else f"{h:20}" for k, h in enumerate(HEADER)) + "  note",
+          flush=True)
+    mona, lydia = Total("MONA"), Total("Lydia")
     for name, n, f in todo:
         t = time.process_time()
         dfa = ltlf_to_dfa(f)
         secs = time.process_time() - t
-        states, msecs, note = (None, None, "") if args.no_mona else mona_time(f, args.timeout)
-        if states is not None and states != dfa.num_states:
-            note = f"states differ ({states} vs {dfa.num_states})"
-        ratio = ""
-        if msecs is not None:
-            compared += 1
-            tot_h += secs
-            tot_m += msecs
-            ratio = f"{secs / max(msecs, 1e-3):.2f}"
-            slower += secs > 1.2 * max(msecs, 1e-3)
-        print(f"{name:20} {n:>3} {len(dfa.atoms):>5} {dfa.num_states:>7} {secs:>9.4f} "
-              f"{'' if states is None else states:>7} "
-              f"{'' if msecs is None else f'{msecs:.3f}':>8} {ratio:>6}  {note}", flush=True)
-    if compared:
-        print(f"# {compared} formulas with both: hrspec {tot_h:.2f} s, MONA {tot_m:.2f} s; "
-              f"hrspec slower than 1.2x MONA (MONA time floored at 1 ms) on {slower}")
+        mst, msecs, note = (None, None, "") if args.no_mona else mona_time(f, args.timeout)
+        lst, lsecs, lnote = ((None, None, "") if not args.lydia
+                             else lydia_time(f, args.lydia, args.timeout, args.lydia_mem))
+        notes = [x for x in (note, lnote) if x]
+        for tool, st in (("mona", mst), ("lydia", lst)):
+            if st is not None and st != dfa.num_states:
+                notes.append(f"{tool} states differ ({st} vs {dfa.num_states})")
+        row = [name, str(n), str(len(dfa.atoms)), str(dfa.num_states), f"{secs:.4f}",
+               _cell(mst), _cell(msecs, ".3f"), mona.add(secs, msecs),
+               _cell(lst), _cell(lsecs, ".3f"), lydia.add(secs, lsecs)]
+        print(" ".join(f"{c:>9}" if k else f"{c:20}" for k, c in enumerate(row)) + "  "
+              + "; ".join(notes), flush=True)
+    for total in (mona, lydia):
+        if total.both:
+            print(total.line())
     return 0
 
 

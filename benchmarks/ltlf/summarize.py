@@ -1,10 +1,11 @@
-"""Per-family summary of a ``compare.py`` run, as a Markdown table.
+"""Per-family summary of a ``compare.py`` run, as Markdown tables: one against MONA, one
+against Lydia (for each tool the run has times of).
 
-Reads the output of ``compare.py`` (standard input or a file) and prints, per family: the
-formulas where both tools finished, hrspec's and MONA's total CPU seconds on those, their
-ratio, the formula with the largest ratio (n, both times), the formulas slower than 1.2x
-MONA (MONA's time floored at 1 ms, as ``compare.py`` counts them), and the formulas MONA did
-not finish with hrspec's time on them.
+Per family: the formulas where both hrspec and the tool finished, hrspec's and the tool's
+total CPU seconds on those, their ratio, the formula with the largest ratio (n, both times),
+the formulas slower than 1.2x the tool (its time floored at 1 ms, as ``compare.py`` counts
+them) and the formulas the tool did not finish with hrspec's time on them.  The Lydia table
+also counts the formulas where hrspec was faster and the state counts that agree.
 
 Usage::
 
@@ -16,63 +17,94 @@ from __future__ import annotations
 import sys
 from dataclasses import dataclass, field
 
+# columns of compare.py's rows (its HEADER), for each tool: (states, seconds)
+TOOLS = {"MONA": ("mona_st", "mona_s"), "Lydia": ("lydia_st", "lydia_s")}
+
 
 @dataclass
 class Family:
     hrspec: float = 0.0
-    mona: float = 0.0
+    other: float = 0.0
     both: int = 0
     slower: int = 0
-    worst: tuple[float, int, float, float] | None = None  # (ratio, n, hrspec s, MONA s)
-    alone: list[tuple[int, float]] = field(default_factory=list)  # MONA unfinished
+    faster: int = 0
+    agree: int = 0
+    worst: tuple[float, int, float, float] | None = None  # (ratio, n, hrspec s, tool s)
+    alone: list[tuple[int, float]] = field(default_factory=list)  # tool unfinished
 
 
-def parse(lines: list[str]) -> dict[str, Family]:
+def _float(text: str) -> float | None:
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def parse(lines: list[str], tool: str) -> dict[str, Family]:
+    """Per family, hrspec against ``tool`` (a key of :data:`TOOLS`) in a ``compare.py`` run."""
     fams: dict[str, Family] = {}
+    index: dict[str, int] = {}
     for line in lines:
         cols = line.split()
-        if len(cols) < 5 or line.startswith(("#", "family")):
+        if line.startswith("family"):
+            index = {h: k for k, h in enumerate(cols)}
             continue
-        name, n, secs = cols[0], int(cols[1]), float(cols[4])
+        if len(cols) < 5 or line.startswith("#") or not index:
+            continue
+        name, n, states, secs = cols[0], int(cols[1]), cols[3], float(cols[4])
         fam = fams.setdefault(name, Family())
-        if len(cols) >= 8 and not cols[6].startswith("timeout"):
-            try:
-                mona = float(cols[6])
-            except ValueError:
-                fam.alone.append((n, secs))
-                continue
-            fam.both += 1
-            fam.hrspec += secs
-            fam.mona += mona
-            ratio = secs / max(mona, 1e-3)
-            fam.slower += ratio > 1.2
-            if fam.worst is None or ratio > fam.worst[0]:
-                fam.worst = (ratio, n, secs, mona)
-        else:
+        st_col, s_col = (index.get(c) for c in TOOLS[tool])
+        other = None if s_col is None or s_col >= len(cols) else _float(cols[s_col])
+        if other is None:
             fam.alone.append((n, secs))
+            continue
+        fam.both += 1
+        fam.hrspec += secs
+        fam.other += other
+        ratio = secs / max(other, 1e-3)
+        fam.slower += ratio > 1.2
+        fam.faster += secs < other
+        fam.agree += st_col is not None and cols[st_col] == states
+        if fam.worst is None or ratio > fam.worst[0]:
+            fam.worst = (ratio, n, secs, other)
     return fams
+
+
+def table(fams: dict[str, Family], tool: str) -> list[str]:
+    """The Markdown table of :func:`parse`'s result."""
+    extra = tool == "Lydia"
+    head = (f"| family | both finished | hrspec s | {tool} s | hrspec / {tool} "
+            f"| worst ratio (n: hrspec / {tool} s) | > 1.2x {tool} "
+            + ("| hrspec faster | states agree " if extra else "")
+            + f"| {tool} unfinished (hrspec s) |")
+    out = [head, "|---" * (head.count("|") - 1) + "|"]
+    for name, f in fams.items():
+        worst = "–" if f.worst is None else (f"{f.worst[0]:.2f} (n={f.worst[1]}: "
+                                            f"{f.worst[2]:.3f} / {f.worst[3]:.3f})")
+        alone = ", ".join(f"n={n}: {s:.2f}" for n, s in f.alone) or "–"
+        ratio = f"{f.hrspec / f.other:.2f}" if f.other else "–"
+        more = f"{f.faster} | {f.agree} | " if extra else ""
+        out.append(f"| {name} | {f.both} | {f.hrspec:.3f} | {f.other:.3f} | {ratio} | {worst} | "
+                   f"{f.slower} | {more}{alone} |")
+    th = sum(f.hrspec for f in fams.values())
+    to = sum(f.other for f in fams.values())
+    both = sum(f.both for f in fams.values())
+    slower = sum(f.slower for f in fams.values())
+    more = (f"{sum(f.faster for f in fams.values())} | {sum(f.agree for f in fams.values())} | "
+            if extra else "")
+    out.append(f"| all | {both} | {th:.2f} | {to:.2f} | {th / max(to, 1e-9):.2f} | | {slower} | "
+               f"{more}{sum(len(f.alone) for f in fams.values())} formulas |")
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     text = open(argv[0], encoding="utf-8").read() if argv else sys.stdin.read()
-    fams = parse(text.splitlines())
-    print("| family | both finished | hrspec s | MONA s | hrspec / MONA | worst ratio (n: hrspec / MONA s) "
-          "| > 1.2x MONA | MONA unfinished (hrspec s) |")
-    print("|---|---|---|---|---|---|---|---|")
-    th = tm = 0.0
-    for name, f in fams.items():
-        th += f.hrspec
-        tm += f.mona
-        worst = "–" if f.worst is None else (f"{f.worst[0]:.2f} (n={f.worst[1]}: "
-                                            f"{f.worst[2]:.3f} / {f.worst[3]:.3f})")
-        alone = ", ".join(f"n={n}: {s:.2f}" for n, s in f.alone) or "–"
-        ratio = f"{f.hrspec / f.mona:.2f}" if f.mona else "–"
-        print(f"| {name} | {f.both} | {f.hrspec:.3f} | {f.mona:.3f} | {ratio} | {worst} | "
-              f"{f.slower} | {alone} |")
-    both = sum(f.both for f in fams.values())
-    slower = sum(f.slower for f in fams.values())
-    print(f"| all | {both} | {th:.2f} | {tm:.2f} | {th / max(tm, 1e-9):.2f} | | {slower} | |")
+    lines = text.splitlines()
+    for tool in TOOLS:
+        fams = parse(lines, tool)
+        if any(f.both for f in fams.values()):
+            print("\n".join(table(fams, tool)) + "\n")
     return 0
 
 
