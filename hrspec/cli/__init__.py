@@ -57,6 +57,7 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``hrspec`` command; returns the exit status."""
+    _freeze_at_exit()
     words = sys.argv[1:] if argv is None else list(argv)
     name = "hrspec"
     try:
@@ -94,6 +95,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         interrupted = isinstance(signal_exc, KeyboardInterrupt)
         _last_words(f"{name}: {'interrupted' if interrupted else 'terminated'}")
         return 130 if interrupted else 143
+
+
+@functools.cache
+def _freeze_at_exit() -> None:
+    """At interpreter shutdown, take every live object out of the cyclic collector's reach
+    first: its passes over all that a command imported take ~25 ms of a one-formula run.
+    Nothing alive at exit needs the collector: BDDs go by reference counting
+    (:mod:`hrspec.automata.bdd`), output is flushed and files are closed before ``main``
+    returns."""
+    import atexit
+    import gc
+
+    atexit.register(gc.freeze)
 
 
 def _signal_cause(exc: BaseException) -> BaseException | None:

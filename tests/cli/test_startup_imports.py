@@ -68,3 +68,26 @@ def test_a_run_imports_only_its_own_command_module():
     loaded = _command_modules("ltlf2dfa", "-f", "F a")
     commands = {m for m in loaded if m.startswith("hrspec.cli.") and "._" not in m}
     assert commands == {"hrspec.cli.ltlf2dfa"}
+
+
+def _frozen_at_exit(code: str) -> tuple[str, str]:
+    """What a child running ``code`` reports, at its very end, on whether the objects alive at
+    exit were frozen (out of the cyclic collector's reach), and its standard error."""
+    probe = ("import atexit, gc, sys\n"
+             "atexit.register(lambda: print('frozen' if gc.get_freeze_count() else 'not'))\n")
+    res = subprocess.run([sys.executable, "-c", probe + code], capture_output=True, text=True,
+                         check=True)
+    return res.stdout.split()[-1], res.stderr
+
+
+def test_a_command_leaves_the_collector_out_of_the_shutdown():
+    frozen, stderr = _frozen_at_exit(
+        "import contextlib, io\nfrom hrspec.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    main(['ltlf2dfa', '-f', 'G (a -> F b)', '--word', '{a} {b}'])")
+    assert frozen == "frozen"
+    assert stderr == ""  # in particular no BDD node left referenced at CUDD's shutdown
+
+
+def test_importing_the_cli_alone_changes_nothing_at_exit():
+    assert _frozen_at_exit("import hrspec.cli")[0] == "not"
