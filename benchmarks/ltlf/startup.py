@@ -13,7 +13,8 @@ older commit unpacked with ``git archive COMMIT hrspec | tar -x -C DIR``), inter
 the others, through the same launcher as this checkout's package (``python -P -c`` calling
 ``hrspec.cli.main``), so that both are measured alike.  ``--breakdown`` prints where the CPU
 time of one process goes (median over ``--repeat`` fresh processes): the imports and steps of
-the command, in the order the command takes them.
+the command, in the order the command takes them, and the interpreter's shutdown (the whole
+process's CPU time less the steps').
 
 Usage::
 
@@ -47,6 +48,7 @@ def mark(name):
 import argparse, dataclasses
 mark("argparse, dataclasses (stdlib)")
 import hrspec.cli as cli
+getattr(cli, "_freeze_at_exit", lambda: None)()  # what hrspec.cli.main does first
 mark("hrspec.cli")
 args = cli.build_parser("ltlf2dfa").parse_args(["ltlf2dfa", "-f", sys.argv[1]])
 mark("command module, argument parser")
@@ -117,12 +119,19 @@ def breakdown(args: argparse.Namespace) -> None:
     cmd = [sys.executable, "-c", PHASES, args.formula]
     env = _env(args)
     subprocess.run(cmd, env=env, capture_output=True, check=True)  # warm-up
-    runs = [json.loads(subprocess.run(cmd, env=env, capture_output=True, text=True,
-                                      check=True).stdout) for _ in range(args.repeat)]
+    runs = []
+    for _ in range(args.repeat):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True).stdout
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        steps = json.loads(out)
+        whole = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+        steps["interpreter shutdown"] = whole - sum(steps.values())
+        runs.append(steps)
     total = statistics.median(sum(r.values()) for r in runs)
     for name in runs[0]:
         print(f"{name:34} {statistics.median(r[name] for r in runs) * 1000:7.1f} ms")
-    print(f"{'total (median of sums)':34} {total * 1000:7.1f} ms")
+    print(f"{'whole process (median)':34} {total * 1000:7.1f} ms")
 
 
 def main(argv: list[str] | None = None) -> int:
