@@ -643,7 +643,7 @@ class WorldProblem:
             return False
         if isinstance(self._assumption(layer, ctx), Assumption):
             return False  # reduced arenas fold Büchi assumptions only: explicit games
-        return (self.games == "reduced"
+        return (self.games in ("reduced", "marked")
                 or explicit_moves(self.world, layer, ctx) > AUTO_EXPLICIT_MOVES)
 
     def _marked(self, layer: int, ctx: str) -> tuple[str, ...] | None:

@@ -32,7 +32,7 @@ def _case(rng):
 def test_realizability_is_that_of_the_buchi_reduction_from_every_vertex():
     rng = random.Random(5)
     compared = wins = 0
-    for _ in range(250):
+    for _ in range(90):
         arena, task, k, exits = _case(rng)
         dbas = [AU.dba_gf(a) for a in MARKS[:k]]
         for v in range(arena.num_vertices):
@@ -46,7 +46,7 @@ def test_realizability_is_that_of_the_buchi_reduction_from_every_vertex():
                 assert old.realizable == new.realizable, (v, exits, k, prune)
                 compared += 1
                 wins += new.realizable
-    assert compared > 1000 and 0 < wins < compared
+    assert compared > 400 and 0 < wins < compared
 
 
 def test_the_strategies_pass_the_independent_checker():

@@ -192,6 +192,24 @@ def test_a_room_with_many_doors_keeps_no_automaton_state_marked():
     assert 3 * arena.num_vertices < reduced.num_vertices
 
 
+def test_an_unrealizable_marked_game_is_solved_again_reduced_for_its_reason():
+    for seed in range(60):
+        spec = load_spec(random_world(random.Random(seed)).text, "<random world>")
+        marked = WorldProblem(spec, games="marked", share=False)
+        reduced = WorldProblem(spec, games="reduced", share=False)
+        for layer in (0, 1):
+            for ctx in contexts(spec.world, layer):
+                before = marked.solves
+                s = marked._solve(layer, ctx, None)
+                assert marked.solves == before + 1  # a solve again is no second solve
+                if not s.realizable:
+                    assert (layer, ctx) in marked._unmarked
+                    r = reduced._solve(layer, ctx, None)
+                    assert s.reason == r.reason and s.reason
+                    return
+    pytest.fail("no unrealizable local game in 60 random worlds")
+
+
 def test_only_g_f_door_conjuncts_are_marked():
     from hrspec.grammar.formula import parse_formula
 
