@@ -14,7 +14,7 @@ the others, through the same launcher as this checkout's package (``python -P -c
 ``hrspec.cli.main``), so that both are measured alike.  ``--breakdown`` prints where the CPU
 time of one process goes (median over ``--repeat`` fresh processes): the imports and steps of
 the command, in the order the command takes them, and the interpreter's shutdown (the whole
-process's CPU time less the steps').
+process's CPU time less the steps'); with ``--against DIR`` for both packages, interleaved.
 
 Usage::
 
@@ -114,24 +114,38 @@ def compare(args: argparse.Namespace, exe: str) -> None:
               f"ratio {m / base:.2f}, +{(m - base) * 1000:.1f} ms")
 
 
+def _steps(cmd: list[str], env: dict[str, str]) -> dict[str, float]:
+    """CPU seconds of each step of one run of the PHASES child, and of its shutdown."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True).stdout
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    steps = json.loads(out)
+    whole = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    steps["interpreter shutdown"] = whole - sum(steps.values())
+    return steps
+
+
 def breakdown(args: argparse.Namespace) -> None:
-    """Print the median CPU milliseconds of each step of one process."""
-    cmd = [sys.executable, "-c", PHASES, args.formula]
-    env = _env(args)
-    subprocess.run(cmd, env=env, capture_output=True, check=True)  # warm-up
-    runs = []
+    """Print the median CPU milliseconds of each step of one process (with ``--against``, of
+    this checkout's package and DIR's, runs interleaved)."""
+    children = {"this checkout": ([sys.executable, "-P", "-c", PHASES, args.formula],
+                                  _env(args, str(ROOT)))}
+    if args.against:
+        children["--against DIR"] = ([sys.executable, "-P", "-c", PHASES, args.formula],
+                                  _env(args, str(Path(args.against).resolve())))
+    for cmd, env in children.values():  # warm-up
+        subprocess.run(cmd, env=env, capture_output=True, check=True)
+    runs: dict[str, list[dict[str, float]]] = {k: [] for k in children}
     for _ in range(args.repeat):
-        before = resource.getrusage(resource.RUSAGE_CHILDREN)
-        out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True).stdout
-        after = resource.getrusage(resource.RUSAGE_CHILDREN)
-        steps = json.loads(out)
-        whole = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-        steps["interpreter shutdown"] = whole - sum(steps.values())
-        runs.append(steps)
-    total = statistics.median(sum(r.values()) for r in runs)
-    for name in runs[0]:
-        print(f"{name:34} {statistics.median(r[name] for r in runs) * 1000:7.1f} ms")
-    print(f"{'whole process (median)':34} {total * 1000:7.1f} ms")
+        for name, (cmd, env) in children.items():
+            runs[name].append(_steps(cmd, env))
+    print(f"{'step':34}" + "".join(f" {name:>16}" for name in children))
+    for step in runs["this checkout"][0]:
+        print(f"{step:34}" + "".join(
+            f" {statistics.median(r[step] for r in rs) * 1000:13.1f} ms" for rs in runs.values()))
+    print(f"{'whole process (median)':34}" + "".join(
+        f" {statistics.median(sum(r.values()) for r in rs) * 1000:13.1f} ms"
+        for rs in runs.values()))
 
 
 def main(argv: list[str] | None = None) -> int:
