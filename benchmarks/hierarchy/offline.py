@@ -17,12 +17,17 @@ cells). Ratios are GR(1) CPU / synth CPU. Results go to ``results_offline.json``
 
     SLUGS_DIR=~/src/slugs python benchmarks/hierarchy/offline.py   # reach rows up to 6×8×5
     python benchmarks/hierarchy/offline.py --quick                 # three small rows, no slugs
+    python benchmarks/hierarchy/offline.py --tree before=/tmp/old --tree after=. --size 6x8x5
+
+With ``--tree`` it measures only synth (of each tree) and omega on one building, interleaved.
 """
 
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
+import statistics
 import sys
 import time
 from pathlib import Path
@@ -73,7 +78,10 @@ def _child(which: str, p: BuildingParams) -> dict:
     if which in ("synth", "online"):  # imports and first-use set-up outside the clock
         from hrspec.world import load_reference_spec
 
-        synthesize(load_reference_spec())
+        if which == "synth" and "compiled" in inspect.signature(synthesize).parameters:
+            synthesize(load_reference_spec(), compiled=True)  # loads the compiled kernels
+        else:
+            synthesize(load_reference_spec())
     else:
         from flat import solve_flat_gr1
 
@@ -147,14 +155,51 @@ def table(rows: list[dict]) -> str:
     return "\n".join(out) + "\n"
 
 
+def compare_trees(trees: list[str], size: str, repeat: int, mission: str) -> str:
+    """synth of each source tree (``NAME=PATH``, each child run by that tree's own copy of
+    this script) and omega on one building, interleaved ``repeat`` times in a rotating
+    order; a table of median CPU seconds and the ratio to omega's median."""
+    runs: dict[str, list[float]] = {}
+    solves: dict[str, str] = {}
+    jobs = [("omega", None)] + [tuple(t.split("=", 1)) for t in trees]
+    for r in range(repeat):
+        for name, path in jobs[r % len(jobs):] + jobs[:r % len(jobs)]:
+            if name == "omega":
+                f, ro, c = map(int, size.split("x"))
+                result = measure("omega", BuildingParams(f, ro, c, mission=mission))
+            else:
+                script = Path(path) / "benchmarks" / "hierarchy" / "offline.py"
+                result = run_child([sys.executable, str(script), "--child", "synth", "--size",
+                                    size, "--mission", mission], TIMEOUT["synth"])
+                solves[name] = f"{result.get('solves')}+{result.get('shared')}"
+            runs.setdefault(name, []).append(result.get("cpu") or float("nan"))
+            print(f"{size} {name}: {result.get('status')} {_cpu(result)}", file=sys.stderr,
+                  flush=True)
+    omega = statistics.median(runs["omega"])
+    out = [f"| {size} {mission} | solves (+shared) | CPU s (median of {repeat}) | runs | "
+           "/ omega |", "|---|---|---|---|---|"]
+    for name, cpus in runs.items():
+        med = statistics.median(cpus)
+        ratio = "" if name == "omega" else _ratio({"cpu": med}, {"cpu": omega})
+        out.append(f"| {name} | {solves.get(name, '—')} | {med:.3f} | "
+                   f"{', '.join(f'{x:.3f}' for x in cpus)} | {ratio} |")
+    return "\n".join(out) + "\n"
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="three small rows")
     ap.add_argument("--mission", default="reach", choices=("reach", "patrol"))
     ap.add_argument("--child", choices=("synth", "online", "omega"), help=argparse.SUPPRESS)
-    ap.add_argument("--size", help=argparse.SUPPRESS)
+    ap.add_argument("--size", help="with --tree: the building FxRxC (default 6x8x5)")
     ap.add_argument("--out", default=str(HERE / "results_offline.json"))
+    ap.add_argument("--tree", action="append", metavar="NAME=PATH",
+                    help="compare synth of these source trees with omega on --size only")
+    ap.add_argument("--repeat", type=int, default=3, help="runs per method with --tree")
     args = ap.parse_args(argv)
+    if args.tree:
+        print(compare_trees(args.tree, args.size or "6x8x5", args.repeat, args.mission), end="")
+        return 0
     if args.child:
         f, r, c = map(int, args.size.split("x"))
         print(json.dumps(_child(args.child, BuildingParams(f, r, c, mission=args.mission))),

@@ -20,11 +20,15 @@ from hrspec.errors import LimitExceededError
 from hrspec.world import (TOP_LAYER, LoadedSpec, Pose, contexts, holding_atom, local_game,
                           post)
 
-__all__ = ["MAX_GAMES", "GameResult", "SynthesisReport", "needed_games", "synthesize"]
+__all__ = ["MAX_GAMES", "COMPILED_MIN_GAMES", "GameResult", "SynthesisReport", "load_compiled",
+           "needed_games", "synthesize"]
 
 
 #: Most local games :func:`synthesize` enumerates before it gives up with a message.
 MAX_GAMES = 100_000
+
+#: From this many local games on, :func:`synthesize` loads the compiled kernels by default.
+COMPILED_MIN_GAMES = 200
 
 
 @dataclass(frozen=True, slots=True)
@@ -208,8 +212,25 @@ def _start(spec: LoadedSpec, layer: int, ctx: str, held: tuple[str, ...]) -> tup
     return (frozenset(holding_atom(i) for i in held), y)
 
 
+def load_compiled() -> bool:
+    """Load the compiled (numba) kernels the local games use once they are in the process:
+    the product exploration (:mod:`hrspec.games.product_jit`), values and admissibility
+    (:mod:`hrspec.solver.admissibility_jit`) and Zielonka's algorithm
+    (:mod:`hrspec.solver.parity_jit`); False when numba is missing."""
+    try:
+        from hrspec.games import product_jit
+        from hrspec.solver import admissibility_jit, parity_jit
+    except ImportError:  # pragma: no cover - numba is a dependency
+        return False
+    for kernels in (product_jit, admissibility_jit, parity_jit):
+        if not kernels.loaded():
+            kernels.warm_up()
+    return True
+
+
 def synthesize(spec: LoadedSpec, *, concept: str = "aa", semantics: str | None = None,
-               share: bool = True, problem=None) -> SynthesisReport:
+               share: bool = True, problem=None, compiled: bool | None = None
+               ) -> SynthesisReport:
     """Solve every local game of :func:`needed_games`.
 
     Parameters
@@ -224,6 +245,11 @@ def synthesize(spec: LoadedSpec, *, concept: str = "aa", semantics: str | None =
         Let congruent contexts share one solve.
     problem : WorldProblem, optional
         Solve into this problem (its cache then holds every game); default a new one.
+    compiled : bool, optional
+        Load the compiled kernels (:func:`load_compiled`) first, so that the local games
+        are solved in machine code (the same solutions); default when there are at least
+        :data:`COMPILED_MIN_GAMES` games. Loading takes about a second the first time in a
+        process (outside :attr:`SynthesisReport.seconds`).
 
     Raises
     ------
@@ -235,6 +261,8 @@ def synthesize(spec: LoadedSpec, *, concept: str = "aa", semantics: str | None =
     if problem is None:
         problem = WorldProblem(spec, concept=concept, share=share, semantics=semantics)
     games = needed_games(spec)
+    if compiled or (compiled is None and len(games) >= COMPILED_MIN_GAMES):
+        load_compiled()
     started = time.process_time()
     solves = problem.solves
     results = []

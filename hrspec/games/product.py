@@ -35,6 +35,7 @@ copies ``p * k + j`` when there are ``k >= 2`` assumption DBAs.  The augmented a
 
 from __future__ import annotations
 
+import sys
 from array import array
 from collections import OrderedDict
 from collections.abc import Callable, Iterable, Sequence
@@ -46,7 +47,7 @@ from hrspec.errors import GameError, LimitExceededError
 from hrspec.games.arena import Arena, csr_from_lists
 from hrspec.logic.ast import Formula
 
-__all__ = ["DeterministicAutomaton", "FrozenTask", "ProductGame", "build_product_game",
+__all__ = ["DeterministicAutomaton", "FrozenTask", "Moves", "ProductGame", "build_product_game",
            "assumption_automata", "read_mask"]
 
 
@@ -159,7 +160,7 @@ class ProductGame:
         Exit vertices of ``source``.
     initial : dict
         Initial vertex of ``source`` -> its product vertex.
-    moves : tuple of dict
+    moves : Moves
         ``moves[p][w]`` is the product successor of ``p`` entering source vertex ``w``.
     task, assumptions
         The automata.
@@ -190,7 +191,7 @@ class ProductGame:
     tail: bytes
     exits: frozenset[int]
     initial: dict
-    moves: tuple[dict, ...] = field(repr=False)
+    moves: Sequence[dict] = field(repr=False)
     task: object = field(repr=False, default=None)
     assumptions: tuple = field(repr=False, default=())
     read: bytes = b""
@@ -347,8 +348,8 @@ def build_product_game(arena: Arena, task, assumption=None, *, initial: Iterable
         layer = _product(aug, task, dbas, ex, inits, max_vertices, stop, merge)
     if layer is None:  # pragma: no cover - an unmerged exploration always completes
         raise RuntimeError("product: the unmerged exploration did not complete")
-    off, tgt = csr_from_lists(layer.succ)
-    garena = Arena.trusted(layer.owner, off, tgt, layer.names, layer.labels)
+    off, tgt, pred = layer.csr or (*csr_from_lists(layer.succ), None)
+    garena = Arena.trusted(layer.owner, off, tgt, layer.names, layer.labels, pred=pred)
     return ProductGame(garena, arena, layer.base, layer.states[0], tuple(layer.states[1:]),
                        layer.counter, layer.done, layer.goal, layer.tail, frozenset(ex),
                        layer.initial, layer.moves, task, dbas, bytes(rmask),
@@ -364,6 +365,12 @@ def _product(aug: _Augmented, task, dbas: tuple, ex: list[int], inits: list[int]
     infinite = isinstance(task, DBA)
     table = _StateTable(aug, (task if infinite else FrozenTask(task), *dbas))
     vkey, nkeys = _merge_keys(aug, ex) if merge else (range(aug.num_vertices), aug.num_vertices)
+    jit = sys.modules.get("hrspec.games.product_jit")
+    if jit is not None and len(dbas) <= 1 and jit.loaded():
+        compiled = jit.product(aug, table, vkey, nkeys, ex, inits, max_vertices, stop, merge,
+                               task, dbas)
+        if compiled is not NotImplemented:
+            return compiled
     found = _explore(aug, table, vkey, nkeys, inits, ex, max_vertices, stop, merge)
     if found is None:
         return None
@@ -402,7 +409,7 @@ class _Augmented:
     """
 
     __slots__ = ("num_vertices", "num_sources", "succs", "names", "labels", "owner", "base",
-                 "cls", "classes", "read")
+                 "cls", "classes", "read", "arrays", "merge_keys")
 
     num_vertices: int
     num_sources: int
@@ -414,6 +421,8 @@ class _Augmented:
     cls: list[int]
     classes: list[frozenset[str]]
     read: bytes
+    arrays: tuple | None
+    merge_keys: tuple[list[int], int] | None
 
 
 _AUG_CACHE: OrderedDict = OrderedDict()
@@ -437,6 +446,8 @@ def _augmented(arena: Arena, ex: list[int], rmask: bytes) -> _Augmented:
         succs[x] = [n0 + i]
     succs += [[n0 + i] for i in range(len(ex))]
     aug = _Augmented()
+    aug.arrays = None  # the compiled exploration's arrays, made on its first use
+    aug.merge_keys = None
     aug.num_vertices, aug.num_sources, aug.succs = n0 + len(ex), n0, succs
     aug.names = list(arena.names) + _tail_names(arena, ex)
     aug.labels = list(arena.labels) + [frozenset() for _ in ex]
@@ -489,12 +500,15 @@ class _StateTable:
     merged class ``c`` in combined state ``q``; ``qtuples[q]`` the states it stands for.
     """
 
-    __slots__ = ("automata", "reads", "rep", "cls", "ncls", "qtuples", "qids", "trans")
+    __slots__ = ("automata", "reads", "pids", "rep", "cls", "ncls", "qtuples", "qids", "trans",
+                 "classes")
 
     def __init__(self, aug: _Augmented, automata: tuple) -> None:
         self.automata = automata
+        self.classes = aug.classes
         projections = [_projection(aug.classes, a) for a in automata]
         self.reads = [read for _, read in projections]
+        self.pids = [pid for pid, _ in projections]
         merged: dict[tuple[int, ...], int] = {}
         self.rep: list[int] = []
         to_merged = []
@@ -559,12 +573,15 @@ def _projection(classes: list[frozenset[str]], aut) -> tuple[list[int], Callable
 def _merge_keys(aug: _Augmented, ex: list[int]) -> tuple[list[int], int]:
     """Vertices keyed by (owner, read flag, successors) instead of identity; an exit and its
     tail have the same successors, so exits and tails are kept apart."""
+    if aug.merge_keys is not None:  # the exits are part of the augmented arena's key
+        return aug.merge_keys
     n0 = aug.num_sources
     exits_at = set(ex)
     same: dict[tuple, int] = {}
     vkey = [same.setdefault((aug.owner[v], aug.read[v], 2 if v >= n0 else v in exits_at,
                              tuple(aug.succs[v])), len(same)) for v in range(aug.num_vertices)]
-    return vkey, len(same)
+    aug.merge_keys = (vkey, len(same))
+    return aug.merge_keys
 
 
 # --------------------------------------------------------------------------- exploration
@@ -667,7 +684,7 @@ class _Layer:
     """Per product vertex: the arrays a :class:`ProductGame` is made of."""
 
     __slots__ = ("names", "owner", "labels", "base", "states", "tail", "stopped", "succ",
-                 "full", "initial", "done", "accept", "goal", "counter", "moves")
+                 "full", "initial", "done", "accept", "goal", "counter", "moves", "csr")
 
     names: list[str]
     owner: bytes
@@ -683,7 +700,11 @@ class _Layer:
     accept: bytes
     goal: bytes
     counter: array
-    moves: tuple[dict, ...]
+    moves: Sequence[dict]
+    csr: tuple | None  # (offsets, targets, predecessor CSR) of the successors, when known
+
+    def __init__(self) -> None:
+        self.csr = None
 
 
 def _product_vertices(aug: _Augmented, table: _StateTable, found: _Explored) -> _Layer:
@@ -789,9 +810,50 @@ def _interleave(mask: bytes, k: int) -> bytes:
     return bytes(out)
 
 
-def _moves(aug: _Augmented, found: _Explored, layer: _Layer, copies: int) -> tuple[dict, ...]:
+def _moves(aug: _Augmented, found: _Explored, layer: _Layer, copies: int) -> Moves:
     """``moves[p]``: source vertex entered -> product successor, from the arena successors of
     ``p``'s vertex (with merge, the vertex ``base[p]`` stands for every merged vertex)."""
-    abase, asucc, kv = aug.base, aug.succs, found.kv
-    return tuple([{} if t or st else dict(zip(map(abase.__getitem__, asucc[kv[p // copies]]), ss))
-                  for p, (ss, t, st) in enumerate(zip(layer.full, layer.tail, layer.stopped))])
+    abase, asucc, kv, full = aug.base, aug.succs, found.kv, layer.full
+    tail, stopped = layer.tail, layer.stopped
+
+    def make(p: int) -> dict:
+        if tail[p] or stopped[p]:
+            return {}
+        return dict(zip(map(abase.__getitem__, asucc[kv[p // copies]]), full[p]))
+
+    return Moves(len(full), make)
+
+
+class Moves(Sequence):
+    """``moves[p]`` of a :class:`ProductGame` (source vertex entered -> product successor),
+    each dict made on first use: a play reads the moves of the vertices it visits only.
+
+    Compares equal to the tuple of its dicts."""
+
+    __slots__ = ("_dicts", "_make", "entered")
+
+    def __init__(self, n: int, make: Callable[[int], dict]) -> None:
+        self._dicts: list[dict | None] = [None] * n
+        self._make = make
+        #: Per edge of the product arena (its successor CSR), the source vertex the move
+        #: enters (:meth:`ProductGame.entered`), when the compiled exploration built it.
+        self.entered = None
+
+    def __len__(self) -> int:
+        return len(self._dicts)
+
+    def __getitem__(self, p):
+        if isinstance(p, slice):
+            return tuple(self[i] for i in range(*p.indices(len(self))))
+        d = self._dicts[p]
+        if d is None:
+            p = p + len(self) if p < 0 else p
+            d = self._dicts[p] = self._make(p)
+        return d
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, (Moves, tuple, list)):
+            return len(self) == len(other) and all(a == b for a, b in zip(self, other))
+        return NotImplemented
+
+    __hash__ = None  # type: ignore[assignment]

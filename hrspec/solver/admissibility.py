@@ -10,6 +10,7 @@ strategies are ``Φ_i^adm = G ¬D_i ∧ (φi ∨ FG L_i ∨ GF H_i)``.
 
 from __future__ import annotations
 
+import sys
 from array import array
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -152,6 +153,13 @@ class Admissibility:
 
 def admissibility(arena: Arena, objective: Objective) -> Admissibility:
     """Values, dominated moves and help states of ``objective.player`` for ``objective``."""
+    jit = sys.modules.get("hrspec.solver.admissibility_jit")
+    if jit is not None and isinstance(objective, (Reach, Buchi)) and jit.loaded():
+        vertex_mask(arena, objective.target)  # the same errors
+        val, dominated, helps = jit.admissibility_arrays(arena, objective.target,
+                                                         objective.player,
+                                                         isinstance(objective, Buchi))
+        return Admissibility(objective.player, val, dominated, helps)
     val = values(arena, objective)
     p = objective.player
     return Admissibility(p, val, dominated_edges(arena, val, p), help_states(arena, val, p))

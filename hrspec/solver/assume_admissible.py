@@ -62,9 +62,11 @@ Solution concepts
 
 from __future__ import annotations
 
+import sys
 import time
 from array import array
-from collections.abc import Callable, Hashable, Iterable, Sequence
+from collections import OrderedDict
+from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 from hrspec.automata.bdd import Guard, evaluate, manager
@@ -80,7 +82,7 @@ from hrspec.solver.objectives import Buchi, Reach, solve_cooperative
 from hrspec.solver.parity import solve_parity
 from hrspec.solver.zero_sum import ZeroSumSolution
 
-__all__ = ["CONCEPTS", "AA_PRIORITIES", "Memory", "AAStrategy", "AASolution",
+__all__ = ["CONCEPTS", "AA_PRIORITIES", "Memory", "AAStrategy", "AASolution", "Table",
            "solve_assume_admissible", "system_objective", "system_admissibility",
            "environment_admissibility", "environment_always_wins", "aa_parity_game",
            "naive_parity_game"]
@@ -122,10 +124,35 @@ def environment_always_wins(arena: Arena, assumption, *, initial: Iterable[int],
     vertex that such plays reach, a read vertex whose label takes every assumption DBA into
     an accepting state from any state (or an exit, where the play ends and the assumption
     counts as met).  Door liveness ``G F open(d)`` with the doors the environment's to set
-    is the typical case."""
+    is the typical case.
+
+    The last answers are memoised per arena, automata, starts, exits and read set (the
+    targets of one context ask about the same arena and assumption); the memo holds the
+    arena and automata, so no other object takes their ids while an entry lives."""
     dbas = assumption_automata(assumption)
     if not dbas:
         return True
+    initial, exits = tuple(initial), tuple(exits)
+    read = read if isinstance(read, str) else tuple(read)
+    key = (id(arena), tuple(map(id, dbas)), frozenset(initial), frozenset(exits), read)
+    hit = _ALONE.get(key)
+    if hit is not None and hit[0] is arena and all(a is b for a, b in zip(hit[1], dbas)):
+        _ALONE.move_to_end(key)
+        return hit[2]
+    answer = _environment_always_wins(arena, dbas, initial, exits, read)
+    _ALONE[key] = (arena, dbas, answer)
+    if len(_ALONE) > _ALONE_SIZE:
+        _ALONE.popitem(last=False)
+    return answer
+
+
+_ALONE: OrderedDict = OrderedDict()
+_ALONE_SIZE = 64
+
+
+def _environment_always_wins(arena: Arena, dbas: tuple, initial: tuple, exits: tuple,
+                             read: str | Iterable[int]) -> bool:
+    """:func:`environment_always_wins`, computed."""
     good = [_accepting_letters(d) for d in dbas]
     rmask = read_mask(arena, read)
     seeds = set(exits)
@@ -142,6 +169,9 @@ def environment_always_wins(arena: Arena, assumption, *, initial: Iterable[int],
             seeds.add(v)
     if not seeds:
         return False
+    jit = sys.modules.get("hrspec.solver.admissibility_jit")
+    if jit is not None and jit.loaded():
+        return jit.environment_reaches(arena, seeds, initial, exits)
     won = _mask(arena.num_vertices, AttractorWorkspace(arena).attract(ENVIRONMENT, sorted(seeds),
                                                                      None, None))
     ends = set(exits)
@@ -183,7 +213,7 @@ def _mask(n: int, members: Iterable[int]) -> bytearray:
 
 
 def aa_parity_game(game: ProductGame, sys_adm: Admissibility, env_adm: Admissibility,
-                   *, full: bool = True) -> tuple[Arena, list[int]]:
+                   *, full: bool = True) -> tuple[Arena, Sequence[int]]:
     """The zero-sum max-parity game whose system-winning strategies are AA-winning.
 
     Vertex ``p`` (copy 0) and ``N + p`` (copy 1) for each product vertex ``p``
@@ -208,6 +238,8 @@ def aa_parity_game(game: ProductGame, sys_adm: Admissibility, env_adm: Admissibi
     (Arena, list of int)
         The parity arena (names ``"<product name>/0"`` and ``"/1"``) and its priorities.
     """
+    if _compiled() is not None:
+        return _aa_parity_arrays(game, sys_adm, env_adm, full)
     pa = game.arena
     n = pa.num_vertices
     owner = pa.owner
@@ -241,6 +273,62 @@ def aa_parity_game(game: ProductGame, sys_adm: Admissibility, env_adm: Admissibi
     names = [f"{nm}/{c}" for c in range(copies) for nm in pa.names]
     parena = Arena.trusted(bytes(owner) * copies, soff, stgt, names, pa.labels * copies)
     return parena, prio
+
+
+def _compiled():
+    """The compiled product kernels' module once loaded in this process, else None: then
+    the reductions run on numpy arrays too (the same games)."""
+    jit = sys.modules.get("hrspec.games.product_jit")
+    return jit if jit is not None and jit.loaded() else None
+
+
+def _aa_parity_arrays(game: ProductGame, sys_adm: Admissibility, env_adm: Admissibility,
+                      full: bool) -> tuple[Arena, Sequence[int]]:
+    """:func:`aa_parity_game` on numpy arrays: the same arena and priorities (an
+    ``array('i')``)."""
+    import numpy as np
+
+    jit = _compiled()
+    pa = game.arena
+    n = pa.num_vertices
+    owner = np.frombuffer(pa.owner, np.uint8)
+    off = np.frombuffer(pa.succ_offsets, np.int32) if n else np.zeros(1, np.int32)
+    tgt = np.frombuffer(pa.succ_targets, np.int32) if len(pa.succ_targets) else np.zeros(0, np.int32)
+    v1 = np.frombuffer(sys_adm.value, np.int8)
+    v2 = np.frombuffer(env_adm.value, np.int8)
+    copies = 2 if full or env_adm.dominated else 1
+    src = np.repeat(np.arange(n, dtype=np.int32), np.diff(off))
+    system = owner[src] == SYSTEM
+    keep = ~system | (v1[tgt] >= v1[src])
+    kept = np.bincount(src[keep], minlength=n)
+    if n and kept.min() == 0:  # pragma: no cover - values always keep a successor
+        raise RuntimeError(f"AA reduction: system vertex {pa.names[int(kept.argmin())]!r} has "
+                           "only dominated moves")
+    to = np.where(system | (v2[tgt] >= v2[src]), tgt, tgt + n)[keep]
+    stgt = to if copies == 1 else np.concatenate((to, tgt[keep] + n))
+    soff = np.zeros(copies * n + 1, np.int32)
+    soff[1:] = np.cumsum(np.tile(kept, copies))
+    h1 = _set_mask(np, n, sys_adm.help)
+    h2 = _set_mask(np, n, env_adm.help)
+    done = np.frombuffer(game.accept, np.uint8).astype(bool)
+    goal = np.frombuffer(game.goal, np.uint8).astype(bool)
+    m = (v1 < 0) | h1
+    prio = np.where(done, 4, np.where(goal | (v2 < 0) | h2, 3, np.where(m, 2, 1)))
+    if copies == 2:
+        prio = np.concatenate((prio, np.where(done | m, 2, 1)))
+    names = [f"{nm}/{c}" for c in range(copies) for nm in pa.names]
+    soff_a, stgt_a = jit.to_array(soff), jit.to_array(stgt)
+    parena = Arena.trusted(bytes(pa.owner) * copies, soff_a, stgt_a, names, pa.labels * copies,
+                           pred=jit.reverse(copies * n, soff, stgt))
+    return parena, jit.to_array(prio)
+
+
+def _set_mask(np, n: int, members: frozenset[int]):
+    """A boolean numpy mask of a vertex set."""
+    mask = np.zeros(n, bool)
+    if members:
+        mask[np.fromiter(members, np.int64, len(members))] = True
+    return mask
 
 
 def naive_parity_game(game: ProductGame) -> tuple[Arena, list[int]]:
@@ -297,7 +385,7 @@ class AAStrategy:
     """
 
     game: ProductGame
-    table: dict
+    table: Mapping
     switch: frozenset
     sys_value: Sequence[int]
     blocking: bool = True
@@ -631,7 +719,7 @@ def solve_assume_admissible(arena: Arena, task, assumption=None, *, concept: str
              else _solve_cooperative(game) if concept == "cooperative"
              else _solve_zero_sum(game, concept, parity_algorithm))
     strategy = AAStrategy(game, found.table, found.switch, sys_adm.value, blocking)
-    inits = tuple(strategy.start(h) for h in hists)
+    inits = _initial_memories(strategy, hists)
     realizable = all(m not in found.env_region for m in inits)
     reason = "" if realizable else _explain(game, concept, sys_adm, env_adm, inits,
                                             found.env_region, found.witness, task, dbas)
@@ -641,6 +729,49 @@ def solve_assume_admissible(arena: Arena, task, assumption=None, *, concept: str
                       found.env_strategy, game, sys_adm, env_adm, stats)
 
 
+def _initial_memories(strategy: AAStrategy, hists: list[tuple[int, ...]]) -> tuple[Memory, ...]:
+    """``strategy.start(h)`` of every history (one-vertex histories read directly)."""
+    initial = strategy.game.initial
+    return tuple(strategy._at(initial[h[0]], 0) if len(h) == 1 and h[0] in initial
+                 else strategy.start(h) for h in hists)
+
+
+class Table(Mapping):
+    """An :class:`AAStrategy`'s ``table`` read from one list: ``(product vertex, copy)`` ->
+    the chosen source vertex, ``moves[copy * n + vertex]`` (-1 where there is none); keys
+    in that order. Equal to the dict of its items."""
+
+    __slots__ = ("_moves", "_n")
+
+    def __init__(self, moves: list[int], n: int) -> None:
+        self._moves = moves
+        self._n = n
+
+    def get(self, key, default=None):
+        p, c = key
+        if 0 <= p < self._n and c >= 0:
+            k = c * self._n + p
+            if k < len(self._moves) and self._moves[k] >= 0:
+                return self._moves[k]
+        return default
+
+    def __getitem__(self, key):
+        w = self.get(key)
+        if w is None:
+            raise KeyError(key)
+        return w
+
+    def __iter__(self):
+        n = self._n
+        return ((k % n, k // n) for k, w in enumerate(self._moves) if w >= 0)
+
+    def __len__(self) -> int:
+        return sum(1 for w in self._moves if w >= 0)
+
+    def __repr__(self) -> str:
+        return repr(dict(self.items()))
+
+
 class _Found:
     """What one concept's game gives: the system's moves ``table``, the environment's region
     and strategy, the copy-bit ``switch`` and a ``witness`` for explanations."""
@@ -648,7 +779,7 @@ class _Found:
     __slots__ = ("table", "env_region", "env_strategy", "switch", "witness")
 
     def __init__(self) -> None:
-        self.table: dict[tuple[int, int], int] = {}
+        self.table: dict[tuple[int, int], int] | Table = {}
         self.env_region: set[Memory] = set()
         self.env_strategy: dict[Memory, int] = {}
         self.switch: frozenset = frozenset()
@@ -657,16 +788,44 @@ class _Found:
     def read(self, game: ProductGame, sol: ZeroSumSolution, n: int, env: bool = True) -> None:
         """Fill ``table`` (and ``env_region``, ``env_strategy`` with ``env``) from a solution
         of a game whose vertex ``k`` is product vertex ``k % n`` in copy ``k // n``."""
+        if getattr(game.moves, "entered", None) is not None and _compiled() is not None:
+            return self._read_arrays(game, sol, n, env)
         owner = game.arena.owner
+        table: dict[tuple[int, int], int] = {}
+        self.table = table
         for k in range(len(sol.winner)):
             p, c = k % n, k // n
             if sol.winner[k] == 0:
                 if owner[p] == SYSTEM and sol.choice[k] >= 0:
-                    self.table[(p, c)] = game.entered(p, sol.choice[k] % n)
+                    table[(p, c)] = game.entered(p, sol.choice[k] % n)
             else:
                 self.env_region.add(Memory(p, c))
                 if env and owner[p] == ENVIRONMENT and sol.choice[k] >= 0:
                     self.env_strategy[Memory(p, c)] = game.entered(p, sol.choice[k] % n)
+
+
+    def _read_arrays(self, game: ProductGame, sol: ZeroSumSolution, n: int, env: bool) -> None:
+        """:meth:`read` on numpy arrays, for a product the compiled exploration built."""
+        import numpy as np
+
+        jit = _compiled()
+        size = len(sol.winner)
+        winner = np.frombuffer(bytes(sol.winner), np.uint8)
+        choice = np.asarray(sol.choice, np.int64)
+        k = np.arange(size, dtype=np.int64)
+        p, c = k % n, k // n
+        owner = np.frombuffer(game.arena.owner, np.uint8)[p]
+        sys_k = (winner == 0) & (owner == SYSTEM) & (choice >= 0)
+        moves = np.full(size, -1, np.int64)
+        moves[sys_k] = jit.entered_many(game, p[sys_k], choice[sys_k] % n)
+        self.table = Table(moves.tolist(), n)
+        lost = winner != 0
+        self.env_region.update(map(Memory, p[lost].tolist(), c[lost].tolist()))
+        if env:
+            env_k = lost & (owner == ENVIRONMENT) & (choice >= 0)
+            ws = jit.entered_many(game, p[env_k], choice[env_k] % n)
+            self.env_strategy.update(zip(map(Memory, p[env_k].tolist(), c[env_k].tolist()),
+                                         ws.tolist()))
 
 
 def _solve_aa(game: ProductGame, sys_adm: Admissibility, env_adm: Admissibility,

@@ -1,0 +1,395 @@
+"""The product exploration of :mod:`hrspec.games.product` compiled with numba.
+
+:func:`explore` visits the same product vertices in the same breadth-first order as the
+pure-Python exploration (``hrspec.games.product._explore``) and returns the same successor
+lists, as arrays; the automata's combined transitions are tabulated before (over every
+combined state the automata reach on the arena's label classes), so the kernel reads a dense
+table. :func:`reverse` is :func:`hrspec.games.arena.reverse_csr` on arrays.
+
+The kernels are compiled on first use and the machine code is cached on disk (numba's
+``cache=True``); :mod:`hrspec.games.product` uses them once :func:`loaded` is true
+(:func:`warm_up` loads them).
+"""
+
+from __future__ import annotations
+
+import time
+from array import array
+from collections import OrderedDict
+
+import numba
+import numpy as np
+
+__all__ = ["explore", "reverse", "to_array", "loaded", "warm_up", "MAX_TABLE"]
+
+_jit = numba.njit(cache=True, nogil=True)
+
+#: Largest ``combined states × merge keys`` (the dense vertex index) the kernel takes.
+MAX_TABLE = 1 << 20
+
+#: Status codes of :func:`_explore`.
+_OK, _MERGED_SUCCESSORS, _TOO_BIG = 0, 1, 2
+
+
+@_jit
+def _explore(asoff, astgt, acls, vkey, nkeys, trans, nq, q0, ncls, tacc, inside, inits, stop,
+             merge, max_vertices):
+    """``(status, nvertices, kv, kq, full_off, full_tgt, succ_off, succ_tgt, stopped,
+    init_p)``; status 1 where merging would merge two successors of one vertex, 2 beyond
+    ``max_vertices``."""
+    cap = nq * nkeys
+    index = np.full(cap, -1, np.int64)
+    kv = np.empty(cap, np.int32)
+    kq = np.empty(cap, np.int32)
+    maxdeg = 1
+    for v in range(asoff.shape[0] - 1):
+        maxdeg = max(maxdeg, asoff[v + 1] - asoff[v])
+    full_off = np.zeros(cap + 1, np.int32)
+    succ_off = np.zeros(cap + 1, np.int32)
+    full_tgt = np.empty(max(4 * astgt.shape[0], 2 * maxdeg), np.int32)
+    succ_tgt = np.empty(full_tgt.shape[0], np.int32)
+    stopped = np.zeros(cap, np.uint8)
+    seen = np.full(cap, -1, np.int64)
+    init_p = np.empty(inits.shape[0], np.int32)
+    n = 0
+    for i in range(inits.shape[0]):
+        v = inits[i]
+        c = acls[v]
+        q = q0 if c < 0 else trans[q0 * ncls + c]
+        key = q * nkeys + vkey[v]
+        p = index[key]
+        if p < 0:
+            if n >= max_vertices:
+                return _TOO_BIG, n, kv, kq, full_off, full_tgt, succ_off, succ_tgt, stopped, init_p
+            p = index[key] = n
+            kv[n] = v
+            kq[n] = q
+            n += 1
+        init_p[i] = p
+    nf = 0
+    ns = 0
+    head = 0
+    while head < n:
+        v, q = kv[head], kq[head]
+        if nf + maxdeg > full_tgt.shape[0]:  # room for this vertex's successors
+            full_tgt = _grown(full_tgt, nf)
+            succ_tgt = _grown(succ_tgt, ns)
+        if stop and inside[v] and tacc[q]:
+            full_tgt[nf] = head
+            succ_tgt[ns] = head
+            nf += 1
+            ns += 1
+            stopped[head] = 1
+        else:
+            first = nf
+            for e in range(asoff[v], asoff[v + 1]):
+                w = astgt[e]
+                c = acls[w]
+                q2 = q if c < 0 else trans[q * ncls + c]
+                key = q2 * nkeys + vkey[w]
+                p = index[key]
+                if p < 0:
+                    if n >= max_vertices:
+                        return (_TOO_BIG, n, kv, kq, full_off, full_tgt, succ_off, succ_tgt,
+                                stopped, init_p)
+                    p = index[key] = n
+                    kv[n] = w
+                    kq[n] = q2
+                    n += 1
+                full_tgt[nf] = p
+                nf += 1
+                if merge:
+                    if seen[p] == head:
+                        return (_MERGED_SUCCESSORS, n, kv, kq, full_off, full_tgt, succ_off,
+                                succ_tgt, stopped, init_p)
+                    seen[p] = head
+            for e in range(first, nf):
+                succ_tgt[ns] = full_tgt[e]
+                ns += 1
+        full_off[head + 1] = nf
+        succ_off[head + 1] = ns
+        head += 1
+    return _OK, n, kv, kq, full_off, full_tgt, succ_off, succ_tgt, stopped, init_p
+
+
+@_jit
+def _grown(a, used):
+    """``a`` with twice the room, its first ``used`` entries kept."""
+    out = np.empty(2 * a.shape[0], a.dtype)
+    out[:used] = a[:used]
+    return out
+
+
+@_jit
+def _reverse(n, soff, stgt):
+    """Predecessor CSR, predecessors of each vertex in increasing order."""
+    poff = np.zeros(n + 1, np.int32)
+    for e in range(stgt.shape[0]):
+        poff[stgt[e] + 1] += 1
+    for v in range(n):
+        poff[v + 1] += poff[v]
+    pos = poff[:n].copy()
+    psrc = np.empty(stgt.shape[0], np.int32)
+    for v in range(n):
+        for e in range(soff[v], soff[v + 1]):
+            t = stgt[e]
+            psrc[pos[t]] = v
+            pos[t] += 1
+    return poff, psrc
+
+
+def to_array(a: np.ndarray) -> array:
+    """An int32 numpy array as ``array('i')``."""
+    out = array("i")
+    out.frombytes(np.ascontiguousarray(a, dtype=np.int32).tobytes())
+    return out
+
+
+def _np(a) -> np.ndarray:
+    """``array('i')`` (or a list) as an int32 numpy array."""
+    if isinstance(a, array) and a.typecode == "i":
+        return np.frombuffer(a, dtype=np.int32) if len(a) else np.zeros(0, np.int32)
+    return np.asarray(a, dtype=np.int32)
+
+
+def reverse(n: int, offsets, targets) -> tuple[array, array]:
+    """:func:`hrspec.games.arena.reverse_csr` in compiled code (the same arrays)."""
+    poff, psrc = _reverse(n, _np(offsets), _np(targets))
+    return to_array(poff), to_array(psrc)
+
+
+def explore(asoff: np.ndarray, astgt: np.ndarray, acls: np.ndarray, vkey: np.ndarray,
+            nkeys: int, trans: np.ndarray, nq: int, q0: int, ncls: int, tacc: np.ndarray,
+            inside: np.ndarray, inits: np.ndarray, stop: bool, merge: bool,
+            max_vertices: int) -> tuple:
+    """Run the compiled exploration; ``(status, n, kv, kq, full CSR, succ CSR, stopped,
+    initial product vertices)`` trimmed to the ``n`` vertices found."""
+    st, n, kv, kq, fo, ft, so, stg, stopped, init_p = _explore(
+        asoff, astgt, acls, vkey, nkeys, trans, nq, q0, ncls, tacc, inside, inits, stop, merge,
+        max_vertices)
+    return (int(st), int(n), kv[:n], kq[:n], fo[:n + 1], ft[:fo[n]], so[:n + 1], stg[:so[n]],
+            stopped[:n], init_p)
+
+
+def loaded() -> bool:
+    """Whether the kernels' machine code is in this process (compiled or loaded)."""
+    if not _LOADED and all(k.signatures for k in (_explore, _reverse, _edges_of)):
+        _LOADED.append(True)  # they stay loaded
+    return bool(_LOADED)
+
+
+_LOADED: list = []  # [True] once every kernel is loaded (they stay loaded)
+
+
+def warm_up() -> float:
+    """Compile (or load from the cache) the kernels on a one-vertex product; returns the CPU
+    seconds it took."""
+    t0 = time.process_time()
+    one = np.zeros(1, np.int32)
+    explore(np.array([0, 1], np.int32), one, np.array([-1], np.int32), one, 1,
+            np.zeros(1, np.int32), 1, 0, 1, np.zeros(1, np.uint8), np.ones(1, np.uint8), one,
+            True, True, 10)
+    reverse(1, array("i", [0, 1]), array("i", [0]))
+    _edges_of(np.array([0, 1], np.int32), one, np.zeros(1, np.int64), np.zeros(1, np.int64))
+    return time.process_time() - t0
+
+
+# --------------------------------------------------------------------------- the passes on arrays
+
+
+def _codes(table, nkeys: int) -> tuple | None:
+    """The automata's combined states numbered by their state tuples (mixed radix, so every
+    tuple has a code) and the dense transition table ``trans[q * ncls + c]`` on the merged
+    label classes; ``(trans, states per code and automaton, number of codes, initial code)``,
+    or None when the tables would pass :data:`MAX_TABLE`."""
+    automata, ncls = table.automata, table.ncls
+    sizes = [a.num_states for a in automata]
+    ncodes = int(np.prod(sizes, dtype=np.int64))
+    if ncodes * max(nkeys, 1) > MAX_TABLE or ncodes * max(ncls, 1) > MAX_TABLE:
+        return None
+    codes = np.arange(ncodes, dtype=np.int64)
+    strides = [int(np.prod(sizes[i + 1:], dtype=np.int64)) for i in range(len(sizes))]
+    states = np.empty((ncodes, len(sizes)), np.int32)
+    trans = np.zeros((ncodes, ncls), np.int64)
+    for i, (size, stride) in enumerate(zip(sizes, strides)):
+        s_i = (codes // stride) % size
+        states[:, i] = s_i
+        if ncls:
+            letter = _letter_table(automata[i], table.pids[i], table.reads[i], size,
+                                   table.classes)
+            rep_letter = np.array([table.pids[i][c] for c in table.rep], np.int64)
+            trans += letter[s_i[:, None], rep_letter[None, :]] * stride
+    q0 = sum(a.initial * st for a, st in zip(automata, strides))
+    return trans.astype(np.int32).ravel(), states, ncodes, q0
+
+
+_LETTERS: OrderedDict = OrderedDict()
+_LETTERS_SIZE = 256
+
+
+def _letter_table(aut, pid: list[int], read, size: int, classes: list) -> np.ndarray:
+    """``out[s, l]``: the automaton's successor of state ``s`` on its restricted letter
+    ``l`` (read through one label class of that letter). Memoised per automaton and
+    letters (the targets of one context read the same assumption on the same arena): the
+    memo holds the automaton, so no other object takes its id while the entry lives."""
+    first: dict[int, int] = {}
+    for c, letter in enumerate(pid):
+        first.setdefault(letter, c)
+    atoms = getattr(aut, "atoms", None)
+    keep = None if atoms is None else frozenset(atoms)
+    letters = tuple(classes[c] if keep is None else classes[c] & keep for c in first.values())
+    key = (id(aut), letters)
+    hit = _LETTERS.get(key)
+    if hit is not None and hit[0] is aut:
+        _LETTERS.move_to_end(key)
+        return hit[1]
+    out = np.empty((size, len(first)), np.int64)
+    for s in range(size):
+        for letter, c in first.items():
+            out[s, letter] = read(s, c)
+    _LETTERS[key] = (aut, out)
+    if len(_LETTERS) > _LETTERS_SIZE:
+        _LETTERS.popitem(last=False)
+    return out
+
+
+def _arrays(aug, ex: list[int]) -> tuple:
+    """The augmented arena's arrays for the kernel, made once per augmented arena."""
+    cached = getattr(aug, "arrays", None)
+    if cached is not None:
+        return cached
+    succs = aug.succs
+    off = np.zeros(len(succs) + 1, np.int32)
+    off[1:] = np.cumsum([len(x) for x in succs])
+    tgt = np.fromiter((w for x in succs for w in x), np.int32, int(off[-1]))
+    inside = np.zeros(aug.num_vertices, np.uint8)
+    inside[:aug.num_sources] = 1
+    inside[ex] = 0
+    keys: dict[bool, np.ndarray] = {}
+    out = (off, tgt, inside, np.frombuffer(aug.owner, np.uint8), np.array(aug.base, np.int32),
+           np.frombuffer(aug.read, np.uint8), keys)
+    aug.arrays = out
+    return out
+
+
+def product(aug, table, vkey, nkeys: int, ex: list[int], inits: list[int], max_vertices: int,
+            stop: bool, merge: bool, task, dbas: tuple):
+    """``hrspec.games.product._product`` for at most one assumption DBA, with the compiled
+    exploration: the same layer; NotImplemented when the dense tables would be too large,
+    None when merging would merge two successors of one vertex."""
+    from hrspec.errors import GameError, LimitExceededError
+    from hrspec.games.product import _Layer
+
+    for v in inits:
+        if not isinstance(v, int) or not 0 <= v < aug.num_vertices:
+            raise GameError(f"product: initial vertex {v!r} is not a vertex")
+    if not inits:
+        raise GameError("product: no initial vertex")
+    coded = _codes(table, nkeys)
+    if coded is None:
+        return NotImplemented
+    trans, states, ncodes, q0 = coded
+    off, tgt, inside, owner, abase, aread, keys = _arrays(aug, ex)
+    if merge not in keys:  # the merge keys of an augmented arena are its own
+        keys[merge] = np.asarray(vkey, np.int32)
+    tacc0 = table.automata[0].accepting
+    tacc = np.isin(states[:, 0], np.fromiter(tacc0, np.int32, len(tacc0))).astype(np.uint8)
+    st, n, kv, kq, fo, ft, so, stg, stopped, init_p = explore(
+        off, tgt, np.array(table.cls, np.int32), keys[merge], nkeys, trans,
+        ncodes, q0, table.ncls, tacc, inside, np.array(inits, np.int32), stop, merge,
+        max_vertices)
+    if st == _TOO_BIG:
+        raise LimitExceededError(f"product: more than {max_vertices} reachable vertices")
+    if st == _MERGED_SUCCESSORS:
+        return None
+    layer = _Layer()
+    kvl, kql = kv.tolist(), kq.tolist()
+    names = aug.names
+    qstr = {q: ",".join(map(str, states[q].tolist())) for q in set(kql)}
+    layer.names = [f"{names[v]}|{qstr[q]}" for v, q in zip(kvl, kql)]
+    layer.owner = owner[kv].tobytes()
+    layer.labels = list(map(aug.labels.__getitem__, kvl))
+    layer.states = [to_array(states[kq, i]) for i in range(states.shape[1])]
+    layer.base = to_array(abase[kv])
+    n0 = aug.num_sources
+    tail = kv >= n0
+    layer.tail = tail.astype(np.uint8).tobytes()
+    layer.stopped = stopped.tobytes()
+    layer.initial = dict(zip(inits, init_p.tolist()))
+    done_q = tacc.astype(np.bool_)[kq]
+    read_v = aread[kv].astype(np.bool_)
+    if not _infinite(task):
+        layer.done = layer.accept = done_q.astype(np.uint8).tobytes()
+    else:
+        ends = tail.copy()
+        ends[np.isin(kv, np.array(ex, np.int32))] = True
+        layer.accept = (done_q & (read_v | tail)).astype(np.uint8).tobytes()
+        layer.done = (done_q & ends).astype(np.uint8).tobytes()
+    if dbas:
+        acc = dbas[0].accepting
+        acc_q = np.isin(states[kq, 1], np.fromiter(acc, np.int32, len(acc)))
+        layer.goal = ((acc_q & read_v) | tail | stopped.astype(np.bool_)).astype(
+            np.uint8).tobytes()
+    else:
+        layer.goal = bytes([1]) * n
+    layer.counter = array("i", [0]) * n
+    moves = _moves(aug, kvl, fo.tolist(), ft.tolist(), layer.tail, layer.stopped)
+    moves.entered = _entered(off, tgt, abase, kv, fo, ft, tail | stopped.astype(np.bool_))
+    layer.moves = moves
+    layer.csr = (to_array(so), to_array(stg), reverse(n, so, stg))
+    layer.succ = layer.full = []
+    return layer
+
+
+def _moves(aug, kv: list[int], full_off: list[int], full_tgt: list[int], tail: bytes,
+           stopped: bytes):
+    """``ProductGame.moves`` from the full successor CSR, each dict made on first use."""
+    from hrspec.games.product import Moves
+
+    abase, asucc = aug.base, aug.succs
+
+    def make(p: int) -> dict:
+        if tail[p] or stopped[p]:
+            return {}
+        return dict(zip(map(abase.__getitem__, asucc[kv[p]]),
+                        full_tgt[full_off[p]:full_off[p + 1]]))
+
+    return Moves(len(kv), make)
+
+
+def _entered(asoff, astgt, abase, kv, fo, ft, loops) -> np.ndarray:
+    """Per product edge (the full successor CSR, which is the product's when the
+    exploration succeeded) the source vertex it enters; a tail's or stopped vertex's loop
+    enters its own source vertex."""
+    src = np.repeat(np.arange(kv.shape[0], dtype=np.int64), np.diff(fo))
+    local = np.arange(ft.shape[0], dtype=np.int64) - fo[src]
+    out = abase[astgt[asoff[kv[src]] + local]]
+    at_loop = loops[src]
+    out[at_loop] = abase[kv[src[at_loop]]]
+    return out
+
+
+@_jit
+def _edges_of(soff, stgt, ps, qs):
+    """The index of the edge ``ps[i] -> qs[i]`` in the successor CSR, per ``i``."""
+    out = np.empty(ps.shape[0], np.int64)
+    for i in range(ps.shape[0]):
+        p, q = ps[i], qs[i]
+        for e in range(soff[p], soff[p + 1]):
+            if stgt[e] == q:
+                out[i] = e
+                break
+    return out
+
+
+def entered_many(game, ps: np.ndarray, qs: np.ndarray) -> np.ndarray:
+    """``game.entered(p, q)`` for the pairs ``(ps[i], qs[i])`` (a product the compiled
+    exploration built)."""
+    e = _edges_of(_np(game.arena.succ_offsets), _np(game.arena.succ_targets), ps, qs)
+    return game.moves.entered[e]
+
+
+def _infinite(task) -> bool:
+    from hrspec.automata.dfa import DBA
+
+    return isinstance(task, DBA)
