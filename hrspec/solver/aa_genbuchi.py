@@ -308,23 +308,27 @@ def _colours(game: ProductGame, sys_adm: Admissibility, env_adm: Admissibility,
 
 def solve_aa_genbuchi(arena: Arena, task, marks: Sequence[frozenset[int]], k: int, *,
                       initial=None, exits: Iterable[int] = (), read: str | Iterable[int] = "env",
-                      prune_done: bool = False, max_vertices: int = 5_000_000) -> AASolution:
+                      prune_done: bool = False, max_vertices: int = 5_000_000,
+                      alone: bool | None = None) -> AASolution:
     """``Sol(G, I, φ, ζ)`` for the concept ``aa`` with ``ζ = ∧_{d < k} G F S_d``,
     ``S_d = {v : d ∈ marks[v]}`` (arena vertices; exits count as in every set).
 
     The same parameters and result as
     :func:`hrspec.solver.assume_admissible.solve_assume_admissible` (``merge`` off: the sets
     are read on the product's arena vertices); ``prune_done`` stops the product where the
-    task is done when the environment wins ``ζ`` from every vertex of the arena. The
-    ``reason`` of an unrealizable solution is short (no counter-play).
+    task is done when the environment wins ``ζ`` from every vertex of the arena; ``alone``
+    says whether it does, when known (:attr:`hrspec.world.arenas.MarkedVertices.alone`;
+    None: computed). The ``reason`` of an unrealizable solution is short (no counter-play).
     """
     t0 = time.perf_counter()
     hists, exit_ids = _histories_and_exits(arena, initial, exits)
     starts = [h[0] for h in hists]
     exit_set = frozenset(exit_ids)
     n0 = arena.num_vertices
-    arena_sets = [bytes(1 if d in marks[v] else 0 for v in range(n0)) for d in range(k)]
-    alone = prune_done and _alone(arena, arena_sets, starts, exit_set)
+    if alone is None:
+        arena_sets = [bytes(1 if d in marks[v] else 0 for v in range(n0)) for d in range(k)]
+        alone = _alone(arena, arena_sets, starts, exit_set)
+    alone = alone and prune_done
     stop = alone and not isinstance(task, DBA)
     game = build_product_game(arena, task, None, initial=starts, exits=exit_ids, read=read,
                               max_vertices=max_vertices, stop_when_done=stop)

@@ -329,15 +329,16 @@ class ReducedVertices(ExplicitVertices):
 
 class MarkedVertices(ReducedVertices):
     """The vertex map of a marked arena (:func:`marked_arena`), with ``marks`` (per
-    vertex, the conjuncts it meets) and ``k`` (the number of conjuncts)."""
+    vertex, the conjuncts it meets), ``k`` (the number of conjuncts) and ``alone`` (whether
+    the environment meets them alone from every vertex, :meth:`_Marked.alone`)."""
 
-    __slots__ = ("marks", "k")
+    __slots__ = ("marks", "k", "alone")
 
-    def __init__(self, base: ReducedVertices, marks: tuple[frozenset[int], ...], k: int
-                 ) -> None:
+    def __init__(self, base: ReducedVertices, marks: tuple[frozenset[int], ...], k: int,
+                 alone: bool) -> None:
         ReducedVertices.__init__(self, base.ids, base._start, base._roots, base._tests,
                                  base._hold, base._keep, base.read, base.starts)  # type: ignore[arg-type]
-        self.marks, self.k = marks, k
+        self.marks, self.k, self.alone = marks, k, alone
 
 
 #: :data:`GAMES` ``"auto"`` solves a local game explicitly up to this many environment moves
@@ -932,6 +933,34 @@ class _Marked(_Reduced):
             kids[opens] = ("mark", door, key[2], kids[opens])
         return (atom, kids[0], kids[1])
 
+    def alone(self, arena: Arena, marks: tuple[frozenset[int], ...]) -> bool:
+        """Whether the environment meets every conjunct alone from every vertex of the built
+        ``arena``: every system vertex off an exit moves to environment vertices only, and
+        each environment move's path that opens every door passes (with the system vertex
+        it ends at) the marks of every conjunct."""
+        every = frozenset(self.assumed.values())
+        keys, tests, opens = self.keys, self.tests, 0 if self.observed else 1
+        owner = arena.owner
+        covers: dict[int, bool] = {}
+        for v, key in enumerate(keys):
+            if self.exit_at[key[2]] or key[0] not in ("env", "sys"):
+                continue
+            if key[0] == "sys":
+                if any(keys[w][0] != "env" for w in arena.successors(v)):
+                    return False
+                continue
+            for w in arena.successors(v):
+                found = covers.get(w)
+                if found is None:
+                    met, u = set(marks[w]), w
+                    while owner[u] != 0:
+                        u = tests[u][1 + opens] if tests[u][0] is not None else tests[u][1]
+                        met |= marks[u]
+                    found = covers[w] = met >= every
+                if not found:
+                    return False
+        return True
+
     def marks(self) -> tuple[frozenset[int], ...]:
         """Per vertex of the built arena, the conjuncts (indices into the assumed doors) it
         meets: a mark vertex its door's; at a floor a system vertex those of the doors of
@@ -1012,7 +1041,8 @@ def marked_arena(world: World, layer: int, ctx: str, assumed: Sequence[str],
     b = _MARKED[layer](world, ctx, tuple(assumed), task_atoms, held)
     arena = b.build(stays, max_vertices)
     marks = b.marks()
-    return arena, MarkedVertices(b.vertices(), marks, len(b.assumed)), b.g
+    alone = b.alone(arena, marks)
+    return arena, MarkedVertices(b.vertices(), marks, len(b.assumed), alone), b.g
 
 
 def _joins(world: World, a: str, b: str) -> tuple[str, ...] | None:

@@ -710,7 +710,7 @@ class WorldProblem:
             solution = solve_aa_genbuchi(arena, spec_dfa, vertices.marks, vertices.k,
                                          initial=starts, exits=exits,
                                          read=vertices.read,  # type: ignore[arg-type]
-                                         prune_done=True)
+                                         prune_done=True, alone=vertices.alone or None)
             if not solution.realizable:  # solved again reduced, for the reason's words
                 self._unmarked.add((layer, ctx))
                 del self._arenas[(layer, ctx, held)]

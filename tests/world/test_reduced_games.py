@@ -178,6 +178,34 @@ def test_a_marked_path_is_one_door_state_and_passes_the_marks_of_its_open_doors(
     assert checked > 20
 
 
+@SETTINGS
+@given(st.integers(0, 2**32 - 1))
+def test_a_marked_arena_says_alone_only_where_the_environment_wins_everywhere(seed):
+    from hrspec.solver.aa_genbuchi import genbuchi_region
+
+    rng = random.Random(seed)
+    spec = load_spec(random_world(rng).text, "<random world>")
+    w = spec.world
+    for layer in (0, 1):
+        for ctx in contexts(w, layer):
+            doors = assumed_doors(w, layer, local_assumptions(spec, layer, ctx))
+            if doors is None:
+                continue
+            arena, vertices, g = marked_arena(w, layer, ctx, doors, frozenset(), stays=True)
+            n = arena.num_vertices
+            at_exit = [v in vertices.states and g.is_exit(_base(vertices.states[v][2]))
+                       for v in range(n)]
+            sets = [bytes(1 if d in vertices.marks[v] else 0 for v in range(n))
+                    for d in range(vertices.k)]
+            if vertices.alone:  # exits (and the sinks after them) count as won
+                region = genbuchi_region(arena, sets, 1, bytes(at_exit))
+                assert all(region[v] for v in range(n) if not at_exit[v]), (layer, ctx)
+
+
+def _base(y):
+    return y.state if isinstance(y, Stay) else y
+
+
 def test_a_room_with_many_doors_keeps_no_automaton_state_marked():
     spec = building_spec(BuildingParams(1, 4, 5, doors_per_wall=4))
     w = spec.world
