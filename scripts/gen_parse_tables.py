@@ -1,9 +1,9 @@
-"""Generate the formula parsers' tables from their ``.lark`` grammars.
+"""Generate the parsers' tables from the package's ``.lark`` grammars.
 
     python scripts/gen_parse_tables.py            # rewrite hrspec/grammar/_tables_*.py
     python scripts/gen_parse_tables.py --check    # exit 1 if a generated file is stale
 
-The formula grammars (``hrspec/grammar/formula.lark``, ``formula_lydia.lark``) stay the
+The grammars (``hrspec/grammar/formula.lark``, ``formula_lydia.lark``, ``hrs.lark``) stay the
 reference. This script lets lark build their LALR parsers (``parser="lalr"``, the contextual
 lexer, positions kept) and writes what :mod:`hrspec.grammar._lalr` needs to parse exactly as
 they do without importing lark: the parse table, the terminal patterns in lark's matching
@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any
 
 ROOT = Path(__file__).resolve().parent.parent
-GRAMMARS = ("formula", "formula_lydia")
+GRAMMARS = ("formula", "formula_lydia", "hrs")
 MAX_GROUPS = 100  # Python's re limit on named groups in one pattern
 
 

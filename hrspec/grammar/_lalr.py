@@ -20,17 +20,23 @@ __all__ = ["Token", "Tree", "UnexpectedInput", "UnexpectedCharacters", "Unexpect
            "Parser", "parser_for"]
 
 
-class Token:
-    """A token: its terminal ``type``, its text ``value`` and where it starts."""
+class Token(str):
+    """A token: its text (the string itself, also ``value``), its terminal ``type`` and where
+    it starts."""
 
     __slots__ = ("type", "value", "start_pos", "line", "column")
 
-    def __init__(self, type_: str, value: str, start_pos: int, line: int, column: int) -> None:
-        self.type = type_
-        self.value = value
-        self.start_pos = start_pos
-        self.line = line
-        self.column = column
+    type: str
+    value: str
+    start_pos: int
+    line: int
+    column: int
+
+    def __new__(cls, type_: str, value: str, start_pos: int, line: int, column: int) -> Token:
+        token = super().__new__(cls, value)
+        token.type, token.value, token.start_pos = type_, value, start_pos
+        token.line, token.column = line, column
+        return token
 
     def __repr__(self) -> str:
         return f"Token({self.type!r}, {self.value!r})"
@@ -53,12 +59,14 @@ class Tree:
 
 
 class UnexpectedInput(Exception):
-    """A syntax error at ``line``:``column`` (1-based)."""
+    """A syntax error at ``line``:``column`` (1-based); ``previous``: the last value the
+    parser holds (a :class:`Token` or a :class:`Tree`; None at the start)."""
 
     def __init__(self, line: int, column: int) -> None:
         super().__init__(f"syntax error at {line}:{column}")
         self.line = line
         self.column = column
+        self.previous: Token | Tree | None = None
 
 
 class UnexpectedCharacters(UnexpectedInput):
@@ -189,9 +197,17 @@ class Parser:
         UnexpectedInput
             :class:`UnexpectedCharacters` or :class:`UnexpectedToken`, as lark would.
         """
+        values: list[Any] = []
+        try:
+            return self._run(text, values)
+        except UnexpectedInput as exc:
+            exc.previous = values[-1] if values else None
+            raise
+
+    def _run(self, text: str, values: list[Any]) -> Any:
         t = self._t
         src = _Text(text)
-        states, values, starts = [t.START], [], []
+        states, starts = [t.START], []
         token = last = self._token(t.START, src)
         while True:
             end = token is None

@@ -1,4 +1,6 @@
-"""Lazy loading of the package's ``.lark`` grammars."""
+"""lark's parsers of the package's ``.lark`` grammars, for ``scripts/gen_parse_tables.py`` and
+the tests: the package itself parses from the generated tables (:mod:`hrspec.grammar._lalr`)
+and never imports lark."""
 
 from __future__ import annotations
 

@@ -18,11 +18,11 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Literal, cast
 
-from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from hrspec.errors import SpecError, SpecSyntaxError
-from hrspec.grammar._lark import Token, Tree, char_offset, parsed
-from hrspec.grammar._load import lalr, make_error
+from hrspec.errors import make_error
+from hrspec.grammar._lalr import (Token, Tree, UnexpectedCharacters, UnexpectedInput,
+                                  UnexpectedToken, parser_for)
 from hrspec.grammar.formula import Logic, NextMode, parse_formula
 from hrspec.logic.ast import Formula
 
@@ -417,14 +417,14 @@ def parse_spec_collect(text: str, source: str = "<spec>", *, next_mode: str | No
     if text.startswith("\ufeff"):  # a byte-order mark before `spec` (columns stay right)
         text = text[1:]
     try:
-        tree = lalr("hrs").parse(text)
+        tree = parser_for("hrs").parse(text)
     except UnexpectedInput as exc:
         return None, [_structure_error(exc, text, source)]
     if next_mode not in (None,) + NEXT_WORDS:
         raise ValueError(f"next_mode must be one of {', '.join(NEXT_WORDS)} or None, not "
                          f"{next_mode!r}")
     builder = _Builder(text, source, cast(NextMode, next_mode))  # checked just above
-    spec = builder.spec(parsed(tree))
+    spec = builder.spec(tree)
     return spec, builder.errors
 
 
@@ -436,10 +436,9 @@ _KEYWORD_HINT = {
 
 
 def _structure_error(exc: UnexpectedInput, text: str, source: str) -> SpecSyntaxError:
-    line = getattr(exc, "line", 1) or 1
-    column = getattr(exc, "column", 1) or 1
+    line, column = exc.line, exc.column
     if isinstance(exc, UnexpectedCharacters):
-        pos = char_offset(exc)
+        pos = exc.pos_in_stream
         if text.startswith('"""', pos) or (text.startswith('"', pos)
                                             and text.rfind('"""', 0, pos + 3) >= pos - 2):
             return make_error('unterminated """ (the map has no closing """)', text, source,
@@ -448,15 +447,15 @@ def _structure_error(exc: UnexpectedInput, text: str, source: str) -> SpecSyntax
         if char == "\t":
             return make_error("unexpected tab", text, source, line, column)
         return make_error(f"unexpected character {char!r}", text, source, line, column,
-                          _expected_hint(getattr(exc, "allowed", None)))
-    if isinstance(exc, (UnexpectedToken, UnexpectedEOF)):
-        token = getattr(exc, "token", None)
-        expected = set(getattr(exc, "expected", ()) or ())
+                          _expected_hint(exc.allowed))
+    if isinstance(exc, UnexpectedToken):
+        token = exc.token
+        expected = set(exc.expected)
         if _after_keyword(exc) == "SEMANTICS":
             expected = {"SEMANTICS_WORD"}
         elif _after_keyword(exc) == "NEXT":
             expected = {"NEXT_WORD"}
-        if token is None or token.type == "$END":
+        if token.type == "$END":
             lines = text.rstrip().split("\n")
             line, column = len(lines), len(lines[-1]) + 1
             if "RBRACE" in expected:
@@ -492,12 +491,8 @@ _TERMINAL_WORDS = {
 
 
 def _after_keyword(exc: UnexpectedInput) -> str | None:
-    """The type of the token just before the error (None when unknown)."""
-    parser = getattr(exc, "interactive_parser", None)
-    stack = getattr(getattr(parser, "parser_state", None), "value_stack", None)
-    if stack and isinstance(stack[-1], Token):
-        return stack[-1].type
-    return None
+    """The type of the token just before the error (None when the parser holds none)."""
+    return exc.previous.type if isinstance(exc.previous, Token) else None
 
 
 def _expected_hint(expected: Iterable[str] | None) -> str:
@@ -798,7 +793,7 @@ class _Builder:
                            "write `expect visits FORMULA at least N within M`")
                 return None
             numbers.append(int(word))
-        head = Token("RAWLINE", value[:m.start()], line=raw.line, column=raw.column)
+        head = Token("RAWLINE", value[:m.start()], raw.start_pos, raw.line, raw.column)
         text, f, pos, _, _ = self.formula(head, "ltlf")
         return VisitsStmt(text, f, pos, numbers[0], numbers[1], kw.line, kw.column)
 

@@ -54,6 +54,15 @@ def test_a_one_formula_translation_imports_no_lark_numba_or_networkx(syntax):
     assert not {m for m in loaded if m.split(".")[0] in ("lark", "numba", "networkx")}
 
 
+def test_reading_a_spec_imports_no_lark():
+    from pathlib import Path
+
+    spec = Path(__file__).resolve().parents[2] / "hrspec" / "data" / "robot_building.hrs"
+    loaded = _command_modules("check", str(spec))
+    assert "hrspec.grammar.hrs" in loaded
+    assert not {m for m in loaded if m.split(".")[0] == "lark"}
+
+
 def test_the_output_format_decides_which_writer_is_imported():
     dot = _command_modules("ltlf2dfa", "-f", "F a")
     hoa = _command_modules("ltlf2dfa", "-f", "F a", "-H")

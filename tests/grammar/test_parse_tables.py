@@ -1,5 +1,5 @@
-"""The formula parsers run from generated tables (:mod:`hrspec.grammar._lalr`) parse exactly as
-lark's LALR parsers of the ``.lark`` grammars do: same trees (positions included), same errors
+"""The parsers run from generated tables (:mod:`hrspec.grammar._lalr`: formulas in both
+dialects, ``.hrs`` specs) parse exactly as lark's LALR parsers of the ``.lark`` grammars do: same trees (positions included), same errors
 (kind, position, offending token, expected terminals); and the committed tables are those
 ``scripts/gen_parse_tables.py`` generates from the grammars."""
 
@@ -20,7 +20,8 @@ from hrspec.grammar import _lalr
 from hrspec.grammar._load import lalr
 
 ROOT = Path(__file__).resolve().parents[2]
-GRAMMARS = ("formula", "formula_lydia")
+GRAMMARS = ("formula", "formula_lydia", "hrs")
+FORMULA_GRAMMARS = ("formula", "formula_lydia")
 
 # Pieces of both dialects, near-misses and characters no terminal starts with; joined with
 # or without blanks so that the lexers' longest-match and keyword boundaries are exercised.
@@ -30,6 +31,15 @@ PIECES = ["a", "b1", "x.y", "_z", "Door2", "F", "G", "X", "X[!]", "X [!]", "WX",
           "ff", "last", "end", '"q"', '"a\\"b"', '""', "'s'", "''", '"', "'", "F1", "Fa",
           "Ub", "AND", "Xa", "X1", "WXa", "Nx", "lasty", "endx", "at(", "2a", "$", "[", "-",
           "<", "=", "é", "\n", "\t", "\r\n"]
+# Pieces of .hrs specs: keywords, names, punctuation, maps, formula lines, comments.
+HRS_PIECES = ["spec", "world", "floor", "map", "legend", "room", "door", "stair", "item", "start",
+              "in", "assume", "forall d in doors:", "task", "(ltl)", "semantics", "whole",
+              "next", "weak", "scenario", "env", "open", "close", "expect", "eventually",
+              "always", "never", "done", "within", "visits", "at least 2 within 9", "during",
+              "at", "s", "w1", "f1.hall", "a_b", "{", "}", "(", ")", ":", ";", "=", "..", "3",
+              "12", '"""\n#.#\n"""', '"""', '"', "F at(hall)", "G !x -> F y", "// note",
+              "/", "#", ".", "\n", "\t", "\x0b", "é"]
+BUILDING = (ROOT / "hrspec" / "data" / "robot_building.hrs").read_text(encoding="utf-8")
 
 
 def _gen():
@@ -78,15 +88,36 @@ def _our_result(name, text):
                 sorted(exc.expected))
 
 
-texts = st.lists(st.tuples(st.sampled_from(PIECES), st.sampled_from(["", " ", "  "])),
-                 max_size=12).map(lambda parts: "".join(p + s for p, s in parts))
+def _joined(pieces, size=12):
+    return st.lists(st.tuples(st.sampled_from(pieces), st.sampled_from(["", " ", "  ", "\n"])),
+                    max_size=size).map(lambda parts: "".join(p + s for p, s in parts))
 
 
-@pytest.mark.parametrize("name", GRAMMARS)
+texts = _joined(PIECES)
+
+
+@pytest.mark.parametrize("name", FORMULA_GRAMMARS)
 @settings(max_examples=400, deadline=None)
 @given(text=texts)
 def test_same_trees_and_errors_as_lark_on_generated_texts(name, text):
     assert _our_result(name, text) == _lark_result(name, text)
+
+
+@settings(max_examples=300, deadline=None)
+@given(text=_joined(HRS_PIECES, 30))
+def test_same_spec_trees_and_errors_as_lark_on_generated_texts(text):
+    assert _our_result("hrs", text) == _lark_result("hrs", text)
+
+
+@settings(max_examples=150, deadline=None)
+@given(data=st.data())
+def test_same_spec_trees_and_errors_as_lark_on_the_building_cut_and_patched(data):
+    """The bundled spec with a slice cut out and a piece put in its place."""
+    start = data.draw(st.integers(0, len(BUILDING)))
+    end = data.draw(st.integers(start, min(len(BUILDING), start + 40)))
+    patch = data.draw(st.sampled_from(["", *HRS_PIECES]))
+    text = BUILDING[:start] + patch + BUILDING[end:]
+    assert _our_result("hrs", text) == _lark_result("hrs", text)
 
 
 @pytest.mark.parametrize("name", GRAMMARS)
@@ -102,6 +133,9 @@ def test_same_trees_and_errors_as_lark_on_random_characters(name, text):
     ("formula", "at(f1.hall, \"R 1\") U\n  X[!] b", "tree"), ("formula", "$", "characters"),
     ("formula_lydia", "a & b U c", "tree"), ("formula_lydia", "true & end", "tree"),
     ("formula_lydia", "A", "characters"),
+    ("hrs", BUILDING, "tree"), ("hrs", "spec s world w {", "token-error"),
+    ("hrs", "spec s\ntask w: F a }", "token-error"), ("hrs", "\t", "token-error"),
+    ("hrs", "spec s\x0b", "characters"),  # a vertical tab: no terminal of hrs.lark reads it
 ])
 def test_same_results_on_known_texts(name, text, kind):
     ours = _our_result(name, text)
