@@ -19,7 +19,7 @@ process's CPU time less the steps'); with ``--against DIR`` for both packages, i
 Usage::
 
     python benchmarks/ltlf/startup.py [--repeat 15] [--no-bytecode-cache] [--formula "F a"]
-                                      [--against DIR] [--breakdown]
+                                      [--command WORDS] [--against DIR] [--breakdown]
 """
 
 from __future__ import annotations
@@ -28,6 +28,7 @@ import argparse
 import json
 import os
 import resource
+import shlex
 import shutil
 import statistics
 import subprocess
@@ -74,7 +75,7 @@ print(json.dumps(out))
 def cpu_of(cmd: list[str], env: dict[str, str]) -> float:
     """CPU seconds (user + system) of one run of ``cmd``."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    subprocess.run(cmd, env=env, stdout=subprocess.DEVNULL, check=True)
+    subprocess.run(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
@@ -90,10 +91,10 @@ def _env(args: argparse.Namespace, path: str | None = None) -> dict[str, str]:
 
 def compare(args: argparse.Namespace, exe: str) -> None:
     """Print the interleaved medians of the commands and their ratios to ``python -c pass``."""
-    words = ["ltlf2dfa", "-f", args.formula]
+    words = shlex.split(args.command) if args.command else ["ltlf2dfa", "-f", args.formula]
     here = _env(args)
     cmds = {"python -c pass": ([sys.executable, "-c", "pass"], here),
-            f"hrspec ltlf2dfa -f {args.formula!r}": ([exe, *words], here),
+            f"hrspec {shlex.join(words)}": ([exe, *words], here),
             "python -m hrspec (same words)": ([sys.executable, "-m", "hrspec", *words], here)}
     if args.against:
         cmds["this checkout (launcher)"] = ([sys.executable, "-P", "-c", LAUNCH, *words],
@@ -153,6 +154,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeat", type=int, default=15)
     ap.add_argument("--formula", default="F a")
     ap.add_argument("--no-bytecode-cache", action="store_true")
+    ap.add_argument("--command", metavar="WORDS",
+                    help="another hrspec command line to time instead of ltlf2dfa -f FORMULA "
+                         "(e.g. 'check hrspec/data/robot_building.hrs'; not with --breakdown)")
     ap.add_argument("--against", metavar="DIR",
                     help="also run the hrspec package in DIR (its parent of hrspec/)")
     ap.add_argument("--breakdown", action="store_true",
