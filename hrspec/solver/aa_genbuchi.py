@@ -26,10 +26,8 @@ from hrspec.automata.dfa import DBA
 from hrspec.games.arena import ENVIRONMENT, SYSTEM, Arena
 from hrspec.games.product import ProductGame, build_product_game
 from hrspec.solver.admissibility import Admissibility, dominated_edges, help_states
-from hrspec.solver.assume_admissible import (AASolution, AAStrategy, _Found,
-                                             _histories_and_exits, _winning_everywhere,
-                                             aa_parity_game, system_admissibility)
-from hrspec.solver.zero_sum import ZeroSumSolution
+from hrspec.solver.assume_admissible import (AASolution, AAStrategy, Memory, aa_parity_game,
+                                             system_admissibility)
 
 __all__ = ["genbuchi_region", "genbuchi_values", "solve_aa_genbuchi"]
 
@@ -321,9 +319,10 @@ def solve_aa_genbuchi(arena: Arena, task, marks: Sequence[frozenset[int]], k: in
     None: computed). The ``reason`` of an unrealizable solution is short (no counter-play).
     """
     t0 = time.perf_counter()
-    hists, exit_ids = _histories_and_exits(arena, initial, exits)
-    starts = [h[0] for h in hists]
-    exit_set = frozenset(exit_ids)
+    starts = sorted({0} if initial is None else {initial} if isinstance(initial, int)
+                    else set(initial))
+    exit_set = frozenset(exits)
+    exit_ids = sorted(exit_set)
     n0 = arena.num_vertices
     if alone is None:
         arena_sets = [bytes(1 if d in marks[v] else 0 for v in range(n0)) for d in range(k)]
@@ -335,20 +334,20 @@ def solve_aa_genbuchi(arena: Arena, task, marks: Sequence[frozenset[int]], k: in
     t1 = time.perf_counter()
     sys_adm = system_admissibility(game)
     sets = _lift(game, marks, k)
-    env_adm = (_winning_everywhere(game, ENVIRONMENT) if alone
-               else _env_admissibility(game, sets))
+    env_adm = (Admissibility(ENVIRONMENT, array("b", [1]) * game.num_vertices, frozenset(),
+                             frozenset()) if alone else _env_admissibility(game, sets))
     t2 = time.perf_counter()
-    found = _solve(game, sys_adm, env_adm, sets)
-    strategy = AAStrategy(game, found.table, found.switch, sys_adm.value, True)
-    inits = tuple(strategy.start(h) for h in hists)
-    realizable = all(mem not in found.env_region for mem in inits)
+    table, env_region = _solve(game, sys_adm, env_adm, sets)
+    strategy = AAStrategy(game, table, frozenset(env_adm.dominated), sys_adm.value, True)
+    inits = tuple(strategy.start((v,)) for v in starts)
+    realizable = all(mem not in env_region for mem in inits)
     reason = "" if realizable else ("no assume-admissible strategy from every start "
                                     "(generalised Büchi assumption)")
     stats = {"product_vertices": game.num_vertices, "product_edges": game.arena.num_edges,
              "seconds_product": t1 - t0, "seconds_values": t2 - t1,
              "seconds": time.perf_counter() - t0}
-    return AASolution("aa", realizable, reason, strategy, inits, frozenset(found.env_region),
-                      found.env_strategy, game, sys_adm, env_adm, stats)
+    return AASolution("aa", realizable, reason, strategy, inits, frozenset(env_region), {},
+                      game, sys_adm, env_adm, stats)
 
 
 def _alone(arena: Arena, sets: list[bytes], starts: list[int], exits: frozenset[int]) -> bool:
@@ -371,19 +370,23 @@ def _alone(arena: Arena, sets: list[bytes], starts: list[int], exits: frozenset[
 
 
 def _solve(game: ProductGame, sys_adm: Admissibility, env_adm: Admissibility,
-           sets: list[bytearray]) -> _Found:
-    """The AA game on product × copy bit, solved for the condition of the module docstring."""
+           sets: list[bytearray]) -> tuple[dict[tuple[int, int], int], set[Memory]]:
+    """The AA game on product × copy bit, solved for the condition of the module docstring:
+    the system's moves ``{(product vertex, copy): arena vertex entered}`` and the
+    environment's region."""
     n = game.num_vertices
     parena, _ = aa_parity_game(game, sys_adm, env_adm, full=False)
     copies = parena.num_vertices // n
     b, m, ts = _colours(game, sys_adm, env_adm, sets, copies)
     g = _Graph(parena)
     won = _aa_regions(g, parena.num_vertices, b, m, ts)
-    winner = bytes(0 if won[v] else 1 for v in range(parena.num_vertices))
-    choice = array("i", (g.choice[v] if won[v] and parena.owner[v] == SYSTEM else -1
-                         for v in range(parena.num_vertices)))
-    sol = ZeroSumSolution(winner, choice, parena.owner, {"algorithm": "zielonka-rabin"})
-    found = _Found()
-    found.switch = frozenset(env_adm.dominated)
-    found.read(game, sol, n, env=False)
-    return found
+    table: dict[tuple[int, int], int] = {}
+    region: set[Memory] = set()
+    owner = game.arena.owner
+    for k in range(parena.num_vertices):
+        p, c = k % n, k // n
+        if not won[k]:
+            region.add(Memory(p, c))
+        elif owner[p] == SYSTEM and g.choice[k] >= 0:
+            table[(p, c)] = game.entered(p, g.choice[k] % n)
+    return table, region
