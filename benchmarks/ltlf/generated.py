@@ -8,12 +8,17 @@ strong next), besides the files of ``families/``.
   increments twice in a row, the two eventually agree;
 * ``pick_deliver(n)``: pick object 1, deliver it, pick object 2, ..., deliver object n, in
   this order (2n + 2 states);
-* ``pathological()``: a random formula (seven atoms) whose minimal DFA has 3 states.
+* ``pathological()``: a random formula (seven atoms) whose minimal DFA has 3 states;
+* ``random_formula(rng)``: a random formula over 1–7 atoms of depth 3–6 with every operator
+  (hrspec syntax), for the search for slow formulas with small minimal DFAs.
 """
 
 from __future__ import annotations
 
-__all__ = ["counter", "counters", "pick_deliver", "pathological", "GENERATED"]
+import random
+
+__all__ = ["counter", "counters", "pick_deliver", "pathological", "random_formula",
+           "GENERATED"]
 
 
 def counter(n: int) -> str:
@@ -53,6 +58,28 @@ def pathological() -> str:
     return ("((((((p5) U (p3)) -> (WX(p3))) W (((false) <-> (p3)) W (!(p1)))) -> ((p3) <-> "
             "(G(p4)))) U ((F(((p2) -> (p1)) <-> (G(p0)))) & (p3))) W ((((((p0) M (false)) <-> "
             "(WX(p5))) M ((p2) W (N(last)))) M (p4)) W (!(F(((p5) -> (p1)) W (p5)))))")
+
+
+_UNARY = ("!", "X[!]", "WX", "F", "G")
+_BINARY = ("&", "|", "->", "<->", "U", "R", "W", "M")
+
+
+def random_formula(rng: random.Random) -> str:
+    """A random formula in hrspec syntax over ``p0 … p(k-1)`` (``k`` in 1–7) of depth 3–6:
+    leaves are atoms (sometimes ``true``, ``false``, ``last``), inner nodes any operator."""
+    atoms = [f"p{i}" for i in range(rng.randint(1, 7))]
+
+    def build(depth: int) -> str:
+        r = rng.random()
+        if depth == 0 or r < 0.15:
+            if rng.random() < 0.9:
+                return rng.choice(atoms)
+            return rng.choice(("true", "false", "last"))
+        if r < 0.45:
+            return f"{rng.choice(_UNARY)}({build(depth - 1)})"
+        return f"({build(depth - 1)}) {rng.choice(_BINARY)} ({build(depth - 1)})"
+
+    return build(rng.randint(3, 6))
 
 
 # family name -> (generator, sizes)

@@ -33,11 +33,11 @@ In detail:
   - the shared guard manager of this module (process-wide, never freed, dynamic reordering
     on): guards of automata, held by the automata (their rows and caches) and by the
     callers that build them;
-  - one manager per LTLf translation (:mod:`hrspec.translators.ltlf2dfa`, reordering off):
-    all of its ``Function`` objects are dropped before the translation returns, which
-    hands back only plain data (a :class:`~hrspec.automata.diagram.Diagram`);
-  - the translator's planning manager (process-wide, reordering off), which holds no
-    ``Function`` between translations.
+  - the LTLf translator's managers (:mod:`hrspec.translators.ltlf2dfa`, reordering off):
+    one of its own per large translation, one process-wide manager shared by the small
+    ones; a translation drops all of its ``Function`` objects before it returns, handing
+    back only plain data (a :class:`~hrspec.automata.diagram.Diagram`), so the shared
+    manager holds no ``Function`` between translations.
 * *Reordering and collection.*  CUDD reorders variables and collects dead nodes only
   inside an operation that creates nodes.  Reordering keeps the meaning of every held node
   but may change its variable and children, so code that walks a BDD's structure (``low``,

@@ -760,3 +760,43 @@ def _canonical_nodes(atoms: tuple[str, ...], qnodes: list[Node], roots: list[int
             out.append((lev, ilo, ihi))
         new_roots.append(index[root] if root >= 0 else ~leaf_id[~root])
     return Diagram.unchecked(atoms, out, new_roots)
+
+
+def acceptance_combinations(a: Diagram, acc_a: frozenset[int], b: Diagram,
+                            acc_b: frozenset[int], states_a: Sequence[int],
+                            states_b: Sequence[int]) -> dict[tuple[int, int], int]:
+    """For every pair ``(p, q)`` of ``states_a × states_b``: which combinations of "``a``
+    accepts the word from ``p``" and "``b`` accepts it from ``q``" some word realises, as
+    a mask (bit ``2 * x + y`` for acceptance ``x`` from ``p``, ``y`` from ``q``).
+
+    One walk of the product of all pairs (memoised across them), then the masks
+    propagated backwards to a fixpoint."""
+    atoms, b = _product_levels(a, b, None)
+    states: _PairStates = _PairStates(10 ** 9)
+    for p in states_a:
+        for q in states_b:
+            states.number((p, q))
+
+    def leaf(u: int, v: int) -> int | None:
+        return ~states.number((~u, ~v)) if u < 0 and v < 0 else None
+
+    walk = _PairWalk(a, b, atoms)
+    roots = [walk.root((a.roots[p], b.roots[q]), leaf) for p, q in states]
+    d = Diagram.unchecked(atoms, walk.out.nodes, roots)
+    pairs = states.pairs
+    mask = [1 << (2 * (p in acc_a) + (q in acc_b)) for p, q in pairs]
+    preds: list[list[int]] = [[] for _ in pairs]
+    for i in range(len(pairs)):
+        for j in d.targets(i):
+            if j != i:
+                preds[j].append(i)
+    work = list(range(len(pairs)))
+    while work:
+        j = work.pop()
+        m = mask[j]
+        for i in preds[j]:
+            if mask[i] | m != mask[i]:
+                mask[i] |= m
+                work.append(i)
+    n = len(states_a) * len(states_b)
+    return {pairs[i]: mask[i] for i in range(n)}

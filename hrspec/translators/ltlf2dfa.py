@@ -28,8 +28,8 @@ from typing import Any
 from hrspec.automata import bdd as _shared  # first: it imports dd without networkx
 from hrspec.automata.bdd import cudd_module
 from hrspec.automata.dfa import DFA
-from hrspec.automata.diagram import (Diagram, DiagramEdges, NodeTable, minimize_diagram,
-                                     product_pruned)
+from hrspec.automata.diagram import (Diagram, DiagramEdges, NodeTable,
+                                     acceptance_combinations, minimize_diagram, product_pruned)
 from hrspec.automata.minimize import build_unchecked
 from hrspec.errors import LimitExceededError
 from hrspec.logic import ast as A
@@ -70,119 +70,168 @@ class TranslationStats:
 
 
 # --------------------------------------------------------------------------------------------
-# Each translation gets its own BDD manager (cheap to create): the formula's atoms occupy the
-# top levels, in order of first occurrence in the whole formula (a good static order for
-# most specs; the same for every part of a compositional translation, so that their
-# diagrams combine), the state variables ``#o<k>`` lie below them, and the order is never
-# changed.  This makes splitting a successor BDD into (letter, successor state) a walk over
-# its top part, which is the DFA's shared transition diagram.
+# A translation's BDD manager has the formula's atoms on the top levels, in order of first
+# occurrence in the whole formula (a good static order for most specs; the same for every
+# part of a compositional translation, so that their diagrams combine), the state variables
+# below them, and the order is never changed.  This makes splitting a successor BDD into
+# (letter, successor state) a walk over its top part, which is the DFA's shared transition
+# diagram.  Variables are slots named by level (``#a<i>``: the atom of level i, ``#s<p>``:
+# the state variable at position p), so that small translations can share one manager
+# (creating one and declaring its variables costs as much as translating a small formula);
+# a translation holds no BDD of its manager when it returns.
 
 
 class _Manager:
-    def __init__(self, atoms: list[str], state_order: list[int] | None = None,
-                 small: bool = False) -> None:
+    def __init__(self, atom_slots: int, state_slots: int, small: bool = False) -> None:
         # a small initial cache (CUDD grows it on demand): creating a manager with the
         # default 256k-slot cache costs ~8 ms, more than translating a typical formula; a
         # small memory estimate (for small formulas) saves another 0.1 ms
         self.bdd = _cudd.BDD(memory_estimate=2 ** 22 if small else 2 ** 26,
                              initial_cache_size=2 ** 10 if small else 2 ** 12)
         self.bdd.configure(reordering=False)
-        self.atoms = list(atoms)
-        if atoms:
-            self.bdd.declare(*atoms)
-        self.pool: list[str] = []
-        if state_order is not None:
-            # state variable k (k-th created) is declared at position state_order.index(k)
-            names = [f"#o{k}" for k in state_order]
-            if names:
-                self.bdd.declare(*names)
-            self.pool = [f"#o{k}" for k in range(len(state_order))]
+        names = [f"#a{i}" for i in range(atom_slots)] + [f"#s{p}" for p in range(state_slots)]
+        if names:
+            self.bdd.declare(*names)
+        self.atom_slots = atom_slots
+        self.state_slots = state_slots
+        self.atom_name: dict[str, str] = {}
 
-    def state_var(self, k: int) -> str:
-        while len(self.pool) <= k:
-            name = f"#o{len(self.pool)}"
-            self.bdd.declare(name)
-            self.pool.append(name)
-        return self.pool[k]
+    def bind(self, levels: list[str]) -> None:
+        """Start a translation: atom ``levels[i]`` in slot ``i``."""
+        if len(levels) > self.atom_slots:  # pragma: no cover - callers check
+            raise ValueError("more atoms than slots")
+        self.atom_name = {a: f"#a{i}" for i, a in enumerate(levels)}
+
+    def atom(self, a: str) -> Any:
+        return self.bdd.var(self.atom_name[a])
 
 
-_PLAN: list[_Manager] = []
+_SHARED: list[_Manager] = []
+_SHARED_ATOMS = 16   # atoms of a translation on the shared manager, at most
+_SHARED_STATES = 64  # state variables of a translation on the shared manager, at most
 
 
-def _plan_manager() -> _Manager:
-    """One process-wide manager for the planning pass (state variables only, in creation
-    order; no atoms are declared, none are needed)."""
-    if not _PLAN:
-        _PLAN.append(_Manager([]))
-    return _PLAN[0]
-
-
-# --------------------------------------------------------------------------------------------
-# Rewriting into X[!] / U / booleans.  On the empty trace every X[!] and U is false, which
-# gives the empty-trace rule (docs/syntax.md) for the derived operators (G, R, W, WX, last true; F, M false).
-
-
-def _neg(f: Formula) -> Formula:
-    return f.args[0] if f.op is Op.NOT else A.not_(f)
-
-
-def _core(node: Formula, kids: tuple[Formula, ...]) -> Formula:
-    op = node.op
-    if op in (Op.TRUE, Op.FALSE, Op.ATOM):
-        return node
-    if op is Op.LAST:
-        return _neg(A.next_(A.TRUE))
-    if op is Op.NOT:
-        return _neg(kids[0])
-    if op in (Op.AND, Op.OR, Op.IMPLIES, Op.IFF):
-        return A.make(op, kids)
-    if op is Op.NEXT:
-        return A.next_(kids[0])
-    if op is Op.WNEXT:
-        return _neg(A.next_(_neg(kids[0])))
-    if op is Op.EVENTUALLY:
-        return A.until(A.TRUE, kids[0])
-    if op is Op.ALWAYS:
-        return _neg(A.until(A.TRUE, _neg(kids[0])))
-    if op is Op.UNTIL:
-        return A.until(kids[0], kids[1])
-    if op is Op.RELEASE:
-        return _neg(A.until(_neg(kids[0]), _neg(kids[1])))
-    if op is Op.WUNTIL:
-        return _neg(A.until(_neg(kids[1]), A.and_(_neg(kids[0]), _neg(kids[1]))))
-    if op is Op.SRELEASE:
-        return A.until(kids[1], A.and_(kids[0], kids[1]))
-    raise AssertionError(op)  # pragma: no cover
+def _shared_manager() -> _Manager:
+    """One process-wide manager for small translations (at most ``_SHARED_ATOMS`` atoms
+    and ``_SHARED_STATES`` state variables)."""
+    if not _SHARED:
+        _SHARED.append(_Manager(_SHARED_ATOMS, _SHARED_STATES, small=True))
+    return _SHARED[0]
 
 
 # --------------------------------------------------------------------------------------------
+# Temporal operators are read as combinations of X[!] and U (the only temporal variables):
+# WX φ = ¬X[!]¬φ, last = ¬X[!] true, F φ = true U φ, G φ = ¬(true U ¬φ),
+# φ R ψ = ¬(¬φ U ¬ψ), φ W ψ = ¬(¬ψ U (¬φ ∧ ¬ψ)), φ M ψ = ψ U (φ ∧ ψ).  On the empty trace
+# every X[!] and U is false, which gives the empty-trace rule (docs/syntax.md) for the
+# derived operators (G, R, W, WX, last true; F, M false).
+
+_Pair = tuple[Any, Any]  # (enc, cur) of a subformula (see _Encoder)
+
+
+def _not(x: _Pair) -> _Pair:
+    return ~x[0], ~x[1]
+
+
+def _and(x: _Pair, y: _Pair) -> _Pair:
+    return x[0] & y[0], x[1] & y[1]
+
+
+def _encode_order(root: Formula) -> list[Formula]:
+    """The distinct nodes of ``root``, children first; the second operand of ``W`` and ``M``
+    first (where the rewriting into U reads it first)."""
+    out: list[Formula] = []
+    seen: set[Formula] = set()
+    stack: list[tuple[Formula, bool]] = [(root, False)]
+    while stack:
+        node, expanded = stack.pop()
+        if expanded:
+            out.append(node)
+            continue
+        if node in seen:
+            continue
+        seen.add(node)
+        stack.append((node, True))
+        kids = node.args
+        if node.op is not Op.WUNTIL and node.op is not Op.SRELEASE:
+            kids = kids[::-1]
+        stack.extend((k, False) for k in kids if k not in seen)
+    return out
+
+
+_NONEMPTY = "non-empty"  # the plan's item of "the suffix is non-empty"
+
+
+def _plan(nodes: list[Formula], leaves: dict[str, _Aut]) -> tuple[dict[object, int], list[str]]:
+    """The position of each state variable the encoding of ``formula`` may create, keyed by
+    what it stands for (a temporal node, ``("atom", a)`` for "``a`` at the next position",
+    ``(placeholder, q)`` for state ``q`` of a leaf automaton, or ``_NONEMPTY``): creation
+    order, except that each next-atom variable comes just before the first temporal
+    variable that reads it outside temporal operators (facts stay local); and the atoms
+    of ``nodes`` (a formula's :func:`_encode_order`), placeholders excluded."""
+    created: list[object] = []
+    deps: dict[object, list[str]] = {}
+    direct: dict[Formula, list[str]] = {}  # atoms read outside temporal operators
+    atom_rank: dict[str, int] = {}
+    for node in nodes:
+        op = node.op
+        if op is Op.ATOM:
+            name = str(node.name)
+            aut = leaves.get(name)
+            if aut is not None:
+                created.extend((name, q) for q, r in enumerate(aut[0].roots) if r != ~q)
+                direct[node] = []
+            else:
+                if name not in atom_rank:
+                    atom_rank[name] = len(atom_rank)
+                    created.append(("atom", name))
+                direct[node] = [name]
+        elif op in A.TEMPORAL_OPS:
+            if _NONEMPTY not in deps:
+                deps[_NONEMPTY] = []
+                created.append(_NONEMPTY)
+            deps[node] = sorted({a for k in node.args for a in direct[k]},
+                                key=atom_rank.__getitem__)
+            created.append(node)
+            direct[node] = []
+        else:
+            direct[node] = [a for k in node.args for a in direct[k]]
+    if _NONEMPTY not in deps:
+        created.append(_NONEMPTY)
+    order: list[object] = []
+    placed: set[str] = set()
+    for item in created:
+        if isinstance(item, tuple) and item[0] == "atom":
+            continue
+        for a in deps.get(item, ()):
+            if a not in placed:
+                placed.add(a)
+                order.append(("atom", a))
+        order.append(item)
+    order.extend(("atom", a) for a in atom_rank if a not in placed)
+    return {item: p for p, item in enumerate(order)}, list(atom_rank)
 
 
 class _Encoder:
     """Builds, for every subformula χ, ``enc(χ)`` (χ holds on the remaining suffix, as a BDD
     over state variables) and ``cur(χ)`` (χ holds on ``a·ξ``, over the atoms of ``a`` and
-    state variables speaking of ``ξ``)."""
+    state variables speaking of ``ξ``); the state variable of item ``i`` (see
+    :func:`_plan`) is slot ``#s<plan[i]>``."""
 
-    def __init__(self, mgr: _Manager, plan: bool = False,
+    def __init__(self, mgr: _Manager, plan: dict[object, int],
                  leaves: dict[str, _Aut] | None = None) -> None:
         self.mgr = mgr
+        self.plan = plan
         # placeholder atom -> the minimal automaton of the subformula it stands for; its
         # states become state variables (see :meth:`_leaf`)
         self.leaves = leaves or {}
         self.leaf_vars: list[Any] = []
-        # plan mode: only enc() and the creation order / dependencies of state variables
-        # (no expansions, no facts), used to choose the state variable order
-        self.plan = plan
-        self.deps: dict[int, list[int]] = {}
-        self.atom_index: set[int] = set()
+        self.leaf_lits: dict[str, list[Any]] = {}  # placeholder -> "accepted from q" per state
         self.bdd = mgr.bdd
         self.nvars = 0
         self.subst: dict[str, Any] = {}      # state variable -> cur(variable's formula)
         self.keys: dict[tuple, Any] = {}     # (op, operand BDDs) -> state variable BDD
-        # "atom a at the next position" variables are created on first use, next to the
-        # temporal variables that read them (a static order that keeps facts local)
-        self.atom_state: dict[str, Any] = {}
-        self.nonempty = None
+        self.atom_state: dict[str, Any] = {}  # atom -> its "at the next position" variable
         # facts true of every suffix, used to pick one representative per state
         # (two state BDDs that agree under them denote the same suffix language)
         self.care = self.bdd.true
@@ -194,29 +243,21 @@ class _Encoder:
     def _atom(self, a: str) -> Any:
         v = self.atom_state.get(a)
         if v is None:
-            v = self.atom_state[a] = self._fresh()
-            self.atom_index.add(self.nvars - 1)
-            self.subst[self._name] = self.bdd.true if self.plan else self.bdd.var(a)
+            v = self.atom_state[a] = self._fresh(("atom", a))
+            self.subst[self._name] = self.mgr.atom(a)
         return v
 
-    def _fresh(self) -> Any:
-        self._name = self.mgr.state_var(self.nvars)
+    def _fresh(self, item: object) -> Any:
+        self._name = f"#s{self.plan[item]}"
         self.nvars += 1
         return self.bdd.var(self._name)
 
-    def _temporal(self, key: tuple, make_cur, facts=None, reads=()) -> Any:
+    def _temporal(self, key: tuple, item: object, make_cur, facts=None) -> Any:
         v = self.keys.get(key)
         if v is None:
-            v = self._fresh()
+            v = self._fresh(item)
             name = self._name
             self.keys[key] = v
-            if self.plan:
-                sup: set[str] = set()
-                for u in reads:
-                    sup |= self.bdd.support(u)
-                self.deps[self.nvars - 1] = sorted(int(x[2:]) for x in sup)
-                self.subst[name] = self.bdd.true
-                return v
             if facts is not None:
                 self.care &= facts(v)
             # the expansion is kept modulo the valid facts known so far: its sub-diagrams
@@ -225,60 +266,78 @@ class _Encoder:
             self.subst[name] = make_cur(v) & self.care
         return v
 
-    def encode(self, root: Formula) -> Any:
-        bdd = self.bdd
-        enc: dict[Formula, Any] = {}
-        cur: dict[Formula, Any] = {}
-        for node in A.postorder(root):
-            op = node.op
-            if op is Op.TRUE:
-                e = c = bdd.true
-            elif op is Op.FALSE:
-                e = c = bdd.false
-            elif op is Op.ATOM and node.name in self.leaves:
-                e, c = self._leaf(node.name)
-            elif op is Op.ATOM:
-                name = str(node.name)
-                e = self._atom(name)
-                c = bdd.true if self.plan else bdd.var(name)
-            elif op is Op.NOT:
-                e, c = ~enc[node.args[0]], ~cur[node.args[0]]
-            elif op is Op.AND:
-                e, c = bdd.true, bdd.true
-                for k in node.args:
-                    e &= enc[k]
-                    c &= cur[k]
-            elif op is Op.OR:
-                e, c = bdd.false, bdd.false
-                for k in node.args:
-                    e |= enc[k]
-                    c |= cur[k]
-            elif op is Op.IMPLIES:
-                x, y = node.args
-                e, c = ~enc[x] | enc[y], ~cur[x] | cur[y]
-            elif op is Op.IFF:
-                x, y = node.args
-                e, c = enc[x].equiv(enc[y]), cur[x].equiv(cur[y])
-            elif op is Op.NEXT:
-                inner = enc[node.args[0]]
-                ne = self._nonempty()
-                e = self._temporal(("X", inner), lambda v: ne & inner,
-                                   lambda v: ~v | ne, (inner,))
-                c = self.subst_of(e)
-            elif op is Op.UNTIL:
-                x, y = node.args
-                cx, cy = cur[x], cur[y]
-                ne = self._nonempty()
-                ex, ey = enc[x], enc[y]
-                # non-empty and psi => phi U psi;  phi U psi => non-empty and (phi or psi)
-                e = self._temporal(("U", ex, ey), lambda v: cy | (cx & v),
-                                   lambda v: (~ne | ~ey | v) & (~v | ne), (ex, ey))
-                c = self.subst_of(e)
-            else:  # pragma: no cover - _core leaves nothing else
-                raise AssertionError(op)
-            enc[node] = e
-            cur[node] = c
-        return enc[root]
+    def encode(self, nodes: list[Formula]) -> Any:
+        """``enc`` of the last of ``nodes`` (children before parents), creating the state
+        variables of its temporal subformulas."""
+        pairs: dict[Formula, _Pair] = {}
+        for node in nodes:
+            pairs[node] = self._pair(node, [pairs[k] for k in node.args])
+        return pairs[nodes[-1]][0]
+
+    def _pair(self, node: Formula, kids: list[_Pair]) -> _Pair:
+        """``(enc, cur)`` of ``node`` from those of its operands."""
+        op, bdd = node.op, self.bdd
+        if op is Op.ATOM:
+            name = str(node.name)
+            if name in self.leaves:
+                return self._leaf(name)
+            return self._atom(name), self.mgr.atom(name)
+        if op is Op.NOT:
+            return _not(kids[0])
+        if op is Op.AND or op is Op.OR:
+            e, c = kids[0]
+            for ke, kc in kids[1:]:
+                e, c = (e & ke, c & kc) if op is Op.AND else (e | ke, c | kc)
+            return e, c
+        if op is Op.IMPLIES:
+            (ex, cx), (ey, cy) = kids
+            return ~ex | ey, ~cx | cy
+        if op is Op.IFF:
+            (ex, cx), (ey, cy) = kids
+            return ex.equiv(ey), cx.equiv(cy)
+        if op is Op.TRUE or op is Op.FALSE:
+            t = bdd.true if op is Op.TRUE else bdd.false
+            return t, t
+        return self._temporal_pair(node, kids)
+
+    def _temporal_pair(self, node: Formula, kids: list[_Pair]) -> _Pair:
+        """``(enc, cur)`` of a temporal operator, read as X[!] and U (see above)."""
+        op = node.op
+        t = (self.bdd.true, self.bdd.true)
+        if op is Op.NEXT:
+            return self._next(node, kids[0])
+        if op is Op.WNEXT:
+            return _not(self._next(node, _not(kids[0])))
+        if op is Op.LAST:
+            return _not(self._next(node, t))
+        if op is Op.EVENTUALLY:
+            return self._until(node, t, kids[0])
+        if op is Op.ALWAYS:
+            return _not(self._until(node, t, _not(kids[0])))
+        x, y = kids
+        if op is Op.UNTIL:
+            return self._until(node, x, y)
+        if op is Op.RELEASE:
+            return _not(self._until(node, _not(x), _not(y)))
+        if op is Op.WUNTIL:
+            return _not(self._until(node, _not(y), _and(_not(x), _not(y))))
+        if op is Op.SRELEASE:
+            return self._until(node, y, _and(x, y))
+        raise AssertionError(op)  # pragma: no cover - every operator is handled
+
+    def _next(self, node: Formula, x: _Pair) -> _Pair:
+        inner = x[0]
+        ne = self._nonempty()
+        e = self._temporal(("X", inner), node, lambda v: ne & inner, lambda v: ~v | ne)
+        return e, self.subst_of(e)
+
+    def _until(self, node: Formula, x: _Pair, y: _Pair) -> _Pair:
+        (ex, cx), (ey, cy) = x, y
+        ne = self._nonempty()
+        # non-empty and psi => phi U psi;  phi U psi => non-empty and (phi or psi)
+        e = self._temporal(("U", ex, ey), node, lambda v: cy | (cx & v),
+                           lambda v: (~ne | ~ey | v) & (~v | ne))
+        return e, self.subst_of(e)
 
     def _leaf(self, name: str) -> tuple[Any, Any]:
         """``(enc, cur)`` of a subformula given by its minimal automaton: one state variable
@@ -293,18 +352,14 @@ class _Encoder:
             if r == ~q:  # a sink: the same state on every letter
                 lit.append(bdd.true if q in acc else bdd.false)
                 continue
-            v = self._fresh()
+            v = self._fresh((name, q))
             names.append((q, self._name))
             self.leaf_vars.append(v)
             lit.append(~v if q in acc else v)
-            if self.plan:
-                self.deps[self.nvars - 1] = []
-                self.subst[self._name] = bdd.true
-        if self.plan:
-            return lit[0], bdd.true
+        self.leaf_lits[name] = lit
         node_bdd: list[Any] = []
         for lev, lo, hi in d.nodes:  # children first
-            x = bdd.var(d.atoms[lev])
+            x = self.mgr.atom(d.atoms[lev])
             low = lit[~lo] if lo < 0 else node_bdd[lo]
             high = lit[~hi] if hi < 0 else node_bdd[hi]
             node_bdd.append(bdd.ite(x, high, low))
@@ -313,28 +368,12 @@ class _Encoder:
             self.subst[var_name] = (~cur[q] if q in acc else cur[q]) & self.care
         return lit[0], cur[0]
 
-    def variable_order(self) -> list[int]:
-        """State variables in creation order, except that each next-atom variable comes
-        just before the first temporal variable reading it (facts stay local)."""
-        out: list[int] = []
-        placed: set[int] = set()
-        for k in range(self.nvars):
-            if k in self.atom_index:
-                continue
-            for d in self.deps.get(k, ()):
-                if d in self.atom_index and d not in placed:
-                    placed.add(d)
-                    out.append(d)
-            out.append(k)
-        out.extend(k for k in sorted(self.atom_index) if k not in placed)
-        return out
-
     def subst_of(self, v: Any) -> Any:
         return self.subst[v.var]
 
     def _nonempty(self) -> Any:
         # "the suffix is non-empty" = true U true, whose expansion is true
-        return self._temporal(("U", self.bdd.true, self.bdd.true),
+        return self._temporal(("U", self.bdd.true, self.bdd.true), _NONEMPTY,
                               lambda v: self.bdd.true)
 
 
@@ -421,9 +460,9 @@ def ltlf_to_dfa(formula: Formula, *, max_states: int = 10 ** 6, label: str | Non
         from hrspec.logic.printer import to_str
 
         label = to_str(formula)
-    order = _atom_order(formula)
+    order, temporal, size = _scan(formula)
     if minimal and compositional:
-        final, accepting = _compositional(formula, max_states, order, stats)
+        final, accepting = _compositional(formula, max_states, order, temporal, size, stats)
     else:
         raw, acc_list = _explore(formula, max_states, order, stats=stats)
         final, accepting = minimize_diagram(raw, 0, acc_list.__getitem__, merge=minimal)
@@ -437,37 +476,41 @@ _BOOL = (Op.NOT, Op.AND, Op.OR, Op.IMPLIES, Op.IFF)
 _Aut = tuple[Diagram, frozenset[int]]  # a minimal automaton (initial state 0), not numbered
 
 
-def _atom_order(root: Formula) -> list[str]:
-    """The order of the atoms in the BDDs and diagrams of a translation: the order of first
-    occurrence, left to right (MONA's, through LTLf2DFA's encoding), which keeps the atoms
-    of each requirement together; sorted for formulas with few atoms, where any order gives
-    small diagrams and the sorted one makes the canonical numbering a plain walk."""
+def _scan(root: Formula) -> tuple[list[str], dict[Formula, bool], dict[Formula, int]]:
+    """The order of the atoms in the BDDs and diagrams of a translation, and for each node
+    whether it is temporal (has a temporal operator) and its size as a tree.
+
+    The order is that of first occurrence, left to right (MONA's, through LTLf2DFA's
+    encoding), which keeps the atoms of each requirement together; sorted for formulas
+    with few atoms, where any order gives small diagrams and the sorted one makes the
+    canonical numbering a plain walk."""
     seen: dict[str, None] = {}
+    temporal: dict[Formula, bool] = {}
+    size: dict[Formula, int] = {}
+    tops = A.TEMPORAL_OPS
     for node in A.postorder(root):
-        if node.op is Op.ATOM:
-            seen.setdefault(node.name, None)  # type: ignore[arg-type]
+        args = node.args
+        if not args:
+            if node.op is Op.ATOM:
+                seen.setdefault(node.name, None)  # type: ignore[arg-type]
+            temporal[node] = node.op is Op.LAST
+            size[node] = 1
+            continue
+        temporal[node] = node.op in tops or any(temporal[k] for k in args)
+        size[node] = 1 + sum(size[k] for k in args)
     first = list(seen)
-    return sorted(first) if len(first) <= _SORTED_MAX_ATOMS else first
+    return (sorted(first) if len(first) <= _SORTED_MAX_ATOMS else first), temporal, size
 
 
 _SORTED_MAX_ATOMS = 6
 
 
-def _temporal_flags(formula: Formula) -> tuple[dict[Formula, bool], dict[Formula, int]]:
-    temporal: dict[Formula, bool] = {}
-    size: dict[Formula, int] = {}
-    for node in A.postorder(formula):
-        temporal[node] = node.op in A.TEMPORAL_OPS or any(temporal[k] for k in node.args)
-        size[node] = 1 + sum(size[k] for k in node.args)
-    return temporal, size
-
-
 def _compositional(formula: Formula, max_states: int, order: list[str],
+                   temporal: dict[Formula, bool], size: dict[Formula, int],
                    stats: TranslationStats | None) -> _Aut:
     """The minimal automaton of ``formula``, built part by part: small parts by one
     progression (with a state budget), Boolean combinations by products, temporal
     operators over the automata of their operands when the budget runs out."""
-    temporal, size = _temporal_flags(formula)
     done: dict[Formula, _Aut] = {}
     stack: list[tuple[Formula, bool]] = [(formula, False)]
     while stack:
@@ -630,6 +673,27 @@ def _minimal(formula: Formula, max_states: int, order: list[str], budget: int | 
     return _minimize(raw, accepting, canon)
 
 
+def _encode(formula: Formula, atom_order: list[str],
+            leaves: dict[str, _Aut]) -> tuple[_Encoder, Any, list[str]]:
+    """An encoder of ``formula`` over a manager with its atoms on the top levels in
+    ``atom_order`` (the shared manager for small formulas, else one of its own),
+    ``enc(formula)`` and the levels."""
+    nodes = _encode_order(formula)
+    plan, atoms = _plan(nodes, leaves)
+    present = set(atoms)
+    for d, _ in leaves.values():
+        present.update(d.atoms)
+    # the diagram's levels: ``atom_order`` restricted to the formula's atoms
+    levels = [a for a in atom_order if a in present]
+    if len(plan) <= _SHARED_STATES and len(levels) <= _SHARED_ATOMS:
+        mgr = _shared_manager()
+    else:
+        mgr = _Manager(len(levels), len(plan), small=len(plan) <= _SMALL_VARS)
+    mgr.bind(levels)
+    enc = _Encoder(mgr, plan, leaves=leaves)
+    return enc, enc.encode(nodes), levels
+
+
 def _explore(formula: Formula, max_states: int, atom_order: list[str],
              budget: int | None = None,
              leaves: dict[str, _Aut] | None = None,
@@ -637,28 +701,19 @@ def _explore(formula: Formula, max_states: int, atom_order: list[str],
     """The progression automaton of ``formula`` (its states numbered as explored) and
     which states accept."""
     leaves = leaves or {}
-    core = A.fold(formula, _core)
-    present = set(A.atoms_of(core)) - leaves.keys()
-    for d, _ in leaves.values():
-        present.update(d.atoms)
-    natoms = len(present)
-    # the diagram's levels: ``atom_order`` restricted to the formula's atoms
-    levels = [a for a in atom_order if a in present]
-    plan = _Encoder(_plan_manager(), plan=True, leaves=leaves)
-    plan.encode(core)
-    mgr = _Manager(levels, plan.variable_order(), small=plan.nvars <= _SMALL_VARS)
-    bdd = mgr.bdd
-    enc = _Encoder(mgr, leaves=leaves)
-    init = enc.encode(core)
-    if enc.nvars != plan.nvars:  # pragma: no cover - both passes create the same variables
-        raise RuntimeError("the planning and the encoding pass disagree")
+    enc, init, levels = _encode(formula, atom_order, leaves)
+    natoms = len(levels)
+    bdd = enc.bdd
     ne = enc._nonempty()
     care = enc.care
     for v in enc._atom_vars + enc.leaf_vars:
         care &= ~v | ne
+    if leaves and sum(len(d.roots) for d, _ in leaves.values()) <= _FACT_MAX_STATES:
+        care &= _leaf_facts(enc, leaves)
     # substitutes agreeing with the expansions on the care set suffice (successors are
-    # conjoined with it); CUDD's restrict makes them small
-    subst = {k: v & care for k, v in enc.subst.items()}
+    # conjoined with it): the smaller of the expansion conjoined with it and CUDD's
+    # restrict to it (much smaller for some, a little larger for others)
+    subst = {k: _smaller(v & care, _cudd.restrict(v, care)) for k, v in enc.subst.items()}
 
     ids: dict[Any, int] = {}  # state BDD (modulo the facts) -> state (the keys hold their nodes)
     states: list[Any] = []
@@ -700,6 +755,46 @@ def _explore(formula: Formula, max_states: int, atom_order: list[str],
     states.clear()
     ids.clear()
     return diagram, accepting
+
+
+def _leaf_facts(enc: _Encoder, leaves: dict[str, _Aut]) -> Any:
+    """The two-literal facts between the leaf automata's state variables: for states ``p``,
+    ``q`` and acceptances ``x``, ``y`` that no word realises together ("accepted from
+    ``p``" is ``x`` and "accepted from ``q``" is ``y``), the clause excluding them.
+    Inclusions, disjointness and coverings between the operands' residual languages are
+    then known to the state identification (a pending set that contains a state and one
+    whose language includes it is the same state as the set without the latter)."""
+    bdd = enc.bdd
+    names = list(leaves)
+    fact = bdd.true
+    for i, m in enumerate(names):
+        for n in names[i:]:
+            (da, acc_a), (db, acc_b) = leaves[m], leaves[n]
+            lm, ln = enc.leaf_lits[m], enc.leaf_lits[n]
+            sa = [q for q, r in enumerate(da.roots) if r != ~q]
+            sb = [q for q, r in enumerate(db.roots) if r != ~q]
+            combos = acceptance_combinations(da, acc_a, db, acc_b, sa, sb)
+            for (p, q), mask in combos.items():
+                if mask == 15 or (m == n and p >= q):
+                    continue
+                for x in (0, 1):
+                    for y in (0, 1):
+                        if not mask >> (2 * x + y) & 1:
+                            lp = ~lm[p] if x else lm[p]
+                            lq = ~ln[q] if y else ln[q]
+                            new = fact & (lp | lq)
+                            if len(new) <= _FACT_NODES:
+                                fact = new
+    return fact
+
+
+_FACT_MAX_STATES = 64  # leaf automata with more states in all get no facts (quadratic)
+_FACT_NODES = 2000  # a fact that would make the conjunction of facts larger is left out
+
+
+def _smaller(u: Any, v: Any) -> Any:
+    """The BDD with fewer nodes (``u`` on a tie)."""
+    return u if len(u) <= len(v) else v
 
 
 def _eval_zero(u: Any, bdd: Any) -> bool:
