@@ -317,7 +317,7 @@ class WorldLayering:
         """r^layer_context (:func:`restrict`); the identity at the top layer."""
         if layer >= TOP_LAYER:
             return x
-        return frozenset(x) & self.env_atom_set(layer, str(context))  # type: ignore[arg-type]
+        return frozenset(x) & self.env_atom_set(layer, str(context))  # type: ignore[call-overload]
 
 
 @functools.lru_cache(maxsize=256)
