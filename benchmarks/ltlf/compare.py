@@ -186,7 +186,7 @@ def mona_time(formula: Formula, timeout: float) -> tuple[int | None, float | Non
         return 1, cpu, ""
     m = re.search(r"Automaton has (\d+) states", out)
     if m is None:
-        return None, cpu, "mona failed"
+        return None, None, f"mona failed after {cpu:.2f} s"
     return int(m.group(1)) - 1, cpu, ""
 
 

@@ -55,7 +55,7 @@ def parse(lines: list[str], tool: str) -> dict[str, Family]:
         fam = fams.setdefault(name, Family())
         st_col, s_col = (index.get(c) for c in TOOLS[tool])
         other = None if s_col is None or s_col >= len(cols) else _float(cols[s_col])
-        if other is None:
+        if other is None or st_col is None or _float(cols[st_col]) is None:  # failed
             fam.alone.append((n, secs))
             continue
         fam.both += 1
@@ -64,7 +64,7 @@ def parse(lines: list[str], tool: str) -> dict[str, Family]:
         ratio = secs / max(other, 1e-3)
         fam.slower += ratio > 1.2
         fam.faster += secs < other
-        fam.agree += st_col is not None and cols[st_col] == states
+        fam.agree += cols[st_col] == states
         if fam.worst is None or ratio > fam.worst[0]:
             fam.worst = (ratio, n, secs, other)
     return fams
