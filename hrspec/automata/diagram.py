@@ -520,12 +520,13 @@ def minimize_diagram(d: Diagram, initial: int, accepting: Callable[[int], bool],
     nodes, roots = d.nodes, d.roots
     acc = [bool(accepting(q)) for q in range(n)]
     block = [int(x) for x in acc] if merge else list(range(n))
-    keys = [0] * len(nodes)
+    # keys[i]: node i's key; keys[~q] (the list's tail): leaf q read as block ~block[q]
+    keys = [0] * len(nodes) + [~block[q] for q in range(n - 1, -1, -1)]
     table: dict[Node, int] = {}
-    _relabel(nodes, block, keys, table)
+    _relabel(nodes, keys, table)
     if not (merge and _refine(nodes, roots, block, keys, table)):
         qnodes = list(table)  # children first: a key is created after its children's
-        rootkey = [keys[r] if r >= 0 else ~block[~r] for r in roots]
+        rootkey = [keys[r] for r in roots]
     else:  # no two states merge: the quotient is ``d`` itself
         block = list(range(n))
         qnodes, rootkey = list(nodes), list(roots)
@@ -652,18 +653,20 @@ def _refine(nodes: Sequence[Node], roots: Sequence[int], block: list[int], keys:
     members: dict[int, list[int]] = {}
     for q in range(n):
         members.setdefault(block[q], []).append(q)
-    sig = [keys[r] if r >= 0 else ~block[~r] for r in roots]
+    sig = [keys[r] for r in roots]
     fresh = max(block) + 1
     touched = set(members)
     while touched:
         moved, fresh = split_blocks(members, block, sig, touched, fresh)
         if len(members) == n:  # every state alone: nothing left to split
             return True
+        for q in moved:
+            keys[~q] = ~block[q]
         if n < 256 or 8 * len(moved) > n:  # small, or many moved: one pass over all
-            _relabel(nodes, block, keys, table)
+            _relabel(nodes, keys, table)
             touched = set()
             for q, r in enumerate(roots):
-                s = keys[r] if r >= 0 else ~block[~r]
+                s = keys[r]
                 if s != sig[q]:
                     sig[q] = s
                     touched.add(block[q])
@@ -688,8 +691,8 @@ def _refine(nodes: Sequence[Node], roots: Sequence[int], block: list[int], keys:
         while heap:  # children before parents
             i = heapq.heappop(heap)
             lev, lo, hi = nodes[i]
-            kl = keys[lo] if lo >= 0 else ~block[~lo]
-            kh = keys[hi] if hi >= 0 else ~block[~hi]
+            kl = keys[lo]
+            kh = keys[hi]
             k: int | None
             if kl == kh:
                 k = kl
@@ -707,29 +710,30 @@ def _refine(nodes: Sequence[Node], roots: Sequence[int], block: list[int], keys:
                         heapq.heappush(heap, p)
         touched = set()
         for q in affected:
-            r = roots[q]
-            s = keys[r] if r >= 0 else ~block[~r]
+            s = keys[roots[q]]
             if s != sig[q]:
                 sig[q] = s
                 touched.add(block[q])
     return False
 
 
-def _relabel(nodes: Sequence[Node], block: list[int], keys: list[int],
-             table: dict[Node, int]) -> None:
-    """Set ``keys`` of all nodes, with leaf ``~q`` read as ``~block[q]`` (hash-consed in
-    ``table``, reduced)."""
-    for i, (lev, lo, hi) in enumerate(nodes):
-        kl = keys[lo] if lo >= 0 else ~block[~lo]
-        kh = keys[hi] if hi >= 0 else ~block[~hi]
+def _relabel(nodes: Sequence[Node], keys: list[int], table: dict[Node, int]) -> None:
+    """Set ``keys`` of all nodes from those of their children (hash-consed in ``table``,
+    reduced); a leaf ``~q``'s key is ``keys[~q]``, at the end of the list."""
+    get = table.get
+    i = 0
+    for lev, lo, hi in nodes:
+        kl = keys[lo]
+        kh = keys[hi]
         if kl == kh:
             keys[i] = kl
         else:
             t = (lev, kl, kh)
-            k = table.get(t)
+            k = get(t)
             if k is None:
                 k = table[t] = len(table)
             keys[i] = k
+        i += 1
 
 
 def _canonical_nodes(atoms: tuple[str, ...], qnodes: list[Node], roots: list[int],
