@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import itertools
 import time
-from collections.abc import Hashable
 from dataclasses import dataclass
 
 from hrspec.errors import LimitExceededError
@@ -202,14 +201,22 @@ def needed_games(spec: LoadedSpec, max_games: int = MAX_GAMES
     return tuple(out)
 
 
-def _start(spec: LoadedSpec, layer: int, ctx: str, held: tuple[str, ...]) -> tuple:
+def _start(spec: LoadedSpec, layer: int, ctx: str, held: tuple[str, ...],
+           firsts: dict[tuple, tuple] | None = None) -> tuple:
     """A first letter of a local play of ``ctx`` holding ``held`` (what the problem reads of
-    it is the held set)."""
-    if layer == 0:
-        cell = min(local_game(spec.world, 0, ctx).inside.cells)  # type: ignore[attr-defined]
-        return (frozenset(), Pose(cell, frozenset(held)))
-    y: Hashable = local_game(spec.world, layer, ctx).inside[0]
-    return (frozenset(holding_atom(i) for i in held), y)
+    it is the held set); ``firsts`` memoises them (every target of a context asks)."""
+    if firsts is None:
+        firsts = {}
+    letter = firsts.get((layer, ctx, held))
+    if letter is None:
+        inside = local_game(spec.world, layer, ctx).inside
+        if layer == 0:
+            cell = min(inside.cells)  # type: ignore[attr-defined]
+            letter = (frozenset(), Pose(cell, frozenset(held)))
+        else:
+            letter = (frozenset(holding_atom(i) for i in held), inside[0])
+        firsts[(layer, ctx, held)] = letter
+    return letter
 
 
 def load_compiled() -> bool:
@@ -266,9 +273,10 @@ def synthesize(spec: LoadedSpec, *, concept: str = "aa", semantics: str | None =
     started = time.process_time()
     solves = problem.solves
     results = []
+    firsts: dict[tuple, tuple] = {}
     for layer, ctx, target, held in games:
         reused = problem.reused
-        strategy = problem.strategy(layer, ctx, target, _start(spec, layer, ctx, held))
+        strategy = problem.strategy(layer, ctx, target, _start(spec, layer, ctx, held, firsts))
         solution = strategy.solution
         ok = bool(solution.realizable)
         results.append(GameResult(layer, ctx, target, held, ok, problem.reused > reused,

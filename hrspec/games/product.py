@@ -368,7 +368,7 @@ def _product(aug: _Augmented, task, dbas: tuple, ex: list[int], inits: list[int]
     jit = sys.modules.get("hrspec.games.product_jit")
     if jit is not None and len(dbas) <= 1 and jit.loaded():
         compiled = jit.product(aug, table, vkey, nkeys, ex, inits, max_vertices, stop, merge,
-                               task, dbas)
+                               task, dbas, _Layer())
         if compiled is not NotImplemented:
             return compiled
     found = _explore(aug, table, vkey, nkeys, inits, ex, max_vertices, stop, merge)

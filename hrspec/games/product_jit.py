@@ -273,12 +273,12 @@ def _arrays(aug, ex: list[int]) -> tuple:
 
 
 def product(aug, table, vkey, nkeys: int, ex: list[int], inits: list[int], max_vertices: int,
-            stop: bool, merge: bool, task, dbas: tuple):
+            stop: bool, merge: bool, task, dbas: tuple, layer):
     """``hrspec.games.product._product`` for at most one assumption DBA, with the compiled
-    exploration: the same layer; NotImplemented when the dense tables would be too large,
-    None when merging would merge two successors of one vertex."""
+    exploration: the same layer, filled into ``layer`` (a new one of that module);
+    NotImplemented when the dense tables would be too large, None when merging would merge
+    two successors of one vertex."""
     from hrspec.errors import GameError, LimitExceededError
-    from hrspec.games.product import _Layer
 
     for v in inits:
         if not isinstance(v, int) or not 0 <= v < aug.num_vertices:
@@ -302,7 +302,6 @@ def product(aug, table, vkey, nkeys: int, ex: list[int], inits: list[int], max_v
         raise LimitExceededError(f"product: more than {max_vertices} reachable vertices")
     if st == _MERGED_SUCCESSORS:
         return None
-    layer = _Layer()
     kvl, kql = kv.tolist(), kq.tolist()
     names = aug.names
     qstr = {q: ",".join(map(str, states[q].tolist())) for q in set(kql)}

@@ -635,6 +635,9 @@ def _histories(arena: Arena, initial) -> list[tuple[int, ...]]:
         return [(0,)]
     if isinstance(initial, (int, str)):
         return [(vid(initial),)]
+    if (isinstance(initial, (set, frozenset)) and initial
+            and all(type(h) is int and 0 <= h < arena.num_vertices for h in initial)):
+        return [(h,) for h in sorted(initial, key=repr)]  # vertex ids: nothing to convert
     if isinstance(initial, (set, frozenset)):
         out = []
         for h in sorted(initial, key=repr):
