@@ -31,6 +31,8 @@ copies of several assumption DBAs (:func:`_counter_copies`) and the moves of eac
 product of the augmented arena with the automata in breadth-first order, then the counter
 copies ``p * k + j`` when there are ``k >= 2`` assumption DBAs.  The augmented arena of
 ``(arena, exits, read)`` is cached, so solving the same arena for several tasks builds it once.
+Once the compiled kernels of :mod:`hrspec.games.product_jit` are loaded, products with at most
+one assumption DBA are explored there: the same product game.
 """
 
 from __future__ import annotations

@@ -110,6 +110,30 @@ def test_compiled_product_equals_python_and_reference(game, dfa, kind, read, two
         assert game_fields(fast) == game_fields(ref)
 
 
+def test_compiled_product_errors_and_fallback_equal_python(monkeypatch):
+    from hrspec.errors import GameError, LimitExceededError
+    from hrspec.games.arena import Arena
+
+    a = Arena.from_csr([0, 1, 0], [0, 1, 2, 3], [1, 2, 0], ["a", "b", "c"],
+                       [{"g"}, {"e"}, set()])
+    dfa, dbas = AU.dfa_eventually("g"), [AU.dba_gf("e")]
+    for kwargs, error in (({"initial": []}, GameError), ({"initial": [0], "exits": [9]}, GameError),
+                          ({"initial": [7]}, GameError),
+                          ({"initial": [0], "read": "all", "max_vertices": 2},
+                           LimitExceededError)):
+        def build():
+            try:
+                build_product_game(a, dfa, dbas, **kwargs)
+            except error as exc:
+                return str(exc)
+            raise AssertionError("no error")
+        fast, slow = _both(build)
+        assert fast == slow
+    monkeypatch.setattr(product_jit, "MAX_TABLE", 1)  # too large a table: the Python path
+    fast, slow = _both(lambda: build_product_game(a, dfa, dbas, initial=[0, 2], merge=True))
+    assert _product_fields(fast) == _product_fields(slow)
+
+
 @SETTINGS
 @given(arenas(exits=False), st.data(), st.sampled_from(["reach", "buchi"]), st.integers(0, 1))
 def test_compiled_admissibility_equals_python(game, data, kind, player):
