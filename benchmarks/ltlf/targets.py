@@ -2,10 +2,12 @@
 
 Each measurement runs in a child process with a time limit (the machine may be shared), the
 formula parsed beforehand (the timer covers ``ltlf_to_dfa`` only, CPU time of the child).  Small formulas ("each"
-rows) are translated 5 times per process (median); every row is the median over
-``--repeat`` processes.
+rows) are translated ``--inner`` times per process (default 5, median; ``--inner 1``: only
+the first translation of each formula in its process, after one warm-up formula); every row
+is the median over ``--repeat`` processes.
 
-Usage: ``python benchmarks/ltlf/targets.py [--repeat 3] [--timeout 300] [--only NAME,...]``
+Usage: ``python benchmarks/ltlf/targets.py [--repeat 3] [--timeout 300] [--only NAME,...]
+[--inner 5]``
 """
 
 from __future__ import annotations
@@ -97,6 +99,7 @@ def main(argv=None) -> int:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--timeout", type=float, default=300.0)
     ap.add_argument("--only", default="")
+    ap.add_argument("--inner", type=int, default=5)
     args = ap.parse_args(argv)
     only = set(filter(None, args.only.split(",")))
     for name, (formulas, limit) in targets().items():
@@ -104,7 +107,7 @@ def main(argv=None) -> int:
             continue
         runs = []
         for _ in range(args.repeat):
-            r = measure(formulas, args.timeout, 5 if "each" in name else 1)
+            r = measure(formulas, args.timeout, args.inner if "each" in name else 1)
             if r is None:
                 break
             runs.append(r)

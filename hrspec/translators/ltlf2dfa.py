@@ -722,9 +722,9 @@ def _explore(formula: Formula, max_states: int, atom_order: list[str],
     if leaves and sum(len(d.roots) for d, _ in leaves.values()) <= _FACT_MAX_STATES:
         care &= _leaf_facts(enc, leaves)
     # substitutes agreeing with the expansions on the care set suffice (successors are
-    # conjoined with it): the smaller of the expansion conjoined with it and CUDD's
-    # restrict to it (much smaller for some, a little larger for others)
-    subst = {k: _smaller(v & care, _cudd.restrict(v, care)) for k, v in enc.subst.items()}
+    # conjoined with it); CUDD's restrict to it is sometimes much smaller, but composing
+    # it can cost exponentially more (nested F/X[!] chains), so the conjunction is kept
+    subst = {k: v & care for k, v in enc.subst.items()}
 
     ids: dict[Any, int] = {}  # state BDD (modulo the facts) -> state (the keys hold their nodes)
     states: list[Any] = []
@@ -801,11 +801,6 @@ def _leaf_facts(enc: _Encoder, leaves: dict[str, _Aut]) -> Any:
 
 _FACT_MAX_STATES = 64  # leaf automata with more states in all get no facts (quadratic)
 _FACT_NODES = 2000  # a fact that would make the conjunction of facts larger is left out
-
-
-def _smaller(u: Any, v: Any) -> Any:
-    """The BDD with fewer nodes (``u`` on a tie)."""
-    return u if len(u) <= len(v) else v
 
 
 def _eval_zero(u: Any, bdd: Any) -> bool:
