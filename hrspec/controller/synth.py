@@ -15,6 +15,7 @@ import itertools
 import time
 from dataclasses import dataclass
 
+from hrspec.collector import collector_paused
 from hrspec.errors import LimitExceededError
 from hrspec.world import (TOP_LAYER, LoadedSpec, Pose, contexts, holding_atom, local_game,
                           post)
@@ -274,13 +275,15 @@ def synthesize(spec: LoadedSpec, *, concept: str = "aa", semantics: str | None =
     solves = problem.solves
     results = []
     firsts: dict[tuple, tuple] = {}
-    for layer, ctx, target, held in games:
-        reused = problem.reused
-        strategy = problem.strategy(layer, ctx, target, _start(spec, layer, ctx, held, firsts))
-        solution = strategy.solution
-        ok = bool(solution.realizable)
-        results.append(GameResult(layer, ctx, target, held, ok, problem.reused > reused,
-                                  "" if ok else str(solution.reason)))
+    with collector_paused():
+        for layer, ctx, target, held in games:
+            reused = problem.reused
+            strategy = problem.strategy(layer, ctx, target,
+                                        _start(spec, layer, ctx, held, firsts))
+            solution = strategy.solution
+            ok = bool(solution.realizable)
+            results.append(GameResult(layer, ctx, target, held, ok, problem.reused > reused,
+                                      "" if ok else str(solution.reason)))
     seconds = time.process_time() - started
     return SynthesisReport(spec.name, problem.concept, problem.semantics, problem.share,
                            tuple(results), problem.solves - solves, seconds)
