@@ -22,7 +22,6 @@ No step enumerates the ``2^|AP|`` letters: the work is proportional to diagram s
 
 from __future__ import annotations
 
-import gc
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -32,6 +31,7 @@ from hrspec.automata.dfa import DFA
 from hrspec.automata.diagram import (Diagram, DiagramEdges, NodeTable,
                                      acceptance_combinations, minimize_diagram, product_pruned)
 from hrspec.automata.minimize import build_unchecked
+from hrspec.collector import collector_paused
 from hrspec.errors import LimitExceededError
 from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula, Op
@@ -464,9 +464,7 @@ def ltlf_to_dfa(formula: Formula, *, max_states: int = 10 ** 6, label: str | Non
     # the translation allocates many tuples and creates no reference cycles: the cyclic
     # collector would only walk all of the process's objects again and again (a third of
     # the time of some translations)
-    collecting = gc.isenabled()
-    gc.disable()
-    try:
+    with collector_paused():
         order, temporal, size = _scan(formula)
         if minimal and compositional:
             final, accepting = _compositional(formula, max_states, order, temporal, size,
@@ -474,9 +472,6 @@ def ltlf_to_dfa(formula: Formula, *, max_states: int = 10 ** 6, label: str | Non
         else:
             raw, acc_list = _explore(formula, max_states, order, stats=stats)
             final, accepting = minimize_diagram(raw, 0, acc_list.__getitem__, merge=minimal)
-    finally:
-        if collecting:
-            gc.enable()
     _shared.declare(final.atoms)  # new atoms enter the shared manager in level order
     dfa = build_unchecked(DFA, tuple(sorted(final.atoms)), 0, accepting, DiagramEdges(final),
                           label)
