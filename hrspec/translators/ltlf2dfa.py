@@ -663,6 +663,7 @@ def _minimize(d: Diagram, accepting: list[bool], canon: bool) -> _Aut:
 
 
 _TRY_BUDGET = 64
+_MANY_VARS = 24  # a translation with more state variables tries half the budget
 _SMALL_VARS = 16  # state variables of a translation with a small manager
 _TRY_MAX_SIZE = 60
 _CHAIN_MIN_SIZE = 500
@@ -709,6 +710,9 @@ def _explore(formula: Formula, max_states: int, atom_order: list[str],
     leaves = leaves or {}
     enc, init, levels = _encode(formula, atom_order, leaves)
     natoms = len(levels)
+    if budget is not None and len(enc.plan) > _MANY_VARS:
+        # every state costs more with many variables (and such attempts fail more often)
+        budget //= 2
     bdd = enc.bdd
     ne = enc._nonempty()
     care = enc.care
