@@ -250,3 +250,20 @@ def histories(draw, arena, exits):
             h.append(v)
         out.add(tuple(h))
     return out
+
+
+LABEL_ATOMS = ("g", "a", "b", "e", "f")
+
+
+def random_labelled_arena(rng, n_max=6):
+    """A random arena of 2..``n_max`` vertices, 1–3 successors each, every vertex labelled
+    with up to two of :data:`LABEL_ATOMS`."""
+    n = rng.randint(2, n_max)
+    owners = [rng.randint(0, 1) for _ in range(n)]
+    succs = [sorted(set(rng.randrange(n) for _ in range(rng.randint(1, 3)))) for _ in range(n)]
+    labels = [frozenset(rng.sample(LABEL_ATOMS, rng.randint(0, 2))) for _ in range(n)]
+    off, tgt = [0], []
+    for s in succs:
+        tgt.extend(s)
+        off.append(len(tgt))
+    return Arena.from_csr(owners, off, tgt, [f"v{i}" for i in range(n)], labels)

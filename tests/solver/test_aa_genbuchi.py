@@ -11,7 +11,7 @@ from hrspec.solver.aa_genbuchi import genbuchi_values, solve_aa_genbuchi
 from hrspec.solver.assume_admissible import solve_assume_admissible
 from tests.solver import automata as AU
 from tests.solver import checker as CK
-from tests.solver.test_aa_general import _random_arena
+from tests.solver.strategies import random_labelled_arena
 
 MARKS = ("e", "f", "a")
 
@@ -22,7 +22,7 @@ def _marks(arena, k):
 
 
 def _case(rng):
-    arena = _random_arena(rng, 7)
+    arena = random_labelled_arena(rng, 7)
     task = rng.choice([AU.dfa_eventually("g"), AU.dfa_sequence("a", "b")])
     k = rng.randint(1, 3)
     exits = [v for v in range(1, arena.num_vertices) if rng.random() < 0.15]
@@ -87,6 +87,6 @@ def test_environment_values_are_those_of_the_buchi_reduction():
 
 
 def test_values_of_an_arena_without_marks_are_losing_where_no_play_ends():
-    arena = _random_arena(random.Random(1), 4)
+    arena = random_labelled_arena(random.Random(1), 4)
     assert list(genbuchi_values(arena, [bytes(arena.num_vertices)], 1)) == \
         [-1] * arena.num_vertices

@@ -30,6 +30,7 @@ from tests.oracles import aa_general as OR
 from tests.solver.el_strategies import arena_of, objectives, tiny_games, to_condition
 from tests.solver import automata as AU
 from tests.solver import checker as CK
+from tests.solver.strategies import random_labelled_arena
 
 
 @st.composite
@@ -150,26 +151,11 @@ def test_the_environment_objective_matters_beyond_buchi():
 # --------------------------------------------------------------------------- on products
 
 
-ATOMS = ("g", "a", "b", "e", "f")
-
-
-def _random_arena(rng, n_max=6):
-    n = rng.randint(2, n_max)
-    owners = [rng.randint(0, 1) for _ in range(n)]
-    succs = [sorted(set(rng.randrange(n) for _ in range(rng.randint(1, 3)))) for _ in range(n)]
-    labels = [frozenset(rng.sample(ATOMS, rng.randint(0, 2))) for _ in range(n)]
-    off, tgt = [0], []
-    for s in succs:
-        tgt.extend(s)
-        off.append(len(tgt))
-    return Arena.from_csr(owners, off, tgt, [f"v{i}" for i in range(n)], labels)
-
-
 def test_gf_conjunctions_agree_with_the_buchi_reduction():
     rng = random.Random(3)
     compared = 0
     for _ in range(100):
-        arena = _random_arena(rng)
+        arena = random_labelled_arena(rng)
         task = rng.choice([AU.dfa_eventually("g"), AU.dfa_sequence("a", "b"), AU.dba_gf("g")])
         k = rng.randint(0, 2)
         dbas = [AU.dba_gf("e"), AU.dba_gf("f")][:k]
@@ -192,7 +178,7 @@ def test_product_strategies_pass_the_independent_checker():
     rng = random.Random(9)
     wins = 0
     for _ in range(120):
-        arena = _random_arena(rng, 5)
+        arena = random_labelled_arena(rng, 5)
         dfa = rng.choice([AU.dfa_eventually("g"), AU.dfa_sequence("a", "b")])
         dbas = [AU.dba_gf("e")]
         sol = solve_aa_general(arena, dfa, Assumption(tuple(dbas), EL.Inf(0)), initial=[0], read="all")
@@ -216,7 +202,7 @@ def test_products_reduce_to_the_arena_game(seed, k1, k2, op):
     is the arena itself: ``solve_aa_general`` must equal ``solve_aa_el`` on vertex sets, and
     its strategy must be AA-winning for the oracle on the arena."""
     rng = random.Random(seed)
-    arena = _random_arena(rng)
+    arena = random_labelled_arena(rng)
     n = arena.num_vertices
     cond = (op, [(k1, 0), (k2, 1)])
     ass = Assumption((_state_automaton("e"), _state_automaton("f")), to_condition(cond))
@@ -298,7 +284,7 @@ def test_merged_products_give_the_same_answers_and_moves():
     rng = random.Random(21)
     merged_some = wins = 0
     for _ in range(80):
-        arena = _random_arena(rng, 6)
+        arena = random_labelled_arena(rng, 6)
         dfa = AU.dfa_eventually("g")
         ass = Assumption((AU.dba_gf("e"),), EL.Inf(0))
         plain = solve_aa_general(arena, dfa, ass, initial=[0], read="all")
