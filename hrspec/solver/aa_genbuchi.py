@@ -25,6 +25,7 @@ from collections.abc import Iterable, Sequence
 from hrspec.automata.dfa import DBA
 from hrspec.games.arena import ENVIRONMENT, SYSTEM, Arena
 from hrspec.games.product import ProductGame, build_product_game
+from hrspec.graphs import strongly_connected_components
 from hrspec.solver.admissibility import Admissibility, dominated_edges, help_states
 from hrspec.solver.assume_admissible import (AASolution, AAStrategy, Memory, aa_parity_game,
                                              system_admissibility)
@@ -130,7 +131,7 @@ def _cooperative(g: _Graph, sets: Sequence[bytes | bytearray], n: int) -> bytear
     connected set with an edge, meeting each set)."""
     live = bytearray([1]) * n
     while True:
-        comps = _sccs(g, live)
+        comps = strongly_connected_components(g.succ, live)
         good = [c for c in comps if _cyclic(g, c, live) and all(any(s[v] for v in c)
                                                                  for s in sets)]
         keep = bytearray(n)
@@ -157,56 +158,6 @@ def _cyclic(g: _Graph, comp: list[int], live: bytearray) -> bool:
         return True
     v = comp[0]
     return v in g.succ[v]
-
-
-def _sccs(g: _Graph, live: bytearray) -> list[list[int]]:
-    """Strongly connected components of the live vertices (iterative Tarjan)."""
-    n = len(g.succ)
-    index = [-1] * n
-    low = [0] * n
-    on = bytearray(n)
-    stack: list[int] = []
-    out: list[list[int]] = []
-    counter = 0
-    for root in range(n):
-        if not live[root] or index[root] >= 0:
-            continue
-        work = [(root, 0)]
-        index[root] = low[root] = counter
-        counter += 1
-        stack.append(root)
-        on[root] = 1
-        while work:
-            v, i = work[-1]
-            succ = g.succ[v]
-            if i < len(succ):
-                work[-1] = (v, i + 1)
-                w = succ[i]
-                if not live[w]:
-                    continue
-                if index[w] < 0:
-                    index[w] = low[w] = counter
-                    counter += 1
-                    stack.append(w)
-                    on[w] = 1
-                    work.append((w, 0))
-                elif on[w]:
-                    low[v] = min(low[v], index[w])
-                continue
-            work.pop()
-            if work:
-                u = work[-1][0]
-                low[u] = min(low[u], low[v])
-            if low[v] == index[v]:
-                comp = []
-                while True:
-                    w = stack.pop()
-                    on[w] = 0
-                    comp.append(w)
-                    if w == v:
-                        break
-                out.append(comp)
-    return out
 
 
 def genbuchi_values(arena: Arena, sets: Sequence[bytes | bytearray], player: int) -> array:

@@ -44,6 +44,7 @@ from typing import Any
 from hrspec.automata.bdd import Guard, guard_key, manager, pick_letter, var
 from hrspec.automata.dfa import DBA
 from hrspec.errors import LimitExceededError, UnsupportedFormulaError
+from hrspec.graphs import strongly_connected_components
 from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula, Op
 from hrspec.logic.printer import to_str
@@ -287,48 +288,11 @@ class _Exploration:
 
 
 def _sccs(n: int, succ: list[list[int]]) -> list[int]:
-    """Strongly connected component id of each state (iterative Tarjan)."""
-    index = [-1] * n
-    low = [0] * n
-    on = [False] * n
+    """Strongly connected component id of each state."""
     comp = [-1] * n
-    stack: list[int] = []
-    counter = 0
-    ncomp = 0
-    for root in range(n):
-        if index[root] != -1:
-            continue
-        work = [(root, 0)]
-        index[root] = low[root] = counter
-        counter += 1
-        stack.append(root)
-        on[root] = True
-        while work:
-            v, pi = work[-1]
-            if pi < len(succ[v]):
-                work[-1] = (v, pi + 1)
-                w = succ[v][pi]
-                if index[w] == -1:
-                    index[w] = low[w] = counter
-                    counter += 1
-                    stack.append(w)
-                    on[w] = True
-                    work.append((w, 0))
-                elif on[w]:
-                    low[v] = min(low[v], index[w])
-                continue
-            work.pop()
-            if work:
-                u = work[-1][0]
-                low[u] = min(low[u], low[v])
-            if low[v] == index[v]:
-                while True:
-                    w = stack.pop()
-                    on[w] = False
-                    comp[w] = ncomp
-                    if w == v:
-                        break
-                ncomp += 1
+    for i, states in enumerate(strongly_connected_components(succ)):
+        for q in states:
+            comp[q] = i
     return comp
 
 
