@@ -44,29 +44,41 @@ from hrspec.logic.ast import Formula, Op  # noqa: E402
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa  # noqa: E402
 
 
-def to_ltlf2dfa(f: Formula) -> str:
-    """``f`` in LTLf2DFA's syntax (derived operators rewritten)."""
-    a = [to_ltlf2dfa(k) for k in f.args]
-    op = f.op
-    simple = {Op.TRUE: "true", Op.FALSE: "false", Op.LAST: "WX(false)"}
-    if op in simple:
-        return simple[op]
-    if op is Op.ATOM:
-        return f.name  # type: ignore[return-value]
-    if op is Op.NOT:
-        return f"!({a[0]})"
+def _printer(simple: dict, atom, prefix: dict):
+    """A fully parenthesised printer with the given constants, atom spelling and unary
+    operators; ``W`` and ``M`` rewritten (neither target tool has both)."""
     infix = {Op.AND: " & ", Op.OR: " | ", Op.IMPLIES: " -> ", Op.IFF: " <-> ",
              Op.UNTIL: " U ", Op.RELEASE: " R "}
-    if op in infix:
-        return "(" + infix[op].join(f"({x})" for x in a) + ")"
-    prefix = {Op.NEXT: "X", Op.WNEXT: "WX", Op.EVENTUALLY: "F", Op.ALWAYS: "G"}
-    if op in prefix:
-        return f"{prefix[op]}({a[0]})"
-    if op is Op.WUNTIL:
-        return f"((({a[0]}) U ({a[1]})) | G({a[0]}))"
-    if op is Op.SRELEASE:
-        return f"(({a[1]}) U (({a[0]}) & ({a[1]})))"
-    raise ValueError(op)
+
+    def show(f: Formula) -> str:
+        a = [show(k) for k in f.args]
+        op = f.op
+        if op in simple:
+            return simple[op]
+        if op is Op.ATOM:
+            return atom(f.name)
+        if op is Op.NOT:
+            return f"!({a[0]})"
+        if op in infix:
+            return "(" + infix[op].join(f"({x})" for x in a) + ")"
+        if op in prefix:
+            return f"{prefix[op]}({a[0]})"
+        if op is Op.WUNTIL:
+            return f"((({a[0]}) U ({a[1]})) | G({a[0]}))"
+        if op is Op.SRELEASE:
+            return f"(({a[1]}) U (({a[0]}) & ({a[1]})))"
+        raise ValueError(op)
+
+    return show
+
+
+_to_ltlf2dfa = _printer({Op.TRUE: "true", Op.FALSE: "false", Op.LAST: "WX(false)"}, str,
+                        {Op.NEXT: "X", Op.WNEXT: "WX", Op.EVENTUALLY: "F", Op.ALWAYS: "G"})
+
+
+def to_ltlf2dfa(f: Formula) -> str:
+    """``f`` in LTLf2DFA's syntax (derived operators rewritten)."""
+    return _to_ltlf2dfa(f)
 
 
 _LYDIA_NAME = re.compile(r"[a-z_][a-z0-9_]*")
@@ -83,6 +95,11 @@ def lydia_atom(name: str) -> str:
     raise ValueError(f"atom {name!r} cannot be written in Lydia's syntax")
 
 
+_to_lydia = _printer({Op.TRUE: "!(false)", Op.FALSE: "false", Op.LAST: "X(false)"},
+                     lydia_atom,
+                     {Op.NEXT: "X[!]", Op.WNEXT: "X", Op.EVENTUALLY: "F", Op.ALWAYS: "G"})
+
+
 def to_lydia(f: Formula) -> str:
     """``f`` in Lydia's LTLf syntax, fully parenthesised, with the same meaning on every
     trace, the empty one included.
@@ -91,27 +108,7 @@ def to_lydia(f: Formula) -> str:
     ``true`` is written ``!(false)`` and ``last`` ``X(false)`` (Lydia's bare ``X`` is weak);
     ``W`` and ``M`` are rewritten (Lydia has neither).
     """
-    a = [to_lydia(k) for k in f.args]
-    op = f.op
-    simple = {Op.TRUE: "!(false)", Op.FALSE: "false", Op.LAST: "X(false)"}
-    if op in simple:
-        return simple[op]
-    if op is Op.ATOM:
-        return lydia_atom(f.name)  # type: ignore[arg-type]
-    if op is Op.NOT:
-        return f"!({a[0]})"
-    infix = {Op.AND: " & ", Op.OR: " | ", Op.IMPLIES: " -> ", Op.IFF: " <-> ",
-             Op.UNTIL: " U ", Op.RELEASE: " R "}
-    if op in infix:
-        return "(" + infix[op].join(f"({x})" for x in a) + ")"
-    prefix = {Op.NEXT: "X[!]", Op.WNEXT: "X", Op.EVENTUALLY: "F", Op.ALWAYS: "G"}
-    if op in prefix:
-        return f"{prefix[op]}({a[0]})"
-    if op is Op.WUNTIL:
-        return f"((({a[0]}) U ({a[1]})) | G({a[0]}))"
-    if op is Op.SRELEASE:
-        return f"(({a[1]}) U (({a[0]}) & ({a[1]})))"
-    raise ValueError(op)
+    return _to_lydia(f)
 
 
 def child_cpu(cmd: list[str], timeout: float, mem_gb: float | None = None
