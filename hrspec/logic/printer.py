@@ -8,6 +8,7 @@
 
 from __future__ import annotations
 
+import functools
 from typing import Literal
 
 from hrspec.logic.ast import ATOM_RE, Formula, Op
@@ -26,6 +27,9 @@ _ATOMIC = 6
 _SYMBOL = {Op.IFF: "<->", Op.IMPLIES: "->", Op.OR: "|", Op.AND: "&", Op.UNTIL: "U",
            Op.RELEASE: "R", Op.WUNTIL: "W", Op.SRELEASE: "M"}
 _RIGHT_ASSOC = {Op.IFF, Op.IMPLIES, Op.UNTIL, Op.RELEASE, Op.WUNTIL, Op.SRELEASE}
+_SPACED = {op: f" {sym} " for op, sym in _SYMBOL.items()}
+_WORDS_LTL = {Op.NOT: "!", Op.NEXT: "X ", Op.WNEXT: "WX ", Op.EVENTUALLY: "F ", Op.ALWAYS: "G "}
+_WORDS_LTLF = {**_WORDS_LTL, Op.NEXT: "X[!] "}
 
 
 def atom_to_str(name: str) -> str:
@@ -36,6 +40,11 @@ def atom_to_str(name: str) -> str:
     if "\n" in name:
         raise ValueError(f"atom name {name!r} cannot be written in formula syntax")
     return '"' + name.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+@functools.lru_cache(maxsize=4096)
+def _atom(name: str) -> str:
+    return atom_to_str(name)
 
 
 def _prec(f: Formula) -> int:
@@ -52,43 +61,41 @@ def to_str(f: Formula, logic: Literal["ltl", "ltlf"] = "ltlf") -> str:
     In ``"ltlf"`` strong next prints as ``X[!]``; in ``"ltl"`` as ``X``.
     """
     parts: list[str] = []
-    stack: list[object] = [f]
-    strong = "X[!] " if logic == "ltlf" else "X "
+    stack: list[Formula | str] = [f]
+    words = _WORDS_LTLF if logic == "ltlf" else _WORDS_LTL
+    push, emit = stack.append, parts.append
     while stack:
         item = stack.pop()
-        if isinstance(item, str):
-            parts.append(item)
+        if type(item) is str:
+            emit(item)
             continue
-        assert isinstance(item, Formula)
-        op = item.op
+        op = item.op  # type: ignore[union-attr]
+        args = item.args  # type: ignore[union-attr]
         if op is Op.ATOM:
-            parts.append(atom_to_str(item.name or ""))
-        elif op in (Op.TRUE, Op.FALSE, Op.LAST):
-            parts.append(op.value)
-        elif op is Op.NOT:
-            stack.extend(_wrap(item.args[0], _UNARY_PREC)[::-1])
-            parts.append("!")
-        elif len(item.args) == 1:
-            word = {Op.NEXT: strong, Op.WNEXT: "WX ", Op.EVENTUALLY: "F ", Op.ALWAYS: "G "}[op]
-            parts.append(word)
-            stack.extend(_wrap(item.args[0], _UNARY_PREC)[::-1])
+            emit(_atom(item.name or ""))  # type: ignore[union-attr]
+        elif not args:
+            emit(op.value)
+        elif len(args) == 1:
+            emit(words[op])
+            _push(push, args[0], _UNARY_PREC)
         else:
             prec = _PREC[op]
-            pieces: list[object] = []
-            last = len(item.args) - 1
-            for i, child in enumerate(item.args):
-                if op in _RIGHT_ASSOC:
-                    need = prec if i == last else prec + 1
-                else:  # n-ary & and |
-                    need = prec + 1
+            symbol = _SPACED[op]
+            last = len(args) - 1
+            right = op in _RIGHT_ASSOC
+            for i in range(last, -1, -1):
+                _push(push, args[i], prec if right and i == last else prec + 1)
                 if i:
-                    pieces.append(f" {_SYMBOL[op]} ")
-                pieces.extend(_wrap(child, need))
-            stack.extend(pieces[::-1])
+                    push(symbol)
     return "".join(parts)
 
 
-def _wrap(child: Formula, need: int) -> list[object]:
+def _push(push, child: Formula, need: int) -> None:
+    """Push ``child`` for printing, in parentheses when it binds looser than ``need``
+    (in reverse: the stack pops the opening one first)."""
     if _prec(child) >= need:
-        return [child]
-    return ["(", child, ")"]
+        push(child)
+    else:
+        push(")")
+        push(child)
+        push("(")
