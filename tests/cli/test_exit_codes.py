@@ -18,6 +18,7 @@ import pytest
 from hrspec.cli import main
 from hrspec.cli._status import EXIT_STATUS, GameStatus, RunStatus, Status, run_status
 from hrspec.controller.run import Verdict
+from tests.cli.helpers import run_cli, write
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -56,18 +57,6 @@ assume forall d in doors: G F open(d)
 task w: F at(f2)
 task f1: G !at(beta)
 """
-
-
-def write(tmp_path: Path, text: str, name: str = "s.hrs") -> str:
-    path = tmp_path / name
-    path.write_text(text, encoding="utf-8")
-    return str(path)
-
-
-def run_cli(capsys, *argv: str) -> tuple[int, list[str], str]:
-    status = main(list(argv))
-    out = capsys.readouterr()
-    return status, out.out.splitlines(), out.err
 
 
 # --------------------------------------------------------------------------- hrspec run

@@ -5,28 +5,15 @@ from __future__ import annotations
 
 import json
 import xml.etree.ElementTree as ET
-from pathlib import Path
 
 import pytest
 from hypothesis import given, strategies as st
 
-from hrspec.cli import main
 from hrspec.cli._status import RunStatus, run_status
 from hrspec.controller.scenarios import visit_steps
 from hrspec.logic import ast as A
 from tests.worlds import TOWER
-
-
-def write(tmp_path: Path, text: str, name: str = "s.hrs") -> str:
-    path = tmp_path / name
-    path.write_text(text, encoding="utf-8")
-    return str(path)
-
-
-def run_cli(capsys, *argv: str) -> tuple[int, list[str], str]:
-    status = main(list(argv))
-    out = capsys.readouterr()
-    return status, out.out.splitlines(), out.err
+from tests.cli.helpers import run_cli, write
 
 
 PATROL = TOWER + "task w (ltl): G F at(f1) & G F at(f2)\n"

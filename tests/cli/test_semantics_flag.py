@@ -16,6 +16,7 @@ import pytest
 from hrspec.formats.automaton import from_json
 from hrspec.cli import main
 from hrspec.world import Cell, load_spec
+from tests.cli.helpers import write
 
 STAIR_WARD = """\
 spec stair_ward
@@ -54,12 +55,6 @@ scenario up {
 }
 """
 TASK_LINE = 31  # `task f1: G !at(ward)`
-
-
-def write(tmp_path, text: str, name: str = "s.hrs") -> str:
-    p = tmp_path / name
-    p.write_text(text, encoding="utf-8")
-    return str(p)
 
 
 def with_line(word: str) -> str:
