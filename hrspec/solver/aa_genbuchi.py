@@ -27,6 +27,7 @@ from hrspec.games.arena import ENVIRONMENT, SYSTEM, Arena
 from hrspec.games.product import ProductGame, build_product_game
 from hrspec.graphs import strongly_connected_components
 from hrspec.solver.admissibility import Admissibility, dominated_edges, help_states
+from hrspec.solver.attractor import reach_within
 from hrspec.solver.assume_admissible import (AASolution, AAStrategy, Memory, aa_parity_game,
                                              system_admissibility)
 
@@ -305,19 +306,7 @@ def _alone(arena: Arena, sets: list[bytes], starts: list[int], exits: frozenset[
     """Whether the environment wins the assumption from every vertex a play from ``starts``
     reaches before an exit (exits absorbing, in every set)."""
     won = bytes(1 if v in exits else 0 for v in range(arena.num_vertices))
-    region = genbuchi_region(arena, sets, ENVIRONMENT, won)
-    seen = set(starts)
-    todo = list(seen)
-    while todo:
-        v = todo.pop()
-        if not region[v]:
-            return False
-        if v not in exits:
-            for w in arena.successors(v):
-                if w not in seen:
-                    seen.add(w)
-                    todo.append(w)
-    return True
+    return reach_within(arena, genbuchi_region(arena, sets, ENVIRONMENT, won), starts, exits)
 
 
 def _solve(game: ProductGame, sys_adm: Admissibility, env_adm: Admissibility,

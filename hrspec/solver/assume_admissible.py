@@ -76,7 +76,7 @@ from hrspec.games.arena import ENVIRONMENT, SYSTEM, Arena, csr_from_lists
 from hrspec.games.product import (ProductGame, assumption_automata, build_product_game,
                                   read_mask)
 from hrspec.solver.admissibility import Admissibility, admissibility
-from hrspec.solver.attractor import AttractorWorkspace, solve_reachability
+from hrspec.solver.attractor import AttractorWorkspace, reach_within, solve_reachability
 from hrspec.solver.buchi import solve_buchi
 from hrspec.solver.objectives import Buchi, Reach, solve_cooperative
 from hrspec.solver.parity import solve_parity
@@ -174,18 +174,7 @@ def _environment_always_wins(arena: Arena, dbas: tuple, initial: tuple, exits: t
         return jit.environment_reaches(arena, seeds, initial, exits)
     won = _mask(arena.num_vertices, AttractorWorkspace(arena).attract(ENVIRONMENT, sorted(seeds),
                                                                      None, None))
-    ends = set(exits)
-    reached = set(initial)
-    todo = list(reached)
-    for v in todo:  # the vertices plays reach (exits end them)
-        if not won[v]:
-            return False
-        if v not in ends:
-            for w in arena.successors(v):
-                if w not in reached:
-                    reached.add(w)
-                    todo.append(w)
-    return True
+    return reach_within(arena, won, initial, set(exits))
 
 
 

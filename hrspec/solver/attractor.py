@@ -10,7 +10,8 @@ from hrspec.errors import GameError
 from hrspec.games.arena import Arena
 from hrspec.solver.zero_sum import ZeroSumSolution
 
-__all__ = ["AttractorWorkspace", "attractor", "solve_reachability", "solve_safety", "vertex_mask"]
+__all__ = ["AttractorWorkspace", "attractor", "reach_within", "solve_reachability", "solve_safety",
+           "vertex_mask"]
 
 
 def vertex_mask(arena: Arena, vertices: Iterable[int]) -> bytearray:
@@ -161,6 +162,23 @@ class AttractorWorkspace:
     def in_last(self, v: int) -> bool:
         """Whether ``v`` belongs to the most recent attractor."""
         return self.mark[v] == self.stamp
+
+
+def reach_within(arena: Arena, region, starts: Iterable[int], ends) -> bool:
+    """Whether every vertex that plays from ``starts`` reach lies in ``region`` (a mask);
+    plays stop at the vertices of ``ends``."""
+    seen = set(starts)
+    todo = list(seen)
+    while todo:
+        v = todo.pop()
+        if not region[v]:
+            return False
+        if v not in ends:
+            for w in arena.successors(v):
+                if w not in seen:
+                    seen.add(w)
+                    todo.append(w)
+    return True
 
 
 def attractor(arena: Arena, player: int, target: Iterable[int]) -> tuple[frozenset[int], dict[int, int]]:
