@@ -658,18 +658,17 @@ class WorldProblem:
 
     def _arena(self, layer: int, ctx: str, held: frozenset[str] | None = None) -> tuple:
         """``(arena, vertices, g, states, exits, starts)`` of G^layer_ctx (the part reached
-        from the starts holding ``held``, when given), built once; reduced
-        (:meth:`_reduces`) or explicit."""
+        from the starts holding ``held``, when given), built once; marked (:meth:`_marked`),
+        reduced (:meth:`_reduces`) or explicit."""
         data = self._arenas.get((layer, ctx, held))
         if data is None:
             doors = self._marked(layer, ctx)
+            task_atoms = frozenset(atoms_of(self.spec.task(ctx)))
             if doors is not None:
-                arena, vertices, g = marked_arena(
-                    self.world, layer, ctx, doors, frozenset(atoms_of(self.spec.task(ctx))),
-                    held=held, stays=True)
+                arena, vertices, g = marked_arena(self.world, layer, ctx, doors, task_atoms,
+                                                  held=held, stays=True)
                 starts = vertices.starts
             elif self._reduces(layer, ctx):
-                task_atoms = frozenset(atoms_of(self.spec.task(ctx)))
                 arena, vertices, g = reduced_arena(self.world, layer, ctx,
                                                    self._assumption(layer, ctx), task_atoms,
                                                    held=held, stays=True)
