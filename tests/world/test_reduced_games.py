@@ -95,50 +95,30 @@ def compare(spec, rng: random.Random, plays: int = 2, length: int = 4,
     return n
 
 
-def test_the_reference_spec_solves_alike_reduced_and_explicit():
-    assert compare(load_reference_spec(), random.Random(0), plays=4) > 100
+@pytest.mark.parametrize("games, seed", [("reduced", 0), ("marked", 1)])
+def test_the_reference_spec_solves_alike_and_explicit(games, seed):
+    assert compare(load_reference_spec(), random.Random(seed), plays=4, games=games) > 100
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("games", ["reduced", "marked"])
 @SETTINGS
 @given(st.integers(0, 2**32 - 1))
-def test_random_worlds_solve_alike_reduced_and_explicit(seed):
+def test_random_worlds_solve_alike_and_explicit(games, seed):
     spec = load_spec(random_world(random.Random(seed)).text, "<random world>")
-    compare(spec, random.Random(seed))
+    compare(spec, random.Random(seed), games=games)
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("games", ["reduced", "marked"])
 @settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.sampled_from([(1, 2, 2, 2), (1, 2, 3, 3), (1, 3, 3, 2), (2, 2, 3, 2), (1, 4, 3, 2),
                         (2, 2, 2, 2)]),
        st.sampled_from(["reach", "patrol"]), st.integers(0, 3))
-def test_buildings_with_several_doors_per_wall_solve_alike(size, mission, seed):
+def test_buildings_with_several_doors_per_wall_solve_alike(games, size, mission, seed):
     f, r, c, k = size
     spec = building_spec(BuildingParams(f, r, c, doors_per_wall=k, seed=seed, mission=mission))
-    compare(spec, random.Random(seed), plays=1)
-
-
-def test_the_reference_spec_solves_alike_marked_and_explicit():
-    assert compare(load_reference_spec(), random.Random(1), plays=4, games="marked") > 100
-
-
-@pytest.mark.slow
-@SETTINGS
-@given(st.integers(0, 2**32 - 1))
-def test_random_worlds_solve_alike_marked_and_explicit(seed):
-    spec = load_spec(random_world(random.Random(seed)).text, "<random world>")
-    compare(spec, random.Random(seed), games="marked")
-
-
-@pytest.mark.slow
-@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.sampled_from([(1, 2, 2, 2), (1, 2, 3, 3), (1, 3, 3, 2), (2, 2, 3, 2), (1, 4, 3, 2),
-                        (2, 2, 2, 2)]),
-       st.sampled_from(["reach", "patrol"]), st.integers(0, 3))
-def test_buildings_with_several_doors_per_wall_solve_alike_marked(size, mission, seed):
-    f, r, c, k = size
-    spec = building_spec(BuildingParams(f, r, c, doors_per_wall=k, seed=seed, mission=mission))
-    compare(spec, random.Random(seed), plays=1, games="marked")
+    compare(spec, random.Random(seed), plays=1, games=games)
 
 
 def test_a_marked_path_is_one_door_state_and_passes_the_marks_of_its_open_doors():
