@@ -539,19 +539,6 @@ class _Reduced(_Codes):
         return (t, x & (self.tatoms | self.hold), 0)
 
     # -- the door diagrams ---------------------------------------------------------
-    def _cofactors(self, res: tuple, atom: str) -> tuple[tuple, tuple]:
-        """``res`` with ``atom`` false and true (classes with no door state left dropped)."""
-        bdd = manager()
-        out = []
-        for value in (False, True):
-            part = []
-            for c, f in res:
-                f2 = bdd.let({atom: value}, f)
-                if f2 != bdd.false:
-                    part.append((c, f2))
-            out.append(tuple(part))
-        return out[0], out[1]
-
     def root(self, p: int, by: int, rest: frozenset[str]):
         """The vertex key of the diagram of the environment's moves from DBA state ``p`` at
         the state coded ``by`` that lead to held set ``rest``."""
