@@ -15,16 +15,21 @@ References: a ref ``>= 0`` is the index of a node, a ref ``< 0`` is the leaf of 
 from __future__ import annotations
 
 import heapq
+import itertools
 import operator
+import os
+import sys
+import time
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 from hrspec.automata.bdd import Guard, manager, var
 from hrspec.errors import LimitExceededError
 
 __all__ = ["Diagram", "DiagramEdges", "NodeTable", "from_rows", "product", "product_pruned",
-           "minimize_diagram"]
+           "minimize_diagram", "compiled_kernels", "load_kernels"]
 
 Node = tuple[int, int, int]
 
@@ -87,6 +92,10 @@ class Diagram:
     @property
     def num_states(self) -> int:
         return len(self.roots)
+
+    @property
+    def num_nodes(self) -> int:
+        return len(self.nodes)
 
     def step(self, state: int, letter: Iterable[str]) -> int:
         """The successor of ``state`` on ``letter`` (the set of true atoms)."""
@@ -284,11 +293,30 @@ def product_pruned(a: Diagram, acc_a: frozenset[int], b: Diagram, acc_b: frozens
     ``{"and", "or", "xor"}``: reachable pairs, numbered as found (0 initial), and which
     accept.  A pair with a sink of either side that decides ``op`` (a rejecting sink for
     ``and``, an accepting one for ``or``) is one sink state: the product is not explored
-    below it."""
+    below it.  Large products are walked by the compiled kernel once it pays (see
+    :func:`compiled_kernels`), with the same result."""
     atoms, b = _product_levels(a, b, levels)
-    f = {"and": lambda x, y: x and y, "or": lambda x, y: x or y,
-         "xor": lambda x, y: x != y}[op]
-    decided = {"and": False, "or": True}.get(op)
+    jit = _kernels(a.num_nodes + b.num_nodes + a.num_states * b.num_states)
+    if jit is not None:
+        return _product_pruned_jit(jit, a, acc_a, b, acc_b, op, atoms, max_states)
+    with _python_work():
+        return _product_pruned_py(a, acc_a, b, acc_b, op, atoms, max_states)
+
+
+_DECIDED = {"and": False, "or": True}
+
+
+def _accepts(op: str, x: bool, y: bool) -> bool:
+    return (x and y) if op == "and" else (x or y) if op == "or" else x != y
+
+
+def _product_pruned_py(a: Diagram, acc_a: frozenset[int], b: Diagram, acc_b: frozenset[int],
+                       op: str, atoms: tuple[str, ...], max_states: int
+                       ) -> tuple[Diagram, list[bool]]:
+    """:func:`product_pruned` in Python, ``b`` over levels that agree with ``atoms``."""
+    if op not in ("and", "or", "xor"):
+        raise ValueError(f"unknown operation {op!r}")
+    decided = _DECIDED.get(op)
     dom_a = _absorbing(a, acc_a, decided)
     dom_b = _absorbing(b, acc_b, decided)
     states: _PairStates = _PairStates(max_states)
@@ -302,9 +330,195 @@ def product_pruned(a: Diagram, acc_a: frozenset[int], b: Diagram, acc_b: frozens
     walk = _PairWalk(a, b, atoms)
     roots = [~states.ids[None] if pq is None else walk.root((a.roots[pq[0]], b.roots[pq[1]]), leaf)
              for pq in states]
-    accepting = [bool(decided) if pq is None else f(pq[0] in acc_a, pq[1] in acc_b)
+    accepting = [bool(decided) if pq is None else _accepts(op, pq[0] in acc_a, pq[1] in acc_b)
                  for pq in states.pairs]
     return Diagram.unchecked(atoms, walk.out.nodes, roots), accepting
+
+
+def _product_pruned_jit(jit: Any, a: Diagram, acc_a: frozenset[int], b: Diagram,
+                        acc_b: frozenset[int], op: str, atoms: tuple[str, ...],
+                        max_states: int) -> tuple[Diagram, list[bool]]:
+    """:func:`product_pruned` by the compiled kernel (the same result)."""
+    if op not in ("and", "or", "xor"):
+        raise ValueError(f"unknown operation {op!r}")
+    import numpy as np
+
+    decided = _DECIDED.get(op)
+    pos = {x: i for i, x in enumerate(atoms)}
+    arrays = []
+    for d, acc in ((a, acc_a), (b, acc_b)):
+        x = _as_arrays(d, [pos[x] for x in d.atoms])
+        dom = np.zeros(d.num_states, np.uint8)
+        if decided is not None:  # the sinks that decide ``op`` (as :func:`_absorbing`)
+            sinks = np.flatnonzero(x[3] == ~np.arange(d.num_states, dtype=np.int32))
+            dom[[q for q in sinks.tolist() if (q in acc) == decided]] = 1
+        arrays.append((x, dom))
+    (xa, dom_a), (xb, dom_b) = arrays
+    out = jit.product_pruned(xa, xb, dom_a, dom_b, len(atoms), max_states)
+    if out is None:
+        raise LimitExceededError(f"automaton construction exceeded {max_states} states")
+    lev, lo, hi, roots, pa, pb = out
+    in_a = np.zeros(a.num_states + 1, np.bool_)
+    in_a[list(acc_a)] = True
+    in_b = np.zeros(b.num_states + 1, np.bool_)
+    in_b[list(acc_b)] = True
+    x, y = in_a[pa], in_b[pb]  # index -1 (the sink): the padding entry, never read
+    acc = (x & y) if op == "and" else (x | y) if op == "or" else (x != y)
+    acc[pa < 0] = bool(decided)
+    return _ArrayDiagram.of(atoms, (lev, lo, hi, roots)), acc.tolist()
+
+
+def _as_arrays(d: Diagram, level_map: Sequence[int] | None = None) -> tuple[Any, ...]:
+    """``(lev, lo, hi, roots)`` of ``d`` as int32 arrays, levels renamed by ``level_map``."""
+    import numpy as np
+
+    if isinstance(d, _ArrayDiagram):
+        lev, lo, hi, roots = d.arrays
+    else:
+        flat = np.fromiter(itertools.chain.from_iterable(d.nodes), np.int32,
+                           3 * len(d.nodes)).reshape(-1, 3)
+        lev, lo, hi = flat[:, 0].copy(), flat[:, 1].copy(), flat[:, 2].copy()
+        roots = np.asarray(d.roots, np.int32)
+    if level_map is not None and len(lev) and list(level_map) != list(range(len(level_map))):
+        lev = np.asarray(level_map, np.int32)[lev]
+    return lev, lo, hi, roots
+
+
+def _from_arrays(atoms: tuple[str, ...], lev: Any, lo: Any, hi: Any, roots: Any) -> Diagram:
+    return Diagram.unchecked(atoms, list(zip(lev.tolist(), lo.tolist(), hi.tolist())),
+                             roots.tolist())
+
+
+_NODES, _ROOTS = Diagram.nodes, Diagram.roots  # the slots' descriptors
+
+
+class _ArrayDiagram(Diagram):
+    """A :class:`Diagram` made by the compiled kernels, held as their arrays; its ``nodes``
+    and ``roots`` tuples are built on first access (intermediate automata of a translation
+    go from kernel to kernel without them).  Equal to the plain diagram of the same
+    fields."""
+
+    __slots__ = ("arrays",)
+
+    @classmethod
+    def of(cls, atoms: tuple[str, ...], arrays: tuple[Any, ...]) -> _ArrayDiagram:
+        obj = object.__new__(cls)
+        object.__setattr__(obj, "atoms", atoms)
+        object.__setattr__(obj, "arrays", arrays)
+        return obj
+
+    @property  # type: ignore[override]
+    def nodes(self) -> tuple[Node, ...]:
+        try:
+            return _NODES.__get__(self)
+        except AttributeError:
+            lev, lo, hi, _ = self.arrays
+            value = tuple(zip(lev.tolist(), lo.tolist(), hi.tolist()))
+            _NODES.__set__(self, value)
+            return value
+
+    @property  # type: ignore[override]
+    def roots(self) -> tuple[int, ...]:
+        try:
+            return _ROOTS.__get__(self)
+        except AttributeError:
+            value = tuple(self.arrays[3].tolist())
+            _ROOTS.__set__(self, value)
+            return value
+
+    @property
+    def num_states(self) -> int:
+        return len(self.arrays[3])
+
+    @property
+    def num_nodes(self) -> int:
+        return len(self.arrays[0])
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Diagram):
+            return NotImplemented
+        return (self.atoms, self.nodes, self.roots) == (other.atoms, other.nodes, other.roots)
+
+    __hash__ = Diagram.__hash__
+
+
+#: Products and minimisations with fewer nodes than this stay in Python.
+JIT_MIN_NODES = 1500
+#: CPU seconds of large products and minimisations in Python after which a process loads
+#: the compiled kernels (about their loading time: the kernels pay once a process has this
+#: much such work, and never cost more than it).
+JIT_LOAD_AFTER = 1.0
+_PY_SECONDS = [0.0]
+_JIT_STATE: list = []  # [module] once loaded, [None] when it cannot be
+
+
+def compiled_kernels(load: bool = False) -> Any:
+    """The compiled kernels (:mod:`hrspec.automata.diagram_jit`) when they are in this
+    process; with ``load``, also when their machine code is in numba's cache (they are then
+    loaded, about a second).  None otherwise."""
+    if not _JIT_STATE:
+        mod = sys.modules.get("hrspec.automata.diagram_jit")
+        if mod is None:
+            if not load:
+                return None
+            if not _cache_ready():
+                _JIT_STATE.append(None)
+                return None
+            return load_kernels()
+        _JIT_STATE.append(mod)
+    return _JIT_STATE[0]
+
+
+def load_kernels() -> Any:
+    """Load the compiled kernels into this process (compiling them into numba's cache the
+    first time, which takes a while) and use them for large products and minimisations
+    from now on; returns their module, or None without numba."""
+    try:
+        from hrspec.automata import diagram_jit as mod
+    except ImportError:  # pragma: no cover - numba is a dependency
+        mod = None
+    else:
+        mod.warm_up()
+    _JIT_STATE[:] = [mod]
+    return mod
+
+
+def _cache_ready() -> bool:
+    """Whether loading the kernels takes about a second, not a compilation: their machine
+    code is in numba's cache next to the module, newer than its source (or numba's cache
+    is elsewhere, ``NUMBA_CACHE_DIR``), and numba compiles (``NUMBA_DISABLE_JIT`` unset)."""
+    if os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
+        return False
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return True
+    src = Path(__file__).with_name("diagram_jit.py")
+    tag = f"py{sys.version_info.major}{sys.version_info.minor}"
+    try:
+        born = src.stat().st_mtime
+        return any(p.stat().st_mtime >= born for p in
+                   (src.parent / "__pycache__").glob(f"diagram_jit._minimize-*.{tag}.nbi"))
+    except OSError:
+        return False
+
+
+def _kernels(size: int) -> Any:
+    """The kernels for a step on ``size`` nodes, or None for the Python path."""
+    if size < JIT_MIN_NODES:
+        return None
+    return compiled_kernels(load=_PY_SECONDS[0] >= JIT_LOAD_AFTER)
+
+
+class _python_work:
+    """Adds the CPU time of the block to the Python work that decides when to load the
+    kernels."""
+
+    __slots__ = ("t0",)
+
+    def __enter__(self) -> None:
+        self.t0 = time.process_time()
+
+    def __exit__(self, *exc: object) -> None:
+        _PY_SECONDS[0] += time.process_time() - self.t0
 
 
 class _PairStates:
@@ -516,6 +730,40 @@ def minimize_diagram(d: Diagram, initial: int, accepting: Callable[[int], bool],
     (Diagram, frozenset of int)
         The reachable, minimal, canonically numbered diagram and its accepting states.
     """
+    jit = _kernels(d.num_nodes)
+    if jit is not None and (not canonical or list(d.atoms) == sorted(d.atoms)
+                            or len(d.atoms) <= jit.MAX_GUARD_ATOMS):
+        return _minimize_jit(jit, d, initial, accepting, merge, canonical)
+    if d.num_nodes < JIT_MIN_NODES:
+        return _minimize_py(d, initial, accepting, merge, canonical)
+    with _python_work():
+        return _minimize_py(d, initial, accepting, merge, canonical)
+
+
+def _minimize_jit(jit: Any, d: Diagram, initial: int, accepting: Callable[[int], bool],
+                  merge: bool, canonical: bool) -> tuple[Diagram, frozenset[int]]:
+    """:func:`minimize_diagram` by the compiled kernel (the same result)."""
+    import numpy as np
+
+    lev, lo, hi, roots = _as_arrays(d)
+    n = d.num_states
+    acc = np.fromiter((bool(accepting(q)) for q in range(n)), np.uint8, n)
+    weight = None
+    if canonical and list(d.atoms) != sorted(d.atoms):
+        rank = {a: i for i, a in enumerate(sorted(d.atoms))}
+        weight = np.array([1 << (len(d.atoms) - 1 - rank[a]) for a in d.atoms], np.int64)
+    olev, olo, ohi, oroots, final = jit.minimize(lev, lo, hi, roots, acc, initial, merge,
+                                                 weight)
+    if canonical:  # a result, a plain diagram
+        out = _from_arrays(d.atoms, olev, olo, ohi, oroots)
+    else:  # an intermediate automaton (of a translation) for the next kernel
+        out = _ArrayDiagram.of(d.atoms, (olev, olo, ohi, oroots))
+    return out, frozenset(final.tolist())
+
+
+def _minimize_py(d: Diagram, initial: int, accepting: Callable[[int], bool], merge: bool,
+                 canonical: bool) -> tuple[Diagram, frozenset[int]]:
+    """:func:`minimize_diagram` in Python (the reference of the kernel)."""
     n = len(d.roots)
     nodes, roots = d.nodes, d.roots
     acc = [bool(accepting(q)) for q in range(n)]
