@@ -11,7 +11,9 @@ Each repetition runs, interleaved, fresh child processes of:
   (``WorldProblem.strategy``; its imports are not part of the figure).
 
 CPU seconds are the child's user + system time (``RUSAGE_CHILDREN``); the table shows the
-median over the repetitions and the ratio process / solving. ``--tree NAME=DIR`` (repeatable)
+median over the repetitions and the ratio process / solving.  The children may write and use
+bytecode caches (``PYTHONDONTWRITEBYTECODE`` removed, one warm-up run per tree first), as an
+installed package has them; without caches every changed module is compiled in every run. ``--tree NAME=DIR`` (repeatable)
 measures the source trees ``DIR`` (``PYTHONPATH``) side by side, interleaved — e.g. two ``git
 archive`` exports before and after a change::
 
@@ -61,8 +63,10 @@ print(json.dumps({"solve_cpu": total[0]}))
 
 
 def child_cpu(cmd: list[str], tree: Path = ROOT) -> tuple[float, str]:
-    """``(CPU seconds, stdout)`` of one child process importing hrspec from ``tree``."""
+    """``(CPU seconds, stdout)`` of one child process importing hrspec from ``tree``; the
+    child may write and use bytecode caches, as an installed package has them."""
     env = {**os.environ, "PYTHONPATH": str(tree)}
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     done = subprocess.run(cmd, capture_output=True, text=True, cwd=tree, check=True, env=env)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -74,6 +78,8 @@ def measure(spec: str, repeat: int, trees: dict[str, Path]) -> dict:
     py = sys.executable
     names = (*STAGES, "hrspec run", "solving")
     samples = {t: {k: [] for k in names} for t in trees}
+    for tree in trees.values():  # warm-up: bytecode caches, file system caches
+        child_cpu([py, "-m", "hrspec", "run", spec], tree)
     for _ in range(repeat):
         for t, tree in trees.items():
             for name, code in STAGES.items():

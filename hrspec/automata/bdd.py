@@ -47,9 +47,12 @@ In detail:
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import sys
-from collections.abc import Iterable
+import threading
+import types
+from collections.abc import Iterable, Iterator
 from typing import Any
 
 from hrspec.signals import deferred_signals
@@ -57,22 +60,123 @@ from hrspec.signals import deferred_signals
 __all__ = ["manager", "var", "declare", "Guard", "BACKEND", "guard_key", "pick_letter",
            "letter_to_guard", "evaluate", "cube_literals", "cudd_module"]
 
-# dd imports networkx (0.15-0.25 s of every start) only for graph exports hrspec does not use:
-# dd is imported with networkx hidden, and later imports of networkx work as usual.  Signals
-# wait until the import ends: dd.cudd's module setup runs code strings whose interruption
-# Cython reports as a warning and forgets.
-_hide = "networkx" not in sys.modules
-if _hide:
-    sys.modules["networkx"] = None  # type: ignore[assignment]
+#: dd's pure-Python modules that ``dd.cudd`` imports for what hrspec does not use (formula
+#: parsing, copying between managers, file formats, the pure-Python BDD); they take about half
+#: of dd's import time and are loaded on their first use (see :func:`_import_cudd`).
+LAZY_DD_MODULES = ("dd._copy", "dd._parser", "dd._utils", "dd.autoref", "dd.bdd")
+
+
+@contextlib.contextmanager
+def _networkx_hidden() -> Iterator[None]:
+    """dd imports networkx (0.15-0.25 s) only for graph exports hrspec does not use: inside
+    the block an import of networkx fails, as if it were not installed (later imports of
+    networkx work as usual)."""
+    hide = "networkx" not in sys.modules
+    if hide:
+        sys.modules["networkx"] = None  # type: ignore[assignment]
+    try:
+        yield
+    finally:
+        if hide and sys.modules.get("networkx", 0) is None:
+            del sys.modules["networkx"]
+
+
+class _LazyModule(types.ModuleType):
+    """A module of dd whose code runs on the first access to one of its attributes (other than
+    the ``__spec__`` and ``__name__`` that the import system reads to find it in
+    ``sys.modules``), with networkx hidden; from then on a plain module.  Another thread
+    that uses it meanwhile waits until its code has run."""
+
+    def __getattribute__(self, name: str) -> Any:
+        if name not in ("__spec__", "__name__"):
+            with _LAZY_LOCK:
+                if type(self) is _LazyModule and id(self) not in _RUNNING:
+                    _run_lazy_module(self)
+        return types.ModuleType.__getattribute__(self, name)
+
+    def __delattr__(self, name: str) -> None:
+        self.__getattribute__("__dict__")
+        types.ModuleType.__delattr__(self, name)
+
+
+_LAZY_LOCK = threading.RLock()
+_RUNNING: set[int] = set()  # lazy modules whose code is running (their own reads go through)
+
+
+def _run_lazy_module(module: _LazyModule) -> None:
+    spec = module.__spec__
+    assert spec is not None and spec.loader is not None  # set by _place_lazy_modules
+    _RUNNING.add(id(module))
+    try:
+        with _networkx_hidden():
+            spec.loader.exec_module(module)
+    except BaseException:
+        if sys.modules.get(spec.name) is module:
+            del sys.modules[spec.name]  # as a failed import leaves it
+        raise
+    finally:
+        _RUNNING.discard(id(module))
+    module.__class__ = types.ModuleType  # type: ignore[assignment]
+
+
+def _place_lazy_modules(names: tuple[str, ...]) -> dict[str, Any]:
+    """Put ``names`` (modules of the not yet imported package ``dd``) into ``sys.modules`` as
+    :class:`_LazyModule` objects; returns them by name, or nothing at all when any of them
+    cannot be found as a plain source module (another dd layout: then dd is imported as
+    usual)."""
+    import importlib.machinery
+    import importlib.util
+
+    if "dd" in sys.modules or any(name in sys.modules for name in names):
+        return {}
+    package = importlib.machinery.PathFinder.find_spec("dd")
+    if package is None or not package.submodule_search_locations:
+        return {}
+    specs = {}
+    for name in names:
+        spec = importlib.machinery.PathFinder.find_spec(name, package.submodule_search_locations)
+        if spec is None or not isinstance(spec.loader, importlib.machinery.SourceFileLoader):
+            return {}
+        specs[name] = spec
+    placed = {}
+    for name, spec in specs.items():
+        module = importlib.util.module_from_spec(spec)
+        module.__class__ = _LazyModule
+        placed[name] = sys.modules[name] = module
+    return placed
+
+
+def _import_cudd(lazy: tuple[str, ...] = LAZY_DD_MODULES) -> Any:
+    """``dd.cudd``, imported with networkx hidden and the modules ``lazy`` loaded on first use;
+    when that fails, removes them and imports dd as usual.  Signals wait until the import
+    ends: dd.cudd's module setup runs code strings whose interruption Cython reports as a
+    warning and forgets."""
+    try:
+        placed = _place_lazy_modules(lazy)
+    except Exception:  # pragma: no cover - an unusual import system: import dd as usual
+        placed = {}
+    with deferred_signals(), _networkx_hidden():
+        try:
+            from dd import cudd
+        except Exception:
+            if not placed:
+                raise
+            for name, module in placed.items():
+                if sys.modules.get(name) is module:
+                    del sys.modules[name]
+            from dd import cudd
+    package = sys.modules["dd"]
+    for name, module in placed.items():
+        if sys.modules.get(name) is module and not hasattr(package, name[3:]):
+            setattr(package, name[3:], module)
+    return cudd
+
+
 try:
-    with deferred_signals():
-        from dd import cudd as _backend
+    _backend = _import_cudd()
 except ImportError as exc:  # pragma: no cover - depends on the installation
     raise ImportError("hrspec needs dd with its CUDD module (dd.cudd): reinstall dd from a "
                       "wheel, or build it with CUDD") from exc
-finally:
-    if _hide:
-        del sys.modules["networkx"]
 
 BACKEND = "cudd"
 

@@ -21,6 +21,7 @@ if TYPE_CHECKING:
     from hrspec.automata.dfa import DBA, DFA
     from hrspec.automata.words import Lasso, Word
     from hrspec.logic.ast import Formula
+    from hrspec.output import AtomicFile
 
 __all__ = ["add_io_arguments", "add_input_arguments", "add_output_arguments",
            "add_syntax_option", "read_formula_lines", "read_text", "translate_formulas",
@@ -302,9 +303,11 @@ def read_text(path: str) -> tuple[str, str]:
 def emit(plan: OutputPlan, chunks: Iterator[str]) -> None:
     """Write every chunk: to standard output as it comes (flushed), or to the plan's file,
     which is replaced only when all chunks are written."""
-    from hrspec.output import AtomicFile
+    out: AtomicFile | None = None
+    if plan.outfile:  # standard output needs no hrspec.output (pathlib, tempfile, json)
+        from hrspec.output import AtomicFile
 
-    out = AtomicFile(plan.outfile) if plan.outfile else None
+        out = AtomicFile(plan.outfile)
     try:
         for chunk in chunks:
             if out is not None:
