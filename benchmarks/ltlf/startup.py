@@ -16,10 +16,20 @@ time of one process goes (median over ``--repeat`` fresh processes): the imports
 the command, in the order the command takes them, and the interpreter's shutdown (the whole
 process's CPU time less the steps'); with ``--against DIR`` for both packages, interleaved.
 
+The interpreter of this checkout's environment may start slowly for reasons outside hrspec:
+``.pth`` files in its site-packages (an editable install's import finder, which imports
+``pathlib`` and ``importlib.resources``; others) run in every process, ``python -c pass``
+included.  ``--clean`` adds, interleaved, the rows ``python -S -c pass`` and ``python -I -c
+pass`` and the same commands in a throw-away virtual environment (``venv`` without pip)
+whose only ``.pth`` file lists this checkout and the directory holding ``dd`` (plain path
+lines, no code), with a console script written as pip writes it (``import re, sys; from
+hrspec.cli import main``): what a user install of hrspec starts like.
+
 Usage::
 
     python benchmarks/ltlf/startup.py [--repeat 15] [--no-bytecode-cache] [--formula "F a"]
                                       [--command WORDS] [--against DIR] [--breakdown]
+                                      [--clean]
 """
 
 from __future__ import annotations
@@ -33,6 +43,7 @@ import shutil
 import statistics
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -89,6 +100,50 @@ def _env(args: argparse.Namespace, path: str | None = None) -> dict[str, str]:
     return env
 
 
+# The console script pip writes for ``hrspec = "hrspec.cli:main"``.
+CONSOLE_SCRIPT = """#!{python}
+# -*- coding: utf-8 -*-
+import re
+import sys
+from hrspec.cli import main
+if __name__ == '__main__':
+    sys.argv[0] = re.sub(r'(-script\\.pyw|\\.exe)?$', '', sys.argv[0])
+    sys.exit(main())
+"""
+
+
+def clean_env(folder: Path) -> tuple[str, str]:
+    """A virtual environment in ``folder`` that sees this checkout and dd through one ``.pth``
+    file of plain paths; returns its interpreter and its ``hrspec`` console script."""
+    import dd
+    import venv
+
+    venv.EnvBuilder(with_pip=False).create(folder)
+    python = str(folder / "bin" / "python")
+    site = subprocess.run([python, "-c", "import site; print(site.getsitepackages()[0])"],
+                          capture_output=True, text=True, check=True).stdout.strip()
+    dd_home = str(Path(dd.__file__).resolve().parents[1])
+    (Path(site) / "hrspec_checkout.pth").write_text(f"{ROOT}\n{dd_home}\n")
+    script = folder / "bin" / "hrspec"
+    script.write_text(CONSOLE_SCRIPT.format(python=python))
+    script.chmod(0o755)
+    return python, str(script)
+
+
+def _clean_commands(args: argparse.Namespace, words: list[str], folder: Path) -> dict:
+    python, script = clean_env(folder)
+    here = _env(args)
+    return {"python -S -c pass": ([sys.executable, "-S", "-c", "pass"], here),
+            "python -I -c pass": ([sys.executable, "-I", "-c", "pass"], here),
+            "clean venv: python -c pass": ([python, "-c", "pass"], here),
+            "clean venv: hrspec (pip script)": ([script, *words], here),
+            **({"clean venv: this checkout": ([python, "-P", "-c", LAUNCH, *words],
+                                              _env(args, str(ROOT))),
+                f"clean venv: {args.against}": ([python, "-P", "-c", LAUNCH, *words],
+                                               _env(args, str(Path(args.against).resolve())))}
+               if args.against else {})}
+
+
 def compare(args: argparse.Namespace, exe: str) -> None:
     """Print the interleaved medians of the commands and their ratios to ``python -c pass``."""
     words = shlex.split(args.command) if args.command else ["ltlf2dfa", "-f", args.formula]
@@ -96,6 +151,13 @@ def compare(args: argparse.Namespace, exe: str) -> None:
     cmds = {"python -c pass": ([sys.executable, "-c", "pass"], here),
             f"hrspec {shlex.join(words)}": ([exe, *words], here),
             "python -m hrspec (same words)": ([sys.executable, "-m", "hrspec", *words], here)}
+    with tempfile.TemporaryDirectory() as tmp:
+        if args.clean:
+            cmds.update(_clean_commands(args, words, Path(tmp)))
+        _compare(args, words, cmds)
+
+
+def _compare(args: argparse.Namespace, words: list[str], cmds: dict) -> None:
     if args.against:
         cmds["this checkout (launcher)"] = ([sys.executable, "-P", "-c", LAUNCH, *words],
                                             _env(args, str(ROOT)))
@@ -108,9 +170,9 @@ def compare(args: argparse.Namespace, exe: str) -> None:
         for name, (cmd, env) in cmds.items():
             times[name].append(cpu_of(cmd, env))
     med = {k: statistics.median(v) for k, v in times.items()}
-    base = med["python -c pass"]
-    for name, m in med.items():
-        print(f"{name:32} median {m * 1000:7.1f} ms CPU  (min {min(times[name]) * 1000:.1f}, "
+    for name, m in med.items():  # clean-venv rows against the clean venv's interpreter
+        base = med["clean venv: python -c pass" if name.startswith("clean") else "python -c pass"]
+        print(f"{name:34} median {m * 1000:7.1f} ms CPU  (min {min(times[name]) * 1000:.1f}, "
               f"max {max(times[name]) * 1000:.1f}; {args.repeat} runs)  "
               f"ratio {m / base:.2f}, +{(m - base) * 1000:.1f} ms")
 
@@ -161,6 +223,9 @@ def main(argv: list[str] | None = None) -> int:
                     help="also run the hrspec package in DIR (its parent of hrspec/)")
     ap.add_argument("--breakdown", action="store_true",
                     help="print where one process's CPU time goes instead")
+    ap.add_argument("--clean", action="store_true",
+                    help="also time the interpreter with -S and -I and the command in a "
+                         "throw-away venv without this environment's .pth files")
     args = ap.parse_args(argv)
     if args.breakdown:
         breakdown(args)

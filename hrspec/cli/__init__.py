@@ -34,10 +34,33 @@ def add_semantics_option(parser: argparse.ArgumentParser) -> None:
              "some non-empty prefix must). Default: the spec's `semantics` line, else whole")
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse's parser (also of the subcommands), whose formatters learn the terminal's width
+    as ``shutil.get_terminal_size`` does, without importing shutil and the compression modules
+    it brings: argparse makes a formatter for each argument it adds."""
+
+    def _get_formatter(self) -> argparse.HelpFormatter:
+        return self.formatter_class(prog=self.prog, width=_columns() - 2)  # type: ignore[call-arg]
+
+
+def _columns() -> int:
+    """The terminal's width in columns, found as ``shutil.get_terminal_size().columns``."""
+    try:
+        columns = int(os.environ["COLUMNS"])
+    except (KeyError, ValueError):
+        columns = 0
+    if columns <= 0:
+        try:
+            columns = os.get_terminal_size(sys.__stdout__.fileno()).columns  # type: ignore[union-attr]
+        except (AttributeError, ValueError, OSError):
+            columns = 0
+    return columns or 80
+
+
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The argument parser of every subcommand (also used to generate the CLI reference), or,
     with ``only``, of that subcommand alone (a run imports no other command's module)."""
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="hrspec",
         description="Hierarchical reactive controller synthesis.",
     )

@@ -100,3 +100,43 @@ def test_a_command_leaves_the_collector_out_of_the_shutdown():
 
 def test_importing_the_cli_alone_changes_nothing_at_exit():
     assert _frozen_at_exit("import hrspec.cli")[0] == "not"
+
+
+def test_a_one_formula_run_to_standard_output_leaves_file_writing_and_dd_extras_out():
+    loaded = _command_modules("ltlf2dfa", "-f", "F a")
+    assert "hrspec.output" not in loaded  # pathlib, tempfile, json: only for -o FILE
+    assert not {"ply", "astutils", "shelve"} & loaded  # dd's parser and file formats
+
+
+def test_an_output_file_is_still_written(tmp_path):
+    out = tmp_path / "a.dot"
+    loaded = _command_modules("ltlf2dfa", "-f", "F a", "-o", str(out))
+    assert "hrspec.output" in loaded
+    assert out.read_text().startswith("digraph")
+
+
+@pytest.mark.parametrize("columns", ["40", "100", "bad", None])
+def test_help_texts_are_wrapped_as_argparse_wraps_them(monkeypatch, columns):
+    """The parsers learn the terminal's width without shutil; the help of every command is
+    what argparse's own formatter (asking shutil) writes."""
+    import argparse
+
+    from hrspec.cli import _command_modules, build_parser
+
+    if columns is None:
+        monkeypatch.delenv("COLUMNS", raising=False)
+    else:
+        monkeypatch.setenv("COLUMNS", columns)
+
+    def helps() -> list[str]:
+        parser = build_parser()
+        subparsers = next(a for a in parser._actions
+                          if isinstance(a, argparse._SubParsersAction))
+        return [parser.format_help()] + [subparsers.choices[name].format_help()
+                                         for name in _command_modules()
+                                         if name in subparsers.choices]
+
+    ours = helps()
+    monkeypatch.setattr("hrspec.cli._Parser._get_formatter", argparse.ArgumentParser._get_formatter)
+    assert ours == helps()
+    assert len(ours) > 10
