@@ -11,11 +11,13 @@ from __future__ import annotations
 from array import array
 from collections.abc import Callable, Hashable, Iterable, Sequence
 from dataclasses import dataclass, field
+import sys
 from itertools import accumulate, chain
 
 from hrspec.errors import GameError, LimitExceededError
 
-__all__ = ["Arena", "arena_from_game_graph", "csr_from_lists", "reverse_csr", "SYSTEM", "ENVIRONMENT"]
+__all__ = ["Arena", "arena_from_game_graph", "arena_from_coded_graph", "csr_from_lists",
+           "reverse_csr", "SYSTEM", "ENVIRONMENT"]
 
 SYSTEM = 0
 ENVIRONMENT = 1
@@ -36,6 +38,14 @@ def reverse_csr(n: int, offsets: array, targets: array) -> tuple[array, array]:
     tuple of array('i')
         ``(pred_offsets, pred_sources)``, predecessors of each vertex in increasing order.
     """
+    jit = sys.modules.get("hrspec.games.product_jit")
+    if jit is not None and n and jit.loaded():  # the kernels are in the process: the same arrays
+        return jit.reverse(n, offsets, targets)
+    return _reverse_lists(n, offsets, targets)
+
+
+def _reverse_lists(n: int, offsets, targets) -> tuple[array, array]:
+    """:func:`reverse_csr` in Python."""
     tl = targets.tolist() if isinstance(targets, array) else list(targets)
     ol = offsets.tolist() if isinstance(offsets, array) else list(offsets)
     counts = [0] * (n + 1)
@@ -379,6 +389,105 @@ def arena_from_game_graph(initial: Iterable[tuple[Hashable, Hashable]],
     if len(arena._index) != len(keys):  # two equal names: the checked constructor says which
         Arena.from_csr(owners, off, tgt, names, labels)
     return arena, index
+
+
+#: Bits of a coded state in :func:`arena_from_coded_graph`'s vertex keys.
+_CODE_BITS = 32
+_CODE_MASK = (1 << _CODE_BITS) - 1
+
+
+def arena_from_coded_graph(initial: Iterable[tuple[int, int]],
+                           env_moves: Callable[[int, int], Sequence[int]],
+                           sys_moves: Callable[[int, int], Sequence[int]],
+                           label: Callable[[int, int], frozenset[str]],
+                           name: Callable[[str, int, int], str], *,
+                           max_vertices: int = 1_000_000, dead_ends: str = "error",
+                           ) -> tuple[Arena, list[tuple[str, int, int]]]:
+    """:func:`arena_from_game_graph` for states numbered ``0 .. 2**32 - 1`` whose move
+    functions never repeat a state in one call (``distinct=True``): the same arena.
+
+    An environment vertex's successors depend only on the sequence its move function
+    returns and the system state, so a sequence object returned again at the same system
+    state (a memoised answer) reuses the successors found before.
+
+    Returns
+    -------
+    (Arena, list)
+        The arena and the ``(kind, x, y)`` key of each vertex, in vertex order.
+    """
+    if dead_ends not in ("error", "loop"):
+        raise GameError(f"dead_ends must be 'error' or 'loop', not {dead_ends!r}")
+    codes, succs = _explore_coded(initial, env_moves, sys_moves, max_vertices, dead_ends)
+    keys = [("sys" if c & 1 else "env", c >> (_CODE_BITS + 1), (c >> 1) & _CODE_MASK)
+            for c in codes]
+    owners = bytes([1 ^ (c & 1) for c in codes])
+    names = [name(*k) for k in keys]
+    memo: dict[int, frozenset[str]] = {}
+    labels = []
+    for c, (_, x, y) in zip(codes, keys):
+        lb = memo.get(c >> 1)
+        if lb is None:
+            lb = memo[c >> 1] = frozenset(label(x, y))
+        labels.append(lb)
+    off, tgt = csr_from_lists(succs)
+    arena = Arena.trusted(owners, off, tgt, names, labels)
+    if len(arena._index) != len(keys):  # two equal names: the checked constructor says which
+        Arena.from_csr(owners, off, tgt, names, labels)
+    return arena, keys
+
+
+def _explore_coded(initial: Iterable[tuple[int, int]],
+                   env_moves: Callable[[int, int], Sequence[int]],
+                   sys_moves: Callable[[int, int], Sequence[int]],
+                   max_vertices: int, dead_ends: str) -> tuple[list[int], list[list[int]]]:
+    """:func:`_explore` on coded states: per vertex in breadth-first order its code
+    ``(x << 32 | y) << 1 | is_sys``, and its successors."""
+    index: dict[int, int] = {}
+    codes: list[int] = []
+    get = index.get
+    bits = _CODE_BITS
+
+    def new(code: int) -> int:
+        if len(codes) >= max_vertices:
+            raise LimitExceededError(f"game graph: more than {max_vertices} vertices reachable")
+        v = index[code] = len(codes)
+        codes.append(code)
+        return v
+
+    for x, y in initial:
+        if not (0 <= x <= _CODE_MASK and 0 <= y <= _CODE_MASK):
+            raise GameError(f"game graph: coded states must be in 0..{_CODE_MASK}")
+        if (x << bits | y) << 1 not in index:
+            new((x << bits | y) << 1)
+    if not codes:
+        raise GameError("game graph: no initial state")
+    succs: list[list[int]] = []
+    seen_env: dict[tuple[int, int], tuple] = {}
+    head = 0
+    while head < len(codes):
+        code = codes[head]
+        a, b = code >> (bits + 1), (code >> 1) & _CODE_MASK
+        if code & 1:
+            high = a << (bits + 1)
+            nxt = [v if (v := get(high | y2 << 1)) is not None else new(high | y2 << 1)
+                   for y2 in sys_moves(a, b)]
+        else:
+            moves = env_moves(a, b)
+            hit = seen_env.get((id(moves), b))
+            if hit is not None and hit[0] is moves:  # the entry holds ``moves``: ids stay unique
+                nxt = hit[1]
+            else:
+                nxt = [v if (v := get(c2)) is not None else new(c2)
+                       for c2 in [(x2 << bits | b) << 1 | 1 for x2 in moves]]
+                seen_env[(id(moves), b)] = (moves, nxt)
+        if not nxt:
+            if dead_ends == "error":
+                who = "system" if code & 1 else "environment"
+                raise GameError(f"game graph: the {who} has no move in state ({a!r}, {b!r})")
+            nxt = [head]
+        succs.append(nxt)
+        head += 1
+    return codes, succs
 
 
 _Key = tuple[str, Hashable, Hashable]

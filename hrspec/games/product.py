@@ -70,13 +70,16 @@ class DeterministicAutomaton(Protocol):
     def step(self, state: int, letter: frozenset[str]) -> int: ...  # pragma: no cover - protocol
 
 
+_NOT_BIT = bytes([1, 0]) + bytes(254)
+
+
 def read_mask(arena: Arena, read: str | Iterable[int]) -> bytes:
     """Which vertices' labels the automata read: ``"env"``, ``"sys"``, ``"all"`` or a vertex set."""
     n = arena.num_vertices
-    if read == "env":
-        return bytes(1 if o == 1 else 0 for o in arena.owner)
+    if read == "env":  # owners are 0 or 1: the environment's vertices are the 1s
+        return bytes(arena.owner)
     if read == "sys":
-        return bytes(1 if o == 0 else 0 for o in arena.owner)
+        return bytes(arena.owner).translate(_NOT_BIT)
     if read == "all":
         return bytes([1]) * n
     if isinstance(read, str):

@@ -612,6 +612,11 @@ class AASolution:
 # --------------------------------------------------------------------------- solve
 
 
+#: The one-vertex histories of the last frozensets of vertex ids :func:`_histories` read.
+_STARTS: OrderedDict = OrderedDict()
+_STARTS_SIZE = 16
+
+
 def _histories(arena: Arena, initial) -> list[tuple[int, ...]]:
     def vid(v) -> int:
         if isinstance(v, str):
@@ -624,9 +629,19 @@ def _histories(arena: Arena, initial) -> list[tuple[int, ...]]:
         return [(0,)]
     if isinstance(initial, (int, str)):
         return [(vid(initial),)]
+    if type(initial) is frozenset and initial:  # the targets of one arena share their starts
+        key = (id(arena), id(initial))
+        hit = _STARTS.get(key)
+        if hit is not None and hit[0] is arena and hit[1] is initial:
+            return list(hit[2])
     if (isinstance(initial, (set, frozenset)) and initial
             and all(type(h) is int and 0 <= h < arena.num_vertices for h in initial)):
-        return [(h,) for h in sorted(initial, key=repr)]  # vertex ids: nothing to convert
+        out = [(h,) for h in sorted(initial, key=repr)]  # vertex ids: nothing to convert
+        if type(initial) is frozenset:  # the entry holds both: their ids stay theirs
+            _STARTS[(id(arena), id(initial))] = (arena, initial, tuple(out))
+            if len(_STARTS) > _STARTS_SIZE:
+                _STARTS.popitem(last=False)
+        return out
     if isinstance(initial, (set, frozenset)):
         out = []
         for h in sorted(initial, key=repr):

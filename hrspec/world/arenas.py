@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 from hrspec.automata.bdd import manager
 from hrspec.errors import LimitExceededError
-from hrspec.games.arena import Arena, arena_from_game_graph, csr_from_lists
+from hrspec.games.arena import Arena, arena_from_coded_graph, csr_from_lists
 from hrspec.hierarchy.specs import context_atom
 from hrspec.logic.ast import Formula, Op, atoms_of
 from hrspec.world.build import LoadedSpec
@@ -91,14 +91,16 @@ def _local_arena(world: World, layer: int, ctx: str, max_vertices: int, max_env_
     label, name = _explicit_letters(g, codes)
     starts = [y for y in g.inside
               if held is None or layer > 0 or g.held_atoms(frozenset(), y) == held]
-    initial = [(codes.x_of(x), codes.y_of(y)) for y in starts for x in g.env_states_at(y)
-               if held is None or layer == 0 or g.held_atoms(x, y) == held]
-    arena, coded = arena_from_game_graph(
-        initial, env_moves, sys_moves, label, dead_ends="loop", max_vertices=max_vertices,
-        name=name, distinct=True)
+    if layer == 0:  # a room's env states are the same at every pose: every door state
+        xcodes = [codes.x_of(x) for x in g.env_states()] if starts else []
+        initial = [(xc, yc) for yc in map(codes.y_of, starts) for xc in xcodes]
+    else:
+        initial = [(codes.x_of(x), codes.y_of(y)) for y in starts for x in g.env_states_at(y)
+                   if held is None or g.held_atoms(x, y) == held]
+    arena, coded = arena_from_coded_graph(initial, env_moves, sys_moves, label, name,
+                                          dead_ends="loop", max_vertices=max_vertices)
     xs, ys = codes.xs, codes.ys
-    ids = {(kind, xs[xi], ys[yi]): v  # type: ignore[call-overload]
-           for (kind, xi, yi), v in coded.items()}
+    ids = {(kind, xs[xi], ys[yi]): v for v, (kind, xi, yi) in enumerate(coded)}
     return arena, ids, g
 
 
@@ -155,6 +157,7 @@ def _explicit_moves(g: WorldLocalGame, codes: _Codes, stays: bool) -> tuple[Call
     x_of, y_of = codes.x_of, codes.y_of
     held_env = frozenset(a for a in g.env_atoms if a.startswith("holding_"))
     reads = _move_reads(g)
+    reads_at: dict[int, frozenset[str]] = {}  # per coded state
     waits = g.layer > 0
     env_memo: dict = {}
     sys_memo: dict = {}
@@ -162,25 +165,27 @@ def _explicit_moves(g: WorldLocalGame, codes: _Codes, stays: bool) -> tuple[Call
     def env_moves(xi: int, yi: int) -> tuple[int, ...]:
         if exit_at[yi]:
             return (xi,)
-        x, y = xs[xi], base_of[yi]
+        x = xs[xi]
         key = (x & held_env, yi)  # env moves read the held items only
         out = env_memo.get(key)
         if out is None:
-            out = env_memo[key] = tuple(x_of(x2) for x2 in g.env_moves(x, y))
+            out = env_memo[key] = tuple(x_of(x2) for x2 in g.env_moves(x, base_of[yi]))
         return out
 
     def sys_moves(xi: int, yi: int) -> tuple[int, ...]:
-        y = base_of[yi]
-        key = (xs[xi] & reads(y), yi)  # the doors the system may pass from y
+        if exit_at[yi]:
+            return ()
+        r = reads_at.get(yi)
+        if r is None:
+            r = reads_at[yi] = reads(base_of[yi])
+        key = (xs[xi] & r, yi)  # the doors the system may pass from y
         out = sys_memo.get(key)
         if out is None:
-            if exit_at[yi]:
-                out = ()
-            else:
-                out = tuple(y_of(y2) for y2 in g.sys_moves(key[0], y))
-                stay = y_of(Stay(y)) if stays else y_of(y)
-                if waits and stay not in out:
-                    out += (stay,)
+            y = base_of[yi]
+            out = tuple(y_of(y2) for y2 in g.sys_moves(key[0], y))
+            stay = y_of(Stay(y)) if stays else y_of(y)
+            if waits and stay not in out:
+                out += (stay,)
             sys_memo[key] = out
         return out
 
@@ -255,7 +260,12 @@ def local_assumptions(spec: LoadedSpec, layer: int, ctx: str) -> tuple[Formula, 
     them per context."""
     local_vars = set(local_game(spec.world, layer, ctx).env_atoms)
     own = (c for c in spec.assumption_conjuncts if _atoms(c) <= local_vars)
-    return tuple(observed_assumption(c) if layer == 1 else c for c in own)
+    return tuple(_observed(c) if layer == 1 else c for c in own)
+
+
+@functools.lru_cache(maxsize=65536)
+def _observed(formula: Formula) -> Formula:
+    return observed_assumption(formula)
 
 
 # --------------------------------------------------------------------------- reduced arenas

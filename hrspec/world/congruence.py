@@ -29,7 +29,7 @@ from hrspec.logic.ast import Formula, Op
 from hrspec.world.build import LoadedSpec
 from hrspec.world.layering import neighbour_rooms, other_room
 from hrspec.world.local_games import local_game
-from hrspec.world.model import Cell, at_atom, closed_atom, open_atom
+from hrspec.world.model import at_atom, closed_atom, open_atom
 
 __all__ = ["Congruence", "congruence", "room_congruences", "state_map"]
 
@@ -132,8 +132,11 @@ def _room(spec: LoadedSpec, room: str, targets: Sequence[str | None]
     atoms.update({at_atom(r): f"@at_{k}" for r, k in rooms.items()})
     atoms.update({context_atom(r): f"@ctx_{k}" for r, k in rooms.items()})
     inside = []
+    spots = {rel(c) for c in cells}  # the room's cells (all on its floor), as offsets
     for c in cells:
-        near = sorted(keys[n] for n in _grid_neighbours(c) if w.cell_room.get(n) == room)
+        r, k = rel(c)
+        near = sorted(("in", n) for n in ((r - 1, k), (r + 1, k), (r, k - 1), (r, k + 1))
+                      if n in spots)
         through = sorted((atoms[open_atom(d)], keys[w.doors[d].other(c)]) for d in w.doors_at(c))
         s = w.stair_at(c)
         inside.append((keys[c], tuple(near), tuple(through),
@@ -146,10 +149,6 @@ def _room(spec: LoadedSpec, room: str, targets: Sequence[str | None]
         aim = None if target is None else rooms.get(target, ("?", target))
         out[target] = Congruence((0, tuple(inside), outside, len(doors), aim, specs), keys, atoms)
     return out
-
-
-def _grid_neighbours(c: Cell) -> list[Cell]:
-    return [Cell(c.floor, c.row + dr, c.col + dc) for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1))]
 
 
 def _floor(spec: LoadedSpec, floor: str, target: str | None) -> Congruence:
