@@ -22,6 +22,7 @@ No step enumerates the ``2^|AP|`` letters: the work is proportional to diagram s
 
 from __future__ import annotations
 
+import operator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -35,6 +36,7 @@ from hrspec.collector import collector_paused
 from hrspec.errors import LimitExceededError
 from hrspec.logic import ast as A
 from hrspec.logic.ast import Formula, Op
+from hrspec.translators._suffix_vectors import SuffixSystem, holds, suffix_system
 
 __all__ = ["ltlf_to_dfa", "TranslationStats"]
 
@@ -231,6 +233,7 @@ class _Encoder:
         self.bdd = mgr.bdd
         self.nvars = 0
         self.subst: dict[str, Any] = {}      # state variable -> cur(variable's formula)
+        self.raw: dict[str, Any] = {}        # the same, not reduced by the facts
         self.keys: dict[tuple, Any] = {}     # (op, operand BDDs) -> state variable BDD
         self.atom_state: dict[str, Any] = {}  # atom -> its "at the next position" variable
         # facts true of every suffix, used to pick one representative per state
@@ -245,7 +248,7 @@ class _Encoder:
         v = self.atom_state.get(a)
         if v is None:
             v = self.atom_state[a] = self._fresh(("atom", a))
-            self.subst[self._name] = self.mgr.atom(a)
+            self.subst[self._name] = self.raw[self._name] = self.mgr.atom(a)
         return v
 
     def _fresh(self, item: object) -> Any:
@@ -264,7 +267,8 @@ class _Encoder:
             # the expansion is kept modulo the valid facts known so far: its sub-diagrams
             # below the atoms are then (nearly) canonical, which keeps it small when many
             # propositionally distinct obligations are equivalent (until chains)
-            self.subst[name] = make_cur(v) & self.care
+            raw = self.raw[name] = make_cur(v)
+            self.subst[name] = raw & self.care
         return v
 
     def encode(self, nodes: list[Formula]) -> Any:
@@ -366,7 +370,8 @@ class _Encoder:
             node_bdd.append(bdd.ite(x, high, low))
         cur = [lit[~r] if r < 0 else node_bdd[r] for r in d.roots]
         for q, var_name in names:
-            self.subst[var_name] = (~cur[q] if q in acc else cur[q]) & self.care
+            raw = self.raw[var_name] = ~cur[q] if q in acc else cur[q]
+            self.subst[var_name] = raw & self.care
         return lit[0], cur[0]
 
     def subst_of(self, v: Any) -> Any:
@@ -585,7 +590,7 @@ def _over_operands(node: Formula, done: dict[Formula, _Aut], temporal: dict[Form
         else:
             args.append(k)
     return _minimal(A.make(node.op, tuple(args)), max_states, order, leaves=leaves,
-                    canon=canon, stats=stats)
+                    canon=canon, stats=stats, exact=True)
 
 
 def _combine(node: Formula, kids: list[_Aut], order: list[str], max_states: int,
@@ -675,8 +680,8 @@ class _OverBudget(Exception):
 
 def _minimal(formula: Formula, max_states: int, order: list[str], budget: int | None = None,
              leaves: dict[str, _Aut] | None = None, canon: bool = False,
-             stats: TranslationStats | None = None) -> _Aut:
-    raw, accepting = _explore(formula, max_states, order, budget, leaves, stats)
+             stats: TranslationStats | None = None, exact: bool = False) -> _Aut:
+    raw, accepting = _explore(formula, max_states, order, budget, leaves, stats, exact)
     return _minimize(raw, accepting, canon)
 
 
@@ -704,27 +709,78 @@ def _encode(formula: Formula, atom_order: list[str],
 def _explore(formula: Formula, max_states: int, atom_order: list[str],
              budget: int | None = None,
              leaves: dict[str, _Aut] | None = None,
-             stats: TranslationStats | None = None) -> tuple[Diagram, list[bool]]:
+             stats: TranslationStats | None = None,
+             exact: bool = False) -> tuple[Diagram, list[bool]]:
     """The progression automaton of ``formula`` (its states numbered as explored) and
-    which states accept."""
+    which states accept; ``exact``: states identified by their suffix languages when the
+    suffix vectors stay within their limits (no two explored states are equivalent)."""
     leaves = leaves or {}
     enc, init, levels = _encode(formula, atom_order, leaves)
-    natoms = len(levels)
     if budget is not None and len(enc.plan) > _MANY_VARS:
         # every state costs more with many variables (and such attempts fail more often)
         budget //= 2
-    bdd = enc.bdd
+    limits = _Limits(len(levels), max_states, budget, enc.nvars, stats)
+    system = None
+    if exact:
+        system = suffix_system(enc.bdd, enc.raw, len(levels), enc.mgr.atom_slots,
+                               _MAX_VECTORS, _MAX_CLASSES)
+    if system is not None:
+        start = {i for i, x in enumerate(system.vectors)
+                 if holds(init, x, enc.mgr.atom_slots, enc.bdd)}
+        del init, enc
+        nodes, roots, accepting = _walk_vectors(system, start, limits)
+    else:
+        care = _care(enc, leaves)
+        # substitutes agreeing with the expansions on the care set suffice (successors are
+        # conjoined with it); CUDD's restrict to it is sometimes much smaller, but
+        # composing it can cost exponentially more (nested F/X[!] chains), so the
+        # conjunction is kept
+        subst = {k: v & care for k, v in enc.subst.items()}
+        nodes, roots, accepting = _walk_symbolic(enc.bdd, subst, care, init, limits)
+    if stats is not None:
+        stats.progressions.append((len(roots), limits.nvars))
+    return Diagram.unchecked(tuple(levels), nodes, roots), accepting
+
+
+def _care(enc: _Encoder, leaves: dict[str, _Aut]) -> Any:
+    """Facts true of every suffix: the encoder's, every next-atom and leaf variable
+    implies a non-empty suffix, and the leaf automata's (when they are small)."""
     ne = enc._nonempty()
     care = enc.care
     for v in enc._atom_vars + enc.leaf_vars:
         care &= ~v | ne
     if leaves and sum(len(d.roots) for d, _ in leaves.values()) <= _FACT_MAX_STATES:
         care &= _leaf_facts(enc, leaves)
-    # substitutes agreeing with the expansions on the care set suffice (successors are
-    # conjoined with it); CUDD's restrict to it is sometimes much smaller, but composing
-    # it can cost exponentially more (nested F/X[!] chains), so the conjunction is kept
-    subst = {k: v & care for k, v in enc.subst.items()}
+    return care
 
+
+@dataclass(frozen=True, slots=True)
+class _Limits:
+    """What bounds one progression: its atoms, ``max_states``, the attempt budget; and
+    what it reports when it stops."""
+
+    natoms: int
+    max_states: int
+    budget: int | None
+    nvars: int
+    stats: TranslationStats | None
+
+    def check(self, q: int) -> None:
+        """Fail before state ``q`` (0-based) is created beyond the budget or the limit."""
+        if self.budget is not None and q >= self.budget:
+            if self.stats is not None:
+                self.stats.progressions.append((q, self.nvars))
+            raise _OverBudget
+        if q >= self.max_states:
+            raise LimitExceededError(
+                f"LTLf to DFA: more than {self.max_states} states explored for a formula "
+                f"over {self.natoms} atoms; raise max_states (--max-states) to go further")
+
+
+def _walk_symbolic(bdd: Any, subst: dict[str, Any], care: Any, init: Any, limits: _Limits
+                   ) -> tuple[list, list[int], list[bool]]:
+    """The progression from ``init`` by composition with ``subst``, states identified
+    modulo ``care``: the diagram's nodes, roots and accepting flags."""
     ids: dict[Any, int] = {}  # state BDD (modulo the facts) -> state (the keys hold their nodes)
     states: list[Any] = []
 
@@ -735,19 +791,12 @@ def _explore(formula: Formula, max_states: int, atom_order: list[str],
         q = ids.get(u)
         if q is None:
             q = len(states)
-            if budget is not None and q >= budget:
-                if stats is not None:
-                    stats.progressions.append((q, enc.nvars))
-                raise _OverBudget
-            if q >= max_states:
-                raise LimitExceededError(
-                    f"LTLf to DFA: more than {max_states} states explored for a formula over "
-                    f"{natoms} atoms; raise max_states (--max-states) to go further")
+            limits.check(q)
             ids[u] = q
             states.append(_cudd.restrict(u, care))
         return q
 
-    splitter = _Splitter(natoms, state_of)
+    splitter = _Splitter(limits.natoms, state_of)
     state_of(init)
     roots: list[int] = []
     accepting: list[bool] = []
@@ -758,13 +807,109 @@ def _explore(formula: Formula, max_states: int, atom_order: list[str],
         succ = (bdd.let(subst, s) & care) if s.level != _LEAF_LEVEL else s
         roots.append(splitter.split(succ))
         q += 1
-    diagram = Diagram.unchecked(tuple(levels), splitter.build.nodes, roots)
-    if stats is not None:
-        stats.progressions.append((len(states), enc.nvars))
-    del splitter, subst
+    nodes = splitter.build.nodes
+    del splitter
     states.clear()
     ids.clear()
-    return diagram, accepting
+    return nodes, roots, accepting
+
+
+def _walk_vectors(system: SuffixSystem, start: set[int], limits: _Limits
+                  ) -> tuple[list, list[int], list[bool]]:
+    """The automaton whose states are the sets of suffix vectors on which the remaining
+    obligation holds (element ``i``: vector ``i``), from ``start``: the diagram's nodes,
+    roots and accepting flags (vector 0 is the empty suffix)."""
+    kinds: dict[tuple[int, ...], int] = {}  # distinct steps (several classes may share one)
+    kind_of = [kinds.setdefault(tuple(st), len(kinds)) for st in system.steps]
+    sets = (_SmallSets if len(system.vectors) <= _SMALL_SETS else _LargeSets)(
+        list(kinds), len(system.vectors))
+    ids: dict[bytes, int] = {}  # a set's key -> state
+    keys: list[bytes] = []
+
+    def state_of(key: bytes) -> int:
+        q = ids.get(key)
+        if q is None:
+            q = len(keys)
+            limits.check(q)
+            ids[key] = q
+            keys.append(key)
+        return q
+
+    state_of(sets.key(start))
+    table = NodeTable()
+    roots: list[int] = []
+    accepting: list[bool] = []
+    q = 0
+    while q < len(keys):
+        key = keys[q]
+        accepting.append(sets.has_empty(key))
+        succ = [~state_of(k) for k in sets.preimages(key)]
+        roots.append(_relabel_classes(system, [succ[k] for k in kind_of], table))
+        q += 1
+    return table.nodes, roots, accepting
+
+
+_SMALL_SETS = 256  # sets of suffix vectors up to this many as bytes, beyond as numpy arrays
+
+
+class _SmallSets:
+    """Sets of suffix vectors as ``bytes`` (one 0/1 byte per vector) and their preimages
+    under the letter steps by ``operator.itemgetter``."""
+
+    def __init__(self, steps: list[tuple[int, ...]], nvec: int) -> None:
+        self.nvec = nvec
+        self.getters = [operator.itemgetter(*st) for st in steps]
+
+    def key(self, members: set[int]) -> bytes:
+        return bytes(int(i in members) for i in range(self.nvec))
+
+    def has_empty(self, key: bytes) -> bool:
+        return bool(key[0])
+
+    def preimages(self, key: bytes) -> list[bytes]:
+        if self.nvec == 1:
+            return [bytes((g(key),)) for g in self.getters]
+        return [bytes(g(key)) for g in self.getters]
+
+
+class _LargeSets:
+    """Sets of suffix vectors as packed bit strings, their preimages as one gather of
+    numpy arrays per set."""
+
+    def __init__(self, steps: list[tuple[int, ...]], nvec: int) -> None:
+        import numpy as np  # only here: importing it costs more than most translations
+
+        self.np = np
+        self.nvec = nvec
+        self.steps = np.array(steps, dtype=np.intp)
+
+    def key(self, members: set[int]) -> bytes:
+        m = self.np.zeros(self.nvec, dtype=bool)
+        m[sorted(members)] = True
+        return self.np.packbits(m).tobytes()
+
+    def has_empty(self, key: bytes) -> bool:
+        return bool(key[0] & 0x80)
+
+    def preimages(self, key: bytes) -> list[bytes]:
+        np = self.np
+        m = np.unpackbits(np.frombuffer(key, dtype=np.uint8), count=self.nvec).astype(bool)
+        return [row.tobytes() for row in np.packbits(m[self.steps], axis=1)]
+
+
+def _relabel_classes(system: SuffixSystem, leaf: list[int], table: NodeTable) -> int:
+    """The letter-class diagram of ``system`` with leaf ``~c`` replaced by ``leaf[c]``,
+    hash-consed in ``table``."""
+    ref: list[int] = []
+    for lev, lo, hi in system.nodes:
+        ref.append(table.mk(lev, leaf[~lo] if lo < 0 else ref[lo],
+                            leaf[~hi] if hi < 0 else ref[hi]))
+    root = system.root
+    return leaf[~root] if root < 0 else ref[root]
+
+
+_MAX_VECTORS = 4096
+_MAX_CLASSES = 512
 
 
 def _leaf_facts(enc: _Encoder, leaves: dict[str, _Aut]) -> Any:
