@@ -13,16 +13,35 @@ not at all (:mod:`hrspec.output`).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import functools
+import gc
 import importlib
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 
 from hrspec.errors import HrspecError
 from hrspec.signals import Terminated, handle_termination
 
-__all__ = ["main", "build_parser", "add_semantics_option"]
+__all__ = ["main", "build_parser", "add_semantics_option", "starting"]
+
+
+@contextlib.contextmanager
+def starting() -> Iterator[None]:
+    """Around a command's start-up (importing modules, building the parser, reading the
+    input): the cyclic collector paused, and what is alive at the end moved out of its reach
+    (``gc.freeze``).  Those objects (modules, classes, the input's structures) stay alive
+    while the command runs; the collector's passes over them would only find them alive
+    again (about half of its time in a run of a building)."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.freeze()
+        if enabled:
+            gc.enable()
 
 
 def add_semantics_option(parser: argparse.ArgumentParser) -> None:
@@ -86,8 +105,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         name = _command_name(words)
         with handle_termination():  # from the start: a signal while importing is clean too
-            parser = build_parser(words[0] if name != "hrspec" else None)
-            args = parser.parse_args(argv)
+            with starting():
+                parser = build_parser(words[0] if name != "hrspec" else None)
+                args = parser.parse_args(argv)
             if getattr(args, "func", None) is None:
                 parser.print_help(sys.stderr)
                 return 2

@@ -27,7 +27,10 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 
 def run(args: argparse.Namespace) -> int:
     """Run ``hrspec ltlf2dfa``; returns the exit status."""
-    from hrspec.translators.ltlf2dfa import ltlf_to_dfa
+    from hrspec.cli import starting
+
+    with starting():  # the translator's modules
+        from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 
     return translate_formulas(
         args, "ltlf", ltlf_to_dfa, next_mode=args.next_mode, command="ltlf2dfa",

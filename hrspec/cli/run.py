@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from hrspec.cli import add_semantics_option
+from hrspec.cli import add_semantics_option, starting
 from hrspec.cli.check import add_next_option
 from hrspec.errors import HrspecError
 from hrspec.output import check_writable_path, write_text
@@ -84,14 +84,15 @@ def _progress(record) -> None:
 def run(args: argparse.Namespace) -> int:
     """Run ``hrspec run``; the exit status tells the verdict
     (:func:`hrspec.cli._status.run_status`)."""
-    from hrspec.controller.run import run_mission, solves_text, trace_json
+    with starting():  # the run's modules and the spec
+        from hrspec.controller.run import run_mission, solves_text, trace_json
 
-    if args.steps < 0:
-        raise HrspecError("--steps must be non-negative")
-    for out in (args.trace, args.svg, args.html):
-        if out:
-            check_writable_path(out)  # fail before the run, not after it
-    spec = load(args.file, args.next_mode).with_semantics(args.semantics)
+        if args.steps < 0:
+            raise HrspecError("--steps must be non-negative")
+        for out in (args.trace, args.svg, args.html):
+            if out:
+                check_writable_path(out)  # fail before the run, not after it
+        spec = load(args.file, args.next_mode).with_semantics(args.semantics)
     kind, script = _environment(args.env)
     live = sys.stderr.isatty()
     try:
