@@ -538,8 +538,9 @@ def _compositional(formula: Formula, max_states: int, order: list[str],
         if not expanded:
             # a small formula is cheaper to translate in one go than in parts: try that first
             # with a small exploration budget, split only when it runs out (for a large
-            # Boolean combination, the attempt alone costs more than the parts)
-            if size[node] <= _TRY_MAX_SIZE or node.op not in _BOOL:
+            # Boolean combination, or some temporal operators with many state variables, the
+            # attempt alone costs more than the parts)
+            if _worth_trying(node, size, temporal):
                 try:
                     done[node] = _minimal(node, max_states, order, budget=_TRY_BUDGET,
                                           canon=canon, stats=stats)
@@ -556,6 +557,21 @@ def _compositional(formula: Formula, max_states: int, order: list[str],
             res = _over_operands(node, done, temporal, max_states, order, canon, stats)
         done[node] = res
     return done[formula]
+
+
+def _worth_trying(node: Formula, size: dict[Formula, int],
+                  temporal: dict[Formula, bool]) -> bool:
+    """Whether to try translating ``node`` (temporal) in one progression before its parts."""
+    if node.op in _BOOL:
+        return size[node] <= _TRY_MAX_SIZE
+    if len(node.args) < 2 or not all(temporal[k] for k in node.args):
+        return True
+    # a binary operator over two temporal operands with many state variables mostly runs
+    # out of the budget; it is then built over its operands' automata, explored exactly
+    return len(_plan(_encode_order(node), {})[0]) <= _TRY_MAX_VARS
+
+
+_TRY_MAX_VARS = 24
 
 
 def _operands(node: Formula, temporal: dict[Formula, bool]) -> list[Formula]:
