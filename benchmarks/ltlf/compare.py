@@ -15,6 +15,7 @@ Usage::
 
     python benchmarks/ltlf/compare.py [--families a,b] [--max-n N] [--timeout S] [--no-mona]
                                       [--lydia PATH] [--lydia-mem GB] [--check-lydia-syntax]
+                                      [--kernels auto|loaded|off]
 
 Needs ``pip install ltlf2dfa`` and the ``mona`` binary (Debian package ``mona``) for the
 MONA columns, a ``lydia`` binary for the Lydia columns; missing tools print ``-``.  Every
@@ -249,6 +250,18 @@ class Total:
                 f"floored at 1 ms) on {self.slower}")
 
 
+def _kernels(mode: str) -> None:
+    """Set up hrspec's compiled kernels as ``--kernels`` says."""
+    from hrspec.automata import diagram
+
+    if mode == "off":
+        diagram._JIT_STATE[:] = [None]
+    elif mode == "loaded":
+        t = time.process_time()
+        diagram.load_kernels()
+        print(f"# hrspec kernels loaded in {time.process_time() - t:.2f} s CPU (not timed)")
+
+
 def _cell(value: object, fmt: str = "") -> str:
     return "-" if value is None else format(value, fmt)
 
@@ -263,6 +276,11 @@ def main(argv=None) -> int:
                     help="the lydia binary (default: $LYDIA; none: no Lydia columns)")
     ap.add_argument("--lydia-mem", type=float, default=6.0,
                     help="address-space bound of a lydia process, GB")
+    ap.add_argument("--kernels", choices=("auto", "loaded", "off"), default="auto",
+                    help="hrspec's compiled product and minimisation kernels: as a process "
+                         "uses them (loaded after a second of large products in Python, the "
+                         "loading timed with that formula), loaded before the first formula "
+                         "(not timed; its time is printed), or never")
     ap.add_argument("--check-lydia-syntax", action="store_true",
                     help="only check to_lydia on the formulas (no timing)")
     args = ap.parse_args(argv)
@@ -270,6 +288,7 @@ def main(argv=None) -> int:
     if args.check_lydia_syntax:
         return 1 if check_lydia_syntax(todo) else 0
     ltlf_to_dfa(parse_formula("F a & G b", logic="ltlf"))  # imports, managers
+    _kernels(args.kernels)
     print(" ".join(f"{h:>9}" if k else f"{h:20}" for k, h in enumerate(HEADER)) + "  note",
           flush=True)
     mona, lydia = Total("MONA"), Total("Lydia")

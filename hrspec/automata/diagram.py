@@ -296,9 +296,12 @@ def product_pruned(a: Diagram, acc_a: frozenset[int], b: Diagram, acc_b: frozens
     below it.  Large products are walked by the compiled kernel once it pays (see
     :func:`compiled_kernels`), with the same result."""
     atoms, b = _product_levels(a, b, levels)
-    jit = _kernels(a.num_nodes + b.num_nodes + a.num_states * b.num_states)
+    size = a.num_nodes + b.num_nodes + a.num_states * b.num_states
+    jit = _kernels(size)
     if jit is not None:
         return _product_pruned_jit(jit, a, acc_a, b, acc_b, op, atoms, max_states)
+    if size < JIT_COUNT_NODES:
+        return _product_pruned_py(a, acc_a, b, acc_b, op, atoms, max_states)
     with _python_work():
         return _product_pruned_py(a, acc_a, b, acc_b, op, atoms, max_states)
 
@@ -442,8 +445,11 @@ class _ArrayDiagram(Diagram):
     __hash__ = Diagram.__hash__
 
 
-#: Products and minimisations with fewer nodes than this stay in Python.
-JIT_MIN_NODES = 1500
+#: Products and minimisations with fewer nodes than this stay in Python (the kernels'
+#: fixed cost, about 50 µs a call, is that of such a step in Python).
+JIT_MIN_NODES = 24
+#: Steps with fewer nodes than this do not count towards loading the kernels.
+JIT_COUNT_NODES = 1500
 #: CPU seconds of large products and minimisations in Python after which a process loads
 #: the compiled kernels (about their loading time: the kernels pay once a process has this
 #: much such work, and never cost more than it).
@@ -505,7 +511,7 @@ def _kernels(size: int) -> Any:
     """The kernels for a step on ``size`` nodes, or None for the Python path."""
     if size < JIT_MIN_NODES:
         return None
-    return compiled_kernels(load=_PY_SECONDS[0] >= JIT_LOAD_AFTER)
+    return compiled_kernels(load=size >= JIT_COUNT_NODES and _PY_SECONDS[0] >= JIT_LOAD_AFTER)
 
 
 class _python_work:
@@ -734,7 +740,7 @@ def minimize_diagram(d: Diagram, initial: int, accepting: Callable[[int], bool],
     if jit is not None and (not canonical or list(d.atoms) == sorted(d.atoms)
                             or len(d.atoms) <= jit.MAX_GUARD_ATOMS):
         return _minimize_jit(jit, d, initial, accepting, merge, canonical)
-    if d.num_nodes < JIT_MIN_NODES:
+    if d.num_nodes < JIT_COUNT_NODES:
         return _minimize_py(d, initial, accepting, merge, canonical)
     with _python_work():
         return _minimize_py(d, initial, accepting, merge, canonical)

@@ -100,38 +100,64 @@ def _pow2(n):
 
 
 @_jit
+def _memo_slot(mem, k):
+    """The slot of key ``k`` in the open-addressing table ``mem`` (rows ``[key, value]``,
+    key -1: empty): the slot holding it or the empty one where it goes."""
+    mask = mem.shape[0] - 1
+    h = np.uint64(k) * _U1
+    i = np.int64(h ^ (h >> np.uint64(32))) & mask
+    while mem[i, 0] != -1 and mem[i, 0] != k:
+        i = (i + 1) & mask
+    return i
+
+
+@_jit
+def _memo_grown(mem):
+    out = np.full((2 * mem.shape[0], 2), -1, np.int64)
+    for i in range(mem.shape[0]):
+        if mem[i, 0] != -1:
+            j = _memo_slot(out, mem[i, 0])
+            out[j, 0] = mem[i, 0]
+            out[j, 1] = mem[i, 1]
+    return out
+
+
+@_jit
 def _product(alev, alo, ahi, aroots, doma, blev, blo, bhi, broots, domb, big, max_states):
     """``(status, lev, lo, hi, nnodes, roots, pa, pb, nstates)``: the pruned product from the
     pair of initial states (pair ``(-1, -1)``: the sink that decides the operation)."""
     na, nb = aroots.shape[0], broots.shape[0]
     width = np.int64(blev.shape[0] + nb + 1)
     off = np.int64(nb) + (na + 1) * width
-    mkeys = np.full(1 << 12, -1, np.int64)
-    mvals = np.empty(1 << 12, np.int32)
+    mem = np.full((1 << 14, 2), -1, np.int64)  # (u, v) -> its node or leaf
     mcount = 0
-    skeys = np.full(1 << 10, -1, np.int64)
-    svals = np.empty(1 << 10, np.int32)
+    smem = np.full((1 << 10, 2), -1, np.int64)  # pair of states -> state
     pa = np.empty(64, np.int32)
     pb = np.empty(64, np.int32)
     sink = -1
-    nst = 0
     olev = np.empty(1 << 10, np.int32)
     olo = np.empty(1 << 10, np.int32)
     ohi = np.empty(1 << 10, np.int32)
     oslots = np.full(1 << 11, -1, np.int32)
     nn = 0
     roots = np.empty(64, np.int32)
-    su = np.empty(256, np.int32)
-    sv = np.empty(256, np.int32)
-    # state 0
+    # frames of the walk: the pair, phase (0 new, 1 low child done, 2 high child done),
+    # level, high child pair, low child's node
+    fu = np.empty(big + 2, np.int32)
+    fv = np.empty(big + 2, np.int32)
+    fph = np.empty(big + 2, np.int32)
+    flev = np.empty(big + 2, np.int32)
+    fu1 = np.empty(big + 2, np.int32)
+    fv1 = np.empty(big + 2, np.int32)
+    fr0 = np.empty(big + 2, np.int32)
     if doma[0] or domb[0]:
         sink = 0
         pa[0] = -1
         pb[0] = -1
     else:
-        j = _slot1(skeys, np.int64(0))
-        skeys[j] = 0
-        svals[j] = 0
+        k = _memo_slot(smem, 0)
+        smem[k, 0] = 0
+        smem[k, 1] = 0
         pa[0] = 0
         pb[0] = 0
     nst = 1
@@ -143,109 +169,97 @@ def _product(alev, alo, ahi, aroots, doma, blev, blo, bhi, broots, domb, big, ma
             roots[head] = ~head
             head += 1
             continue
-        top_u, top_v = aroots[pa[head]], broots[pb[head]]
+        fu[0], fv[0], fph[0] = aroots[pa[head]], broots[pb[head]], 0
         sp = 1
-        su[0] = top_u
-        sv[0] = top_v
-        result = 0
+        ret = 0
         while sp > 0:
-            u, v = su[sp - 1], sv[sp - 1]
-            key = np.int64(u) * width + v + off
-            j = _slot1(mkeys, key)
-            if mkeys[j] == key:
-                sp -= 1
-                result = mvals[j]
+            f = sp - 1
+            ph = fph[f]
+            if ph == 1:
+                fr0[f] = ret
+                fph[f] = 2
+                fu[sp], fv[sp], fph[sp] = fu1[f], fv1[f], 0
+                sp += 1
                 continue
-            r = 0
-            found = False
-            if (u < 0 and doma[~u]) or (v < 0 and domb[~v]):
-                if sink < 0:
-                    if nst >= max_states:
-                        return (_TOO_MANY, olev, olo, ohi, nn, roots, pa, pb, nst)
-                    if nst >= pa.shape[0]:
-                        pa = _grown(pa, nst)
-                        pb = _grown(pb, nst)
-                    sink = nst
-                    pa[nst] = -1
-                    pb[nst] = -1
-                    nst += 1
-                r = ~sink
-                found = True
-            elif u < 0 and v < 0:
-                pk = np.int64(~u) * nb + ~v
-                k = _slot1(skeys, pk)
-                if skeys[k] != pk:
-                    if nst >= max_states:
-                        return (_TOO_MANY, olev, olo, ohi, nn, roots, pa, pb, nst)
-                    if nst >= pa.shape[0]:
-                        pa = _grown(pa, nst)
-                        pb = _grown(pb, nst)
-                    skeys[k] = pk
-                    svals[k] = nst
-                    pa[nst] = ~u
-                    pb[nst] = ~v
-                    nst += 1
-                    if 2 * nst > skeys.shape[0]:
-                        skeys, svals = _rehash1(skeys, svals, 2 * skeys.shape[0])
-                r = ~svals[_slot1(skeys, pk)]
-                found = True
-            if not found:
-                lu = alev[u] if u >= 0 else big
-                lv = blev[v] if v >= 0 else big
-                if lu < lv:
-                    u0, v0, u1, v1, lev = alo[u], v, ahi[u], v, lu
-                elif lv < lu:
-                    u0, v0, u1, v1, lev = u, blo[v], u, bhi[v], lv
-                else:
-                    u0, v0, u1, v1, lev = alo[u], blo[v], ahi[u], bhi[v], lu
-                k0 = np.int64(u0) * width + v0 + off
-                k1 = np.int64(u1) * width + v1 + off
-                j0 = _slot1(mkeys, k0)
-                j1 = _slot1(mkeys, k1)
-                miss0 = mkeys[j0] != k0
-                miss1 = mkeys[j1] != k1
-                if miss0 or miss1:
-                    if sp + 2 > su.shape[0]:
-                        su = _grown(su, sp)
-                        sv = _grown(sv, sp)
-                    if miss1:
-                        su[sp] = u1
-                        sv[sp] = v1
-                        sp += 1
-                    if miss0:
-                        su[sp] = u0
-                        sv[sp] = v0
-                        sp += 1
-                    continue
-                r0, r1 = mvals[j0], mvals[j1]
+            u, v = fu[f], fv[f]
+            key = np.int64(u) * width + v + off
+            if ph == 2:
+                r0, r1 = fr0[f], ret
                 if r0 == r1:
                     r = r0
                 else:
-                    s = _slot3(oslots, olev, olo, ohi, lev, r0, r1)
-                    if oslots[s] >= 0:
-                        r = oslots[s]
-                    else:
+                    s = _slot3(oslots, olev, olo, ohi, flev[f], r0, r1)
+                    r = oslots[s]
+                    if r < 0:
                         if nn >= olev.shape[0]:
                             olev = _grown(olev, nn)
                             olo = _grown(olo, nn)
                             ohi = _grown(ohi, nn)
-                        olev[nn] = lev
-                        olo[nn] = r0
-                        ohi[nn] = r1
+                        olev[nn], olo[nn], ohi[nn] = flev[f], r0, r1
                         oslots[s] = nn
                         r = nn
                         nn += 1
                         if 2 * nn > oslots.shape[0]:
                             oslots = _reindex3(olev, olo, ohi, nn, 2 * oslots.shape[0])
-            sp -= 1
-            result = r
-            j = _slot1(mkeys, key)
-            mkeys[j] = key
-            mvals[j] = r
+            else:
+                j = _memo_slot(mem, key)
+                if mem[j, 0] == key:
+                    ret = np.int32(mem[j, 1])
+                    sp -= 1
+                    continue
+                if (u < 0 and doma[~u]) or (v < 0 and domb[~v]):
+                    if sink < 0:
+                        if nst >= max_states:
+                            return (_TOO_MANY, olev, olo, ohi, nn, roots, pa, pb, nst)
+                        if nst >= pa.shape[0]:
+                            pa = _grown(pa, nst)
+                            pb = _grown(pb, nst)
+                        sink = nst
+                        pa[nst] = -1
+                        pb[nst] = -1
+                        nst += 1
+                    r = ~sink
+                elif u < 0 and v < 0:
+                    pk = np.int64(~u) * nb + ~v
+                    k = _memo_slot(smem, pk)
+                    if smem[k, 0] != pk:
+                        if nst >= max_states:
+                            return (_TOO_MANY, olev, olo, ohi, nn, roots, pa, pb, nst)
+                        if nst >= pa.shape[0]:
+                            pa = _grown(pa, nst)
+                            pb = _grown(pb, nst)
+                        smem[k, 0] = pk
+                        smem[k, 1] = nst
+                        pa[nst] = ~u
+                        pb[nst] = ~v
+                        r = ~nst
+                        nst += 1
+                        if 2 * nst > smem.shape[0]:
+                            smem = _memo_grown(smem)
+                    else:
+                        r = ~np.int32(smem[k, 1])
+                else:
+                    lu = alev[u] if u >= 0 else big
+                    lv = blev[v] if v >= 0 else big
+                    if lu < lv:
+                        u0, v0, fu1[f], fv1[f], flev[f] = alo[u], v, ahi[u], v, lu
+                    elif lv < lu:
+                        u0, v0, fu1[f], fv1[f], flev[f] = u, blo[v], u, bhi[v], lv
+                    else:
+                        u0, v0, fu1[f], fv1[f], flev[f] = alo[u], blo[v], ahi[u], bhi[v], lu
+                    fph[f] = 1
+                    fu[sp], fv[sp], fph[sp] = u0, v0, 0
+                    sp += 1
+                    continue
+            j = _memo_slot(mem, key)
+            mem[j, 0] = key
+            mem[j, 1] = r
             mcount += 1
-            if 2 * mcount > mkeys.shape[0]:
-                mkeys, mvals = _rehash1(mkeys, mvals, 2 * mkeys.shape[0])
-        roots[head] = result
+            if 2 * mcount > mem.shape[0]:
+                mem = _memo_grown(mem)
+            ret = r
+            sp -= 1
+        roots[head] = ret
         head += 1
     return (0, olev, olo, ohi, nn, roots, pa, pb, nst)
 
