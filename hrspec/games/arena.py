@@ -16,8 +16,8 @@ from itertools import accumulate, chain
 
 from hrspec.errors import GameError, LimitExceededError
 
-__all__ = ["Arena", "arena_from_game_graph", "arena_from_coded_graph", "csr_from_lists",
-           "reverse_csr", "SYSTEM", "ENVIRONMENT"]
+__all__ = ["Arena", "LazyNames", "arena_from_game_graph", "arena_from_coded_graph",
+           "csr_from_lists", "reverse_csr", "SYSTEM", "ENVIRONMENT"]
 
 SYSTEM = 0
 ENVIRONMENT = 1
@@ -68,6 +68,53 @@ def csr_from_lists(succs: Sequence[Sequence[int]]) -> tuple[array, array]:
     return offsets, targets
 
 
+class LazyNames(Sequence):
+    """Vertex names made on demand: ``make(i)`` is the name of vertex ``i`` (``n`` of them).
+
+    Solver-built arenas (products, parity games) name every vertex after the vertices it
+    is made of; most names are never read. Equal to the tuple of its names; indexing by a
+    slice, iterating, comparing or hashing makes them all once."""
+
+    __slots__ = ("_n", "_make", "_all")
+
+    def __init__(self, n: int, make: Callable[[int], str]) -> None:
+        self._n, self._make, self._all = n, make, None
+
+    def _names(self) -> tuple[str, ...]:
+        if self._all is None:
+            self._all = tuple(map(self._make, range(self._n)))
+        return self._all
+
+    def __len__(self) -> int:
+        return self._n
+
+    def __getitem__(self, i):
+        if self._all is not None or not isinstance(i, int):
+            return self._names()[i]
+        if i < 0:
+            i += self._n
+        if not 0 <= i < self._n:
+            raise IndexError("vertex name index out of range")
+        return self._make(i)
+
+    def __iter__(self):
+        return iter(self._names())
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, (tuple, LazyNames)):
+            return self._names() == (other if isinstance(other, tuple) else other._names())
+        return NotImplemented
+
+    def __hash__(self) -> int:
+        return hash(self._names())
+
+    def __repr__(self) -> str:
+        return repr(self._names())
+
+    def __reduce__(self) -> tuple:
+        return (tuple, (self._names(),))
+
+
 @dataclass(frozen=True, slots=True)
 class Arena:
     """A finite, serial, turn-based game graph.
@@ -99,7 +146,7 @@ class Arena:
     pred_sources: array
     names: tuple[str, ...]
     labels: tuple[frozenset[str], ...]
-    _index: dict = field(default_factory=dict, compare=False, repr=False)
+    _ids: dict | None = field(default_factory=dict, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         n = len(self.owner)
@@ -119,12 +166,21 @@ class Arena:
                 raise GameError(f"arena: vertex {self.names[v]!r} has no successor (the arena must be serial)")
         if n and (min(self.succ_targets) < 0 or max(self.succ_targets) >= n):
             raise GameError("arena: a successor is out of range")
-        index = self._index
-        index.clear()
+        index: dict[str, int] = {}
         for v, name in enumerate(self.names):
             if name in index:
                 raise GameError(f"arena: duplicate vertex name {name!r}")
             index[name] = v
+        object.__setattr__(self, "_ids", index)
+
+    @property
+    def _index(self) -> dict[str, int]:
+        """Vertex name -> id (of an arena built by :meth:`trusted`, made on first use)."""
+        ids = self._ids
+        if ids is None:
+            ids = dict(zip(self.names, range(len(self.owner))))
+            object.__setattr__(self, "_ids", ids)
+        return ids
 
     # ------------------------------------------------------------------ constructors
     @classmethod
@@ -178,7 +234,7 @@ class Arena:
         owner : bytes
         succ_offsets, succ_targets : array('i')
         names : sequence of str
-            Stored as a tuple.
+            Stored as a tuple, or as it is when a :class:`LazyNames`.
         labels : sequence of frozenset of str
             Stored as a tuple.
         pred : (array('i'), array('i')), optional
@@ -187,7 +243,7 @@ class Arena:
         n = len(owner)
         poff, psrc = reverse_csr(n, succ_offsets, succ_targets) if pred is None else pred
         self = object.__new__(cls)
-        nm = names if type(names) is tuple else tuple(names)
+        nm = names if type(names) in (tuple, LazyNames) else tuple(names)
         setattr_ = object.__setattr__
         setattr_(self, "owner", owner)
         setattr_(self, "succ_offsets", succ_offsets)
@@ -196,7 +252,7 @@ class Arena:
         setattr_(self, "pred_sources", psrc)
         setattr_(self, "names", nm)
         setattr_(self, "labels", labels if type(labels) is tuple else tuple(labels))
-        setattr_(self, "_index", dict(zip(nm, range(n))))
+        setattr_(self, "_ids", None)  # the name index is made on first use
         return self
 
     def with_owner_trusted(self, owner: bytes) -> Arena:
@@ -205,7 +261,7 @@ class Arena:
         other = object.__new__(type(self))
         setattr_ = object.__setattr__
         for name in ("succ_offsets", "succ_targets", "pred_offsets", "pred_sources", "names",
-                     "labels", "_index"):
+                     "labels", "_ids"):
             setattr_(other, name, getattr(self, name))
         setattr_(other, "owner", owner)
         return other

@@ -303,9 +303,7 @@ def product(aug, table, vkey, nkeys: int, ex: list[int], inits: list[int], max_v
     if st == _MERGED_SUCCESSORS:
         return None
     kvl, kql = kv.tolist(), kq.tolist()
-    names = aug.names
-    qstr = {q: ",".join(map(str, states[q].tolist())) for q in set(kql)}
-    layer.names = [f"{names[v]}|{qstr[q]}" for v, q in zip(kvl, kql)]
+    layer.names = _names(aug.names, kvl, kql, states)
     layer.owner = owner[kv].tobytes()
     layer.labels = list(map(aug.labels.__getitem__, kvl))
     layer.states = [to_array(states[kq, i]) for i in range(states.shape[1])]
@@ -338,6 +336,23 @@ def product(aug, table, vkey, nkeys: int, ex: list[int], inits: list[int], max_v
     layer.csr = (to_array(so), to_array(stg), reverse(n, so, stg))
     layer.succ = layer.full = []
     return layer
+
+
+def _names(names, kv: list[int], kq: list[int], states: np.ndarray):
+    """The product's vertex names ``"<arena vertex name>|<automaton states>"``, made when
+    read (:class:`hrspec.games.arena.LazyNames`)."""
+    from hrspec.games.arena import LazyNames
+
+    qstr: dict[int, str] = {}
+
+    def make(p: int) -> str:
+        q = kq[p]
+        text = qstr.get(q)
+        if text is None:
+            text = qstr[q] = ",".join(map(str, states[q].tolist()))
+        return f"{names[kv[p]]}|{text}"
+
+    return LazyNames(len(kv), make)
 
 
 def _moves(aug, kv: list[int], full_off: list[int], full_tgt: list[int], tail: bytes,

@@ -72,7 +72,7 @@ from dataclasses import dataclass, field
 from hrspec.automata.bdd import Guard, evaluate, manager
 from hrspec.automata.dfa import DBA
 from hrspec.errors import GameError
-from hrspec.games.arena import ENVIRONMENT, SYSTEM, Arena, csr_from_lists
+from hrspec.games.arena import ENVIRONMENT, SYSTEM, Arena, LazyNames, csr_from_lists
 from hrspec.games.product import (ProductGame, assumption_automata, build_product_game,
                                   read_mask)
 from hrspec.solver.admissibility import Admissibility, admissibility
@@ -305,7 +305,7 @@ def _aa_parity_arrays(game: ProductGame, sys_adm: Admissibility, env_adm: Admiss
     prio = np.where(done, 4, np.where(goal | (v2 < 0) | h2, 3, np.where(m, 2, 1)))
     if copies == 2:
         prio = np.concatenate((prio, np.where(done | m, 2, 1)))
-    names = [f"{nm}/{c}" for c in range(copies) for nm in pa.names]
+    names = LazyNames(copies * n, lambda k, names=pa.names: f"{names[k % n]}/{k // n}")
     soff_a, stgt_a = jit.to_array(soff), jit.to_array(stgt)
     parena = Arena.trusted(bytes(pa.owner) * copies, soff_a, stgt_a, names, pa.labels * copies,
                            pred=jit.reverse(copies * n, soff, stgt))

@@ -123,3 +123,41 @@ def test_compiled_predecessors_equal_the_python_ones(succs):
     assert fast[0].typecode == slow[0].typecode == "i"
     for v in range(n):
         assert list(slow[1][slow[0][v]:slow[0][v + 1]]) == [u for u in range(n) if v in succs[u]]
+
+
+@FAST
+@given(st.lists(st.text(min_size=1, max_size=3), max_size=8, unique=True), st.data())
+def test_lazy_names_are_their_tuple(names, data):
+    import pickle
+
+    from hrspec.games.arena import LazyNames
+
+    calls = []
+
+    def make(i):
+        calls.append(i)
+        return names[i]
+
+    lazy = LazyNames(len(names), make)
+    if names:
+        i = data.draw(st.integers(-len(names), len(names) - 1))
+        assert lazy[i] == names[i]
+    assert not names or len(calls) == 1  # one name read, one name made
+    with pytest.raises(IndexError):
+        lazy[len(names)]
+    assert len(lazy) == len(names)
+    assert lazy == tuple(names) and tuple(names) == lazy and lazy != list(names)
+    assert hash(lazy) == hash(tuple(names)) and list(lazy) == names
+    assert lazy[1:] == tuple(names[1:])
+    assert pickle.loads(pickle.dumps(lazy)) == tuple(names)
+    if names:  # an arena named lazily equals the checked one and finds its vertices by name
+        n = len(names)
+        off, tgt = csr_from_lists([[(v + 1) % n] for v in range(n)])
+        labels = [frozenset()] * n
+        trusted = Arena.trusted(bytes(n), off, tgt, LazyNames(n, names.__getitem__), labels)
+        checked = Arena.from_csr(bytes(n), off, tgt, names, labels)
+        assert trusted == checked
+        assert [trusted.index(x) for x in names] == list(range(n)) == [checked.index(x)
+                                                                          for x in names]
+        with pytest.raises(GameError, match="unknown vertex"):
+            trusted.index("\n")
