@@ -61,12 +61,15 @@ import argparse, dataclasses
 mark("argparse, dataclasses (stdlib)")
 import hrspec.cli as cli
 getattr(cli, "_freeze_at_exit", lambda: None)()  # what hrspec.cli.main does first
+starting = getattr(cli, "starting", contextlib.nullcontext)  # main's start-up blocks
 mark("hrspec.cli")
-args = cli.build_parser("ltlf2dfa").parse_args(["ltlf2dfa", "-f", sys.argv[1]])
+with starting():
+    args = cli.build_parser("ltlf2dfa").parse_args(["ltlf2dfa", "-f", sys.argv[1]])
 mark("command module, argument parser")
-import hrspec.automata.bdd
-mark("dd.cudd (hrspec.automata.bdd)")
-from hrspec.translators.ltlf2dfa import ltlf_to_dfa
+with starting():
+    import hrspec.automata.bdd
+    mark("dd.cudd (hrspec.automata.bdd)")
+    from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 mark("translator modules")
 from hrspec.cli._translate import parse
 formula = parse(sys.argv[1], logic="ltlf")
