@@ -79,7 +79,12 @@ def suffix_system(bdd: Any, subst: dict[str, Any], natoms: int, base: int,
     dst = [int(n[2:]) for n in names]
     moves = [_compile(bdd, [tup[i] for i in slot], dst, base) for tup in classes]
     del classes
-    closed = _closure(bdd, moves, base, max_vectors)
+    nbits = max(dst, default=0) + 1
+    limit = min(max_vectors, _MAX_MOVES // max(1, len(moves)))
+    if nbits * len(moves) <= _SMALL_STEPS:
+        closed = _closure(bdd, moves, base, limit)
+    else:
+        closed = _closure_batch(bdd, moves, base, limit, nbits)
     if closed is None:
         return None
     return SuffixSystem(closed[0], closed[1], nodes, root)
@@ -120,6 +125,51 @@ def _closure(bdd: Any, moves: list[_Move], base: int, limit: int
                 j = index[y] = len(order)
                 order.append(y)
             out.append(j)
+    return order, steps
+
+
+_SMALL_STEPS = 2048  # literals per vector up to which vectors are moved one by one
+_MAX_MOVES = 2 * 10 ** 6  # vectors times letter classes, at most
+
+
+def _closure_batch(bdd: Any, moves: list[_Move], base: int, limit: int, nbits: int
+                   ) -> tuple[list[int], list[list[int]]] | None:
+    """:func:`_closure` for many literals: breadth first by layers, each move applied to a
+    whole layer as numpy arrays (one row per vector, one column per bit)."""
+    import numpy as np  # only here: importing it costs more than most translations
+
+    arrays = []
+    for ones, lits, gens in moves:
+        row = np.array([(ones >> b) & 1 for b in range(nbits)], dtype=bool)
+        dst = np.array([d.bit_length() - 1 for d, _, _ in lits], dtype=np.intp)
+        src = np.array([s for _, s, _ in lits], dtype=np.intp)
+        pol = np.array([p for _, _, p in lits], dtype=bool)
+        arrays.append((row, dst, src, ~pol, [(d.bit_length() - 1, g) for d, g in gens]))
+    index = {0: 0}
+    order = [0]
+    rows = [np.zeros(nbits, dtype=bool)]
+    steps: list[list[int]] = [[] for _ in moves]
+    start = 0
+    while start < len(order):
+        end = len(order)
+        layer = np.array(rows[start:end])
+        for (row, dst, src, pol, gens), out in zip(arrays, steps):
+            y = np.tile(row, (end - start, 1))
+            y[:, dst] = layer[:, src] == pol
+            for d, g in gens:
+                y[:, d] = [holds(g, order[i], base, bdd) for i in range(start, end)]
+            weights = np.packbits(y, axis=1, bitorder="little")
+            for r in range(end - start):
+                x = int.from_bytes(weights[r].tobytes(), "little")
+                j = index.get(x)
+                if j is None:
+                    if len(order) >= limit:
+                        return None
+                    j = index[x] = len(order)
+                    order.append(x)
+                    rows.append(y[r])
+                out.append(j)
+        start = end
     return order, steps
 
 

@@ -4,6 +4,7 @@ explicit Moore refinement for "no two explored states are equivalent"."""
 
 from __future__ import annotations
 
+import importlib
 import itertools
 import random
 
@@ -18,6 +19,7 @@ from tests.ltlf_text import ltlf, ltlf_to_dfa
 from tests.oracles.semantics import ltlf_holds
 from tests.strategies import formulas, traces
 
+VECTORS = importlib.import_module("hrspec.translators._suffix_vectors")
 ATOMS = ("a", "b", "c")
 SETTINGS = settings(max_examples=60, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow])
@@ -124,11 +126,14 @@ def test_exact_progression_is_the_reference_language_without_equivalent_states(f
 @given(st.one_of(formulas(ATOMS, max_depth=4), DEEP), WORDS)
 def test_operators_over_operand_automata_give_the_reference_language(f, words):
     """No whole-formula attempt: every temporal operator over the minimal automata of its
-    operands, explored by suffix vectors; sets of vectors as bytes and as numpy arrays."""
-    for small in (L._SMALL_SETS, 0):
+    operands, explored by suffix vectors; sets of vectors as bytes and vectors moved one
+    by one, then both as numpy arrays."""
+    for small in (None, 0):
         with pytest.MonkeyPatch.context() as mp:
             mp.setattr(L, "_TRY_BUDGET", 0)
-            mp.setattr(L, "_SMALL_SETS", small)
+            if small is not None:
+                mp.setattr(L, "_SMALL_SETS", small)
+                mp.setattr(VECTORS, "_SMALL_STEPS", small)
             dfa = ltlf_to_dfa(f)
         assert dfa.accepts([]) == ltlf_holds(f, ())
         for w in words + _random_words(f):
