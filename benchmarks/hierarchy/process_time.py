@@ -3,8 +3,8 @@
 Each repetition runs, interleaved, fresh child processes of:
 
 * ``python -c pass`` (the interpreter alone);
-* ``python -c "import <module>"`` for the import stages of a run (the CLI parser, the
-  controller, the translators, ``dd``);
+* ``python -c "import <module>"`` for the import stages of a run (the CLI parser with every
+  command, ``dd`` as hrspec imports it, the controller);
 * ``python -m hrspec run FILE`` (the whole process: start, imports, parse, world, solves,
   steps, monitors);
 * the same run in a wrapper that adds up the CPU seconds of every local solve
@@ -38,7 +38,7 @@ ROOT = Path(__file__).resolve().parents[2]
 STAGES = {
     "interpreter": "pass",
     "import hrspec.cli (parser)": "import hrspec.cli; hrspec.cli.build_parser()",
-    "import dd": "import dd",
+    "import dd (through hrspec.automata.bdd)": "import hrspec.automata.bdd",
     "import hrspec.controller.run": "import hrspec.controller.run",
 }
 
