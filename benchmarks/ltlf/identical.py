@@ -86,7 +86,7 @@ def main(argv=None) -> int:
         from hrspec.automata import diagram
 
         diagram.JIT_MIN_NODES = 0 if args.paths == "compiled" else 1 << 60
-        diagram.JIT_LOAD_AFTER = 0.0
+        diagram.JIT_LOAD_AFTER = diagram.JIT_LOAD_AFTER_NUMBA = 0.0
     print(f"# hrspec from {Path(hrspec.__file__).parent}", file=sys.stderr)
     skip: set[str] = set()
     if args.only:

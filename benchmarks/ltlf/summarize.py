@@ -10,6 +10,11 @@ also counts the formulas where hrspec was faster and the state counts that agree
 Usage::
 
     python benchmarks/ltlf/compare.py > run.txt; python benchmarks/ltlf/summarize.py run.txt
+    python benchmarks/ltlf/summarize.py before.txt --after after.txt [--tool Lydia]
+
+With ``--after``: one table of the two runs side by side (e.g. the tree before and after a
+change): per family, the formulas both tools finished in both runs, hrspec's and the tool's
+seconds in each run and the two ratios.
 """
 
 from __future__ import annotations
@@ -97,8 +102,59 @@ def table(fams: dict[str, Family], tool: str) -> list[str]:
     return out
 
 
+def rows(lines: list[str], tool: str) -> dict[tuple[str, int], tuple[float, float]]:
+    """``(family, n) -> (hrspec s, tool s)`` of the formulas both finished in a run."""
+    out: dict[tuple[str, int], tuple[float, float]] = {}
+    index: dict[str, int] = {}
+    st_col = s_col = None
+    for line in lines:
+        cols = line.split()
+        if line.startswith("family"):
+            index = {h: k for k, h in enumerate(cols)}
+            st_col, s_col = (index.get(c) for c in TOOLS[tool])
+            continue
+        if len(cols) < 5 or line.startswith("#") or not index or s_col is None:
+            continue
+        other = _float(cols[s_col]) if s_col < len(cols) else None
+        if other is not None and st_col is not None and _float(cols[st_col]) is not None:
+            out[(cols[0], int(cols[1]))] = (float(cols[4]), other)
+    return out
+
+
+def before_after(before: list[str], after: list[str], tool: str) -> list[str]:
+    """The Markdown table of two runs side by side, per family (formulas both tools
+    finished in both runs)."""
+    b, a = rows(before, tool), rows(after, tool)
+    fams: dict[str, list[float]] = {}
+    for key in b:
+        if key in a:
+            f = fams.setdefault(key[0], [0, 0.0, 0.0, 0.0, 0.0])
+            f[0] += 1
+            f[1] += b[key][0]
+            f[2] += b[key][1]
+            f[3] += a[key][0]
+            f[4] += a[key][1]
+    head = (f"| family | formulas | before: hrspec s | {tool} s | hrspec / {tool} "
+            f"| after: hrspec s | {tool} s | hrspec / {tool} | hrspec after / before |")
+    out = [head, "|---" * (head.count("|") - 1) + "|"]
+    tot = [0, 0.0, 0.0, 0.0, 0.0]
+    for name, f in list(fams.items()) + [("all", tot)]:
+        if name != "all":
+            tot[:] = [x + y for x, y in zip(tot, f)]
+        out.append(f"| {name} | {f[0]} | {f[1]:.3f} | {f[2]:.3f} | {f[1] / max(f[2], 1e-9):.2f} "
+                   f"| {f[3]:.3f} | {f[4]:.3f} | {f[3] / max(f[4], 1e-9):.2f} "
+                   f"| {f[3] / max(f[1], 1e-9):.2f} |")
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
+    if "--after" in argv:
+        k = argv.index("--after")
+        tool = argv[argv.index("--tool") + 1] if "--tool" in argv else "Lydia"
+        read = [open(x, encoding="utf-8").read().splitlines() for x in (argv[0], argv[k + 1])]
+        print("\n".join(before_after(read[0], read[1], tool)))
+        return 0
     text = open(argv[0], encoding="utf-8").read() if argv else sys.stdin.read()
     lines = text.splitlines()
     for tool in TOOLS:

@@ -451,9 +451,11 @@ JIT_MIN_NODES = 24
 #: Steps with fewer nodes than this do not count towards loading the kernels.
 JIT_COUNT_NODES = 1500
 #: CPU seconds of large products and minimisations in Python after which a process loads
-#: the compiled kernels (about their loading time: the kernels pay once a process has this
-#: much such work, and never cost more than it).
+#: the compiled kernels: about their loading time (numba and numpy included), so that they
+#: never cost more than the Python work they replace; ``JIT_LOAD_AFTER_NUMBA`` once numba
+#: runs in the process already (e.g. the games' kernels), when loading takes 0.1 s.
 JIT_LOAD_AFTER = 1.0
+JIT_LOAD_AFTER_NUMBA = 0.1
 _PY_SECONDS = [0.0]
 _JIT_STATE: list = []  # [module] once loaded, [None] when it cannot be
 
@@ -511,7 +513,10 @@ def _kernels(size: int) -> Any:
     """The kernels for a step on ``size`` nodes, or None for the Python path."""
     if size < JIT_MIN_NODES:
         return None
-    return compiled_kernels(load=size >= JIT_COUNT_NODES and _PY_SECONDS[0] >= JIT_LOAD_AFTER)
+    if size < JIT_COUNT_NODES:
+        return compiled_kernels()
+    price = JIT_LOAD_AFTER_NUMBA if "numba" in sys.modules else JIT_LOAD_AFTER
+    return compiled_kernels(load=_PY_SECONDS[0] >= min(price, JIT_LOAD_AFTER))
 
 
 class _python_work:

@@ -89,13 +89,6 @@ def _rehash1(keys, vals, size):
     return nk, nv
 
 
-def _pow2(n):
-    size = 16
-    while size < n:
-        size *= 2
-    return size
-
-
 # --- product -------------------------------------------------------------------------------
 
 
@@ -129,7 +122,10 @@ def _product(alev, alo, ahi, aroots, doma, blev, blo, bhi, broots, domb, big, ma
     na, nb = aroots.shape[0], broots.shape[0]
     width = np.int64(blev.shape[0] + nb + 1)
     off = np.int64(nb) + (na + 1) * width
-    mem = np.full((1 << 14, 2), -1, np.int64)  # (u, v) -> its node or leaf
+    cap = 256
+    while cap < 2 * (alev.shape[0] + blev.shape[0] + na + nb):
+        cap *= 2
+    mem = np.full((cap, 2), -1, np.int64)  # (u, v) -> its node or leaf
     mcount = 0
     smem = np.full((1 << 10, 2), -1, np.int64)  # pair of states -> state
     pa = np.empty(64, np.int32)

@@ -130,3 +130,26 @@ def test_large_steps_use_the_kernels_once_loaded(jit, monkeypatch):
     assert (m, acc) == D._minimize_py(a, 0, lambda q: q % 3 == 0, True, True)
     monkeypatch.setattr(D, "JIT_MIN_NODES", 10 ** 9)
     assert D._kernels(10 ** 6) is None
+
+
+def test_a_process_loads_the_kernels_only_after_enough_python_work():
+    import subprocess
+    import sys
+
+    code = """
+import random, sys
+from hrspec.automata import diagram as D
+from tests.automata.test_diagram_jit import random_diagram
+d = random_diagram(random.Random(5), ("a", "b", "c", "d", "e", "f", "g"), 400)
+assert d.num_nodes >= D.JIT_COUNT_NODES, d.num_nodes
+first = D.minimize_diagram(d, 0, lambda q: q % 2 == 0)
+before = "hrspec.automata.diagram_jit" in sys.modules
+D._PY_SECONDS[0] = D.JIT_LOAD_AFTER  # as after that much Python work
+second = D.minimize_diagram(d, 0, lambda q: q % 2 == 0)
+print(before, D._cache_ready(), "hrspec.automata.diagram_jit" in sys.modules, first == second)
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    before, ready, after, same = out
+    assert before == "False" and same == "True"
+    assert after == ready  # loaded exactly when the cache makes loading cheap
