@@ -770,27 +770,28 @@ def _care(enc: _Encoder, leaves: dict[str, _Aut]) -> Any:
     return care
 
 
-@dataclass(frozen=True, slots=True)
 class _Limits:
     """What bounds one progression: its atoms, ``max_states``, the attempt budget; and
     what it reports when it stops."""
 
-    natoms: int
-    max_states: int
-    budget: int | None
-    nvars: int
-    stats: TranslationStats | None
+    __slots__ = ("natoms", "max_states", "budget", "nvars", "stats", "bound")
 
-    def check(self, q: int) -> None:
-        """Fail before state ``q`` (0-based) is created beyond the budget or the limit."""
+    def __init__(self, natoms: int, max_states: int, budget: int | None, nvars: int,
+                 stats: TranslationStats | None) -> None:
+        self.natoms, self.max_states, self.budget = natoms, max_states, budget
+        self.nvars, self.stats = nvars, stats
+        # the number of states below which neither the budget nor the limit is reached
+        self.bound = max_states if budget is None else min(budget, max_states)
+
+    def fail(self, q: int) -> None:
+        """Raise for state ``q`` (0-based), which reaches the budget or the limit."""
         if self.budget is not None and q >= self.budget:
             if self.stats is not None:
                 self.stats.progressions.append((q, self.nvars))
             raise _OverBudget
-        if q >= self.max_states:
-            raise LimitExceededError(
-                f"LTLf to DFA: more than {self.max_states} states explored for a formula "
-                f"over {self.natoms} atoms; raise max_states (--max-states) to go further")
+        raise LimitExceededError(
+            f"LTLf to DFA: more than {self.max_states} states explored for a formula "
+            f"over {self.natoms} atoms; raise max_states (--max-states) to go further")
 
 
 def _walk_symbolic(bdd: Any, subst: dict[str, Any], care: Any, init: Any, limits: _Limits
@@ -799,6 +800,7 @@ def _walk_symbolic(bdd: Any, subst: dict[str, Any], care: Any, init: Any, limits
     modulo ``care``: the diagram's nodes, roots and accepting flags."""
     ids: dict[Any, int] = {}  # state BDD (modulo the facts) -> state (the keys hold their nodes)
     states: list[Any] = []
+    bound = limits.bound
 
     def state_of(u: Any) -> int:
         # identity modulo the valid facts; a small representative (CUDD's restrict to the
@@ -807,7 +809,8 @@ def _walk_symbolic(bdd: Any, subst: dict[str, Any], care: Any, init: Any, limits
         q = ids.get(u)
         if q is None:
             q = len(states)
-            limits.check(q)
+            if q >= bound:
+                limits.fail(q)
             ids[u] = q
             states.append(_cudd.restrict(u, care))
         return q
@@ -846,7 +849,8 @@ def _walk_vectors(system: SuffixSystem, start: set[int], limits: _Limits
         q = ids.get(key)
         if q is None:
             q = len(keys)
-            limits.check(q)
+            if q >= limits.bound:
+                limits.fail(q)
             ids[key] = q
             keys.append(key)
         return q
