@@ -21,6 +21,7 @@ import os
 import sys
 from collections.abc import Iterator, Sequence
 
+from hrspec.collector import collector_paused
 from hrspec.errors import HrspecError
 from hrspec.signals import Terminated, handle_termination
 
@@ -34,14 +35,11 @@ def starting() -> Iterator[None]:
     (``gc.freeze``).  Those objects (modules, classes, the input's structures) stay alive
     while the command runs; the collector's passes over them would only find them alive
     again (about half of its time in a run of a building)."""
-    enabled = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        gc.freeze()
-        if enabled:
-            gc.enable()
+    with collector_paused():
+        try:
+            yield
+        finally:
+            gc.freeze()
 
 
 def add_semantics_option(parser: argparse.ArgumentParser) -> None:
