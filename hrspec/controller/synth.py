@@ -11,6 +11,7 @@ needs only the empty set; below it every subset of the world's items can be in h
 
 from __future__ import annotations
 
+import gc
 import itertools
 import time
 from dataclasses import dataclass
@@ -220,6 +221,20 @@ def _start(spec: LoadedSpec, layer: int, ctx: str, held: tuple[str, ...],
     return letter
 
 
+def _age_survivors() -> None:
+    """Move every object the collector tracks into its oldest generation, without a pass.
+
+    The solves run with the collector paused, so all they keep (the strategies, products,
+    tables: some 300,000 objects, nearly all acyclic) would otherwise be walked by the first
+    young-generation pass after the pause, which finds no garbage in them. Aged, they are
+    walked only by the next full collection; cyclic garbage made during the solves waits for
+    that one. Nothing is done while some objects are frozen (``gc.freeze``) by the caller:
+    unfreezing is theirs."""
+    if gc.get_freeze_count() == 0:
+        gc.freeze()
+        gc.unfreeze()
+
+
 def load_compiled() -> bool:
     """Load the compiled (numba) kernels the local games use once they are in the process:
     the product exploration (:mod:`hrspec.games.product_jit`), values and admissibility
@@ -284,6 +299,7 @@ def synthesize(spec: LoadedSpec, *, concept: str = "aa", semantics: str | None =
             ok = bool(solution.realizable)
             results.append(GameResult(layer, ctx, target, held, ok, problem.reused > reused,
                                       "" if ok else str(solution.reason)))
+        _age_survivors()
     seconds = time.process_time() - started
     return SynthesisReport(spec.name, problem.concept, problem.semantics, problem.share,
                            tuple(results), problem.solves - solves, seconds)

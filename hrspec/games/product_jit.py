@@ -16,6 +16,7 @@ from __future__ import annotations
 import time
 from array import array
 from collections import OrderedDict
+from itertools import repeat
 
 import numba
 import numpy as np
@@ -280,9 +281,11 @@ def product(aug, table, vkey, nkeys: int, ex: list[int], inits: list[int], max_v
     two successors of one vertex."""
     from hrspec.errors import GameError, LimitExceededError
 
-    for v in inits:
-        if not isinstance(v, int) or not 0 <= v < aug.num_vertices:
-            raise GameError(f"product: initial vertex {v!r} is not a vertex")
+    if not (all(map(isinstance, inits, repeat(int)))
+            and (not inits or 0 <= min(inits) and max(inits) < aug.num_vertices)):
+        for v in inits:  # the first one that is not a vertex
+            if not isinstance(v, int) or not 0 <= v < aug.num_vertices:
+                raise GameError(f"product: initial vertex {v!r} is not a vertex")
     if not inits:
         raise GameError("product: no initial vertex")
     coded = _codes(table, nkeys)
@@ -293,7 +296,7 @@ def product(aug, table, vkey, nkeys: int, ex: list[int], inits: list[int], max_v
     if merge not in keys:  # the merge keys of an augmented arena are its own
         keys[merge] = np.asarray(vkey, np.int32)
     tacc0 = table.automata[0].accepting
-    tacc = np.isin(states[:, 0], np.fromiter(tacc0, np.int32, len(tacc0))).astype(np.uint8)
+    tacc = _member(states[:, 0], tacc0, table.automata[0].num_states).astype(np.uint8)
     st, n, kv, kq, fo, ft, so, stg, stopped, init_p = explore(
         off, tgt, np.array(table.cls, np.int32), keys[merge], nkeys, trans,
         ncodes, q0, table.ncls, tacc, inside, np.array(inits, np.int32), stop, merge,
@@ -324,7 +327,7 @@ def product(aug, table, vkey, nkeys: int, ex: list[int], inits: list[int], max_v
         layer.done = (done_q & ends).astype(np.uint8).tobytes()
     if dbas:
         acc = dbas[0].accepting
-        acc_q = np.isin(states[kq, 1], np.fromiter(acc, np.int32, len(acc)))
+        acc_q = _member(states[kq, 1], acc, dbas[0].num_states)
         layer.goal = ((acc_q & read_v) | tail | stopped.astype(np.bool_)).astype(
             np.uint8).tobytes()
     else:
@@ -336,6 +339,14 @@ def product(aug, table, vkey, nkeys: int, ex: list[int], inits: list[int], max_v
     layer.csr = (to_array(so), to_array(stg), reverse(n, so, stg))
     layer.succ = layer.full = []
     return layer
+
+
+def _member(values: np.ndarray, accepting, size: int) -> np.ndarray:
+    """Per entry of ``values`` (states of an automaton with ``size`` states), whether it is
+    in ``accepting``."""
+    mask = np.zeros(size, np.bool_)
+    mask[np.fromiter(accepting, np.int64, len(accepting))] = True
+    return mask[values]
 
 
 def _names(names, kv: list[int], kq: list[int], states: np.ndarray):

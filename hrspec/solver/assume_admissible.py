@@ -68,6 +68,7 @@ from array import array
 from collections import OrderedDict
 from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+from itertools import compress
 
 from hrspec.automata.bdd import Guard, evaluate, manager
 from hrspec.automata.dfa import DBA
@@ -115,7 +116,7 @@ def environment_admissibility(game: ProductGame) -> Admissibility:
 
 
 def _members(mask: bytes) -> list[int]:
-    return [v for v, b in enumerate(mask) if b]
+    return list(compress(range(len(mask)), mask))
 
 def environment_always_wins(arena: Arena, assumption, *, initial: Iterable[int],
                             exits: Iterable[int] = (), read: str | Iterable[int] = "env") -> bool:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import functools
 import itertools
+from collections import OrderedDict
 from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass
 
@@ -256,11 +257,23 @@ def held_atoms(layer: int, x: frozenset[str], y: Hashable) -> frozenset[str]:
 def local_assumptions(spec: LoadedSpec, layer: int, ctx: str) -> tuple[Formula, ...]:
     """The assumption conjuncts over the context's own variables (split by locality); on a
     floor (layer 1) read on observed doors (:func:`hrspec.world.observed_assumption`).
-    Not memoised here: :meth:`hrspec.world.compiled.CompiledSpec.local_assumptions` keeps
-    them per context."""
+    The last 256 are kept (:meth:`hrspec.world.compiled.CompiledSpec.local_assumptions`
+    keeps them per context too)."""
+    key = (id(spec), layer, ctx)
+    hit = _LOCAL_ASSUMPTIONS.get(key)
+    if hit is not None and hit[0] is spec:  # the entry holds the spec: its id stays its own
+        return hit[1]
     local_vars = set(local_game(spec.world, layer, ctx).env_atoms)
     own = (c for c in spec.assumption_conjuncts if _atoms(c) <= local_vars)
-    return tuple(_observed(c) if layer == 1 else c for c in own)
+    out = tuple(_observed(c) if layer == 1 else c for c in own)
+    _LOCAL_ASSUMPTIONS[key] = (spec, out)
+    if len(_LOCAL_ASSUMPTIONS) > 256:
+        _LOCAL_ASSUMPTIONS.popitem(last=False)
+    return out
+
+
+#: The last results of :func:`local_assumptions` (a problem and the congruences both ask).
+_LOCAL_ASSUMPTIONS: OrderedDict = OrderedDict()
 
 
 @functools.lru_cache(maxsize=65536)

@@ -137,18 +137,40 @@ def _room(spec: LoadedSpec, room: str, targets: Sequence[str | None]
         r, k = rel(c)
         near = sorted(("in", n) for n in ((r - 1, k), (r + 1, k), (r, k - 1), (r, k + 1))
                       if n in spots)
-        through = sorted((atoms[open_atom(d)], keys[w.doors[d].other(c)]) for d in w.doors_at(c))
-        s = w.stair_at(c)
-        inside.append((keys[c], tuple(near), tuple(through),
+        ds, s, items = w.doors_at(c), w.stair_at(c), w.items_at(c)
+        through = (tuple(sorted((atoms[open_atom(d)], keys[w.doors[d].other(c)]) for d in ds))
+                   if ds else ())
+        inside.append((keys[c], tuple(near), through,
                        keys[w.stairs[s].other(c)] if s is not None else None,
-                       tuple(sorted(w.items_at(c)))))
+                       tuple(sorted(items)) if items else ()))
     outside = tuple((keys[c], rooms[w.room_of(c)]) for c in order)
-    specs = _specs(spec, 0, room, atoms)
+    room_part = _Part((tuple(inside), outside, len(doors), _specs(spec, 0, room, atoms)))
     out = {}
     for target in targets:
         aim = None if target is None else rooms.get(target, ("?", target))
-        out[target] = Congruence((0, tuple(inside), outside, len(doors), aim, specs), keys, atoms)
+        out[target] = Congruence((0, room_part, aim), keys, atoms)
     return out
+
+
+class _Part:
+    """The part of a room's signatures its targets share, hashed once: equal when the
+    tuples it holds are equal."""
+
+    __slots__ = ("items", "_hash")
+
+    def __init__(self, items: tuple) -> None:
+        self.items = items
+        self._hash = hash(items)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, _Part) and (self is other or (
+            self._hash == other._hash and self.items == other.items))
+
+    def __hash__(self) -> int:
+        return self._hash
+
+    def __repr__(self) -> str:
+        return f"_Part({self.items!r})"
 
 
 def _floor(spec: LoadedSpec, floor: str, target: str | None) -> Congruence:

@@ -143,11 +143,13 @@ class WorldLocalGame:
     exits: Sequence[State]
     world: World = field(repr=False)
     _env_set: frozenset[str] = field(init=False, repr=False, compare=False)
+    _env_memo: dict = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if list(self.env_atoms) != sorted(set(self.env_atoms)):
             raise ValueError("env_atoms must be sorted and distinct")
         object.__setattr__(self, "_env_set", frozenset(self.env_atoms))
+        object.__setattr__(self, "_env_memo", {})
 
     # -- membership ------------------------------------------------------------------
     def is_inside(self, y: State) -> bool:
@@ -283,7 +285,10 @@ class RoomGame(WorldLocalGame):
         return self.exits.cells  # type: ignore[attr-defined]
 
     def _env_moves(self, x: frozenset[str], y: State) -> tuple[frozenset[str], ...]:
-        return tuple(subsets(self.env_atoms))
+        out = self._env_memo.get(None)  # every door state, wherever the robot is
+        if out is None:
+            out = self._env_memo[None] = tuple(subsets(self.env_atoms))
+        return out
 
     def explicit_env_moves(self) -> int:
         """Inside states × door states × door states."""
@@ -381,11 +386,16 @@ class FloorGame(WorldLocalGame):
         return (o | h for o in seen for h in subsets(held))
 
     def _env_moves(self, x: frozenset[str], y: State) -> tuple[frozenset[str], ...]:
-        w, held = self.world, _held_part(x)
-        new = [holding_atom(i) for i in w.room_items(str(y)) if holding_atom(i) not in held]
-        gains = list(subsets(sorted(new)))
-        return tuple(sorted((d | held | g for d in observations(w.room_doors(str(y)))
-                             for g in gains), key=set_key))
+        held = _held_part(x)
+        out = self._env_memo.get((held, y))  # the moves read the held items only
+        if out is None:
+            w = self.world
+            new = [holding_atom(i) for i in w.room_items(str(y)) if holding_atom(i) not in held]
+            gains = list(subsets(sorted(new)))
+            out = self._env_memo[(held, y)] = tuple(sorted(
+                (d | held | g for d in observations(w.room_doors(str(y))) for g in gains),
+                key=set_key))
+        return out
 
     def _sys_moves(self, x_new: frozenset[str], y: State) -> tuple[State, ...]:
         w, room = self.world, str(y)

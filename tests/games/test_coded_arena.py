@@ -160,4 +160,4 @@ def test_lazy_names_are_their_tuple(names, data):
         assert [trusted.index(x) for x in names] == list(range(n)) == [checked.index(x)
                                                                           for x in names]
         with pytest.raises(GameError, match="unknown vertex"):
-            trusted.index("\n")
+            trusted.index("#" * 4)  # longer than any name drawn
