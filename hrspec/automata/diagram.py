@@ -14,6 +14,7 @@ References: a ref ``>= 0`` is the index of a node, a ref ``< 0`` is the leaf of 
 
 from __future__ import annotations
 
+import functools
 import heapq
 import itertools
 import operator
@@ -761,8 +762,7 @@ def _minimize_jit(jit: Any, d: Diagram, initial: int, accepting: Callable[[int],
     acc = np.fromiter((bool(accepting(q)) for q in range(n)), np.uint8, n)
     weight = None
     if canonical and list(d.atoms) != sorted(d.atoms):
-        rank = {a: i for i, a in enumerate(sorted(d.atoms))}
-        weight = np.array([1 << (len(d.atoms) - 1 - rank[a]) for a in d.atoms], np.int64)
+        weight = np.array(_weights(d.atoms), np.int64)
     olev, olo, ohi, oroots, final = jit.minimize(lev, lo, hi, roots, acc, initial, merge,
                                                  weight)
     if canonical:  # a result, a plain diagram
@@ -828,6 +828,14 @@ def _fresh_dfs(atoms: tuple[str, ...], qnodes: list[Node], root: int, known: dic
     return list(out)
 
 
+@functools.lru_cache(maxsize=64)
+def _weights(atoms: tuple[str, ...]) -> tuple[int, ...]:
+    """The weight of each level's atom in a letter read as a binary number (the first
+    sorted atom most significant)."""
+    rank = {a: i for i, a in enumerate(sorted(atoms))}
+    return tuple(1 << (len(atoms) - 1 - rank[a]) for a in atoms)
+
+
 def _fresh_by_guards(atoms: tuple[str, ...], qnodes: list[Node], root: int,
                      known: dict[int, int], done: set[int]) -> list[int]:
     """Leaves under ``root`` not in ``known``, in least-letter order over the sorted atoms
@@ -858,8 +866,7 @@ def _fresh_by_guards(atoms: tuple[str, ...], qnodes: list[Node], root: int,
             stack.append(lo)
     if len(leaves) <= 1:
         return leaves
-    rank = {a: i for i, a in enumerate(sorted(atoms))}
-    weight = [1 << (len(atoms) - 1 - rank[a]) for a in atoms]
+    weight = _weights(atoms)
     dist: dict[int, int] = {root: 0}
     reach.sort(reverse=True)  # parents first
     for r in reach:
@@ -999,6 +1006,8 @@ def _canonical_nodes(atoms: tuple[str, ...], qnodes: list[Node], roots: list[int
                      leaf_id: dict[int, int]) -> Diagram:
     """The sub-diagram of ``roots`` with leaf ``~b`` renamed ``~leaf_id[b]``, its nodes
     numbered in post-order (low child first) from the roots in order."""
+    if len(atoms) <= _RECURSIVE_MAX_LEVELS:
+        return _canonical_nodes_recursive(atoms, qnodes, roots, leaf_id)
     index: dict[int, int] = {}
     out: list[Node] = []
     new_roots = []
@@ -1023,6 +1032,36 @@ def _canonical_nodes(atoms: tuple[str, ...], qnodes: list[Node], roots: list[int
             out.append((lev, ilo, ihi))
         new_roots.append(index[root] if root >= 0 else ~leaf_id[~root])
     return Diagram.unchecked(atoms, out, new_roots)
+
+
+def _canonical_nodes_recursive(atoms: tuple[str, ...], qnodes: list[Node], roots: list[int],
+                               leaf_id: dict[int, int]) -> Diagram:
+    """:func:`_canonical_nodes` by recursion (its depth is at most the number of levels)."""
+    index: dict[int, int] = {}
+    out: list[Node] = []
+    get = index.get
+
+    def visit(r: int) -> int:
+        lev, lo, hi = qnodes[r]
+        if lo < 0:
+            ilo = ~leaf_id[~lo]
+        else:
+            ilo = get(lo)
+            if ilo is None:
+                ilo = visit(lo)
+        if hi < 0:
+            ihi = ~leaf_id[~hi]
+        else:
+            ihi = get(hi)
+            if ihi is None:
+                ihi = visit(hi)
+        k = index[r] = len(out)
+        out.append((lev, ilo, ihi))
+        return k
+
+    new_roots = [~leaf_id[~r] if r < 0 else (index[r] if r in index else visit(r))
+                 for r in roots]
+    return Diagram.unchecked(atoms, out, new_roots)  # visit's closure: plain data only
 
 
 def acceptance_combinations(a: Diagram, acc_a: frozenset[int], b: Diagram,
