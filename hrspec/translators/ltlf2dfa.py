@@ -747,6 +747,7 @@ def _explore(formula: Formula, max_states: int, atom_order: list[str],
         nodes, roots, accepting = _walk_vectors(system, start, limits)
     else:
         care = _care(enc, leaves)
+        limits.nvars = enc.nvars  # with "non-empty", which the care set may create
         # substitutes agreeing with the expansions on the care set suffice (successors are
         # conjoined with it); CUDD's restrict to it is sometimes much smaller, but
         # composing it can cost exponentially more (nested F/X[!] chains), so the
