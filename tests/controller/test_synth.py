@@ -152,3 +152,25 @@ def test_random_worlds_runs_need_no_new_solve(plan, env, seed, replan, semantics
     result = run_env(spec, plan, env, seed=seed, steps=150, replan=replan, semantics=semantics)
     _assert_covers(report, result)
     _assert_task_answers(spec.with_semantics(semantics), report)
+
+
+def test_what_the_solves_keep_is_aged_and_a_callers_freeze_is_kept():
+    import gc
+
+    spec = load_reference_spec()
+    problem = WorldProblem(spec)
+    gc.collect()
+    assert gc.get_freeze_count() == 0
+    synthesize(spec, problem=problem)
+    assert gc.isenabled() and gc.get_freeze_count() == 0
+    oldest = {id(o) for o in gc.get_objects(generation=2)}
+    assert id(problem.cache) in oldest  # moved without a pass (no collection ran meanwhile)
+    kept = [[]]  # a tracked object of the caller's, frozen below
+    gc.freeze()
+    try:
+        synthesize(spec)
+        assert gc.get_freeze_count() > 0
+        assert all(o is not kept for o in gc.get_objects())  # still frozen, not unfrozen
+    finally:
+        gc.unfreeze()
+    assert any(o is kept for o in gc.get_objects())
