@@ -14,6 +14,7 @@ References: a ref ``>= 0`` is the index of a node, a ref ``< 0`` is the leaf of 
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import heapq
 import itertools
@@ -455,7 +456,7 @@ JIT_COUNT_NODES = 1500
 #: the compiled kernels: about their loading time (numba and numpy included), so that they
 #: never cost more than the Python work they replace; ``JIT_LOAD_AFTER_NUMBA`` once numba
 #: runs in the process already (e.g. the games' kernels), when loading takes 0.1 s.
-JIT_LOAD_AFTER = 1.0
+JIT_LOAD_AFTER = 0.8
 JIT_LOAD_AFTER_NUMBA = 0.1
 _PY_SECONDS = [0.0]
 _JIT_STATE: list = []  # [module] once loaded, [None] when it cannot be
@@ -482,18 +483,39 @@ def load_kernels() -> Any:
     """Load the compiled kernels into this process (compiling them into numba's cache the
     first time, which takes a while) and use them for large products and minimisations
     from now on; returns their module, or None without numba."""
-    try:
-        from hrspec.automata import diagram_jit as mod
-    except ImportError:  # pragma: no cover - numba is a dependency
-        mod = None
-    else:
-        mod.warm_up()
+    with _numba_without_scipy():
+        try:
+            from hrspec.automata import diagram_jit as mod
+        except ImportError:  # pragma: no cover - numba is a dependency
+            mod = None
+        else:
+            mod.warm_up()
     _JIT_STATE[:] = [mod]
     return mod
 
 
+@contextlib.contextmanager
+def _numba_without_scipy() -> Iterator[None]:
+    """Within: numba finds no scipy.
+
+    numba, loading its first kernels in a process, imports ``scipy.linalg`` (when installed)
+    only to look for a BLAS: 0.4-0.6 s of CPU, about half of loading the kernels.  No kernel
+    of hrspec uses a BLAS, so unless scipy is imported already it is hidden meanwhile;
+    numba's BLAS-backed functions (``np.dot``, ``np.linalg``) are then unavailable to numba
+    code compiled later in the process.  ``scipy`` itself imports normally afterwards."""
+    if "scipy" in sys.modules:
+        yield
+        return
+    sys.modules["scipy"] = None  # type: ignore[assignment]
+    try:
+        yield
+    finally:
+        if "scipy" in sys.modules and sys.modules["scipy"] is None:
+            del sys.modules["scipy"]
+
+
 def _cache_ready() -> bool:
-    """Whether loading the kernels takes about a second, not a compilation: their machine
+    """Whether loading the kernels takes under a second, not a compilation: their machine
     code is in numba's cache next to the module, newer than its source (or numba's cache
     is elsewhere, ``NUMBA_CACHE_DIR``), and numba compiles (``NUMBA_DISABLE_JIT`` unset)."""
     if os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):

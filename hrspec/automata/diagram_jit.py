@@ -7,8 +7,9 @@ nodes and numbering), on diagrams given as int32 arrays: ``lev``, ``lo``, ``hi``
 level and children; a child ``< 0`` is the leaf of state ``~child``) and ``roots``.
 
 The kernels are compiled on first use and their machine code is cached on disk (numba's
-``cache=True``); importing this module imports numba and numpy (about half a second of CPU),
-so :mod:`hrspec.automata.diagram` imports it only once the diagrams of a process are large
+``cache=True``); importing this module imports numba and numpy and :func:`warm_up` loads the
+kernels (0.7-0.9 s of CPU together, see ``hrspec.automata.diagram.load_kernels``), so
+:mod:`hrspec.automata.diagram` loads them only once the diagrams of a process are large
 enough to pay for that.
 """
 
@@ -756,6 +757,11 @@ def warm_up() -> float:
     """Compile (or load from the cache) the kernels on tiny diagrams; returns the CPU
     seconds it took."""
     t0 = time.process_time()
+    _warm_up()
+    return time.process_time() - t0
+
+
+def _warm_up() -> None:
     i32 = np.int32
     lev, lo, hi = np.array([0], i32), np.array([-1], i32), np.array([-2], i32)
     roots = np.array([0, -2], i32)
@@ -763,4 +769,3 @@ def warm_up() -> float:
     product_pruned((lev, lo, hi, roots), (lev, lo, hi, roots), dom, dom, 1, 10)
     minimize(lev, lo, hi, roots, np.array([0, 1], np.uint8), 0, True, None)
     minimize(lev, lo, hi, roots, np.array([0, 1], np.uint8), 0, True, np.ones(1, np.int64))
-    return time.process_time() - t0

@@ -146,10 +146,17 @@ first = D.minimize_diagram(d, 0, lambda q: q % 2 == 0)
 before = "hrspec.automata.diagram_jit" in sys.modules
 D._PY_SECONDS[0] = D.JIT_LOAD_AFTER  # as after that much Python work
 second = D.minimize_diagram(d, 0, lambda q: q % 2 == 0)
-print(before, D._cache_ready(), "hrspec.automata.diagram_jit" in sys.modules, first == second)
+import importlib.util
+try:  # hidden from numba while it loaded the kernels, scipy imports normally afterwards
+    import scipy.linalg
+    scipy_ok = True
+except ImportError:
+    scipy_ok = importlib.util.find_spec("scipy") is None
+print(before, D._cache_ready(), "hrspec.automata.diagram_jit" in sys.modules, first == second,
+      scipy_ok)
 """
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.split()
-    before, ready, after, same = out
-    assert before == "False" and same == "True"
+    before, ready, after, same, scipy_ok = out
+    assert before == "False" and same == "True" and scipy_ok == "True"
     assert after == ready  # loaded exactly when the cache makes loading cheap
