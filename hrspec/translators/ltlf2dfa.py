@@ -10,7 +10,10 @@ shared decision diagram (:mod:`hrspec.automata.diagram`, hash-consed across stat
 automaton is then minimised by partition refinement on that diagram and numbered in BFS
 order, the new targets of a state in :func:`hrspec.automata.bdd.guard_key` order.  Large
 Boolean combinations of temporal formulas are translated part by part and combined by
-minimised products of diagrams.
+minimised products of diagrams; a temporal operator whose progression is too large is
+built over the minimal automata of its operands, its states identified by the value
+vectors that suffixes realise (:mod:`hrspec.translators._suffix_vectors`), so that it
+explores only the minimal automaton's states.
 
 No step enumerates the ``2^|AP|`` letters: the work is proportional to diagram sizes.
 
