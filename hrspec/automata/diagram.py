@@ -299,7 +299,9 @@ def product_pruned(a: Diagram, acc_a: frozenset[int], b: Diagram, acc_b: frozens
     :func:`compiled_kernels`), with the same result."""
     atoms, b = _product_levels(a, b, levels)
     size = a.num_nodes + b.num_nodes + a.num_states * b.num_states
-    jit = _kernels(size)
+    # pairs of states times the nodes per state of both (1-3x the product's nodes)
+    work = a.num_nodes * b.num_states + b.num_nodes * a.num_states
+    jit = _kernels(size, work)
     if jit is not None:
         return _product_pruned_jit(jit, a, acc_a, b, acc_b, op, atoms, max_states)
     if size < JIT_COUNT_NODES:
@@ -532,14 +534,24 @@ def _cache_ready() -> bool:
         return False
 
 
-def _kernels(size: int) -> Any:
-    """The kernels for a step on ``size`` nodes, or None for the Python path."""
+#: CPU seconds per node that a product (per pair of its operands' states times their nodes
+#: per state) or a minimisation (per node) takes at least in Python, with the minimisation
+#: that follows a product: what a step is sure to cost without the kernels.
+_PY_SECONDS_PER_NODE = 1.4e-6
+
+
+def _kernels(size: int, work: float | None = None) -> Any:
+    """The kernels for a step on ``size`` nodes (``work``: the node count its Python cost
+    grows with, default ``size``), or None for the Python path.  A process loads them once
+    its large steps in Python have cost, or this one is sure to cost with them, about the
+    loading time."""
     if size < JIT_MIN_NODES:
         return None
     if size < JIT_COUNT_NODES:
         return compiled_kernels()
     price = JIT_LOAD_AFTER_NUMBA if "numba" in sys.modules else JIT_LOAD_AFTER
-    return compiled_kernels(load=_PY_SECONDS[0] >= min(price, JIT_LOAD_AFTER))
+    ahead = _PY_SECONDS_PER_NODE * (size if work is None else work)
+    return compiled_kernels(load=_PY_SECONDS[0] + ahead >= min(price, JIT_LOAD_AFTER))
 
 
 class _python_work:
