@@ -213,7 +213,7 @@ def _start(spec: LoadedSpec, layer: int, ctx: str, held: tuple[str, ...],
     if letter is None:
         inside = local_game(spec.world, layer, ctx).inside
         if layer == 0:
-            cell = min(inside.cells)  # type: ignore[attr-defined]
+            cell = inside.cells[0]  # type: ignore[attr-defined]  # (sorted: the least)
             letter = (frozenset(), Pose(cell, frozenset(held)))
         else:
             letter = (frozenset(holding_atom(i) for i in held), inside[0])

@@ -333,7 +333,7 @@ def product(aug, table, vkey, nkeys: int, ex: list[int], inits: list[int], max_v
     else:
         layer.goal = bytes([1]) * n
     layer.counter = array("i", [0]) * n
-    moves = _moves(aug, kvl, fo.tolist(), ft.tolist(), layer.tail, layer.stopped)
+    moves = _moves(aug, kvl, fo.tolist(), ft, layer.tail, layer.stopped)
     moves.entered = _entered(off, tgt, abase, kv, fo, ft, tail | stopped.astype(np.bool_))
     layer.moves = moves
     layer.csr = (to_array(so), to_array(stg), reverse(n, so, stg))
@@ -366,7 +366,7 @@ def _names(names, kv: list[int], kq: list[int], states: np.ndarray):
     return LazyNames(len(kv), make)
 
 
-def _moves(aug, kv: list[int], full_off: list[int], full_tgt: list[int], tail: bytes,
+def _moves(aug, kv: list[int], full_off: list[int], full_tgt: np.ndarray, tail: bytes,
            stopped: bytes):
     """``ProductGame.moves`` from the full successor CSR, each dict made on first use."""
     from hrspec.games.product import Moves
@@ -377,7 +377,7 @@ def _moves(aug, kv: list[int], full_off: list[int], full_tgt: list[int], tail: b
         if tail[p] or stopped[p]:
             return {}
         return dict(zip(map(abase.__getitem__, asucc[kv[p]]),
-                        full_tgt[full_off[p]:full_off[p + 1]]))
+                        full_tgt[full_off[p]:full_off[p + 1]].tolist()))
 
     return Moves(len(kv), make)
 

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
+from operator import attrgetter
 from typing import ClassVar
 
 from hrspec.errors import LimitExceededError
@@ -38,6 +39,10 @@ __all__ = [
     "PoseSpace", "WorldLocalGame", "RoomGame", "FloorGame", "BuildingGame", "FlatGame",
     "local_game", "flat_game", "visible_atoms", "pose_moves",
 ]
+
+
+#: Cells' order (``Cell`` orders by floor, row, column) as a key of plain tuples.
+_CELL_ORDER = attrgetter("floor", "row", "col")
 
 
 @dataclass(frozen=True, slots=True)
@@ -54,7 +59,7 @@ class PoseSpace(Sequence):
     _itemset: frozenset[str] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        if list(self.cells) != sorted(set(self.cells)):
+        if list(self.cells) != sorted(set(self.cells), key=_CELL_ORDER):
             raise ValueError("PoseSpace.cells must be sorted and distinct")
         if list(self.items) != sorted(set(self.items)):
             raise ValueError("PoseSpace.items must be sorted and distinct")
@@ -271,8 +276,9 @@ class RoomGame(WorldLocalGame):
         for name in world.room_stairs(room):
             s = world.stairs[name]
             exit_cells.update(s.other(c) for c, r in zip(s.cells, s.rooms) if r == room)
-        return cls(room, env_atoms(world, 0, room), PoseSpace(tuple(sorted(cells)), items),
-                   PoseSpace(tuple(sorted(exit_cells)), items), world)
+        return cls(room, env_atoms(world, 0, room),
+                   PoseSpace(tuple(sorted(cells, key=_CELL_ORDER)), items),
+                   PoseSpace(tuple(sorted(exit_cells, key=_CELL_ORDER)), items), world)
 
     @property
     def cells(self) -> tuple[Cell, ...]:
@@ -540,5 +546,5 @@ def flat_game(world: World, max_states: int = 200_000) -> FlatGame:
     if n > max_states:
         raise LimitExceededError(f"the flat game has {n} env×sys states, more than "
                                  f"max_states={max_states}")
-    space = PoseSpace(tuple(sorted(world.cell_room)), world.item_names)
+    space = PoseSpace(tuple(sorted(world.cell_room, key=_CELL_ORDER)), world.item_names)
     return FlatGame(world, env, tuple(subsets(env)), tuple(space), initial_state(world))
