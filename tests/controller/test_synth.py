@@ -159,8 +159,8 @@ def test_what_the_solves_keep_is_aged_and_a_callers_freeze_is_kept():
 
     spec = load_reference_spec()
     problem = WorldProblem(spec)
+    gc.unfreeze()  # what an earlier command's start-up froze (hrspec.cli.starting)
     gc.collect()
-    assert gc.get_freeze_count() == 0
     synthesize(spec, problem=problem)
     assert gc.isenabled() and gc.get_freeze_count() == 0
     oldest = {id(o) for o in gc.get_objects(generation=2)}
