@@ -396,7 +396,8 @@ def _from_arrays(atoms: tuple[str, ...], lev: Any, lo: Any, hi: Any, roots: Any)
                              roots.tolist())
 
 
-_NODES, _ROOTS = Diagram.nodes, Diagram.roots  # the slots' descriptors
+_NODES: Any = Diagram.__dict__["nodes"]  # the slots' descriptors
+_ROOTS: Any = Diagram.__dict__["roots"]
 
 
 class _ArrayDiagram(Diagram):
@@ -406,6 +407,7 @@ class _ArrayDiagram(Diagram):
     fields."""
 
     __slots__ = ("arrays",)
+    arrays: tuple[Any, ...]
 
     @classmethod
     def of(cls, atoms: tuple[str, ...], arrays: tuple[Any, ...]) -> _ArrayDiagram:
@@ -414,7 +416,7 @@ class _ArrayDiagram(Diagram):
         object.__setattr__(obj, "arrays", arrays)
         return obj
 
-    @property  # type: ignore[override]
+    @property
     def nodes(self) -> tuple[Node, ...]:
         try:
             return _NODES.__get__(self)
@@ -424,7 +426,7 @@ class _ArrayDiagram(Diagram):
             _NODES.__set__(self, value)
             return value
 
-    @property  # type: ignore[override]
+    @property
     def roots(self) -> tuple[int, ...]:
         try:
             return _ROOTS.__get__(self)
@@ -485,6 +487,7 @@ def load_kernels() -> Any:
     """Load the compiled kernels into this process (compiling them into numba's cache the
     first time, which takes a while) and use them for large products and minimisations
     from now on; returns their module, or None without numba."""
+    mod: Any
     with _numba_without_scipy():
         try:
             from hrspec.automata import diagram_jit as mod
@@ -1077,18 +1080,12 @@ def _canonical_nodes_recursive(atoms: tuple[str, ...], qnodes: list[Node], roots
 
     def visit(r: int) -> int:
         lev, lo, hi = qnodes[r]
-        if lo < 0:
-            ilo = ~leaf_id[~lo]
-        else:
-            ilo = get(lo)
-            if ilo is None:
-                ilo = visit(lo)
-        if hi < 0:
-            ihi = ~leaf_id[~hi]
-        else:
-            ihi = get(hi)
-            if ihi is None:
-                ihi = visit(hi)
+        ilo = ~leaf_id[~lo] if lo < 0 else get(lo)
+        if ilo is None:
+            ilo = visit(lo)
+        ihi = ~leaf_id[~hi] if hi < 0 else get(hi)
+        if ihi is None:
+            ihi = visit(hi)
         k = index[r] = len(out)
         out.append((lev, ilo, ihi))
         return k

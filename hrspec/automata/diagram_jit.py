@@ -116,149 +116,183 @@ def _memo_grown(mem):
     return out
 
 
+# counters of a product walk (``cnt``): states, the deciding sink (-1: none yet), nodes,
+# memo entries
+_NST, _SINK, _NN, _MEMO = 0, 1, 2, 3
+
+
+@_jit
+def _new_state(cnt, pa, pb, p, q, max_states):
+    """Number the pair of states ``(p, q)`` (``-1, -1``: the sink); returns
+    ``(state, pa, pb)``, state -1 beyond ``max_states``."""
+    n = cnt[_NST]
+    if n >= max_states:
+        return -1, pa, pb
+    if n >= pa.shape[0]:
+        pa = _grown(pa, n)
+        pb = _grown(pb, n)
+    pa[n] = p
+    pb[n] = q
+    cnt[_NST] = n + 1
+    return n, pa, pb
+
+
+@_jit
+def _leaf(cnt, pa, pb, smem, u, v, nb, max_states):
+    """The leaf of the pair of leaves ``(u, v)`` (numbering its pair of states when new);
+    returns ``(ref, pa, pb, smem)``, ref 0 beyond ``max_states``."""
+    pk = np.int64(~u) * nb + ~v
+    k = _memo_slot(smem, pk)
+    if smem[k, 0] == pk:
+        return ~np.int32(smem[k, 1]), pa, pb, smem
+    s, pa, pb = _new_state(cnt, pa, pb, ~u, ~v, max_states)
+    if s < 0:
+        return 0, pa, pb, smem
+    smem[k, 0] = pk
+    smem[k, 1] = s
+    if 2 * cnt[_NST] > smem.shape[0]:
+        smem = _memo_grown(smem)
+    return ~np.int32(s), pa, pb, smem
+
+
+@_jit
+def _node(cnt, olev, olo, ohi, oslots, lev, r0, r1):
+    """The node ``(lev, r0, r1)`` of the product (reduced, hash-consed); returns
+    ``(ref, olev, olo, ohi, oslots)``."""
+    if r0 == r1:
+        return r0, olev, olo, ohi, oslots
+    s = _slot3(oslots, olev, olo, ohi, lev, r0, r1)
+    if oslots[s] >= 0:
+        return oslots[s], olev, olo, ohi, oslots
+    nn = cnt[_NN]
+    if nn >= olev.shape[0]:
+        olev = _grown(olev, nn)
+        olo = _grown(olo, nn)
+        ohi = _grown(ohi, nn)
+    olev[nn], olo[nn], ohi[nn] = lev, r0, r1
+    oslots[s] = nn
+    cnt[_NN] = nn + 1
+    if 2 * (nn + 1) > oslots.shape[0]:
+        oslots = _reindex3(olev, olo, ohi, nn + 1, 2 * oslots.shape[0])
+    return np.int32(nn), olev, olo, ohi, oslots
+
+
+@_jit
+def _split_pair(alev, alo, ahi, blev, blo, bhi, big, u, v):
+    """``(level, u0, v0, u1, v1)``: the top level of the pair ``(u, v)`` and its children."""
+    lu = alev[u] if u >= 0 else big
+    lv = blev[v] if v >= 0 else big
+    if lu < lv:
+        return lu, alo[u], v, ahi[u], v
+    if lv < lu:
+        return lv, u, blo[v], u, bhi[v]
+    return lu, alo[u], blo[v], ahi[u], bhi[v]
+
+
+@_jit
+def _walk(a, b, doma, domb, big, max_states, top_u, top_v, cnt, out, st, mem, fr):
+    """The node of the pair ``(top_u, top_v)``: an apply walk by explicit frames (pair,
+    phase 0 new / 1 low child done / 2 both done, level, high child pair, low child's node),
+    memoised in ``mem``.  Returns ``(ref, ok, out, st, mem)``; ok False beyond
+    ``max_states``."""
+    alev, alo, ahi, na = a
+    blev, blo, bhi, nb = b
+    olev, olo, ohi, oslots = out
+    pa, pb, smem = st
+    fu, fv, fph, flev, fu1, fv1, fr0 = fr
+    width = np.int64(blev.shape[0] + nb + 1)
+    off = np.int64(nb) + (na + 1) * width
+    fu[0], fv[0], fph[0] = top_u, top_v, 0
+    sp = 1
+    ret = np.int32(0)
+    while sp > 0:
+        f = sp - 1
+        if fph[f] == 1:
+            fr0[f], fph[f] = ret, 2
+            fu[sp], fv[sp], fph[sp] = fu1[f], fv1[f], 0
+            sp += 1
+            continue
+        u, v = fu[f], fv[f]
+        key = np.int64(u) * width + v + off
+        if fph[f] == 2:
+            r, olev, olo, ohi, oslots = _node(cnt, olev, olo, ohi, oslots, flev[f], fr0[f], ret)
+        else:
+            j = _memo_slot(mem, key)
+            if mem[j, 0] == key:
+                ret = np.int32(mem[j, 1])
+                sp -= 1
+                continue
+            if (u < 0 and doma[~u]) or (v < 0 and domb[~v]):
+                if cnt[_SINK] < 0:
+                    s, pa, pb = _new_state(cnt, pa, pb, -1, -1, max_states)
+                    if s < 0:
+                        return ret, False, (olev, olo, ohi, oslots), (pa, pb, smem), mem
+                    cnt[_SINK] = s
+                r = ~np.int32(cnt[_SINK])
+            elif u < 0 and v < 0:
+                r, pa, pb, smem = _leaf(cnt, pa, pb, smem, u, v, nb, max_states)
+                if r == 0:
+                    return ret, False, (olev, olo, ohi, oslots), (pa, pb, smem), mem
+            else:
+                flev[f], u0, v0, fu1[f], fv1[f] = _split_pair(alev, alo, ahi, blev, blo, bhi,
+                                                              big, u, v)
+                fph[f] = 1
+                fu[sp], fv[sp], fph[sp] = u0, v0, 0
+                sp += 1
+                continue
+        j = _memo_slot(mem, key)
+        mem[j, 0], mem[j, 1] = key, r
+        cnt[_MEMO] += 1
+        if 2 * cnt[_MEMO] > mem.shape[0]:
+            mem = _memo_grown(mem)
+        ret = r
+        sp -= 1
+    return ret, True, (olev, olo, ohi, oslots), (pa, pb, smem), mem
+
+
 @_jit
 def _product(alev, alo, ahi, aroots, doma, blev, blo, bhi, broots, domb, big, max_states):
     """``(status, lev, lo, hi, nnodes, roots, pa, pb, nstates)``: the pruned product from the
     pair of initial states (pair ``(-1, -1)``: the sink that decides the operation)."""
     na, nb = aroots.shape[0], broots.shape[0]
-    width = np.int64(blev.shape[0] + nb + 1)
-    off = np.int64(nb) + (na + 1) * width
     cap = 256
     while cap < 2 * (alev.shape[0] + blev.shape[0] + na + nb):
         cap *= 2
     mem = np.full((cap, 2), -1, np.int64)  # (u, v) -> its node or leaf
-    mcount = 0
     smem = np.full((1 << 10, 2), -1, np.int64)  # pair of states -> state
+    cnt = np.zeros(4, np.int64)
+    cnt[_SINK] = -1
     pa = np.empty(64, np.int32)
     pb = np.empty(64, np.int32)
-    sink = -1
-    olev = np.empty(1 << 10, np.int32)
-    olo = np.empty(1 << 10, np.int32)
-    ohi = np.empty(1 << 10, np.int32)
-    oslots = np.full(1 << 11, -1, np.int32)
-    nn = 0
-    roots = np.empty(64, np.int32)
-    # frames of the walk: the pair, phase (0 new, 1 low child done, 2 high child done),
-    # level, high child pair, low child's node
-    fu = np.empty(big + 2, np.int32)
-    fv = np.empty(big + 2, np.int32)
-    fph = np.empty(big + 2, np.int32)
-    flev = np.empty(big + 2, np.int32)
-    fu1 = np.empty(big + 2, np.int32)
-    fv1 = np.empty(big + 2, np.int32)
-    fr0 = np.empty(big + 2, np.int32)
+    out = (np.empty(1 << 10, np.int32), np.empty(1 << 10, np.int32),
+           np.empty(1 << 10, np.int32), np.full(1 << 11, -1, np.int32))
+    fr = (np.empty(big + 2, np.int32), np.empty(big + 2, np.int32), np.empty(big + 2, np.int32),
+          np.empty(big + 2, np.int32), np.empty(big + 2, np.int32), np.empty(big + 2, np.int32),
+          np.empty(big + 2, np.int32))
     if doma[0] or domb[0]:
-        sink = 0
-        pa[0] = -1
-        pb[0] = -1
+        s, pa, pb = _new_state(cnt, pa, pb, -1, -1, max_states)
+        cnt[_SINK] = s
     else:
-        k = _memo_slot(smem, 0)
-        smem[k, 0] = 0
-        smem[k, 1] = 0
-        pa[0] = 0
-        pb[0] = 0
-    nst = 1
+        r, pa, pb, smem = _leaf(cnt, pa, pb, smem, -1, -1, nb, max_states)
+    roots = np.empty(64, np.int32)
     head = 0
-    while head < nst:
+    ok = True
+    while head < cnt[_NST]:
         if head >= roots.shape[0]:
             roots = _grown(roots, head)
         if pa[head] < 0:
             roots[head] = ~head
-            head += 1
-            continue
-        fu[0], fv[0], fph[0] = aroots[pa[head]], broots[pb[head]], 0
-        sp = 1
-        ret = 0
-        while sp > 0:
-            f = sp - 1
-            ph = fph[f]
-            if ph == 1:
-                fr0[f] = ret
-                fph[f] = 2
-                fu[sp], fv[sp], fph[sp] = fu1[f], fv1[f], 0
-                sp += 1
-                continue
-            u, v = fu[f], fv[f]
-            key = np.int64(u) * width + v + off
-            if ph == 2:
-                r0, r1 = fr0[f], ret
-                if r0 == r1:
-                    r = r0
-                else:
-                    s = _slot3(oslots, olev, olo, ohi, flev[f], r0, r1)
-                    r = oslots[s]
-                    if r < 0:
-                        if nn >= olev.shape[0]:
-                            olev = _grown(olev, nn)
-                            olo = _grown(olo, nn)
-                            ohi = _grown(ohi, nn)
-                        olev[nn], olo[nn], ohi[nn] = flev[f], r0, r1
-                        oslots[s] = nn
-                        r = nn
-                        nn += 1
-                        if 2 * nn > oslots.shape[0]:
-                            oslots = _reindex3(olev, olo, ohi, nn, 2 * oslots.shape[0])
-            else:
-                j = _memo_slot(mem, key)
-                if mem[j, 0] == key:
-                    ret = np.int32(mem[j, 1])
-                    sp -= 1
-                    continue
-                if (u < 0 and doma[~u]) or (v < 0 and domb[~v]):
-                    if sink < 0:
-                        if nst >= max_states:
-                            return (_TOO_MANY, olev, olo, ohi, nn, roots, pa, pb, nst)
-                        if nst >= pa.shape[0]:
-                            pa = _grown(pa, nst)
-                            pb = _grown(pb, nst)
-                        sink = nst
-                        pa[nst] = -1
-                        pb[nst] = -1
-                        nst += 1
-                    r = ~sink
-                elif u < 0 and v < 0:
-                    pk = np.int64(~u) * nb + ~v
-                    k = _memo_slot(smem, pk)
-                    if smem[k, 0] != pk:
-                        if nst >= max_states:
-                            return (_TOO_MANY, olev, olo, ohi, nn, roots, pa, pb, nst)
-                        if nst >= pa.shape[0]:
-                            pa = _grown(pa, nst)
-                            pb = _grown(pb, nst)
-                        smem[k, 0] = pk
-                        smem[k, 1] = nst
-                        pa[nst] = ~u
-                        pb[nst] = ~v
-                        r = ~nst
-                        nst += 1
-                        if 2 * nst > smem.shape[0]:
-                            smem = _memo_grown(smem)
-                    else:
-                        r = ~np.int32(smem[k, 1])
-                else:
-                    lu = alev[u] if u >= 0 else big
-                    lv = blev[v] if v >= 0 else big
-                    if lu < lv:
-                        u0, v0, fu1[f], fv1[f], flev[f] = alo[u], v, ahi[u], v, lu
-                    elif lv < lu:
-                        u0, v0, fu1[f], fv1[f], flev[f] = u, blo[v], u, bhi[v], lv
-                    else:
-                        u0, v0, fu1[f], fv1[f], flev[f] = alo[u], blo[v], ahi[u], bhi[v], lu
-                    fph[f] = 1
-                    fu[sp], fv[sp], fph[sp] = u0, v0, 0
-                    sp += 1
-                    continue
-            j = _memo_slot(mem, key)
-            mem[j, 0] = key
-            mem[j, 1] = r
-            mcount += 1
-            if 2 * mcount > mem.shape[0]:
-                mem = _memo_grown(mem)
-            ret = r
-            sp -= 1
-        roots[head] = ret
+        else:
+            r, ok, out, st, mem = _walk((alev, alo, ahi, na), (blev, blo, bhi, nb), doma, domb,
+                                        big, max_states, aroots[pa[head]], broots[pb[head]],
+                                        cnt, out, (pa, pb, smem), mem, fr)
+            pa, pb, smem = st
+            if not ok:
+                break
+            roots[head] = r
         head += 1
-    return (0, olev, olo, ohi, nn, roots, pa, pb, nst)
+    status = 0 if ok else _TOO_MANY
+    return (status, out[0], out[1], out[2], cnt[_NN], roots, pa, pb, cnt[_NST])
 
 
 def product_pruned(a, b, dom_a, dom_b, big, max_states):
@@ -406,20 +440,17 @@ def _heap_pop(heap, size):
 
 
 @_jit
-def _refine(lev, lo, hi, roots, block, nkey, lkey, tabs, state):
-    """Refine ``block`` to the coarsest stable partition, keeping the keys of the nodes
-    (``nkey``; leaves ``lkey``) and the table ``tabs`` up to date.  Returns
-    ``(alone, tabs)``: ``alone`` when every state ends alone in its block."""
-    n = roots.shape[0]
-    nn = lev.shape[0]
-    tl, tlo, thi, slots = tabs
+def _partition(block, n):
+    """The blocks of ``block`` as segments of one permutation of the states:
+    ``(nblocks, bstart, bend, elems, pos, touched, ntouched)``, every nonempty block
+    touched."""
     nblocks = 0
     for q in range(n):
         nblocks = max(nblocks, block[q] + 1)
     size = np.zeros(nblocks, np.int32)
     for q in range(n):
         size[block[q]] += 1
-    cap = n + 2
+    cap = n + 2  # block numbers stay below n + 2: blocks only split
     bstart = np.zeros(cap, np.int32)
     bend = np.zeros(cap, np.int32)
     acc = 0
@@ -434,29 +465,123 @@ def _refine(lev, lo, hi, roots, block, nkey, lkey, tabs, state):
         elems[bend[b]] = q
         pos[q] = bend[b]
         bend[b] += 1
-    sig = np.empty(n, np.int64)
-    for q in range(n):
-        sig[q] = _ck(roots[q], nkey, lkey)
     touched = np.empty(cap, np.int32)
-    tstamp = np.full(cap, -1, np.int32)
     ntouched = 0
     for b in range(nblocks):
         if size[b] > 0:
             touched[ntouched] = b
             ntouched += 1
+    return nblocks, bstart, bend, elems, pos, touched, ntouched
+
+
+@_jit
+def _reverse(lev, lo, hi, roots):
+    """The reverse edges: node -> parent nodes, state -> nodes with its leaf as a child,
+    ref -> states rooted there (nodes, then leaves at ``nn + state``), as CSR pairs."""
+    n, nn = roots.shape[0], lev.shape[0]
+    m = 0
+    for i in range(nn):
+        m += (lo[i] >= 0) + (hi[i] >= 0)
+    src, dst = np.empty(m, np.int32), np.empty(m, np.int32)
+    lsrc, ldst = np.empty(2 * nn - m, np.int32), np.empty(2 * nn - m, np.int32)
+    a = c = 0
+    for i in range(nn):
+        for side in range(2):
+            ch = lo[i] if side == 0 else hi[i]
+            if ch >= 0:
+                src[a], dst[a] = ch, i
+                a += 1
+            else:
+                lsrc[c], ldst[c] = ~ch, i
+                c += 1
+    rsrc, rdst = np.empty(n, np.int32), np.empty(n, np.int32)
+    for q in range(n):
+        r = roots[q]
+        rsrc[q] = r if r >= 0 else nn + ~r
+        rdst[q] = q
+    poff, pl = _csr(nn, src, dst)
+    loff, ll = _csr(n, lsrc, ldst)
+    roff, rl = _csr(nn + n, rsrc, rdst)
+    return poff, pl, loff, ll, roff, rl
+
+
+@_jit
+def _relabel_all(lev, lo, hi, nkey, lkey, state, tabs):
+    """Set the keys of all nodes from their children's (children first)."""
+    tl, tlo, thi, slots = tabs
+    for i in range(lev.shape[0]):
+        k, tl, tlo, thi, slots = _intern(state, tl, tlo, thi, slots, lev[i],
+                                         _ck(lo[i], nkey, lkey), _ck(hi[i], nkey, lkey))
+        nkey[i] = k
+    return tl, tlo, thi, slots
+
+
+@_jit
+def _mark(stamp, rnd, x, out, count):
+    """Append ``x`` to ``out`` unless stamped in round ``rnd``; returns the new count."""
+    if stamp[x] != rnd:
+        stamp[x] = rnd
+        out[count] = x
+        count += 1
+    return count
+
+
+@_jit
+def _propagate(lev, lo, hi, nkey, lkey, state, tabs, rev, moved, nmoved, rnd, qstamp,
+               astamp, heap, affected):
+    """The keys of the nodes above the moved states again, children before parents (a
+    heap); returns ``(tabs, naff)``: the states whose root may have a new key are
+    ``affected[:naff]``."""
+    poff, pl, loff, ll, roff, rl = rev
+    tl, tlo, thi, slots = tabs
+    nn = lev.shape[0]
+    naff = hsize = 0
+    for i in range(nmoved):
+        t = moved[i]
+        for k in range(roff[nn + t], roff[nn + t + 1]):
+            naff = _mark(astamp, rnd, rl[k], affected, naff)
+        for k in range(loff[t], loff[t + 1]):
+            if qstamp[ll[k]] != rnd:
+                qstamp[ll[k]] = rnd
+                _heap_push(heap, hsize, ll[k])
+                hsize += 1
+    while hsize > 0:
+        i = _heap_pop(heap, hsize)
+        hsize -= 1
+        k, tl, tlo, thi, slots = _intern(state, tl, tlo, thi, slots, lev[i],
+                                         _ck(lo[i], nkey, lkey), _ck(hi[i], nkey, lkey))
+        if k != nkey[i]:
+            nkey[i] = k
+            for j in range(roff[i], roff[i + 1]):
+                naff = _mark(astamp, rnd, rl[j], affected, naff)
+            for j in range(poff[i], poff[i + 1]):
+                if qstamp[pl[j]] != rnd:
+                    qstamp[pl[j]] = rnd
+                    _heap_push(heap, hsize, pl[j])
+                    hsize += 1
+    return (tl, tlo, thi, slots), naff
+
+
+@_jit
+def _refine(lev, lo, hi, roots, block, nkey, lkey, tabs, state):
+    """Refine ``block`` to the coarsest stable partition, keeping the keys of the nodes
+    (``nkey``; leaves ``lkey``) and the table ``tabs`` up to date.  A splitting block keeps
+    its number for its largest part; when few states moved, only the nodes above them are
+    looked at again.  Returns ``(alone, tabs)``: ``alone`` when every state ends alone in
+    its block."""
+    n, nn = roots.shape[0], lev.shape[0]
+    nblocks, bstart, bend, elems, pos, touched, ntouched = _partition(block, n)
     live = ntouched
+    sig = np.empty(n, np.int64)
+    for q in range(n):
+        sig[q] = _ck(roots[q], nkey, lkey)
+    tstamp = np.full(n + 2, -1, np.int32)
     moved = np.empty(n, np.int32)
+    z = np.zeros(1, np.int32)
+    rev = (z, z, z, z, z, z)
     have_rev = False
-    poff = np.zeros(1, np.int32)
-    pl = np.zeros(1, np.int32)
-    loff = np.zeros(1, np.int32)
-    ll = np.zeros(1, np.int32)
-    roff = np.zeros(1, np.int32)
-    rl = np.zeros(1, np.int32)
-    qstamp = np.full(nn, -1, np.int32)
-    astamp = np.full(n, -1, np.int32)
-    heap = np.empty(nn + 1, np.int32)
-    affected = np.empty(n, np.int32)
+    qstamp, astamp = np.full(nn, -1, np.int32), np.full(n, -1, np.int32)
+    heap, affected = np.empty(nn + 1, np.int32), np.empty(n, np.int32)
     rnd = 0
     while ntouched > 0:
         rnd += 1
@@ -465,102 +590,28 @@ def _refine(lev, lo, hi, roots, block, nkey, lkey, tabs, state):
                                  nblocks, moved)
         live += nblocks - before
         if live == n:
-            return True, (tl, tlo, thi, slots)
+            return True, tabs
         for i in range(nmoved):
-            q = moved[i]
-            lkey[q] = ~block[q]
+            lkey[moved[i]] = ~block[moved[i]]
+        if n < 256 or 8 * nmoved > n:  # small, or many moved: one pass over all
+            tabs = _relabel_all(lev, lo, hi, nkey, lkey, state, tabs)
+            for q in range(n):
+                affected[q] = q
+            naff = n
+        else:
+            if not have_rev:
+                rev = _reverse(lev, lo, hi, roots)
+                have_rev = True
+            tabs, naff = _propagate(lev, lo, hi, nkey, lkey, state, tabs, rev, moved, nmoved,
+                                    rnd, qstamp, astamp, heap, affected)
         ntouched = 0
-        if n < 256 or 8 * nmoved > n:
-            for i in range(nn):
-                k, tl, tlo, thi, slots = _intern(state, tl, tlo, thi, slots, lev[i],
-                                                 _ck(lo[i], nkey, lkey), _ck(hi[i], nkey, lkey))
-                nkey[i] = k
-            for q in range(n):
-                s = _ck(roots[q], nkey, lkey)
-                if s != sig[q]:
-                    sig[q] = s
-                    b = block[q]
-                    if tstamp[b] != rnd:
-                        tstamp[b] = rnd
-                        touched[ntouched] = b
-                        ntouched += 1
-            continue
-        if not have_rev:
-            have_rev = True
-            m = 0
-            for i in range(nn):
-                m += (lo[i] >= 0) + (hi[i] >= 0)
-            src = np.empty(m, np.int32)
-            dst = np.empty(m, np.int32)
-            lsrc = np.empty(2 * nn - m, np.int32)
-            ldst = np.empty(2 * nn - m, np.int32)
-            a = 0
-            c = 0
-            for i in range(nn):
-                for ch in (lo[i], hi[i]):
-                    if ch >= 0:
-                        src[a] = ch
-                        dst[a] = i
-                        a += 1
-                    else:
-                        lsrc[c] = ~ch
-                        ldst[c] = i
-                        c += 1
-            poff, pl = _csr(nn, src, dst)
-            loff, ll = _csr(n, lsrc, ldst)
-            rsrc = np.empty(n, np.int32)
-            rdst = np.empty(n, np.int32)
-            for q in range(n):
-                r = roots[q]
-                rsrc[q] = r if r >= 0 else nn + ~r
-                rdst[q] = q
-            roff, rl = _csr(nn + n, rsrc, rdst)
-        naff = 0
-        hsize = 0
-        for i in range(nmoved):
-            t = moved[i]
-            for k in range(roff[nn + t], roff[nn + t + 1]):
-                q = rl[k]
-                if astamp[q] != rnd:
-                    astamp[q] = rnd
-                    affected[naff] = q
-                    naff += 1
-            for k in range(loff[t], loff[t + 1]):
-                p = ll[k]
-                if qstamp[p] != rnd:
-                    qstamp[p] = rnd
-                    _heap_push(heap, hsize, p)
-                    hsize += 1
-        while hsize > 0:
-            i = _heap_pop(heap, hsize)
-            hsize -= 1
-            k, tl, tlo, thi, slots = _intern(state, tl, tlo, thi, slots, lev[i],
-                                             _ck(lo[i], nkey, lkey), _ck(hi[i], nkey, lkey))
-            if k != nkey[i]:
-                nkey[i] = k
-                for j in range(roff[i], roff[i + 1]):
-                    q = rl[j]
-                    if astamp[q] != rnd:
-                        astamp[q] = rnd
-                        affected[naff] = q
-                        naff += 1
-                for j in range(poff[i], poff[i + 1]):
-                    p = pl[j]
-                    if qstamp[p] != rnd:
-                        qstamp[p] = rnd
-                        _heap_push(heap, hsize, p)
-                        hsize += 1
         for j in range(naff):
             q = affected[j]
-            s = _ck(roots[q], nkey, lkey)
-            if s != sig[q]:
-                sig[q] = s
-                b = block[q]
-                if tstamp[b] != rnd:
-                    tstamp[b] = rnd
-                    touched[ntouched] = b
-                    ntouched += 1
-    return False, (tl, tlo, thi, slots)
+            key = _ck(roots[q], nkey, lkey)
+            if key != sig[q]:
+                sig[q] = key
+                ntouched = _mark(tstamp, rnd, block[q], touched, ntouched)
+    return False, tabs
 
 
 @_jit
