@@ -78,7 +78,8 @@ class LazyNames(Sequence):
     __slots__ = ("_n", "_make", "_all")
 
     def __init__(self, n: int, make: Callable[[int], str]) -> None:
-        self._n, self._make, self._all = n, make, None
+        self._n, self._make = n, make
+        self._all: tuple[str, ...] | None = None
 
     def _names(self) -> tuple[str, ...]:
         if self._all is None:

@@ -306,7 +306,12 @@ def _aa_parity_arrays(game: ProductGame, sys_adm: Admissibility, env_adm: Admiss
     prio = np.where(done, 4, np.where(goal | (v2 < 0) | h2, 3, np.where(m, 2, 1)))
     if copies == 2:
         prio = np.concatenate((prio, np.where(done | m, 2, 1)))
-    names = LazyNames(copies * n, lambda k, names=pa.names: f"{names[k % n]}/{k // n}")
+    base_names = pa.names
+
+    def name(k: int) -> str:
+        return f"{base_names[k % n]}/{k // n}"
+
+    names = LazyNames(copies * n, name)
     soff_a, stgt_a = jit.to_array(soff), jit.to_array(stgt)
     parena = Arena.trusted(bytes(pa.owner) * copies, soff_a, stgt_a, names, pa.labels * copies,
                            pred=jit.reverse(copies * n, soff, stgt))
@@ -637,7 +642,7 @@ def _histories(arena: Arena, initial) -> list[tuple[int, ...]]:
             return list(hit[2])
     if (isinstance(initial, (set, frozenset)) and initial
             and all(type(h) is int and 0 <= h < arena.num_vertices for h in initial)):
-        out = [(h,) for h in sorted(initial, key=repr)]  # vertex ids: nothing to convert
+        out: list[tuple[int, ...]] = [(h,) for h in sorted(initial, key=repr)]  # vertex ids
         if type(initial) is frozenset:  # the entry holds both: their ids stay theirs
             _STARTS[(id(arena), id(initial))] = (arena, initial, tuple(out))
             if len(_STARTS) > _STARTS_SIZE:
