@@ -47,14 +47,14 @@ In detail:
 
 from __future__ import annotations
 
-import contextlib
 import functools
 import sys
 import threading
 import types
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable
 from typing import Any
 
+from hrspec.imports import module_hidden
 from hrspec.signals import deferred_signals
 
 __all__ = ["manager", "var", "declare", "Guard", "BACKEND", "guard_key", "pick_letter",
@@ -64,21 +64,6 @@ __all__ = ["manager", "var", "declare", "Guard", "BACKEND", "guard_key", "pick_l
 #: parsing, copying between managers, file formats, the pure-Python BDD); they take about half
 #: of dd's import time and are loaded on their first use (see :func:`_import_cudd`).
 LAZY_DD_MODULES = ("dd._copy", "dd._parser", "dd._utils", "dd.autoref", "dd.bdd")
-
-
-@contextlib.contextmanager
-def _networkx_hidden() -> Iterator[None]:
-    """dd imports networkx (0.15-0.25 s) only for graph exports hrspec does not use: inside
-    the block an import of networkx fails, as if it were not installed (later imports of
-    networkx work as usual)."""
-    hide = "networkx" not in sys.modules
-    if hide:
-        sys.modules["networkx"] = None  # type: ignore[assignment]
-    try:
-        yield
-    finally:
-        if hide and sys.modules.get("networkx", 0) is None:
-            del sys.modules["networkx"]
 
 
 class _LazyModule(types.ModuleType):
@@ -108,7 +93,7 @@ def _run_lazy_module(module: _LazyModule) -> None:
     assert spec is not None and spec.loader is not None  # set by _place_lazy_modules
     _RUNNING.add(id(module))
     try:
-        with _networkx_hidden():
+        with module_hidden("networkx"):
             spec.loader.exec_module(module)
     except BaseException:
         if sys.modules.get(spec.name) is module:
@@ -155,7 +140,7 @@ def _import_cudd(lazy: tuple[str, ...] = LAZY_DD_MODULES) -> Any:
         placed = _place_lazy_modules(lazy)
     except Exception:  # pragma: no cover - an unusual import system: import dd as usual
         placed = {}
-    with deferred_signals(), _networkx_hidden():
+    with deferred_signals(), module_hidden("networkx"):
         try:
             from dd import cudd
         except Exception:

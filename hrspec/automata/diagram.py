@@ -14,7 +14,6 @@ References: a ref ``>= 0`` is the index of a node, a ref ``< 0`` is the leaf of 
 
 from __future__ import annotations
 
-import contextlib
 import functools
 import heapq
 import itertools
@@ -29,6 +28,7 @@ from typing import Any
 
 from hrspec.automata.bdd import Guard, manager, var
 from hrspec.errors import LimitExceededError
+from hrspec.imports import module_hidden
 
 __all__ = ["Diagram", "DiagramEdges", "NodeTable", "from_rows", "product", "product_pruned",
            "minimize_diagram", "compiled_kernels", "load_kernels"]
@@ -486,9 +486,14 @@ def compiled_kernels(load: bool = False) -> Any:
 def load_kernels() -> Any:
     """Load the compiled kernels into this process (compiling them into numba's cache the
     first time, which takes a while) and use them for large products and minimisations
-    from now on; returns their module, or None without numba."""
+    from now on; returns their module, or None without numba.
+
+    numba looks for a BLAS through scipy when it loads its first kernels (0.4-0.6 s); no
+    kernel of hrspec uses one, so scipy is hidden meanwhile unless imported already.  numba
+    decides then, once per process, that ``np.convolve`` and ``np.correlate`` in numba code
+    use its own inner product (``np.dot`` and ``np.linalg`` still find scipy later)."""
     mod: Any
-    with _numba_without_scipy():
+    with module_hidden("scipy"):  # numba imports scipy only to look for a BLAS: 0.4-0.6 s
         try:
             from hrspec.automata import diagram_jit as mod
         except ImportError:  # pragma: no cover - numba is a dependency
@@ -497,26 +502,6 @@ def load_kernels() -> Any:
             mod.warm_up()
     _JIT_STATE[:] = [mod]
     return mod
-
-
-@contextlib.contextmanager
-def _numba_without_scipy() -> Iterator[None]:
-    """Within: numba finds no scipy.
-
-    numba, loading its first kernels in a process, imports ``scipy.linalg`` (when installed)
-    only to look for a BLAS: 0.4-0.6 s of CPU, about half of loading the kernels.  No kernel
-    of hrspec uses a BLAS, so unless scipy is imported already it is hidden meanwhile;
-    numba's BLAS-backed functions (``np.dot``, ``np.linalg``) are then unavailable to numba
-    code compiled later in the process.  ``scipy`` itself imports normally afterwards."""
-    if "scipy" in sys.modules:
-        yield
-        return
-    sys.modules["scipy"] = None  # type: ignore[assignment]
-    try:
-        yield
-    finally:
-        if "scipy" in sys.modules and sys.modules["scipy"] is None:
-            del sys.modules["scipy"]
 
 
 def _cache_ready() -> bool:
