@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 from hrspec.collector import collector_paused
 from hrspec.errors import LimitExceededError
+from hrspec.imports import module_hidden
 from hrspec.world import (TOP_LAYER, LoadedSpec, Pose, contexts, holding_atom, local_game,
                           post)
 
@@ -239,15 +240,17 @@ def load_compiled() -> bool:
     """Load the compiled (numba) kernels the local games use once they are in the process:
     the product exploration (:mod:`hrspec.games.product_jit`), values and admissibility
     (:mod:`hrspec.solver.admissibility_jit`) and Zielonka's algorithm
-    (:mod:`hrspec.solver.parity_jit`); False when numba is missing."""
-    try:
-        from hrspec.games import product_jit
-        from hrspec.solver import admissibility_jit, parity_jit
-    except ImportError:  # pragma: no cover - numba is a dependency
-        return False
-    for kernels in (product_jit, admissibility_jit, parity_jit):
-        if not kernels.loaded():
-            kernels.warm_up()
+    (:mod:`hrspec.solver.parity_jit`); False when numba is missing.  scipy is hidden from
+    numba meanwhile, as in :func:`hrspec.automata.diagram.load_kernels`."""
+    with module_hidden("scipy"):
+        try:
+            from hrspec.games import product_jit
+            from hrspec.solver import admissibility_jit, parity_jit
+        except ImportError:  # pragma: no cover - numba is a dependency
+            return False
+        for kernels in (product_jit, admissibility_jit, parity_jit):
+            if not kernels.loaded():
+                kernels.warm_up()
     return True
 
 
