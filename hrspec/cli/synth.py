@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from hrspec.cli import add_semantics_option
+from hrspec.cli import add_semantics_option, starting
 from hrspec.output import check_writable_path, write_text
 
 __all__ = ["register", "run", "summary_text"]
@@ -62,8 +62,9 @@ def run(args: argparse.Namespace) -> int:
 
     if args.output:
         check_writable_path(args.output)  # fail before solving, not after it
-    spec = load(args.file).with_semantics(args.semantics)
-    report = synthesize(spec, concept=args.concept, share=not args.no_share)
+    with starting():  # what the solves keep stays alive to the end: kept from the collector
+        spec = load(args.file).with_semantics(args.semantics)
+        report = synthesize(spec, concept=args.concept, share=not args.no_share)
     text = json.dumps(report.to_dict(timings=args.timings), indent=1, sort_keys=True) + "\n"
     if args.output:
         write_text(args.output, text)
