@@ -5,7 +5,8 @@
 * a hypothesis test runs 30 % of its examples (:data:`DEFAULT_FRACTION`), one marked
   ``@pytest.mark.slow`` a tenth (:data:`SLOW_FRACTION`); never fewer than
   :data:`MIN_EXAMPLES` (nor more than it asks for);
-* any other test marked ``slow`` is skipped.
+* any other test marked ``slow`` is skipped, and so is every test marked ``compiles`` (it
+  needs numba kernels compiled, which takes tens of seconds of CPU in a fresh checkout).
 
 ``pytest --runslow`` (or ``HRSPEC_RUNSLOW=1``, or ``HYPOTHESIS_PROFILE=ci``) runs every test with
 its full budget. The hypothesis profile ``ci`` also prints the reproduction blob of a failure.
@@ -54,6 +55,9 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
     skip = pytest.mark.skip(reason="slow: run with pytest --runslow")
     cut: set[int] = set()
     for item in items:
+        if item.get_closest_marker("compiles") is not None:
+            item.add_marker(pytest.mark.skip(reason="compiles kernels: run with pytest --runslow"))
+            continue
         slow = item.get_closest_marker("slow") is not None
         test = getattr(getattr(item, "obj", None), "__func__", getattr(item, "obj", None))
         if not getattr(test, "is_hypothesis_test", False):

@@ -37,7 +37,8 @@ _TOO_MANY = -1  # status of the product: more than max_states states
 
 @_jit
 def _mix(a, b, c):
-    h = (np.uint64(a + _OFF) * _U1) ^ (np.uint64(b + _OFF) * _U2) ^ (np.uint64(c + _OFF) * _U3)
+    h = ((np.uint64(np.int64(a) + _OFF) * _U1) ^ (np.uint64(np.int64(b) + _OFF) * _U2)
+         ^ (np.uint64(np.int64(c) + _OFF) * _U3))
     return h ^ (h >> np.uint64(29))
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 import itertools
 import random
 
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -20,13 +21,42 @@ SETTINGS = settings(max_examples=150, deadline=None, suppress_health_check=[Heal
 ATOMS = ("a", "b", "c", "d")
 
 
-@pytest.fixture(scope="module", autouse=True)
-def jit():
-    """The kernels loaded for these tests; switched off after them, so that the modules that
-    follow exercise the pure-Python paths, as in a process that never loads them."""
-    mod = D.load_kernels()
-    assert mod is not None
-    yield mod
+def interpreted_kernels():
+    """A fresh copy of :mod:`hrspec.automata.diagram_jit` whose kernels are plain Python
+    (numba's ``DISABLE_JIT`` while the copy's decorators run): the kernels' own code, without
+    the 20-50 s of CPU that compiling them takes in a fresh checkout."""
+    import importlib.util
+
+    import numba
+
+    spec = importlib.util.find_spec("hrspec.automata.diagram_jit")
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    saved = numba.config.DISABLE_JIT
+    numba.config.DISABLE_JIT = True
+    try:
+        spec.loader.exec_module(mod)
+    finally:
+        numba.config.DISABLE_JIT = saved
+    assert not hasattr(mod._mix, "py_func")  # plain functions, not dispatchers
+    return mod
+
+
+@pytest.fixture(scope="module",
+                params=["interpreted", pytest.param("compiled", marks=pytest.mark.compiles)])
+def jit(request):
+    """The kernels these tests compare with the Python paths, as the process's loaded kernels:
+    their code interpreted (every run) and compiled (``--runslow``).  Switched off after them,
+    so that the modules that follow exercise the pure-Python paths, as in a process that
+    never loads them."""
+    if request.param == "compiled":
+        mod = D.load_kernels()
+        assert mod is not None and hasattr(mod._mix, "py_func")
+    else:
+        mod = interpreted_kernels()
+        D._JIT_STATE[:] = [mod]
+    with np.errstate(over="ignore"):  # the hashes wrap around in uint64, as machine code does
+        yield mod
     D._JIT_STATE[:] = [None]
 
 
