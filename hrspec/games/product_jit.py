@@ -13,6 +13,7 @@ The kernels are compiled on first use and the machine code is cached on disk (nu
 
 from __future__ import annotations
 
+import math
 import time
 from array import array
 from collections import OrderedDict
@@ -174,7 +175,7 @@ def explore(asoff: np.ndarray, astgt: np.ndarray, acls: np.ndarray, vkey: np.nda
 
 def loaded() -> bool:
     """Whether the kernels' machine code is in this process (compiled or loaded)."""
-    if not _LOADED and all(k.signatures for k in (_explore, _reverse, _edges_of)):
+    if not _LOADED and all(k.signatures for k in (_explore, _reverse, _edges_of, _entered_edges)):
         _LOADED.append(True)  # they stay loaded
     return bool(_LOADED)
 
@@ -192,6 +193,8 @@ def warm_up() -> float:
             True, True, 10)
     reverse(1, array("i", [0, 1]), array("i", [0]))
     _edges_of(np.array([0, 1], np.int32), one, np.zeros(1, np.int64), np.zeros(1, np.int64))
+    _entered_edges(np.array([0, 1], np.int32), one, one, one, np.array([0, 1], np.int32),
+                   np.zeros(1, np.bool_))
     return time.process_time() - t0
 
 
@@ -205,34 +208,54 @@ def _codes(table, nkeys: int) -> tuple | None:
     or None when the tables would pass :data:`MAX_TABLE`."""
     automata, ncls = table.automata, table.ncls
     sizes = [a.num_states for a in automata]
-    ncodes = int(np.prod(sizes, dtype=np.int64))
+    ncodes = math.prod(sizes)
     if ncodes * max(nkeys, 1) > MAX_TABLE or ncodes * max(ncls, 1) > MAX_TABLE:
         return None
-    codes = np.arange(ncodes, dtype=np.int64)
-    strides = [int(np.prod(sizes[i + 1:], dtype=np.int64)) for i in range(len(sizes))]
+    strides = [math.prod(sizes[i + 1:]) for i in range(len(sizes))]
+    codes = np.arange(ncodes, dtype=np.int32)
     states = np.empty((ncodes, len(sizes)), np.int32)
     trans = np.zeros((ncodes, ncls), np.int64)
     for i, (size, stride) in enumerate(zip(sizes, strides)):
-        s_i = (codes // stride) % size
-        states[:, i] = s_i
+        s_i = states[:, i]
+        np.floor_divide(codes, stride, out=s_i)
+        np.remainder(s_i, size, out=s_i)
         if ncls:
-            letter = _letter_table(automata[i], table.pids[i], table.reads[i], size,
-                                   table.classes)
-            rep_letter = np.array([table.pids[i][c] for c in table.rep], np.int64)
-            trans += letter[s_i[:, None], rep_letter[None, :]] * stride
+            pid = table.pids[i]
+            letter = _letter_table(automata[i], pid, table.reads[i], size, table.classes)
+            per_class = letter[:, [pid[c] for c in table.rep]]
+            if stride != 1:
+                per_class *= stride
+            trans += per_class[s_i]
     q0 = sum(a.initial * st for a, st in zip(automata, strides))
     return trans.astype(np.int32).ravel(), states, ncodes, q0
 
 
 _LETTERS: OrderedDict = OrderedDict()
 _LETTERS_SIZE = 256
+_LETTERS_BY_CLASSES: OrderedDict = OrderedDict()
 
 
 def _letter_table(aut, pid: list[int], read, size: int, classes: list) -> np.ndarray:
     """``out[s, l]``: the automaton's successor of state ``s`` on its restricted letter
     ``l`` (read through one label class of that letter). Memoised per automaton and
-    letters (the targets of one context read the same assumption on the same arena): the
-    memo holds the automaton, so no other object takes its id while the entry lives."""
+    letters (the targets of one context read the same assumption on the same arena), and
+    per automaton and list of label classes (``pid`` follows from the two): the memos hold
+    the objects whose ids they key on, so no other object takes those ids while an entry
+    lives."""
+    quick = (id(aut), id(classes))
+    hit = _LETTERS_BY_CLASSES.get(quick)
+    if hit is not None and hit[0] is aut and hit[1] is classes:
+        _LETTERS_BY_CLASSES.move_to_end(quick)
+        return hit[2]
+    out = _letter_table_of(aut, pid, read, size, classes)
+    _LETTERS_BY_CLASSES[quick] = (aut, classes, out)
+    if len(_LETTERS_BY_CLASSES) > _LETTERS_SIZE:
+        _LETTERS_BY_CLASSES.popitem(last=False)
+    return out
+
+
+def _letter_table_of(aut, pid: list[int], read, size: int, classes: list) -> np.ndarray:
+    """:func:`_letter_table` memoised per automaton and letters."""
     first: dict[int, int] = {}
     for c, letter in enumerate(pid):
         first.setdefault(letter, c)
@@ -386,11 +409,23 @@ def _entered(asoff, astgt, abase, kv, fo, ft, loops) -> np.ndarray:
     """Per product edge (the full successor CSR, which is the product's when the
     exploration succeeded) the source vertex it enters; a tail's or stopped vertex's loop
     enters its own source vertex."""
-    src = np.repeat(np.arange(kv.shape[0], dtype=np.int64), np.diff(fo))
-    local = np.arange(ft.shape[0], dtype=np.int64) - fo[src]
-    out = abase[astgt[asoff[kv[src]] + local]]
-    at_loop = loops[src]
-    out[at_loop] = abase[kv[src[at_loop]]]
+    return _entered_edges(asoff, astgt, abase, kv, fo, loops)
+
+
+@_jit
+def _entered_edges(asoff, astgt, abase, kv, fo, loops):
+    """:func:`_entered` in compiled code: edge ``e`` of product vertex ``p`` is the ``e -
+    fo[p]``-th successor of its augmented vertex ``kv[p]``."""
+    n = kv.shape[0]
+    out = np.empty(fo[n], abase.dtype)
+    for p in range(n):
+        a = kv[p]
+        if loops[p]:
+            out[fo[p]:fo[p + 1]] = abase[a]
+            continue
+        shift = asoff[a] - fo[p]
+        for e in range(fo[p], fo[p + 1]):
+            out[e] = abase[astgt[shift + e]]
     return out
 
 
