@@ -360,6 +360,23 @@ class Memory:
             raise GameError(f"memory: copy bit must be 0 or 1, not {self.copy!r}")
 
 
+#: Memories of the first product vertices, shared by every strategy (a memory is a value:
+#: equal ones are interchangeable), so that each solve does not make its own.
+_SHARED_MEMORIES: dict[int, Memory] = {}
+_SHARED_KEYS = 1 << 15
+
+
+def _memory(vertex: int, copy: int) -> Memory:
+    """``Memory(vertex, copy)``, the shared object for the first product vertices."""
+    key = 2 * vertex + copy
+    mem = _SHARED_MEMORIES.get(key)
+    if mem is None:
+        mem = Memory(vertex, copy)
+        if 0 <= key < _SHARED_KEYS:
+            _SHARED_MEMORIES[key] = mem
+    return mem
+
+
 @dataclass(frozen=True, slots=True)
 class AAStrategy:
     """A possibly winning strategy, positional on product vertex × copy bit.
@@ -405,8 +422,13 @@ class AAStrategy:
 
     def _at(self, vertex: int, copy: int) -> Memory:
         """The memory ``(vertex, copy)``, one object each (a play revisits them)."""
-        memories = self._memories
         key = 2 * vertex + copy
+        mem = _SHARED_MEMORIES.get(key)
+        if mem is not None:
+            return mem
+        if key < _SHARED_KEYS:
+            return _memory(vertex, copy)
+        memories = self._memories
         mem = memories.get(key)
         if mem is None:
             mem = memories[key] = Memory(vertex, copy)
@@ -744,9 +766,12 @@ def solve_assume_admissible(arena: Arena, task, assumption=None, *, concept: str
 
 def _initial_memories(strategy: AAStrategy, hists: list[tuple[int, ...]]) -> tuple[Memory, ...]:
     """``strategy.start(h)`` of every history (one-vertex histories read directly)."""
-    initial = strategy.game.initial
-    return tuple(strategy._at(initial[h[0]], 0) if len(h) == 1 and h[0] in initial
-                 else strategy.start(h) for h in hists)
+    get, at = strategy.game.initial.get, strategy._at
+    out = []
+    for h in hists:
+        p = get(h[0]) if len(h) == 1 else None
+        out.append(strategy.start(h) if p is None else at(p, 0))
+    return tuple(out)
 
 
 class Table(Mapping):
@@ -833,11 +858,11 @@ class _Found:
         moves[sys_k] = jit.entered_many(game, p[sys_k], choice[sys_k] % n)
         self.table = Table(moves.tolist(), n)
         lost = winner != 0
-        self.env_region.update(map(Memory, p[lost].tolist(), c[lost].tolist()))
+        self.env_region.update(map(_memory, p[lost].tolist(), c[lost].tolist()))
         if env:
             env_k = lost & (owner == ENVIRONMENT) & (choice >= 0)
             ws = jit.entered_many(game, p[env_k], choice[env_k] % n)
-            self.env_strategy.update(zip(map(Memory, p[env_k].tolist(), c[env_k].tolist()),
+            self.env_strategy.update(zip(map(_memory, p[env_k].tolist(), c[env_k].tolist()),
                                          ws.tolist()))
 
 
