@@ -22,9 +22,8 @@ Modelling choices (documented in ``docs/semantics.md``):
 
 from __future__ import annotations
 
-import dataclasses
 import itertools
-from collections.abc import Hashable, Sequence
+from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
@@ -332,7 +331,7 @@ class CongruentStrategy:
                  back: dict | None = None) -> None:
         # staying inside and the own task share a class: the base answers as this target
         aim = base.context if target == context else None if target is None else base.target
-        self.base = dataclasses.replace(base, target=aim, _memory=None, _seen=(), _read=())
+        self.base = _retargeted(base, aim)
         self.layer, self.context, self.target = layer, context, target
         self.states, self.atoms, self.env_atoms = states, atoms, env_atoms
         self.held = held
@@ -432,6 +431,28 @@ class CongruentStrategy:
         except KeyError:
             return ()
         return tuple(sorted((self._y(v, self._back, self._yb) for v in out), key=str))
+
+
+def _retargeted(base: WorldStrategy, target: str | None) -> WorldStrategy:
+    """``dataclasses.replace(base, target=target)`` with empty memos (``_memory``,
+    ``_seen``, ``_read``), made without the generic replace."""
+    return WorldStrategy(base.layer, base.context, target, base.solution, base.ids,
+                         base.states, base.graph, base.task, base.realizable, base.reason,
+                         base.vertices, base.semantics, base.cause, base._env_atoms)
+
+
+def _per_object(fn: Callable[[Any], bool]) -> Callable[[Any], bool]:
+    """``fn`` memoised per argument object (by id: for one pass over the keys of a vertex
+    map, which keeps every argument alive; a state appears with many env states)."""
+    memo: dict[int, bool] = {}
+
+    def at(y: Any) -> bool:
+        out = memo.get(id(y))
+        if out is None:
+            out = memo[id(y)] = fn(y)
+        return out
+
+    return at
 
 
 class WorldProblem:
@@ -676,11 +697,13 @@ class WorldProblem:
             else:
                 arena, ids, g = local_arena(self.world, layer, ctx, held=held, stays=True)
                 vertices = ExplicitVertices(ids)
+                is_exit = _per_object(g.is_exit)
                 starts = frozenset(v for (kind, _, y), v in ids.items() if kind == "env"
-                                   and not isinstance(y, Stay) and not g.is_exit(y))
+                                   and not isinstance(y, Stay) and not is_exit(y))
             states = vertices.states
+            is_exit = _per_object(g.is_exit)
             exits = [v for (kind, _, y), v in vertices.ids.items()
-                     if kind == "env" and g.is_exit(y)]
+                     if kind == "env" and is_exit(y)]
             data = (arena, vertices, g, states, exits, starts)
             self._arenas[(layer, ctx, held)] = data
         return data
