@@ -138,7 +138,7 @@ class Admissibility:
     def __post_init__(self) -> None:
         if self.player not in (SYSTEM, ENVIRONMENT):
             raise GameError(f"admissibility: player must be 0 or 1, not {self.player!r}")
-        if any(x not in (-1, 0, 1) for x in set(self.value)):
+        if _bad_values(self.value):
             raise GameError("admissibility: values must be -1, 0 or 1")
 
     @property
@@ -149,6 +149,13 @@ class Admissibility:
     def is_dominated(self, s: int, t: int) -> bool:
         """Whether the move ``s -> t`` is dominated for this player."""
         return (s, t) in self.dominated
+
+
+def _bad_values(value: Sequence[int]) -> bool:
+    """Whether some value is not -1, 0 or 1 (an ``array('b')`` read as bytes)."""
+    if isinstance(value, array) and value.typecode == "b":
+        return bool(value.tobytes().translate(None, b"\x00\x01\xff"))
+    return any(x not in (-1, 0, 1) for x in set(value))
 
 
 def admissibility(arena: Arena, objective: Objective) -> Admissibility:

@@ -94,15 +94,9 @@ def pose_moves(world: World, x_new: frozenset[str], y: Pose) -> tuple[Pose, ...]
     """δs^0(x', y): stay, a 4-neighbour of the same room, through a door open in ``x_new``,
     along a stair, or pick up an item of the cell; sorted."""
     c = y.cell
-    room = world.room_of(c)
     out = {y}
-    for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1)):
-        r, k = c.row + dr, c.col + dc
-        if r < 0 or k < 0:
-            continue
-        n = Cell(c.floor, r, k)
-        if world.cell_room.get(n) == room:
-            out.add(Pose(n, y.held))
+    for n in _room_neighbours(world, c):
+        out.add(Pose(n, y.held))
     for d in world.doors_at(c):
         if open_atom(d) in x_new:
             out.add(Pose(world.doors[d].other(c), y.held))
@@ -113,6 +107,29 @@ def pose_moves(world: World, x_new: frozenset[str], y: Pose) -> tuple[Pose, ...]
         if item not in y.held:
             out.add(Pose(c, y.held | {item}))
     return tuple(sorted(out, key=Pose.order_key))
+
+
+def _room_neighbours(world: World, c: Cell) -> tuple[Cell, ...]:
+    """The 4-neighbours of ``c`` in its room, memoised per world (the memo holds the last
+    few worlds, so no other world takes their ids while an entry lives)."""
+    hit = _NEIGHBOURS.get(id(world))
+    if hit is None or hit[0] is not world:
+        hit = _NEIGHBOURS[id(world)] = (world, {})
+        if len(_NEIGHBOURS) > 8:
+            del _NEIGHBOURS[next(iter(_NEIGHBOURS))]
+    out = hit[1].get(c)
+    if out is None:
+        room = world.room_of(c)
+        near = []
+        for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1)):
+            r, k = c.row + dr, c.col + dc
+            if r >= 0 and k >= 0 and world.cell_room.get(n := Cell(c.floor, r, k)) == room:
+                near.append(n)
+        out = hit[1][c] = tuple(near)
+    return out
+
+
+_NEIGHBOURS: dict[int, tuple[World, dict[Cell, tuple[Cell, ...]]]] = {}
 
 
 def _held_part(x: frozenset[str]) -> frozenset[str]:
