@@ -175,7 +175,8 @@ def explore(asoff: np.ndarray, astgt: np.ndarray, acls: np.ndarray, vkey: np.nda
 
 def loaded() -> bool:
     """Whether the kernels' machine code is in this process (compiled or loaded)."""
-    if not _LOADED and all(k.signatures for k in (_explore, _reverse, _edges_of, _entered_edges)):
+    if not _LOADED and all(k.signatures for k in (_explore, _reverse, _edges_of, _entered_edges,
+                                                aa_edges)):
         _LOADED.append(True)  # they stay loaded
     return bool(_LOADED)
 
@@ -195,6 +196,9 @@ def warm_up() -> float:
     _edges_of(np.array([0, 1], np.int32), one, np.zeros(1, np.int64), np.zeros(1, np.int64))
     _entered_edges(np.array([0, 1], np.int32), one, one, one, np.array([0, 1], np.int32),
                    np.zeros(1, np.bool_))
+    val = np.zeros(1, np.int8)
+    aa_edges(np.frombuffer(bytes(1), np.uint8), np.array([0, 1], np.int32), one, val, val, 0,
+             2)  # an arena's owner bytes are read-only
     return time.process_time() - t0
 
 
@@ -427,6 +431,45 @@ def _entered_edges(asoff, astgt, abase, kv, fo, loops):
         for e in range(fo[p], fo[p + 1]):
             out[e] = abase[astgt[shift + e]]
     return out
+
+
+@_jit
+def aa_edges(owner, off, tgt, v1, v2, system, copies):
+    """The AA parity game's successor CSR (``hrspec.solver.assume_admissible``): the
+    system's moves that keep its value, the environment's moves that lower its value into
+    copy 1, and copy 1 (when ``copies`` is 2) with the kept moves, all inside copy 1;
+    ``(offsets, targets, kept moves per vertex)``."""
+    n = off.shape[0] - 1
+    kept = np.zeros(n, np.int64)
+    to = np.empty(tgt.shape[0], np.int32)
+    m = 0
+    for s in range(n):
+        for e in range(off[s], off[s + 1]):
+            t = tgt[e]
+            if owner[s] == system:
+                if v1[t] >= v1[s]:
+                    to[m] = t
+                    m += 1
+                    kept[s] += 1
+            else:
+                to[m] = t if v2[t] >= v2[s] else t + n
+                m += 1
+                kept[s] += 1
+    soff = np.zeros(copies * n + 1, np.int32)
+    for c in range(copies):
+        for s in range(n):
+            soff[c * n + s + 1] = soff[c * n + s] + kept[s]
+    stgt = np.empty(copies * m, np.int32)
+    stgt[:m] = to[:m]
+    if copies == 2:
+        k = m
+        for s in range(n):
+            for e in range(off[s], off[s + 1]):
+                t = tgt[e]
+                if owner[s] != system or v1[t] >= v1[s]:
+                    stgt[k] = t + n
+                    k += 1
+    return soff, stgt, kept
 
 
 @_jit

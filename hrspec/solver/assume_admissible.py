@@ -287,17 +287,10 @@ def _aa_parity_arrays(game: ProductGame, sys_adm: Admissibility, env_adm: Admiss
     v1 = np.frombuffer(sys_adm.value, np.int8)
     v2 = np.frombuffer(env_adm.value, np.int8)
     copies = 2 if full or env_adm.dominated else 1
-    src = np.repeat(np.arange(n, dtype=np.int32), np.diff(off))
-    system = owner[src] == SYSTEM
-    keep = ~system | (v1[tgt] >= v1[src])
-    kept = np.bincount(src[keep], minlength=n)
+    soff, stgt, kept = jit.aa_edges(owner, off, tgt, v1, v2, SYSTEM, copies)
     if n and kept.min() == 0:  # pragma: no cover - values always keep a successor
         raise RuntimeError(f"AA reduction: system vertex {pa.names[int(kept.argmin())]!r} has "
                            "only dominated moves")
-    to = np.where(system | (v2[tgt] >= v2[src]), tgt, tgt + n)[keep]
-    stgt = to if copies == 1 else np.concatenate((to, tgt[keep] + n))
-    soff = np.zeros(copies * n + 1, np.int32)
-    soff[1:] = np.cumsum(np.tile(kept, copies))
     h1 = _set_mask(np, n, sys_adm.help)
     h2 = _set_mask(np, n, env_adm.help)
     done = np.frombuffer(game.accept, np.uint8).astype(bool)

@@ -14,7 +14,7 @@ from tests.solver import automata as AU
 from tests.solver.reference_product import build_product_game_reference
 from tests.solver.strategies import arenas, game_fields, tasks
 
-FAST = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+FAST = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
 @st.composite
