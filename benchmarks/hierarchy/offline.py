@@ -155,13 +155,15 @@ def table(rows: list[dict]) -> str:
     return "\n".join(out) + "\n"
 
 
-def compare_trees(trees: list[str], size: str, repeat: int, mission: str) -> str:
+def compare_trees(trees: list[str], size: str, repeat: int, mission: str,
+                  omega: bool = True) -> str:
     """synth of each source tree (``NAME=PATH``, each child run by that tree's own copy of
     this script) and omega on one building, interleaved ``repeat`` times in a rotating
-    order; a table of median CPU seconds and the ratio to omega's median."""
+    order; a table of median CPU seconds and the ratio to omega's median (without omega:
+    the ratio to the first tree's)."""
     runs: dict[str, list[float]] = {}
     solves: dict[str, str] = {}
-    jobs = [("omega", None)] + [tuple(t.split("=", 1)) for t in trees]
+    jobs = [("omega", None)] * omega + [tuple(t.split("=", 1)) for t in trees]
     for r in range(repeat):
         for name, path in jobs[r % len(jobs):] + jobs[:r % len(jobs)]:
             if name == "omega":
@@ -175,12 +177,13 @@ def compare_trees(trees: list[str], size: str, repeat: int, mission: str) -> str
             runs.setdefault(name, []).append(result.get("cpu") or float("nan"))
             print(f"{size} {name}: {result.get('status')} {_cpu(result)}", file=sys.stderr,
                   flush=True)
-    omega = statistics.median(runs["omega"])
+    ref = "omega" if omega else jobs[0][0]
+    den = statistics.median(runs[ref])
     out = [f"| {size} {mission} | solves (+shared) | CPU s (median of {repeat}) | runs | "
-           "/ omega |", "|---|---|---|---|---|"]
+           f"/ {ref} |", "|---|---|---|---|---|"]
     for name, cpus in runs.items():
         med = statistics.median(cpus)
-        ratio = "" if name == "omega" else _ratio({"cpu": med}, {"cpu": omega})
+        ratio = "" if name == ref else _ratio({"cpu": med}, {"cpu": den})
         out.append(f"| {name} | {solves.get(name, '—')} | {med:.3f} | "
                    f"{', '.join(f'{x:.3f}' for x in cpus)} | {ratio} |")
     return "\n".join(out) + "\n"
@@ -196,9 +199,12 @@ def main(argv=None) -> int:
     ap.add_argument("--tree", action="append", metavar="NAME=PATH",
                     help="compare synth of these source trees with omega on --size only")
     ap.add_argument("--repeat", type=int, default=3, help="runs per method with --tree")
+    ap.add_argument("--no-omega", action="store_true",
+                    help="with --tree: the trees only, ratios to the first tree")
     args = ap.parse_args(argv)
     if args.tree:
-        print(compare_trees(args.tree, args.size or "6x8x5", args.repeat, args.mission), end="")
+        print(compare_trees(args.tree, args.size or "6x8x5", args.repeat, args.mission,
+                            not args.no_omega), end="")
         return 0
     if args.child:
         f, r, c = map(int, args.size.split("x"))
