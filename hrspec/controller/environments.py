@@ -58,7 +58,7 @@ from hrspec.world.model import open_atom
 __all__ = ["Environment", "RandomEnv", "AdmissibleEnv", "SpitefulEnv", "ScriptEnv", "ScriptEvent",
            "DrivenComponent", "driven_components", "undriven_conjuncts", "parse_script",
            "make_environment", "MAX_COMPONENT_DOORS", "MAX_COMPONENT_TRANSITIONS",
-           "MAX_CONTINUATION", "FOREVER", "script_event"]
+           "MAX_CONTINUATION", "FOREVER", "script_event", "product_states"]
 
 #: At most this many doors in one component (its letters are enumerated: 2^doors of them).
 MAX_COMPONENT_DOORS = 12
@@ -295,27 +295,7 @@ def _build_component(doors: tuple[str, ...], conjuncts: tuple[Formula, ...], max
                             f"{to_str(c, 'ltl')}: {exc}") from exc
     letters = [frozenset(open_atom(d) for j, d in enumerate(doors) if i >> j & 1)
                for i in range(1 << len(doors))]
-    start = tuple(a.initial for a in dbas)
-    number = {start: 0}
-    states = [start]
-    trans: list[tuple[int, ...]] = []
-    todo = deque([0])
-    while todo:
-        s = todo.popleft()
-        q = states[s]
-        row = []
-        for letter in letters:
-            t = tuple(a.step(qi, letter) for a, qi in zip(dbas, q))
-            n = number.get(t)
-            if n is None:
-                n = number[t] = len(states)
-                states.append(t)
-                todo.append(n)
-            row.append(n)
-        trans.append(tuple(row))
-        if len(trans) * len(letters) > max_transitions:
-            raise LimitExceededError(f"the environment's assumption component {name} needs "
-                                     f"more than {max_transitions} product transitions")
+    states, trans = product_states(dbas, letters, max_transitions, name)
     accepting = tuple(frozenset(s for s, q in enumerate(states) if q[i] in a.accepting)
                       for i, a in enumerate(dbas))
     winning = _generalised_buchi_region(trans, accepting)
@@ -323,7 +303,39 @@ def _build_component(doors: tuple[str, ...], conjuncts: tuple[Formula, ...], max
         raise HrspecError(f"the environment cannot satisfy the assumption component {name}: "
                           f"no infinite door behaviour satisfies it")
     dist = tuple(_distances(trans, winning, acc) for acc in accepting)
-    return DrivenComponent(doors, conjuncts, tuple(trans), accepting, winning, dist)
+    return DrivenComponent(doors, conjuncts, tuple(map(tuple, trans)), accepting, winning, dist)
+
+
+def product_states(automata: list, letters: list, max_transitions: int, name: str
+                   ) -> tuple[list[tuple], list[list[int]]]:
+    """The reachable product states of ``automata`` (tuples of their states, the initial one
+    first, in breadth-first order) and each one's successor per letter of ``letters``.
+
+    Raises
+    ------
+    LimitExceededError
+        Beyond ``max_transitions`` transitions (``name`` names the component)."""
+    start = tuple(a.initial for a in automata)
+    number = {start: 0}
+    states = [start]
+    trans: list[list[int]] = []
+    todo = deque([0])
+    while todo:
+        q = states[todo.popleft()]
+        row = []
+        for letter in letters:
+            t = tuple(a.step(qi, letter) for a, qi in zip(automata, q))
+            n = number.get(t)
+            if n is None:
+                n = number[t] = len(states)
+                states.append(t)
+                todo.append(n)
+            row.append(n)
+        trans.append(row)
+        if len(trans) * len(letters) > max_transitions:
+            raise LimitExceededError(f"the environment's assumption component {name} needs "
+                                     f"more than {max_transitions} product transitions")
+    return states, trans
 
 
 def _generalised_buchi_region(trans: Sequence[Sequence[int]],

@@ -17,10 +17,10 @@ Every such play satisfies the disjunct, hence the component's conjuncts. The fir
 
 from __future__ import annotations
 
-from collections import deque
 from collections.abc import Sequence
 from typing import Any
 
+from hrspec.controller.environments import product_states
 from hrspec.errors import HrspecError, LimitExceededError
 from hrspec.logic.ast import Formula
 from hrspec.solver.emerson_lei import TRUE, And, Const, Fin, Inf, Or, and_
@@ -81,32 +81,6 @@ def general_automata(conjuncts: Sequence[Formula]) -> tuple[list, Any]:
     return automata, (and_(*parts) if parts else TRUE)
 
 
-def _states(automata: list, letters: list, max_transitions: int, name: str
-            ) -> tuple[list[tuple], list[list[int]]]:
-    """The reachable product states of ``automata`` and their successor per letter."""
-    start = tuple(a.initial for a in automata)
-    number = {start: 0}
-    states = [start]
-    trans: list[list[int]] = []
-    todo = deque([0])
-    while todo:
-        q = states[todo.popleft()]
-        row = []
-        for letter in letters:
-            t = tuple(a.step(qi, letter) for a, qi in zip(automata, q))
-            n = number.get(t)
-            if n is None:
-                n = number[t] = len(states)
-                states.append(t)
-                todo.append(n)
-            row.append(n)
-        trans.append(row)
-        if len(trans) * len(letters) > max_transitions:
-            raise LimitExceededError(f"the environment's assumption component {name} needs "
-                                     f"more than {max_transitions} product transitions")
-    return states, trans
-
-
 def _extended(states: list[tuple], trans: list[list[int]], automata: list,
               disjunct: tuple[frozenset[int], frozenset[int]], commit: int
               ) -> tuple[tuple[tuple[int, ...], ...], tuple[frozenset[int], ...]]:
@@ -151,7 +125,7 @@ def general_product(doors: tuple[str, ...], conjuncts: tuple[Formula, ...], comm
     letters = [frozenset(open_atom(d) for j, d in enumerate(doors) if i >> j & 1)
                for i in range(1 << len(doors))]
     automata, cond = general_automata(conjuncts)
-    states, trans = _states(automata, letters, max_transitions, name)
+    states, trans = product_states(automata, letters, max_transitions, name)
     if len(trans) * len(letters) * (commit + 1) > max_transitions:
         raise LimitExceededError(f"the environment's assumption component {name} needs "
                                  f"more than {max_transitions} product transitions")
