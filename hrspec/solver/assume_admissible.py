@@ -361,6 +361,8 @@ _SHARED_KEYS = 1 << 15
 
 def _memory(vertex: int, copy: int) -> Memory:
     """``Memory(vertex, copy)``, the shared object for the first product vertices."""
+    if type(vertex) is not int or type(copy) is not int or not 0 <= copy <= 1:
+        return Memory(vertex, copy)
     key = 2 * vertex + copy
     mem = _SHARED_MEMORIES.get(key)
     if mem is None:
@@ -416,10 +418,7 @@ class AAStrategy:
     def _at(self, vertex: int, copy: int) -> Memory:
         """The memory ``(vertex, copy)``, one object each (a play revisits them)."""
         key = 2 * vertex + copy
-        mem = _SHARED_MEMORIES.get(key)
-        if mem is not None:
-            return mem
-        if key < _SHARED_KEYS:
+        if 0 <= key < _SHARED_KEYS:
             return _memory(vertex, copy)
         memories = self._memories
         mem = memories.get(key)

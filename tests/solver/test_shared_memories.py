@@ -25,7 +25,8 @@ def test_shared_memory_equals_a_new_one(vertex, copy):
     assert (again is mem) == (0 <= 2 * vertex + copy < _SHARED_KEYS)
 
 
-@given(st.integers(0, 100), st.integers().filter(lambda c: c not in (0, 1)))
+@given(st.integers(0, 100), st.one_of(st.sampled_from([-1, 2, 3]),
+                                      st.integers().filter(lambda c: c not in (0, 1))))
 def test_bad_copy_bit_is_refused(vertex, copy):
     with pytest.raises(GameError, match="copy bit"):
         _memory(vertex, copy)
