@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 
 from hrspec.logic import ast as A
 from tests.oracles import ltl_holds_lasso, ltlf_holds
+from tests.oracles.minimality import all_letters, moore_classes
 from tests.strategies import formulas, lassos, traces
 
 a, b, c = A.atom("a"), A.atom("b"), A.atom("c")
@@ -279,3 +280,15 @@ def test_trace_and_lasso_shapes(t, uv):
     assert 2 <= len(t) <= 3 and all(x <= {"p"} for x in t)
     u, v = uv
     assert u == () and 1 <= len(v) <= 2
+
+
+def test_moore_classes_by_hand():
+    # over the one atom a: 0 -a-> 1, 0 -!a-> 2; 1 and 2 both accept and loop; 3 accepts
+    # nothing and loops; 4 reaches 3 or 1 as 0 reaches 2 or 1, so 4 ~ 0 only if 3 ~ 2 (no)
+    step = {(0, True): 1, (0, False): 2, (1, True): 1, (1, False): 1, (2, True): 2,
+            (2, False): 2, (3, True): 3, (3, False): 3, (4, True): 1, (4, False): 3}
+    classes = moore_classes(5, lambda q, a: step[q, "a" in a], lambda q: q in (1, 2),
+                            all_letters(("a",)))
+    assert classes[1] == classes[2]
+    assert len({classes[0], classes[1], classes[3], classes[4]}) == 4
+    assert all_letters(("a", "b")) == [frozenset(), {"a"}, {"b"}, {"a", "b"}]

@@ -13,6 +13,7 @@ from hrspec.errors import LimitExceededError, SpecSyntaxError
 from hrspec.grammar.formula import parse_formula
 from hrspec.logic import ast as A
 from tests.ltlf_text import ltlf_to_dfa
+from tests.oracles.minimality import all_letters, moore_classes
 from tests.oracles.semantics import ltlf_holds
 from tests.strategies import formulas, traces
 
@@ -21,23 +22,10 @@ SETTINGS = settings(max_examples=150, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow])
 
 
-def all_letters(atoms):
-    return [frozenset(c) for r in range(len(atoms) + 1) for c in itertools.combinations(atoms, r)]
-
-
 def explicit_moore_classes(dfa):
     """Independent Moore refinement over explicit letters (test-only, small alphabets)."""
-    letters = all_letters(dfa.atoms)
-    n = dfa.num_states
-    delta = [[dfa.step(q, a) for a in letters] for q in range(n)]
-    cls = [int(q in dfa.accepting) for q in range(n)]
-    while True:
-        sigs = [(cls[q], tuple(cls[t] for t in delta[q])) for q in range(n)]
-        ids = {s: i for i, s in enumerate(sorted(set(sigs)))}
-        new = [ids[s] for s in sigs]
-        if len(set(new)) == len(set(cls)):
-            return new
-        cls = new
+    return moore_classes(dfa.num_states, dfa.step, dfa.accepting.__contains__,
+                         all_letters(dfa.atoms))
 
 
 def explicit_reachable(dfa):

@@ -5,7 +5,6 @@ explicit Moore refinement for "no two explored states are equivalent"."""
 from __future__ import annotations
 
 import importlib
-import itertools
 import random
 
 import pytest
@@ -16,6 +15,7 @@ from hrspec.errors import LimitExceededError
 from hrspec.logic import ast as A
 from hrspec.translators import ltlf2dfa as L
 from tests.ltlf_text import ltlf, ltlf_to_dfa
+from tests.oracles.minimality import all_letters, moore_classes
 from tests.oracles.semantics import ltlf_holds
 from tests.strategies import formulas, traces
 
@@ -50,15 +50,10 @@ def _deep(seed: int) -> A.Formula:
 DEEP = st.integers(0, 2 ** 32).map(_deep)
 
 
-def _letters(atoms):
-    return [frozenset(c) for r in range(len(atoms) + 1)
-            for c in itertools.combinations(atoms, r)]
-
-
 def _random_words(f, count=40, max_len=6):
     """Words of uniformly drawn letters (hypothesis's traces favour few atoms)."""
     rng = random.Random(str(f))
-    letters = _letters(ATOMS)
+    letters = all_letters(ATOMS)
     return [tuple(rng.choice(letters) for _ in range(rng.randint(1, max_len)))
             for _ in range(count)]
 
@@ -72,17 +67,8 @@ def _run(diagram, accepting, word):
 
 def _moore_classes(diagram, accepting):
     """Explicit Moore refinement of the raw automaton over every letter (test-only)."""
-    letters = _letters(diagram.atoms)
-    n = len(diagram.roots)
-    delta = [[diagram.step(q, a) for a in letters] for q in range(n)]
-    cls = [int(accepting[q]) for q in range(n)]
-    while True:
-        sigs = [(cls[q], tuple(cls[t] for t in delta[q])) for q in range(n)]
-        ids = {s: i for i, s in enumerate(sorted(set(sigs)))}
-        new = [ids[s] for s in sigs]
-        if len(set(new)) == len(set(cls)):
-            return new
-        cls = new
+    return moore_classes(len(diagram.roots), diagram.step, accepting.__getitem__,
+                         all_letters(diagram.atoms))
 
 
 class _Watch:
