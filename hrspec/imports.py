@@ -16,7 +16,8 @@ def module_hidden(name: str) -> Iterator[None]:
 
     For packages that import an optional dependency at their own import only to offer what
     hrspec does not use (dd's graph exports import networkx; numba looks for a BLAS through
-    scipy), when that import costs more than the rest."""
+    scipy), when that import costs more than the rest.  The hiding is process-wide: another
+    thread that imports ``name`` inside the block finds it missing too."""
     hide = name not in sys.modules
     if hide:
         sys.modules[name] = None  # type: ignore[assignment]
