@@ -25,7 +25,7 @@ END = "<!-- import-graph: end -->"
 
 #: Tiers of the pipeline, lowest first, and the packages (or top-level modules) in each, in order.
 TIERS: tuple[tuple[str, tuple[str, ...]], ...] = (
-    ("text", ("errors", "limits", "signals", "collector", "imports", "graphs", "output",
+    ("text", ("errors", "limits", "signals", "collector", "imports", "memo", "graphs", "output",
               "diagnostics")),
     ("formulas", ("logic", "grammar")),
     ("automata", ("automata", "translators")),

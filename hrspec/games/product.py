@@ -39,7 +39,6 @@ from __future__ import annotations
 
 import sys
 from array import array
-from collections import OrderedDict
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Protocol, runtime_checkable
@@ -48,6 +47,7 @@ from hrspec.automata.dfa import DBA
 from hrspec.errors import GameError, LimitExceededError
 from hrspec.games.arena import Arena, csr_from_lists
 from hrspec.logic.ast import Formula
+from hrspec.memo import MISSING, IdentityMemo
 
 __all__ = ["DeterministicAutomaton", "FrozenTask", "Moves", "ProductGame", "build_product_game",
            "assumption_automata", "read_mask"]
@@ -430,8 +430,7 @@ class _Augmented:
     merge_keys: tuple[list[int], int] | None
 
 
-_AUG_CACHE: OrderedDict = OrderedDict()
-_AUG_CACHE_SIZE = 64
+_AUG_CACHE = IdentityMemo(64)
 
 
 def _augmented(arena: Arena, ex: list[int], rmask: bytes) -> _Augmented:
@@ -440,10 +439,9 @@ def _augmented(arena: Arena, ex: list[int], rmask: bytes) -> _Augmented:
     The memo keeps the last 64, keyed by ``id(arena)``; each entry holds its arena (checked
     with ``is``), so no other object takes that id while the entry lives."""
     key = (id(arena), tuple(ex), rmask)
-    hit = _AUG_CACHE.get(key)
-    if hit is not None and hit[0] is arena:
-        _AUG_CACHE.move_to_end(key)
-        return hit[1]
+    hit = _AUG_CACHE.get(key, (arena,))
+    if hit is not MISSING:
+        return hit
     n0 = arena.num_vertices
     off, tgt = arena.succ_offsets.tolist(), arena.succ_targets.tolist()
     succs = [tgt[off[v]:off[v + 1]] for v in range(n0)]
@@ -473,9 +471,7 @@ def _augmented(arena: Arena, ex: list[int], rmask: bytes) -> _Augmented:
             aug.cls.append(-1)
     aug.cls += [-1] * len(ex)
     aug.read = bytes(rmask) + bytes(len(ex))
-    _AUG_CACHE[key] = (arena, aug)
-    if len(_AUG_CACHE) > _AUG_CACHE_SIZE:
-        _AUG_CACHE.popitem(last=False)
+    _AUG_CACHE.put(key, (arena,), aug)
     return aug
 
 

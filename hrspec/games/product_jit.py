@@ -16,11 +16,12 @@ from __future__ import annotations
 import math
 import time
 from array import array
-from collections import OrderedDict
 from itertools import repeat
 
 import numba
 import numpy as np
+
+from hrspec.memo import MISSING, IdentityMemo
 
 __all__ = ["explore", "reverse", "to_array", "loaded", "warm_up", "MAX_TABLE"]
 
@@ -234,9 +235,8 @@ def _codes(table, nkeys: int) -> tuple | None:
     return trans.astype(np.int32).ravel(), states, ncodes, q0
 
 
-_LETTERS: OrderedDict = OrderedDict()
-_LETTERS_SIZE = 256
-_LETTERS_BY_CLASSES: OrderedDict = OrderedDict()
+_LETTERS = IdentityMemo(256)
+_LETTERS_BY_CLASSES = IdentityMemo(256)
 
 
 def _letter_table(aut, pid: list[int], read, size: int, classes: list) -> np.ndarray:
@@ -247,14 +247,10 @@ def _letter_table(aut, pid: list[int], read, size: int, classes: list) -> np.nda
     the objects whose ids they key on, so no other object takes those ids while an entry
     lives."""
     quick = (id(aut), id(classes))
-    hit = _LETTERS_BY_CLASSES.get(quick)
-    if hit is not None and hit[0] is aut and hit[1] is classes:
-        _LETTERS_BY_CLASSES.move_to_end(quick)
-        return hit[2]
-    out = _letter_table_of(aut, pid, read, size, classes)
-    _LETTERS_BY_CLASSES[quick] = (aut, classes, out)
-    if len(_LETTERS_BY_CLASSES) > _LETTERS_SIZE:
-        _LETTERS_BY_CLASSES.popitem(last=False)
+    out = _LETTERS_BY_CLASSES.get(quick, (aut, classes))
+    if out is MISSING:
+        out = _letter_table_of(aut, pid, read, size, classes)
+        _LETTERS_BY_CLASSES.put(quick, (aut, classes), out)
     return out
 
 
@@ -267,17 +263,13 @@ def _letter_table_of(aut, pid: list[int], read, size: int, classes: list) -> np.
     keep = None if atoms is None else frozenset(atoms)
     letters = tuple(classes[c] if keep is None else classes[c] & keep for c in first.values())
     key = (id(aut), letters)
-    hit = _LETTERS.get(key)
-    if hit is not None and hit[0] is aut:
-        _LETTERS.move_to_end(key)
-        return hit[1]
-    out = np.empty((size, len(first)), np.int64)
-    for s in range(size):
-        for letter, c in first.items():
-            out[s, letter] = read(s, c)
-    _LETTERS[key] = (aut, out)
-    if len(_LETTERS) > _LETTERS_SIZE:
-        _LETTERS.popitem(last=False)
+    out = _LETTERS.get(key, (aut,))
+    if out is MISSING:
+        out = np.empty((size, len(first)), np.int64)
+        for s in range(size):
+            for letter, c in first.items():
+                out[s, letter] = read(s, c)
+        _LETTERS.put(key, (aut,), out)
     return out
 
 

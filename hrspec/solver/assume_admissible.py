@@ -65,7 +65,6 @@ from __future__ import annotations
 import sys
 import time
 from array import array
-from collections import OrderedDict
 from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from itertools import compress
@@ -73,6 +72,7 @@ from itertools import compress
 from hrspec.automata.bdd import Guard, evaluate, manager
 from hrspec.automata.dfa import DBA
 from hrspec.errors import GameError
+from hrspec.memo import MISSING, IdentityMemo
 from hrspec.games.arena import ENVIRONMENT, SYSTEM, Arena, LazyNames, csr_from_lists
 from hrspec.games.product import (ProductGame, assumption_automata, build_product_game,
                                   read_mask)
@@ -136,19 +136,15 @@ def environment_always_wins(arena: Arena, assumption, *, initial: Iterable[int],
     initial, exits = tuple(initial), tuple(exits)
     read = read if isinstance(read, str) else tuple(read)
     key = (id(arena), tuple(map(id, dbas)), frozenset(initial), frozenset(exits), read)
-    hit = _ALONE.get(key)
-    if hit is not None and hit[0] is arena and all(a is b for a, b in zip(hit[1], dbas)):
-        _ALONE.move_to_end(key)
-        return hit[2]
-    answer = _environment_always_wins(arena, dbas, initial, exits, read)
-    _ALONE[key] = (arena, dbas, answer)
-    if len(_ALONE) > _ALONE_SIZE:
-        _ALONE.popitem(last=False)
+    owners = (arena, *dbas)
+    answer = _ALONE.get(key, owners)
+    if answer is MISSING:
+        answer = _environment_always_wins(arena, dbas, initial, exits, read)
+        _ALONE.put(key, owners, answer)
     return answer
 
 
-_ALONE: OrderedDict = OrderedDict()
-_ALONE_SIZE = 64
+_ALONE = IdentityMemo(64)
 
 
 def _environment_always_wins(arena: Arena, dbas: tuple, initial: tuple, exits: tuple,
@@ -633,8 +629,7 @@ class AASolution:
 
 
 #: The one-vertex histories of the last frozensets of vertex ids :func:`_histories` read.
-_STARTS: OrderedDict = OrderedDict()
-_STARTS_SIZE = 16
+_STARTS = IdentityMemo(16)
 
 
 def _histories(arena: Arena, initial) -> list[tuple[int, ...]]:
@@ -650,17 +645,14 @@ def _histories(arena: Arena, initial) -> list[tuple[int, ...]]:
     if isinstance(initial, (int, str)):
         return [(vid(initial),)]
     if type(initial) is frozenset and initial:  # the targets of one arena share their starts
-        key = (id(arena), id(initial))
-        hit = _STARTS.get(key)
-        if hit is not None and hit[0] is arena and hit[1] is initial:
-            return list(hit[2])
+        hit = _STARTS.get((id(arena), id(initial)), (arena, initial))
+        if hit is not MISSING:
+            return list(hit)
     if (isinstance(initial, (set, frozenset)) and initial
             and all(type(h) is int and 0 <= h < arena.num_vertices for h in initial)):
         out: list[tuple[int, ...]] = [(h,) for h in sorted(initial, key=repr)]  # vertex ids
         if type(initial) is frozenset:  # the entry holds both: their ids stay theirs
-            _STARTS[(id(arena), id(initial))] = (arena, initial, tuple(out))
-            if len(_STARTS) > _STARTS_SIZE:
-                _STARTS.popitem(last=False)
+            _STARTS.put((id(arena), id(initial)), (arena, initial), tuple(out))
         return out
     if isinstance(initial, (set, frozenset)):
         out = []

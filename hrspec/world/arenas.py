@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import functools
 import itertools
-from collections import OrderedDict
 from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass
 
 from hrspec.automata.bdd import manager
 from hrspec.errors import LimitExceededError
+from hrspec.memo import MISSING, IdentityMemo
 from hrspec.games.arena import Arena, arena_from_coded_graph, csr_from_lists
 from hrspec.hierarchy.specs import context_atom
 from hrspec.logic.ast import Formula, Op, atoms_of
@@ -260,20 +260,18 @@ def local_assumptions(spec: LoadedSpec, layer: int, ctx: str) -> tuple[Formula, 
     The last 256 are kept (:meth:`hrspec.world.compiled.CompiledSpec.local_assumptions`
     keeps them per context too)."""
     key = (id(spec), layer, ctx)
-    hit = _LOCAL_ASSUMPTIONS.get(key)
-    if hit is not None and hit[0] is spec:  # the entry holds the spec: its id stays its own
-        return hit[1]
+    hit = _LOCAL_ASSUMPTIONS.get(key, (spec,))
+    if hit is not MISSING:
+        return hit
     local_vars = set(local_game(spec.world, layer, ctx).env_atoms)
     own = (c for c in spec.assumption_conjuncts if _atoms(c) <= local_vars)
     out = tuple(_observed(c) if layer == 1 else c for c in own)
-    _LOCAL_ASSUMPTIONS[key] = (spec, out)
-    if len(_LOCAL_ASSUMPTIONS) > 256:
-        _LOCAL_ASSUMPTIONS.popitem(last=False)
+    _LOCAL_ASSUMPTIONS.put(key, (spec,), out)
     return out
 
 
 #: The last results of :func:`local_assumptions` (a problem and the congruences both ask).
-_LOCAL_ASSUMPTIONS: OrderedDict = OrderedDict()
+_LOCAL_ASSUMPTIONS = IdentityMemo(256)
 
 
 @functools.lru_cache(maxsize=65536)
