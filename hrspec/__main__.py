@@ -1,17 +1,9 @@
 import os
 import sys
 
+from hrspec._console import main
 
-def _main() -> int:
-    try:
-        from hrspec.cli import main
-    except KeyboardInterrupt:  # before the command's own handling starts
-        sys.stderr.write("hrspec: interrupted\n")
-        return 130
-    return main()
-
-
-status = _main()
+status = main()
 if status in (130, 143):
     # A KeyboardInterrupt raised inside code that a C extension ran through PyRun_String
     # (dd.cudd does) sets CPython's "unhandled interrupt" flag even though hrspec handled it,

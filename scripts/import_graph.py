@@ -34,7 +34,7 @@ TIERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("hierarchy", ("hierarchy",)),
     ("world", ("world",)),
     ("controller", ("controller",)),
-    ("render/formats/CLI", ("formats", "render", "cli", "__init__", "__main__")),
+    ("render/formats/CLI", ("formats", "render", "cli", "__init__", "_console", "__main__")),
 )
 ORDER: tuple[str, ...] = tuple(p for _, packages in TIERS for p in packages)
 
@@ -109,14 +109,14 @@ def violations() -> list[str]:
 
 
 def _node(unit: str) -> str:
-    return {"__init__": "hrspec", "__main__": "main"}.get(unit, unit)
+    return {"__init__": "hrspec", "__main__": "main", "_console": "console"}.get(unit, unit)
 
 
 def render() -> str:
     """The generated Markdown section: tiers, then the import graph as Mermaid."""
     lines = [START, "", "| tier | packages, lowest first |", "|---|---|"]
     for tier, packages in TIERS:
-        shown = ", ".join(f"`hrspec.{p}`" if p not in ("__init__", "__main__") else f"`hrspec/{p}.py`"
+        shown = ", ".join(f"`hrspec.{p}`" if not p.startswith("_") else f"`hrspec/{p}.py`"
                           for p in packages)
         lines.append(f"| {tier} | {shown} |")
     lines += ["", "Imports between packages (an arrow points at the imported package; the number counts the",

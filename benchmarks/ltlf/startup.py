@@ -23,7 +23,7 @@ included.  ``--clean`` adds, interleaved, the rows ``python -S -c pass`` and ``p
 pass`` and the same commands in a throw-away virtual environment (``venv`` without pip)
 whose only ``.pth`` file lists this checkout and the directory holding ``dd`` (plain path
 lines, no code), with a console script written as pip writes it (``import re, sys; from
-hrspec.cli import main``): what a user install of hrspec starts like.
+hrspec._console import main``): what a user install of hrspec starts like.
 
 Usage::
 
@@ -47,7 +47,9 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-LAUNCH = "import sys\nfrom hrspec.cli import main\nsys.exit(main())"
+# The console script's entry, or ``hrspec.cli.main`` in trees older than ``hrspec._console``.
+LAUNCH = ("import sys\ntry:\n    from hrspec._console import main\n"
+          "except ImportError:\n    from hrspec.cli import main\nsys.exit(main())")
 
 # One fresh process: CPU seconds of each step of ``hrspec ltlf2dfa -f FORMULA`` (as
 # hrspec.cli.main takes them), printed as JSON.
@@ -103,12 +105,12 @@ def _env(args: argparse.Namespace, path: str | None = None) -> dict[str, str]:
     return env
 
 
-# The console script pip writes for ``hrspec = "hrspec.cli:main"``.
+# The console script pip writes for ``hrspec = "hrspec._console:main"``.
 CONSOLE_SCRIPT = """#!{python}
 # -*- coding: utf-8 -*-
 import re
 import sys
-from hrspec.cli import main
+from hrspec._console import main
 if __name__ == '__main__':
     sys.argv[0] = re.sub(r'(-script\\.pyw|\\.exe)?$', '', sys.argv[0])
     sys.exit(main())

@@ -35,6 +35,39 @@ def test_handled_interrupt_in_c_code_still_exits_130(tmp_path):
     assert proc.stderr == "hrspec compile: interrupted\n"
 
 
+# A SIGINT while the console script still imports the command's modules: the import of
+# hrspec.cli raises KeyboardInterrupt, as the default SIGINT handler would make it.
+CONSOLE_PROBE = textwrap.dedent("""
+    import sys
+
+    class Interrupting:
+        def find_spec(self, name, path=None, target=None):
+            if name == "hrspec.cli":
+                raise KeyboardInterrupt
+
+    sys.meta_path.insert(0, Interrupting())
+    from hrspec._console import main
+    sys.exit(main())
+""")
+
+
+def test_interrupt_while_the_console_script_imports_is_clean(tmp_path):
+    (tmp_path / "probe.py").write_text(CONSOLE_PROBE)
+    proc = subprocess.run([sys.executable, "probe.py"], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=120)
+    assert proc.returncode == 130, proc.stderr
+    assert proc.stderr == "hrspec: interrupted\n"
+
+
+def test_the_console_script_enters_through_the_guarded_entry():
+    import tomllib
+    from pathlib import Path
+
+    pyproject = Path(__file__).resolve().parents[2] / "pyproject.toml"
+    scripts = tomllib.loads(pyproject.read_text())["project"]["scripts"]
+    assert scripts == {"hrspec": "hrspec._console:main"}
+
+
 def _fails_with(monkeypatch, exc: BaseException) -> None:
     import hrspec.cli.ltlf2dfa as command
 
