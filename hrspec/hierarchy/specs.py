@@ -33,7 +33,8 @@ from hrspec.automata.dfa import DFA
 from hrspec.grammar.hrs import SEMANTICS_WORDS
 from hrspec.logic import ast as A
 
-__all__ = ["SEMANTICS", "check_semantics", "context_atom", "psi_formula", "psi_dfa", "local_spec"]
+__all__ = ["SEMANTICS", "check_semantics", "context_atom", "psi_formula", "psi_dfa", "local_spec",
+           "local_spec_label"]
 
 SEMANTICS = SEMANTICS_WORDS
 
@@ -139,7 +140,12 @@ def local_spec(task: DFA, context: str, target: str | None, semantics: str = "wh
     else:
         accepting = frozenset(n for n, key in enumerate(order) if met(key))
     atoms = {context_atom(context)} | ({context_atom(exit_to)} if exit_to else set())
-    psi = psi_formula(context, context if target is None else target)
     return minimize(DFA(tuple(sorted(set(task.atoms) | atoms)), 0, accepting, tuple(edges),
-                        f"({task.label}) · {psi} [{semantics}]"))
+                        local_spec_label(task, context, target, semantics)))
+
+
+def local_spec_label(task: DFA, context: str, target: str | None, semantics: str) -> str:
+    """The label of :func:`local_spec` ``(task, context, target, semantics)``."""
+    psi = psi_formula(context, context if target is None else target)
+    return f"({task.label}) · {psi} [{semantics}]"
 

@@ -41,12 +41,13 @@ from typing import TYPE_CHECKING, cast
 from hrspec.automata.dfa import DBA, DFA
 from hrspec.automata.ops import ignoring
 from hrspec.errors import UnsupportedFormulaError
-from hrspec.hierarchy.specs import check_semantics, local_spec
+from hrspec.hierarchy.specs import check_semantics, context_atom, local_spec, local_spec_label
 from hrspec.logic import ast as A
 from hrspec.translators.ltl2dba import ltl_to_dba
 from hrspec.translators.ltlf2dfa import ltlf_to_dfa
 from hrspec.world import LAYERS, TOP_LAYER, LoadedSpec, ResolvedExpectation, contexts, post
 from hrspec.world.arenas import STAY_ATOM, local_assumptions
+from hrspec.world.renaming import renamed_automaton
 
 if TYPE_CHECKING:
     from hrspec.solver.aa_general import Assumption
@@ -81,7 +82,7 @@ class _Built:
     """The automata a :class:`CompiledSpec` has built so far (owned by that object alone)."""
 
     __slots__ = ("tasks", "targets", "conjuncts", "dfas", "dbas", "no_dba", "local_dbas",
-                 "general", "specs", "translations")
+                 "general", "specs", "spec_shapes", "translations")
 
     def __init__(self) -> None:
         # per (layer, context), filled on its first request (which checks the context)
@@ -94,6 +95,9 @@ class _Built:
         self.local_dbas: dict[tuple[int, str], DBA | None] = {}
         self.general: dict[tuple[int, str], Assumption] = {}
         self.specs: dict[tuple[int, str, str, str, bool], DFA] = {}
+        # (task formula, semantics, stays, roles of the sorted atoms) -> (atoms, the first
+        # local specification of that shape built), renamed for the others
+        self.spec_shapes: dict[tuple, tuple[tuple[str, ...], DFA]] = {}
         self.translations = 0
 
 
@@ -329,11 +333,37 @@ class CompiledSpec:
         built = self._built
         aut = built.specs.get(key)
         if aut is None:
-            if stays:
-                aut = ignoring(self.local_spec(layer, context, target, semantics), STAY_ATOM)
-            else:
-                aut = local_spec(self.task_dfa(layer, context), context, target, semantics)
-            built.specs[key] = aut
+            aut = built.specs[key] = self._local_spec(layer, context, target, semantics,
+                                                      bool(stays))
+        return aut
+
+    def _local_spec(self, layer: int, context: str, target: str, semantics: str,
+                    stays: bool) -> DFA:
+        """:meth:`local_spec`, built: renamed from the one of the same shape built before
+        (the same task, with the context atoms, and the stay atom, at the same places among
+        the sorted atoms), else built and kept as that shape's."""
+        task = self.task_dfa(layer, context)
+        roles = {context_atom(context): "context"}
+        if target != context:
+            roles[context_atom(target)] = "target"
+        if stays:
+            roles[STAY_ATOM] = "stay"
+        shape = None
+        if roles.keys().isdisjoint(task.atoms):
+            atoms = tuple(sorted({*task.atoms, *roles}))
+            shape = (self.task_formula(layer, context), semantics, stays,
+                     tuple(roles.get(a, "") for a in atoms))
+            hit = self._built.spec_shapes.get(shape)
+            if hit is not None:
+                names = dict(zip(hit[0], atoms))
+                return renamed_automaton(hit[1], names,
+                                         local_spec_label(task, context, target, semantics))
+        if stays:
+            aut = ignoring(self.local_spec(layer, context, target, semantics), STAY_ATOM)
+        else:
+            aut = local_spec(task, context, target, semantics)
+        if shape is not None:
+            self._built.spec_shapes[shape] = (atoms, aut)
         return aut
 
     def expectation_dfa(self, expectation: ResolvedExpectation) -> DFA:
