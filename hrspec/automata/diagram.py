@@ -279,12 +279,8 @@ def product(a: Diagram, a_init: int, b: Diagram, b_init: int, max_states: int = 
     atoms, b = _product_levels(a, b, levels)
     states = _PairStates(max_states)
     states.number((a_init, b_init))
-
-    def leaf(u: int, v: int) -> int | None:
-        return ~states.number((~u, ~v)) if u < 0 and v < 0 else None
-
-    walk = _PairWalk(a, b, atoms)
-    roots = [walk.root((a.roots[p], b.roots[q]), leaf) for p, q in states]
+    walk = _PairWalk(a, b, atoms, states)
+    roots = [walk.root((a.roots[p], b.roots[q])) for p, q in states]
     return Diagram.unchecked(atoms, walk.out.nodes, roots), states.pairs
 
 
@@ -328,14 +324,8 @@ def _product_pruned_py(a: Diagram, acc_a: frozenset[int], b: Diagram, acc_b: fro
     dom_b = _absorbing(b, acc_b, decided)
     states: _PairStates = _PairStates(max_states)
     states.number(None if (0 in dom_a or 0 in dom_b) else (0, 0))
-
-    def leaf(u: int, v: int) -> int | None:
-        if (u < 0 and ~u in dom_a) or (v < 0 and ~v in dom_b):
-            return ~states.number(None)
-        return ~states.number((~u, ~v)) if u < 0 and v < 0 else None
-
-    walk = _PairWalk(a, b, atoms)
-    roots = [~states.ids[None] if pq is None else walk.root((a.roots[pq[0]], b.roots[pq[1]]), leaf)
+    walk = _PairWalk(a, b, atoms, states, dom_a, dom_b)
+    roots = [~states.ids[None] if pq is None else walk.root((a.roots[pq[0]], b.roots[pq[1]]))
              for pq in states]
     accepting = [bool(decided) if pq is None else _accepts(op, pq[0] in acc_a, pq[1] in acc_b)
                  for pq in states.pairs]
@@ -585,90 +575,136 @@ _RECURSIVE_MAX_LEVELS = 400  # levels of a product walked by recursion (stack de
 
 class _PairWalk:
     """The nodes of pairs of nodes of two diagrams over one level order ``atoms`` (an apply
-    walk, memoised across roots); ``leaf(u, v)`` names the node of a pair with a leaf side,
-    or None to split it further."""
+    walk, memoised across roots), the product's states numbered in ``states``: a pair of
+    leaves is the leaf of its pair of states, a pair with a leaf of ``dom_a``/``dom_b`` (a
+    sink that decides the product) the leaf of the sink state (the pair None)."""
 
-    def __init__(self, a: Diagram, b: Diagram, atoms: tuple[str, ...]) -> None:
+    def __init__(self, a: Diagram, b: Diagram, atoms: tuple[str, ...], states: _PairStates,
+                 dom_a: set[int] | frozenset[int] = frozenset(),
+                 dom_b: set[int] | frozenset[int] = frozenset()) -> None:
         pos = {x: i for i, x in enumerate(atoms)}
-        self.big = len(atoms)  # a leaf's level
+        self.big = big = len(atoms)  # a leaf's level; -1 for a leaf of ``dom_a``/``dom_b``
+        na, nb = len(a.roots), len(b.roots)
+        # levels of nodes, then of leaves (read at ``~q``)
         self.alev = [pos[a.atoms[lev]] for lev, _, _ in a.nodes]
+        self.alev += [-1 if q in dom_a else big for q in range(na - 1, -1, -1)]
+        self.blev = [pos[b.atoms[lev]] for lev, _, _ in b.nodes]
+        self.blev += [-1 if q in dom_b else big for q in range(nb - 1, -1, -1)]
         self.alo = [lo for _, lo, _ in a.nodes]
         self.ahi = [hi for _, _, hi in a.nodes]
-        self.blev = [pos[b.atoms[lev]] for lev, _, _ in b.nodes]
         self.blo = [lo for _, lo, _ in b.nodes]
         self.bhi = [hi for _, _, hi in b.nodes]
+        self.states = states
         self.out = NodeTable()
         self.memo: dict[tuple[int, int], int] = {}
         # pair (u, v) -> u * width + v + off, distinct for leaves (< 0) and nodes of both
-        self.width = len(b.nodes) + len(b.roots) + 1
-        self.off = len(b.roots) + (len(a.roots) + 1) * self.width
+        self.width = len(b.nodes) + nb + 1
+        self.off = nb + (na + 1) * self.width
         self.imemo: dict[int, int] = {}
 
-    def root(self, top: tuple[int, int], leaf: Callable[[int, int], int | None]) -> int:
+    def root(self, top: tuple[int, int]) -> int:
         """The node of the pair ``top``."""
         if self.big <= _RECURSIVE_MAX_LEVELS:
-            return self._root_recursive(top, leaf)
-        return self._root_iterative(top, leaf)
+            return self._root_recursive(top)
+        return self._root_iterative(top)
 
-    def _root_recursive(self, top: tuple[int, int],
-                        leaf: Callable[[int, int], int | None]) -> int:
+    def _root_recursive(self, top: tuple[int, int]) -> int:
         """:meth:`root` by recursion (its depth is at most the number of levels), with
-        pairs keyed by one integer."""
+        pairs keyed by one integer (looked up before the call)."""
         alev, alo, ahi, blev, blo, bhi = (self.alev, self.alo, self.ahi, self.blev, self.blo,
                                           self.bhi)
-        big, memo = self.big, self.imemo
+        big, memo, number = self.big, self.imemo, self.states.number
+        get = memo.get
         nodes, table = self.out.nodes, self.out.table
         width, off = self.width, self.off
 
-        def go(u: int, v: int) -> int:
-            key = u * width + v + off
-            r = memo.get(key)
-            if r is not None:
-                return r
-            if u < 0 or v < 0:
-                r = leaf(u, v)
-                if r is not None:
-                    memo[key] = r
-                    return r
-            lu = alev[u] if u >= 0 else big
-            lv = blev[v] if v >= 0 else big
+        def go(u: int, v: int, key: int) -> int:
+            lu = alev[u]
+            lv = blev[v]
             if lu < lv:
-                r0, r1, lev = go(alo[u], v), go(ahi[u], v), lu
+                if lu < 0:
+                    leaf = memo[key] = ~number(None)
+                    return leaf
+                x = alo[u]
+                k = x * width + v + off
+                r0 = get(k)
+                if r0 is None:
+                    r0 = go(x, v, k)
+                x = ahi[u]
+                k = x * width + v + off
+                r1 = get(k)
+                if r1 is None:
+                    r1 = go(x, v, k)
+                lev = lu
             elif lv < lu:
-                r0, r1, lev = go(u, blo[v]), go(u, bhi[v]), lv
-            else:
-                r0, r1, lev = go(alo[u], blo[v]), go(ahi[u], bhi[v]), lu
+                if lv < 0:
+                    leaf = memo[key] = ~number(None)
+                    return leaf
+                y = blo[v]
+                k = key - v + y
+                r0 = get(k)
+                if r0 is None:
+                    r0 = go(u, y, k)
+                y = bhi[v]
+                k = key - v + y
+                r1 = get(k)
+                if r1 is None:
+                    r1 = go(u, y, k)
+                lev = lv
+            elif 0 <= lu < big:
+                x = alo[u]
+                y = blo[v]
+                k = x * width + y + off
+                r0 = get(k)
+                if r0 is None:
+                    r0 = go(x, y, k)
+                x = ahi[u]
+                y = bhi[v]
+                k = x * width + y + off
+                r1 = get(k)
+                if r1 is None:
+                    r1 = go(x, y, k)
+                lev = lu
+            else:  # two leaves
+                leaf = memo[key] = ~number(None if lu < 0 else (~u, ~v))
+                return leaf
             if r0 == r1:
-                r = r0
-            else:
-                t = (lev, r0, r1)
-                r = table.get(t)
-                if r is None:
-                    r = table[t] = len(nodes)
-                    nodes.append(t)
+                memo[key] = r0
+                return r0
+            t = (lev, r0, r1)
+            r = table.get(t)
+            if r is None:
+                r = table[t] = len(nodes)
+                nodes.append(t)
             memo[key] = r
             return r
 
-        return go(*top)  # a reference cycle (go's closure), of plain data only
+        u, v = top
+        key = u * width + v + off
+        r = get(key)
+        if r is None:
+            r = go(u, v, key)
+        go = None  # type: ignore[assignment]  # its closure refers to it: break the cycle
+        return r
 
-    def _root_iterative(self, top: tuple[int, int],
-                        leaf: Callable[[int, int], int | None]) -> int:
+    def _root_iterative(self, top: tuple[int, int]) -> int:
         alev, alo, ahi, blev, blo, bhi = (self.alev, self.alo, self.ahi, self.blev, self.blo,
                                           self.bhi)
-        big, memo, mk = self.big, self.memo, self.out.mk
+        big, memo, mk, number = self.big, self.memo, self.out.mk, self.states.number
         stack = [top]
         while stack:
             key = stack.pop()
             if key in memo:
                 continue
             u, v = key
-            if u < 0 or v < 0:
-                r = leaf(u, v)
-                if r is not None:
-                    memo[key] = r
-                    continue
-            lu = alev[u] if u >= 0 else big
-            lv = blev[v] if v >= 0 else big
+            lu = alev[u]
+            lv = blev[v]
+            if lu < 0 or lv < 0:
+                memo[key] = ~number(None)
+                continue
+            if lu == lv == big:
+                memo[key] = ~number((~u, ~v))
+                continue
             if lu < lv:
                 k0, k1, lev = (alo[u], v), (ahi[u], v), lu
             elif lv < lu:
@@ -800,25 +836,256 @@ def _minimize_py(d: Diagram, initial: int, accepting: Callable[[int], bool], mer
     n = len(d.roots)
     nodes, roots = d.nodes, d.roots
     acc = [bool(accepting(q)) for q in range(n)]
-    block = [int(x) for x in acc] if merge else list(range(n))
-    # keys[i]: node i's key; keys[~q] (the list's tail): leaf q read as block ~block[q]
-    keys = [0] * len(nodes) + [~block[q] for q in range(n - 1, -1, -1)]
-    table: dict[Node, int] = {}
-    _relabel(nodes, keys, table)
-    if not (merge and _refine(nodes, roots, block, keys, table)):
-        qnodes = list(table)  # children first: a key is created after its children's
-        rootkey = [keys[r] for r in roots]
-    else:  # no two states merge: the quotient is ``d`` itself
-        block = list(range(n))
-        qnodes, rootkey = list(nodes), list(roots)
+    block: list[int] | None = None  # None: every state alone
+    if merge:
+        block = [int(x) for x in acc]
+        # keys[i]: node i's key; keys[~q] (the list's tail): leaf q read as block ~block[q]
+        keys = [0] * len(nodes) + [~block[q] for q in range(n - 1, -1, -1)]
+        table: dict[Node, int] = {}
+        _relabel(nodes, keys, table)
+        if _refine(nodes, roots, block, keys, table):
+            block = None
+    in_letter_order = not canonical or list(d.atoms) == sorted(d.atoms)
+    if len(d.atoms) > _RECURSIVE_MAX_LEVELS:
+        out, order = _quotient_by_table(d, initial, block, in_letter_order)
+    else:
+        out, order = _quotient_numbered(d, initial, block, in_letter_order)
+    if block is None:
+        return out, frozenset(i for i, q in enumerate(order) if acc[q])
     rep: dict[int, int] = {}
     for q in range(n):
         rep.setdefault(block[q], q)
+    return out, frozenset(i for i, b in enumerate(order) if acc[rep[b]])
+
+
+def _representatives(block: list[int]) -> list[int]:
+    """The least state of each block (indexed by block number; 0 for unused numbers)."""
+    rep = [-1] * (max(block) + 1)
+    for q in range(len(block) - 1, -1, -1):
+        rep[block[q]] = q
+    return rep
+
+
+def _quotient_numbered(d: Diagram, initial: int, block: list[int] | None,
+                       in_letter_order: bool) -> tuple[Diagram, list[int]]:
+    """The quotient of ``d`` by the partition ``block`` (None: every state alone),
+    canonically numbered, and the blocks in the order of their numbers.
+
+    Breadth-first numbering from ``initial``'s block, the new targets of a state in
+    least-letter order (over the levels when ``in_letter_order``, else over the sorted
+    atoms); the nodes in post-order (low child first) from the roots in that order.  One
+    walk by recursion of ``d``'s nodes under the representatives' roots, the leaves read
+    as blocks and the nodes met hash-consed as they come: it meets the quotient's nodes
+    and leaves in the order a walk of the quotient itself would."""
+    walk = _QuotientWalk(d, block)
+    walk.number(block[initial] if block is not None else initial)
+    if in_letter_order:
+        walk.in_letter_order()
+    else:
+        walk.in_guard_order(_weights(d.atoms))
+    return Diagram.unchecked(d.atoms, walk.out, walk.top), walk.order
+
+
+class _QuotientWalk:
+    """The state of :func:`_quotient_numbered`.  ``ref`` holds, for each node of ``d`` met
+    so far, the quotient's node (``>= 0``) or leaf it became; its tail (read at ``~q``)
+    the leaf of state ``q``: ``~number`` once its block is numbered, before that the
+    placeholder ``~(nblocks + block)`` (below ``low``)."""
+
+    __slots__ = ("nodes", "roots", "block", "rep", "members", "table", "ref", "low", "out",
+                 "order", "top")
+
+    def __init__(self, d: Diagram, block: list[int] | None) -> None:
+        self.nodes, self.roots = d.nodes, d.roots
+        n = len(d.roots)
+        # ``table`` None: ``d`` is reduced and hash-consed, so its nodes stay distinct
+        self.table: dict[Node, int] | None = None if block is None else {}
+        if block is None:
+            block = list(range(n))
+        self.block = block
+        nb = max(block) + 1
+        self.members: list[list[int]] = [[] for _ in range(nb)]
+        for q in range(n):
+            self.members[block[q]].append(q)
+        self.rep = [m[0] if m else -1 for m in self.members]
+        self.low = -nb
+        self.ref: list[int | None] = [None] * len(d.nodes)
+        self.ref += [~(nb + block[q]) for q in range(n - 1, -1, -1)]
+        self.out: list[Node] = []
+        self.order: list[int] = []
+        self.top: list[int] = []
+
+    def number(self, b: int) -> int:
+        """Number block ``b`` (the next number); returns its leaf."""
+        leaf = ~len(self.order)
+        self.order.append(b)
+        ref = self.ref
+        for q in self.members[b]:
+            ref[~q] = leaf
+        return leaf
+
+    def in_letter_order(self) -> None:
+        """The walk over levels in letter order: a leaf is numbered when first met (a walk
+        low child first meets them in least-letter order)."""
+        nodes, ref, out, table, low, number = (self.nodes, self.ref, self.out, self.table,
+                                               self.low, self.number)
+        nb = -low
+
+        def visit(r: int) -> int:
+            lev, lo, hi = nodes[r]
+            ql = ref[lo]
+            if ql is None:
+                ql = visit(lo)
+            elif ql < low:
+                ql = number(~ql - nb)
+            qh = ref[hi]
+            if qh is None:
+                qh = visit(hi)
+            elif qh < low:
+                qh = number(~qh - nb)
+            if ql == qh:
+                k = ql
+            elif table is None:
+                k = len(out)
+                out.append((lev, ql, qh))
+            else:
+                t = (lev, ql, qh)
+                k = table.get(t)  # type: ignore[assignment]
+                if k is None:
+                    k = table[t] = len(out)
+                    out.append(t)
+            ref[r] = k
+            return k
+
+        roots, rep, top = self.roots, self.rep, self.top
+        for b in self.order:  # grows while it is walked
+            r = roots[rep[b]]
+            k = ref[r]
+            if k is None:
+                k = visit(r)
+            elif k < low:
+                k = number(~k - nb)
+            top.append(k)
+        visit = None  # type: ignore[assignment]  # its closure refers to it: break the cycle
+
+    def in_guard_order(self, weight: tuple[int, ...]) -> None:
+        """The walk over levels not in letter order: the leaves a state meets first are
+        numbered after its walk, lightest path first (as :func:`_fresh_by_guards`); the
+        nodes made meanwhile with such a leaf, and those that became one, get the number
+        then."""
+        nodes, ref, out, table, low = self.nodes, self.ref, self.out, self.table, self.low
+        pending: list[int] = []  # nodes made with a placeholder leaf
+        reduced: list[int] = []  # nodes of ``d`` that became a placeholder leaf
+
+        def visit(r: int) -> int:
+            lev, lo, hi = nodes[r]
+            ql = ref[lo]
+            if ql is None:
+                ql = visit(lo)
+            qh = ref[hi]
+            if qh is None:
+                qh = visit(hi)
+            if ql == qh:
+                ref[r] = ql
+                if ql < low:
+                    reduced.append(r)
+                return ql
+            t = (lev, ql, qh)
+            if table is not None:
+                k = table.get(t)
+                if k is not None:
+                    ref[r] = k
+                    return k
+                table[t] = len(out)
+            k = ref[r] = len(out)
+            out.append(t)
+            if ql < low or qh < low:
+                pending.append(k)
+            return k
+
+        roots, rep, top, order = self.roots, self.rep, self.top, self.order
+        i = 0
+        while i < len(order):
+            r = roots[rep[order[i]]]
+            first = len(out)
+            k = ref[r]
+            if k is None:
+                k = visit(r)
+            if k < low or pending:
+                k = self._number_fresh(k, first, pending, reduced, weight)
+            top.append(k)
+            i += 1
+        visit = None  # type: ignore[assignment]  # its closure refers to it: break the cycle
+
+    def _number_fresh(self, k: int, first: int, pending: list[int], reduced: list[int],
+                      weight: tuple[int, ...]) -> int:
+        """Number the placeholder leaves of one state's walk (its root ``k``, its nodes
+        from ``first``), lightest path first; returns the root, renamed."""
+        out, ref, table, low = self.out, self.ref, self.table, self.low
+        nb = -low
+        fresh = dict.fromkeys([k] if k < low else [])
+        for j in pending:
+            _, lo, hi = out[j]
+            if lo < low:
+                fresh[lo] = None
+            if hi < low:
+                fresh[hi] = None
+        leaf = {x: self.number(~x - nb) for x in _lightest_first(fresh, k, first, out, weight)}
+        for j in pending:
+            lev, lo, hi = out[j]
+            t = out[j] = (lev, leaf.get(lo, lo), leaf.get(hi, hi))
+            if table is not None:
+                table[t] = j
+        for r in reduced:
+            ref[r] = leaf[ref[r]]  # type: ignore[index]
+        pending.clear()
+        reduced.clear()
+        return leaf.get(k, k)
+
+
+def _lightest_first(fresh: dict[int, None], top: int, first: int, out: list[Node],
+                    weight: tuple[int, ...]) -> list[int]:
+    """The leaves ``fresh`` in the order of their lightest paths from ``top`` (the sum of
+    the weights of the atoms on its high edges); ``out[first:]``: the nodes under ``top``
+    made by its walk, children first (the only nodes above a fresh leaf)."""
+    if len(fresh) == 1:
+        return list(fresh)
+    dist = {top: 0}
+    get = dist.get
+    for k in range(len(out) - 1, first - 1, -1):  # parents first
+        lev, lo, hi = out[k]
+        w = dist[k]
+        if lo < 0 or lo >= first:
+            c = get(lo)
+            if c is None or w < c:
+                dist[lo] = w
+        if hi < 0 or hi >= first:
+            w += weight[lev]
+            c = get(hi)
+            if c is None or w < c:
+                dist[hi] = w
+    return sorted(fresh, key=dist.__getitem__)
+
+
+def _quotient_by_table(d: Diagram, initial: int, block: list[int] | None,
+                       in_letter_order: bool) -> tuple[Diagram, list[int]]:
+    """:func:`_quotient_numbered` without recursion (for diagrams of many levels): the
+    quotient's nodes built first, then numbered."""
+    nodes, roots, n = d.nodes, d.roots, len(d.roots)
+    if block is None:
+        block = list(range(n))
+        qnodes, rootkey = list(nodes), list(roots)
+    else:
+        keys = [0] * len(nodes) + [~block[q] for q in range(n - 1, -1, -1)]
+        table: dict[Node, int] = {}
+        _relabel(nodes, keys, table)
+        qnodes = list(table)  # children first: a key is created after its children's
+        rootkey = [keys[r] for r in roots]
+    rep = _representatives(block)
     # breadth-first numbering; a node is expanded once: afterwards its leaves are numbered
     new_id = {block[initial]: 0}
     order = [block[initial]]
     done: set[int] = set()
-    in_letter_order = not canonical or list(d.atoms) == sorted(d.atoms)
     fresh_of = _fresh_dfs if in_letter_order else _fresh_by_guards
     i = 0
     while i < len(order):
@@ -827,8 +1094,7 @@ def _minimize_py(d: Diagram, initial: int, accepting: Callable[[int], bool], mer
             order.append(b)
         i += 1
     out = _canonical_nodes(d.atoms, qnodes, [rootkey[rep[b]] for b in order], new_id)
-    final = frozenset(new_id[b] for b in order if acc[rep[b]])
-    return out, final
+    return out, order
 
 
 def _fresh_dfs(atoms: tuple[str, ...], qnodes: list[Node], root: int, known: dict[int, int],
@@ -927,52 +1193,81 @@ def split_blocks(members: dict[int, list[int]], block: list[int], sig: Sequence,
 def _refine(nodes: Sequence[Node], roots: Sequence[int], block: list[int], keys: list[int],
             table: dict[Node, int]) -> bool:
     """Refine ``block`` in place to the coarsest partition in which states of a block have
-    equal signatures (their roots' keys), keeping ``keys``/``table`` (the nodes with leaves
-    read as blocks) up to date.  A splitting block keeps its number for its largest part;
-    when few states moved, only the nodes above them and the states above changed nodes are
-    looked at again (long chains of splits cost linear, not quadratic, time).
+    equal signatures (their roots' keys; ``keys``/``table``: the nodes with leaves read as
+    blocks, up to date on entry).  A splitting block keeps its number for its largest part.
+    Only states that share their block are looked at again, and only the nodes under them
+    when they are few; when few states moved, only the nodes above them and the states
+    above changed nodes (long chains of splits cost linear, not quadratic, time).
 
-    Returns True, leaving ``keys``/``table`` stale, when every state ends alone in its block
-    (the automaton is minimal as it is)."""
+    Returns True when every state ends alone in its block (the automaton is minimal as it
+    is); ``keys``/``table`` are left stale."""
     n = len(roots)
-    parents: list[list[int]] = []
-    leaf_parents: list[list[int]] = []
-    rooted: dict[int, list[int]] = {}
     members: dict[int, list[int]] = {}
     for q in range(n):
         members.setdefault(block[q], []).append(q)
     sig = [keys[r] for r in roots]
     fresh = max(block) + 1
     touched = set(members)
+    synced = True  # ``keys`` holds every node's key (not only those under shared blocks)
+    up: _Parents | None = None
     while touched:
         moved, fresh = split_blocks(members, block, sig, touched, fresh)
         if len(members) == n:  # every state alone: nothing left to split
             return True
+        if not moved:
+            return False
         for q in moved:
             keys[~q] = ~block[q]
-        if n < 256 or 8 * len(moved) > n:  # small, or many moved: one pass over all
+        shared = [q for m in members.values() if len(m) > 1 for q in m]
+        few = n >= 256 and 8 * len(moved) <= n
+        states: Iterable[int]
+        if few and synced:  # few moved: what changed above them
+            if up is None:
+                up = _Parents(nodes, roots)
+            states = up.relabel_above(moved, nodes, keys, table)
+        elif not few and 4 * len(shared) <= n:  # few left to split: the nodes under them
+            _relabel_under([roots[q] for q in shared], nodes, keys, table)
+            synced = False
+            states = shared
+        else:
             _relabel(nodes, keys, table)
-            touched = set()
-            for q, r in enumerate(roots):
-                s = keys[r]
-                if s != sig[q]:
-                    sig[q] = s
-                    touched.add(block[q])
-            continue
-        if not rooted:  # first incremental round: the reverse edges
-            parents = [[] for _ in nodes]
-            leaf_parents = [[] for _ in range(n)]
-            for i, (_, lo, hi) in enumerate(nodes):
-                for c in (lo, hi):
-                    (parents[c] if c >= 0 else leaf_parents[~c]).append(i)
-            for q, r in enumerate(roots):
-                rooted.setdefault(r, []).append(q)
+            synced = True
+            states = shared
+        touched = set()
+        for q in states:
+            s = keys[roots[q]]
+            if s != sig[q]:
+                sig[q] = s
+                touched.add(block[q])
+    return False
+
+
+class _Parents:
+    """The reverse edges of a diagram, for :func:`_refine`'s incremental rounds."""
+
+    __slots__ = ("parents", "leaf_parents", "rooted")
+
+    def __init__(self, nodes: Sequence[Node], roots: Sequence[int]) -> None:
+        self.parents: list[list[int]] = [[] for _ in nodes]
+        self.leaf_parents: list[list[int]] = [[] for _ in roots]
+        for i, (_, lo, hi) in enumerate(nodes):
+            for c in (lo, hi):
+                (self.parents[c] if c >= 0 else self.leaf_parents[~c]).append(i)
+        self.rooted: dict[int, list[int]] = {}
+        for q, r in enumerate(roots):
+            self.rooted.setdefault(r, []).append(q)
+
+    def relabel_above(self, moved: list[int], nodes: Sequence[Node], keys: list[int],
+                      table: dict[Node, int]) -> set[int]:
+        """Update ``keys`` of the nodes above the leaves of ``moved`` (relabelled); returns
+        the states whose root may have a new key."""
+        parents, rooted = self.parents, self.rooted
         affected: set[int] = set()
         heap: list[int] = []
         queued: set[int] = set()
         for t in moved:
             affected.update(rooted.get(~t, ()))
-            for i in leaf_parents[t]:
+            for i in self.leaf_parents[t]:
                 if i not in queued:
                     queued.add(i)
                     heapq.heappush(heap, i)
@@ -996,13 +1291,36 @@ def _refine(nodes: Sequence[Node], roots: Sequence[int], block: list[int], keys:
                     if p not in queued:
                         queued.add(p)
                         heapq.heappush(heap, p)
-        touched = set()
-        for q in affected:
-            s = keys[roots[q]]
-            if s != sig[q]:
-                sig[q] = s
-                touched.add(block[q])
-    return False
+        return affected
+
+
+def _relabel_under(tops: list[int], nodes: Sequence[Node], keys: list[int],
+                   table: dict[Node, int]) -> None:
+    """:func:`_relabel` for the nodes under ``tops`` only."""
+    seen: set[int] = set()
+    stack = [r for r in tops if r >= 0]
+    while stack:
+        r = stack.pop()
+        if r not in seen:
+            seen.add(r)
+            _, lo, hi = nodes[r]
+            if lo >= 0:
+                stack.append(lo)
+            if hi >= 0:
+                stack.append(hi)
+    get = table.get
+    for i in sorted(seen):
+        lev, lo, hi = nodes[i]
+        kl = keys[lo]
+        kh = keys[hi]
+        if kl == kh:
+            keys[i] = kl
+        else:
+            t = (lev, kl, kh)
+            k = get(t)
+            if k is None:
+                k = table[t] = len(table)
+            keys[i] = k
 
 
 def _relabel(nodes: Sequence[Node], keys: list[int], table: dict[Node, int]) -> None:
@@ -1028,8 +1346,6 @@ def _canonical_nodes(atoms: tuple[str, ...], qnodes: list[Node], roots: list[int
                      leaf_id: dict[int, int]) -> Diagram:
     """The sub-diagram of ``roots`` with leaf ``~b`` renamed ``~leaf_id[b]``, its nodes
     numbered in post-order (low child first) from the roots in order."""
-    if len(atoms) <= _RECURSIVE_MAX_LEVELS:
-        return _canonical_nodes_recursive(atoms, qnodes, roots, leaf_id)
     index: dict[int, int] = {}
     out: list[Node] = []
     new_roots = []
@@ -1056,30 +1372,6 @@ def _canonical_nodes(atoms: tuple[str, ...], qnodes: list[Node], roots: list[int
     return Diagram.unchecked(atoms, out, new_roots)
 
 
-def _canonical_nodes_recursive(atoms: tuple[str, ...], qnodes: list[Node], roots: list[int],
-                               leaf_id: dict[int, int]) -> Diagram:
-    """:func:`_canonical_nodes` by recursion (its depth is at most the number of levels)."""
-    index: dict[int, int] = {}
-    out: list[Node] = []
-    get = index.get
-
-    def visit(r: int) -> int:
-        lev, lo, hi = qnodes[r]
-        ilo = ~leaf_id[~lo] if lo < 0 else get(lo)
-        if ilo is None:
-            ilo = visit(lo)
-        ihi = ~leaf_id[~hi] if hi < 0 else get(hi)
-        if ihi is None:
-            ihi = visit(hi)
-        k = index[r] = len(out)
-        out.append((lev, ilo, ihi))
-        return k
-
-    new_roots = [~leaf_id[~r] if r < 0 else (index[r] if r in index else visit(r))
-                 for r in roots]
-    return Diagram.unchecked(atoms, out, new_roots)  # visit's closure: plain data only
-
-
 def acceptance_combinations(a: Diagram, acc_a: frozenset[int], b: Diagram,
                             acc_b: frozenset[int], states_a: Sequence[int],
                             states_b: Sequence[int]) -> dict[tuple[int, int], int]:
@@ -1094,12 +1386,8 @@ def acceptance_combinations(a: Diagram, acc_a: frozenset[int], b: Diagram,
     for p in states_a:
         for q in states_b:
             states.number((p, q))
-
-    def leaf(u: int, v: int) -> int | None:
-        return ~states.number((~u, ~v)) if u < 0 and v < 0 else None
-
-    walk = _PairWalk(a, b, atoms)
-    roots = [walk.root((a.roots[p], b.roots[q]), leaf) for p, q in states]
+    walk = _PairWalk(a, b, atoms, states)
+    roots = [walk.root((a.roots[p], b.roots[q])) for p, q in states]
     d = Diagram.unchecked(atoms, walk.out.nodes, roots)
     pairs = states.pairs
     mask = [1 << (2 * (p in acc_a) + (q in acc_b)) for p, q in pairs]
