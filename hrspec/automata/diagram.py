@@ -783,12 +783,15 @@ def _merge_orders(x: tuple[str, ...], y: tuple[str, ...]) -> tuple[str, ...] | N
 
 
 def minimize_diagram(d: Diagram, initial: int, accepting: Callable[[int], bool],
-                     merge: bool = True, canonical: bool = True
+                     merge: bool = True, canonical: bool = True, numbered: bool = False
                      ) -> tuple[Diagram, frozenset[int]]:
     """The minimal automaton of ``(d, initial, accepting)``, canonically numbered (with
     ``merge=False``: its reachable part, canonically numbered, no states merged; with
     ``canonical=False``: initial state 0, the others numbered in an order that depends on
     the diagram's level order -- for intermediate automata, whose numbering nobody sees).
+    ``numbered``: ``d`` is numbered and its nodes ordered as this numbering in the
+    diagram's level order would do, from state 0 (as :func:`product_pruned` returns it),
+    so that it is its own result when no states merge.
 
     Partition refinement on the shared diagram (a state's signature is its root after the
     leaves are relabelled by blocks, hash-consed across states), then breadth-first
@@ -804,10 +807,11 @@ def minimize_diagram(d: Diagram, initial: int, accepting: Callable[[int], bool],
     if jit is not None and (not canonical or list(d.atoms) == sorted(d.atoms)
                             or len(d.atoms) <= jit.MAX_GUARD_ATOMS):
         return _minimize_jit(jit, d, initial, accepting, merge, canonical)
+    numbered = numbered and initial == 0
     if d.num_nodes < JIT_COUNT_NODES:
-        return _minimize_py(d, initial, accepting, merge, canonical)
+        return _minimize_py(d, initial, accepting, merge, canonical, numbered)
     with _python_work():
-        return _minimize_py(d, initial, accepting, merge, canonical)
+        return _minimize_py(d, initial, accepting, merge, canonical, numbered)
 
 
 def _minimize_jit(jit: Any, d: Diagram, initial: int, accepting: Callable[[int], bool],
@@ -831,7 +835,7 @@ def _minimize_jit(jit: Any, d: Diagram, initial: int, accepting: Callable[[int],
 
 
 def _minimize_py(d: Diagram, initial: int, accepting: Callable[[int], bool], merge: bool,
-                 canonical: bool) -> tuple[Diagram, frozenset[int]]:
+                 canonical: bool, numbered: bool = False) -> tuple[Diagram, frozenset[int]]:
     """:func:`minimize_diagram` in Python (the reference of the kernel)."""
     n = len(d.roots)
     nodes, roots = d.nodes, d.roots
@@ -846,6 +850,10 @@ def _minimize_py(d: Diagram, initial: int, accepting: Callable[[int], bool], mer
         if _refine(nodes, roots, block, keys, table):
             block = None
     in_letter_order = not canonical or list(d.atoms) == sorted(d.atoms)
+    if numbered and block is None and in_letter_order:  # ``d`` is its own quotient
+        same = d if not canonical or type(d) is Diagram else Diagram.unchecked(
+            d.atoms, d.nodes, d.roots)
+        return same, frozenset(q for q in range(n) if acc[q])
     if len(d.atoms) > _RECURSIVE_MAX_LEVELS:
         out, order = _quotient_by_table(d, initial, block, in_letter_order)
     else:

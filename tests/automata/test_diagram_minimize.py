@@ -105,8 +105,9 @@ def oracle(d: D.Diagram, initial: int, acc: list[bool], merge: bool, order: tupl
     return tuple(nodes), tuple(roots), frozenset(i for i, c in enumerate(seq) if acc[rep[c]])
 
 
-def check(d: D.Diagram, initial: int, acc: list[bool], merge: bool, canonical: bool) -> None:
-    got, final = D._minimize_py(d, initial, acc.__getitem__, merge, canonical)
+def check(d: D.Diagram, initial: int, acc: list[bool], merge: bool, canonical: bool,
+          numbered: bool = False) -> None:
+    got, final = D._minimize_py(d, initial, acc.__getitem__, merge, canonical, numbered)
     order = tuple(sorted(d.atoms)) if canonical else d.atoms
     assert (got.nodes, got.roots, final) == oracle(d, initial, acc, merge, order)
     assert got.atoms == d.atoms
@@ -178,5 +179,7 @@ def test_minimised_products_are_the_explicit_ones(seed, n, m, order, op):
     acc_b = frozenset(q for q in range(m) if rng.random() < 0.5)
     atoms, b2 = D._product_levels(a, b, order)
     d, acc = D._product_pruned_py(a, acc_a, b2, acc_b, op, atoms, 10 ** 6)
-    check(d, 0, acc, True, True)
-    check(d, 0, acc, True, False)
+    for canonical in (True, False):  # a product is numbered as its own minimisation
+        for numbered in (True, False):
+            check(d, 0, acc, True, canonical, numbered)
+            check(d, 0, acc, False, canonical, numbered)
