@@ -56,7 +56,8 @@ class TranslationStats:
     ----------
     progressions : list of (int, int)
         ``(explored states, state variables)`` of each progression run (parts, operators
-        over operand automata, attempts that ran over their budget).
+        over operand automata, attempts that ran over their budget); a part of the same
+        shape as one the process translated before counts that one's progression.
     products : list of (int, int)
         ``(states, diagram nodes)`` of each product of two parts, before minimisation.
     """
@@ -701,8 +702,66 @@ class _OverBudget(Exception):
 def _minimal(formula: Formula, max_states: int, order: list[str], budget: int | None = None,
              leaves: dict[str, _Aut] | None = None, canon: bool = False,
              stats: TranslationStats | None = None, exact: bool = False) -> _Aut:
-    raw, accepting = _explore(formula, max_states, order, budget, leaves, stats, exact)
-    return _minimize(raw, accepting, canon)
+    if leaves or canon:
+        raw, accepting = _explore(formula, max_states, order, budget, leaves, stats, exact)
+        return _minimize(raw, accepting, canon)
+    shape, levels = _shape(formula, order)
+    key = (shape, budget, max_states, exact)
+    known = _PARTS.get(key)
+    if known is None:
+        run = TranslationStats()
+        try:
+            raw, accepting = _explore(formula, max_states, order, budget, None, run, exact)
+        except _OverBudget:
+            known = _remember(key, (None, run.progressions))
+        else:
+            d, acc = _minimize(raw, accepting, False)
+            known = (d.nodes, d.roots, acc), run.progressions
+            if d.num_nodes <= _PART_MAX_NODES:
+                _remember(key, known)
+    aut, explored = known
+    if stats is not None:
+        stats.progressions += explored
+    if aut is None:
+        raise _OverBudget
+    nodes, roots, acc = aut
+    return Diagram.unchecked(tuple(levels), nodes, roots), acc
+
+
+# Parts of the same shape (the same formula up to a renaming of its atoms that keeps their
+# order in the levels: the G(!(p_i & p_j)) of a mutual exclusion, the G(r_i -> F g_i) of a
+# response family) have the same progression and the same intermediate minimal automaton
+# over their own levels; a process remembers the last ones (the parts that ran over their
+# budget too), with what their progression explored (for ``stats``).  Not for the result of
+# a translation, whose numbering depends on the names.
+_PARTS: dict[tuple, Any] = {}  # key -> ((nodes, roots, accepting) or None, progressions)
+_PARTS_MAX = 2048
+_PART_MAX_NODES = 512
+
+
+def _remember(key: tuple, value: Any) -> Any:
+    """Store ``value`` for ``key`` (the oldest entry dropped when full); returns it."""
+    if _PARTS_MAX > 0:
+        if len(_PARTS) >= _PARTS_MAX:
+            del _PARTS[next(iter(_PARTS))]
+        _PARTS[key] = value
+    return value
+
+
+def _shape(formula: Formula, order: list[str]) -> tuple[tuple, list[str]]:
+    """``formula``'s nodes (children first) with operands by position and atoms by their
+    rank in its levels (``order`` restricted to its atoms), and those levels."""
+    nodes = list(A.postorder(formula))
+    present = {n.name for n in nodes if n.op is Op.ATOM}
+    levels = [a for a in order if a in present]
+    rank = {a: i for i, a in enumerate(levels)}
+    pos: dict[Formula, int] = {}
+    out: list[tuple] = []
+    for n in nodes:
+        pos[n] = len(out)
+        out.append((n.op, rank[n.name]) if n.op is Op.ATOM
+                   else (n.op, *[pos[k] for k in n.args]))
+    return tuple(out), levels
 
 
 def _encode(formula: Formula, atom_order: list[str],
