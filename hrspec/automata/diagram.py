@@ -280,8 +280,7 @@ def product(a: Diagram, a_init: int, b: Diagram, b_init: int, max_states: int = 
     states = _PairStates(max_states)
     states.number((a_init, b_init))
     walk = _PairWalk(a, b, atoms, states)
-    roots = [walk.root((a.roots[p], b.roots[q])) for p, q in states]
-    return Diagram.unchecked(atoms, walk.out.nodes, roots), states.pairs
+    return Diagram.unchecked(atoms, walk.out.nodes, walk.roots(a.roots, b.roots)), states.pairs
 
 
 def product_pruned(a: Diagram, acc_a: frozenset[int], b: Diagram, acc_b: frozenset[int],
@@ -325,8 +324,7 @@ def _product_pruned_py(a: Diagram, acc_a: frozenset[int], b: Diagram, acc_b: fro
     states: _PairStates = _PairStates(max_states)
     states.number(None if (0 in dom_a or 0 in dom_b) else (0, 0))
     walk = _PairWalk(a, b, atoms, states, dom_a, dom_b)
-    roots = [~states.ids[None] if pq is None else walk.root((a.roots[pq[0]], b.roots[pq[1]]))
-             for pq in states]
+    roots = walk.roots(a.roots, b.roots)
     accepting = [bool(decided) if pq is None else _accepts(op, pq[0] in acc_a, pq[1] in acc_b)
                  for pq in states.pairs]
     return Diagram.unchecked(atoms, walk.out.nodes, roots), accepting
@@ -602,14 +600,16 @@ class _PairWalk:
         self.off = nb + (na + 1) * self.width
         self.imemo: dict[int, int] = {}
 
-    def root(self, top: tuple[int, int]) -> int:
-        """The node of the pair ``top``."""
+    def roots(self, a_roots: Sequence[int], b_roots: Sequence[int]) -> list[int]:
+        """The node of each state's pair of roots, in the order of ``states`` (those found
+        meanwhile included; the sink state's is its leaf)."""
         if self.big <= _RECURSIVE_MAX_LEVELS:
-            return self._root_recursive(top)
-        return self._root_iterative(top)
+            return self._roots_recursive(a_roots, b_roots)
+        return [~self.states.ids[None] if pq is None else
+                self._root_iterative((a_roots[pq[0]], b_roots[pq[1]])) for pq in self.states]
 
-    def _root_recursive(self, top: tuple[int, int]) -> int:
-        """:meth:`root` by recursion (its depth is at most the number of levels), with
+    def _roots_recursive(self, a_roots: Sequence[int], b_roots: Sequence[int]) -> list[int]:
+        """:meth:`roots` by recursion (its depth is at most the number of levels), with
         pairs keyed by one integer (looked up before the call)."""
         alev, alo, ahi, blev, blo, bhi = (self.alev, self.alo, self.ahi, self.blev, self.blo,
                                           self.bhi)
@@ -679,13 +679,17 @@ class _PairWalk:
             memo[key] = r
             return r
 
-        u, v = top
-        key = u * width + v + off
-        r = get(key)
-        if r is None:
-            r = go(u, v, key)
+        out = []
+        for pq in self.states:  # grows while it is walked
+            if pq is None:
+                out.append(~self.states.ids[None])
+                continue
+            u, v = a_roots[pq[0]], b_roots[pq[1]]
+            key = u * width + v + off
+            r = get(key)
+            out.append(go(u, v, key) if r is None else r)
         go = None  # type: ignore[assignment]  # its closure refers to it: break the cycle
-        return r
+        return out
 
     def _root_iterative(self, top: tuple[int, int]) -> int:
         alev, alo, ahi, blev, blo, bhi = (self.alev, self.alo, self.ahi, self.blev, self.blo,
@@ -1395,8 +1399,7 @@ def acceptance_combinations(a: Diagram, acc_a: frozenset[int], b: Diagram,
         for q in states_b:
             states.number((p, q))
     walk = _PairWalk(a, b, atoms, states)
-    roots = [walk.root((a.roots[p], b.roots[q])) for p, q in states]
-    d = Diagram.unchecked(atoms, walk.out.nodes, roots)
+    d = Diagram.unchecked(atoms, walk.out.nodes, walk.roots(a.roots, b.roots))
     pairs = states.pairs
     mask = [1 << (2 * (p in acc_a) + (q in acc_b)) for p, q in pairs]
     preds: list[list[int]] = [[] for _ in pairs]

@@ -183,3 +183,35 @@ def test_minimised_products_are_the_explicit_ones(seed, n, m, order, op):
         for numbered in (True, False):
             check(d, 0, acc, True, canonical, numbered)
             check(d, 0, acc, False, canonical, numbered)
+
+
+def accepts(d: D.Diagram, acc, word) -> bool:
+    q = 0
+    for letter in word:
+        q = d.step(q, letter)
+    return q in acc
+
+
+@SETTINGS
+@given(st.integers(0, 2 ** 32), st.integers(1, 8), st.integers(1, 8),
+       st.permutations(ATOMS), st.sampled_from(("and", "or", "xor")))
+def test_products_without_recursion_are_the_same(seed, n, m, order, op):
+    rng = random.Random(seed)
+    a = random_diagram(rng, tuple(x for x in order if x in "abc"), n, 3)
+    b = random_diagram(rng, tuple(x for x in order if x in "bcd"), m, 2)
+    acc_a = frozenset(q for q in range(n) if rng.random() < 0.5)
+    acc_b = frozenset(q for q in range(m) if rng.random() < 0.5)
+    atoms, b2 = D._product_levels(a, b, order)
+    want = D._product_pruned_py(a, acc_a, b2, acc_b, op, atoms, 10 ** 6)
+    saved = D._RECURSIVE_MAX_LEVELS
+    D._RECURSIVE_MAX_LEVELS = 0  # products of more levels take the walk without recursion
+    try:
+        assert D._product_pruned_py(a, acc_a, b2, acc_b, op, atoms, 10 ** 6) == want
+    finally:
+        D._RECURSIVE_MAX_LEVELS = saved
+    d, acc = want
+    final = {q for q, x in enumerate(acc) if x}
+    f = {"and": bool.__and__, "or": bool.__or__, "xor": bool.__xor__}[op]
+    ls = letters(tuple(sorted(order)))
+    for word in [()] + [(x,) for x in ls] + [(x, y) for x in ls for y in ls]:
+        assert accepts(d, final, word) == f(accepts(a, acc_a, word), accepts(b, acc_b, word))
