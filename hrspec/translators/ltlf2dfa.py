@@ -567,15 +567,63 @@ def _worth_trying(node: Formula, size: dict[Formula, int],
                   temporal: dict[Formula, bool]) -> bool:
     """Whether to try translating ``node`` (temporal) in one progression before its parts."""
     if node.op in _BOOL:
-        return size[node] <= _TRY_MAX_SIZE
+        return size[node] <= _TRY_MAX_SIZE and not _likely_over(node, temporal)
     if len(node.args) < 2 or not all(temporal[k] for k in node.args):
         return True
     # a binary operator over two temporal operands with many state variables mostly runs
     # out of the budget; it is then built over its operands' automata, explored exactly
+    # (an attempt of a few states costs more than it saves: over the random formulas of
+    # benchmarks/ltlf, 16 states at most, halved, cost 4% more in all)
     return len(_plan(_encode_order(node), {})[0]) <= _TRY_MAX_VARS
 
 
 _TRY_MAX_VARS = 24
+
+
+def _likely_over(node: Formula, temporal: dict[Formula, bool]) -> bool:
+    """Whether one progression of the ``&``/``|`` ``node`` would run over its budget, by
+    the groups of its temporal operands that share no atom (``F p1 & ... & F p7``): each
+    group at least doubles the states of the others', except invariants (``G`` of a
+    propositional formula under ``&``, ``F`` under ``|``) and conditions on the last letter
+    (``G F`` or ``F G`` of a propositional formula)."""
+    if node.op not in (Op.AND, Op.OR):
+        return False
+    neutral = Op.ALWAYS if node.op is Op.AND else Op.EVENTUALLY
+    group: dict[str, str] = {}  # union-find over atoms
+
+    def find(a: str) -> str:
+        while group[a] != a:
+            group[a] = a = group[group[a]]
+        return a
+
+    doubling: list[str] = []  # an atom of each operand that doubles the states
+    for k in node.args:
+        if not temporal[k]:
+            continue
+        names = sorted(A.atoms_of(k))
+        for a in names:
+            group.setdefault(a, a)
+        for a in names[1:]:
+            group[find(a)] = find(names[0])
+        if names and not _keeps_states(k, neutral, temporal):
+            doubling.append(names[0])
+    states = 2 ** len({find(a) for a in doubling})
+    if states <= _TRY_BUDGET // 2:
+        return False
+    budget = _TRY_BUDGET
+    if len(_plan(_encode_order(node), {})[0]) > _MANY_VARS:
+        budget //= 2
+    return states > budget
+
+
+def _keeps_states(k: Formula, neutral: Op, temporal: dict[Formula, bool]) -> bool:
+    """Whether operand ``k`` of a ``&``/``|`` whose invariants are ``neutral`` (G or F of a
+    propositional formula) leaves the number of states of the others as it is."""
+    if k.op is neutral and not temporal[k.args[0]]:
+        return True
+    inner = k.args[0] if k.op in (Op.ALWAYS, Op.EVENTUALLY) else None
+    return (inner is not None and inner.op in (Op.ALWAYS, Op.EVENTUALLY)
+            and inner.op is not k.op and not temporal[inner.args[0]])
 
 
 def _operands(node: Formula, temporal: dict[Formula, bool]) -> list[Formula]:
