@@ -844,11 +844,11 @@ class _Resolver:
         posmap = {a: (ln, c) for a, ln, c in positions}
         mapping: dict[str, str] = {}
         ok = True
-        known = self._known_atoms()
         for atom in sorted(A.atoms_of(f)):
             ln, col = posmap.get(atom, default_pos)
             m = _PRED.match(atom)
             if not m:
+                known = self._known_atoms()  # only plain atoms are looked up in it
                 if atom in known:
                     mapping[atom] = atom
                     continue

@@ -119,7 +119,22 @@ def observed_assumption(formula: Formula) -> Formula:
             return node
         return A.make(node.op, kids, name)
 
+    door = _recurring_door(formula)
+    if door is not None:  # G F open_d, every door's assumption: the same fold, written out
+        return A.make(Op.ALWAYS, (A.make(Op.EVENTUALLY, (rename(door, ()),), None),), None)
     return A.fold(nnf(formula, "ltl"), rename)
+
+
+def _recurring_door(formula: Formula) -> Formula | None:
+    """The atom ``open_d`` of a formula ``G F open_d``, else None."""
+    if formula.op is not Op.ALWAYS or formula.name is not None:
+        return None
+    inner = formula.args[0]
+    if inner.op is not Op.EVENTUALLY or inner.name is not None:
+        return None
+    atom = inner.args[0]
+    name = atom.name
+    return atom if atom.op is Op.ATOM and name is not None and name.startswith("open_") else None
 
 
 def restrict(world: World, layer: int, context: str, x: frozenset[str]) -> frozenset[str]:

@@ -118,14 +118,13 @@ def _room_neighbours(world: World, c: Cell) -> tuple[Cell, ...]:
         if len(_NEIGHBOURS) > 8:
             del _NEIGHBOURS[next(iter(_NEIGHBOURS))]
     out = hit[1].get(c)
-    if out is None:
-        room = world.room_of(c)
-        near = []
-        for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1)):
-            r, k = c.row + dr, c.col + dc
-            if r >= 0 and k >= 0 and world.cell_room.get(n := Cell(c.floor, r, k)) == room:
-                near.append(n)
-        out = hit[1][c] = tuple(near)
+    if out is None:  # every cell of c's room at once, read off the room's own cells
+        cells = world.rooms[world.room_of(c)].cells
+        at = {(x.row, x.col): x for x in cells}
+        for x in cells:
+            hit[1][x] = tuple(n for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1))
+                              if (n := at.get((x.row + dr, x.col + dc))) is not None)
+        out = hit[1][c]
     return out
 
 
@@ -245,9 +244,13 @@ class WorldLocalGame:
     def env_move_counts(self) -> list[tuple[int, int]]:
         """Per inside state, how many env states its env vertices have and how many env
         moves each has at most (an explicit arena's environment edges, counted)."""
-        some_x = next(iter(self.env_states()))  # holds nothing: the most env moves
-        return [(sum(1 for _ in self.env_states_at(y)), len(self.env_moves(some_x, y)))
+        nothing: frozenset[str] = frozenset()  # the moves read the held items only
+        return [(self._env_state_count(y), len(self.env_moves(nothing, y)))
                 for y in self.inside]
+
+    def _env_state_count(self, y: State) -> int:
+        """How many env states :meth:`env_states_at` gives at ``y``."""
+        return 1 << len(self.env_atoms)
 
     def explicit_env_moves(self) -> int:
         """About how many environment moves the explicit arena of the game has (inside
@@ -391,6 +394,10 @@ class FloorGame(WorldLocalGame):
         room the robot came from — y's room or a neighbour — or no door, when y is reached by
         a stair from another floor."""
         return self._with_held(observations_at(self.world, str(y)))
+
+    def _env_state_count(self, y: State) -> int:
+        held = sum(1 for a in self.env_atoms if a.startswith("holding_"))
+        return len(observations_at(self.world, str(y))) << held
 
     def explicit_env_moves(self) -> int:
         """Per room, the observations its letters may carry × the room's door states × the
