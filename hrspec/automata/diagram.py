@@ -493,21 +493,32 @@ def load_kernels() -> Any:
 
 
 def _cache_ready() -> bool:
-    """Whether loading the kernels takes under a second, not a compilation: their machine
-    code is in numba's cache next to the module, newer than its source (or numba's cache
-    is elsewhere, ``NUMBA_CACHE_DIR``), and numba compiles (``NUMBA_DISABLE_JIT`` unset)."""
+    """Whether loading the kernels takes under a second, not a compilation: the machine
+    code of both entry kernels is in numba's cache next to the module, for its current
+    source (or numba's cache is elsewhere, ``NUMBA_CACHE_DIR``), and numba compiles
+    (``NUMBA_DISABLE_JIT`` unset)."""
     if os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
         return False
     if os.environ.get("NUMBA_CACHE_DIR"):
         return True
     src = Path(__file__).with_name("diagram_jit.py")
-    tag = f"py{sys.version_info.major}{sys.version_info.minor}"
     try:
-        born = src.stat().st_mtime
-        return any(p.stat().st_mtime >= born for p in
-                   (src.parent / "__pycache__").glob(f"diagram_jit._minimize-*.{tag}.nbi"))
+        return all(_cached_for(src, name) for name in ("_product", "_minimize"))
     except OSError:
         return False
+
+
+def _cached_for(src: Path, name: str) -> bool:
+    """Whether numba's cache index of kernel ``name`` of ``src`` is for its current source:
+    it holds the source's SHA-256 (numba 0.68 on: a checkout or a copy that changes only the
+    file's time keeps the cache) or is newer than the source (older numba stamps the time)."""
+    import hashlib
+
+    tag = f"py{sys.version_info.major}{sys.version_info.minor}"
+    stamp = hashlib.sha256(src.read_bytes()).digest()
+    born = src.stat().st_mtime
+    return any(p.stat().st_mtime >= born or stamp in p.read_bytes() for p in
+               (src.parent / "__pycache__").glob(f"diagram_jit.{name}-*.{tag}.nbi"))
 
 
 #: CPU seconds per node that a product (per pair of its operands' states times their nodes
