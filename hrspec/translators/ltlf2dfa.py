@@ -695,20 +695,30 @@ def _next_pair(parts: list[_Aut]) -> tuple[int, int]:
     if len(parts) > _PAIRING_MAX_PARTS:
         i, j = sorted(sorted(range(len(parts)), key=sizes.__getitem__)[:2])
         return i, j
-    atoms = [set(d.atoms) for d, _ in parts]
-    best: dict[bool, tuple[int, int, int]] = {}
+    bit: dict[str, int] = {}
+    masks = []  # the atoms of each part as bits
+    for d, _ in parts:
+        m = 0
+        for x in d.atoms:
+            m |= bit.setdefault(x, 1 << len(bit))
+        masks.append(m)
+    # the first pair of least size product of each kind (pairs in (i, j) order)
+    near = far = None
+    near_size = far_size = 0
     for i in range(len(parts)):
+        si, mi = sizes[i], masks[i]
         for j in range(i + 1, len(parts)):
-            key = (sizes[i] * sizes[j], i, j)
-            apart = atoms[i].isdisjoint(atoms[j])
-            if apart not in best or key < best[apart]:
-                best[apart] = key
-    near, far = best.get(False), best.get(True)
-    if far is not None and (near is None or _UNRELATED_GAIN * far[0] <= near[0]):
-        return far[1], far[2]
+            size = si * sizes[j]
+            if mi & masks[j]:
+                if near is None or size < near_size:
+                    near, near_size = (i, j), size
+            elif far is None or size < far_size:
+                far, far_size = (i, j), size
+    if far is not None and (near is None or _UNRELATED_GAIN * far_size <= near_size):
+        return far
     if near is None:  # pragma: no cover - two or more parts make a pair
         raise AssertionError("no pair")
-    return near[1], near[2]
+    return near
 
 
 def _complement(x: _Aut) -> _Aut:
