@@ -19,9 +19,11 @@ one, read through the maps, is one of the other.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Hashable, Mapping, Sequence
 from dataclasses import dataclass
 
+from hrspec.memo import MISSING, IdentityMemo
 from hrspec.world.arenas import local_assumptions
 from hrspec.hierarchy.specs import context_atom
 from hrspec.logic import ast as A
@@ -83,7 +85,27 @@ def state_map(a: Congruence, b: Congruence) -> tuple[dict, dict]:
 
 def _shape(formula: Formula, names: Mapping[str, str]) -> tuple:
     """The formula DAG with atoms renamed, as a flat tuple: ``(op, name, child positions)``
-    per distinct node, children first."""
+    per distinct node, children first (kept per formula and renaming of its atoms: rooms
+    alike rename their assumptions alike)."""
+    key = (formula, tuple(names.get(a, a) for a in _sorted_atoms(formula)))
+    out = _SHAPES.get(key)
+    if out is None:
+        if len(_SHAPES) >= _SHAPES_SIZE:
+            _SHAPES.clear()
+        out = _SHAPES[key] = _shape_of(formula, names)
+    return out
+
+
+_SHAPES: dict[tuple, tuple] = {}
+_SHAPES_SIZE = 4096
+
+
+@functools.lru_cache(maxsize=4096)
+def _sorted_atoms(formula: Formula) -> tuple[str, ...]:
+    return tuple(sorted(A.atoms_of(formula)))
+
+
+def _shape_of(formula: Formula, names: Mapping[str, str]) -> tuple:
     at: dict[int, int] = {}
     out: list[tuple[str, str, tuple[int, ...]]] = []
     for node in A.postorder(formula):
@@ -177,6 +199,25 @@ def _floor(spec: LoadedSpec, floor: str, target: str | None) -> Congruence:
     w = spec.world
     g = local_game(w, 1, floor)
     inside = _room_order(spec, floor, target, [str(r) for r in g.inside])
+    key = (id(spec), floor, tuple(inside))
+    part = _FLOORS.get(key, (spec,))
+    if part is MISSING:
+        part = _floor_part(spec, floor, inside)
+        _FLOORS.put(key, (spec,), part)
+    keys, atoms, floors, desc, outside, n_doors, specs = part
+    aim = None if target is None else floors.get(target, ("?", target))
+    signature = (1, desc, outside, n_doors, aim, specs)
+    return Congruence(signature, keys, atoms)
+
+
+#: The part of a floor's description its targets share when they order its rooms alike.
+_FLOORS = IdentityMemo(64)
+
+
+def _floor_part(spec: LoadedSpec, floor: str, inside: list[str]) -> tuple:
+    """``(keys, atoms, floors, rooms' description, exits, doors, specs)`` of a floor whose
+    rooms are ordered ``inside``."""
+    w = spec.world
     rank = {r: i for i, r in enumerate(inside)}
     stairs = sorted(((rank[r], s) for s in w.floor_stairs(floor) for r in w.stairs[s].rooms
                      if r in rank), key=lambda e: e[0])
@@ -200,9 +241,7 @@ def _floor(spec: LoadedSpec, floor: str, target: str | None) -> Congruence:
         desc.append((keys[r], tuple(through), tuple(up), tuple(sorted(w.room_items(r))),
                      _sources(w, r, atoms)))
     outside = tuple((k, floors[w.floor_of_room(x)]) for x, k in exits.items())
-    aim = None if target is None else floors.get(target, ("?", target))
-    signature = (1, tuple(desc), outside, len(doors), aim, _specs(spec, 1, floor, atoms))
-    return Congruence(signature, keys, atoms)
+    return keys, atoms, floors, tuple(desc), outside, len(doors), _specs(spec, 1, floor, atoms)
 
 
 def _sources(w, room: str, atoms: Mapping[str, str]) -> tuple:
