@@ -21,6 +21,9 @@ from itertools import repeat
 import numba
 import numpy as np
 
+from hrspec.automata.diagram import DiagramEdges
+from hrspec.automata.dfa import DFA
+from hrspec.games.product import FrozenTask
 from hrspec.memo import MISSING, IdentityMemo
 
 __all__ = ["explore", "reverse", "to_array", "loaded", "warm_up", "MAX_TABLE"]
@@ -265,11 +268,49 @@ def _letter_table_of(aut, pid: list[int], read, size: int, classes: list) -> np.
     key = (id(aut), letters)
     out = _LETTERS.get(key, (aut,))
     if out is MISSING:
-        out = np.empty((size, len(first)), np.int64)
-        for s in range(size):
-            for letter, c in first.items():
-                out[s, letter] = read(s, c)
+        walked = _walked_table(aut, letters, size)
+        if walked is not None:
+            out = walked
+        else:
+            out = np.empty((size, len(first)), np.int64)
+            for s in range(size):
+                for letter, c in first.items():
+                    out[s, letter] = read(s, c)
         _LETTERS.put(key, (aut,), out)
+    return out
+
+
+def _walked_table(aut, letters: tuple, size: int) -> np.ndarray | None:
+    """:func:`_letter_table_of` for a DFA whose edges are a decision diagram, or such a DFA
+    frozen in its accepting states (:class:`hrspec.games.product.FrozenTask`), read off the
+    diagram (``out[s, l]`` the successor of ``s`` on ``letters[l]``); None for other
+    automata."""
+    frozen = type(aut) is FrozenTask
+    dfa = aut.dfa if frozen else aut
+    edges = getattr(dfa, "edges", None)
+    if not isinstance(dfa, DFA) or not isinstance(edges, DiagramEdges):
+        return None
+    diagram = edges.diagram
+    atoms, nodes, roots = diagram.atoms, diagram.nodes, diagram.roots
+    start = aut.initial if frozen else -1
+    done = aut.accepting if frozen else frozenset()
+    cols = []
+    for letter in letters:
+        truth = [a in letter for a in atoms]
+        col = []
+        for s in range(size):
+            if s in done:
+                col.append(s)
+                continue
+            r = roots[dfa.initial if s == start else s]
+            while r >= 0:
+                lev, lo, hi = nodes[r]
+                r = hi if truth[lev] else lo
+            col.append(~r)
+        cols.append(col)
+    out = np.empty((size, len(letters)), np.int64)
+    if letters:
+        out[:] = np.array(cols, np.int64).T
     return out
 
 
