@@ -11,11 +11,16 @@ hrspec's.  Formulas come from the files of ``families/`` (one per line, bare ``X
 and from :mod:`generated`; they are printed in LTLf2DFA's syntax for MONA (``W``, ``M``,
 ``N`` rewritten) and in Lydia's syntax for Lydia (:func:`to_lydia`).
 
+All formulas run in one hrspec process, which keeps what it keeps between translations (the
+minimal automata of parts of the same shape; ``--forget-parts`` empties that memory before
+each formula); with ``--kernels auto`` the row of the formula during which the process
+loaded the compiled kernels says so, with the CPU time of the loading (part of its time).
+
 Usage::
 
     python benchmarks/ltlf/compare.py [--families a,b] [--max-n N] [--timeout S] [--no-mona]
                                       [--lydia PATH] [--lydia-mem GB] [--check-lydia-syntax]
-                                      [--kernels auto|loaded|off]
+                                      [--kernels auto|loaded|off] [--forget-parts]
 
 Needs ``pip install ltlf2dfa`` and the ``mona`` binary (Debian package ``mona``) for the
 MONA columns, a ``lydia`` binary for the Lydia columns; missing tools print ``-``.  Every
@@ -250,16 +255,30 @@ class Total:
                 f"floored at 1 ms) on {self.slower}")
 
 
-def _kernels(mode: str) -> None:
-    """Set up hrspec's compiled kernels as ``--kernels`` says."""
+def _kernels(mode: str) -> list[float]:
+    """Set up hrspec's compiled kernels as ``--kernels`` says; the CPU seconds of each
+    loading by the translator itself are appended to the list returned (``auto``)."""
     from hrspec.automata import diagram
 
+    loads: list[float] = []
     if mode == "off":
         diagram._JIT_STATE[:] = [None]
     elif mode == "loaded":
         t = time.process_time()
         diagram.load_kernels()
         print(f"# hrspec kernels loaded in {time.process_time() - t:.2f} s CPU (not timed)")
+    else:
+        load = diagram.load_kernels
+
+        def timed_load():
+            t = time.process_time()
+            try:
+                return load()
+            finally:
+                loads.append(time.process_time() - t)
+
+        diagram.load_kernels = timed_load
+    return loads
 
 
 def _cell(value: object, fmt: str = "") -> str:
@@ -281,6 +300,9 @@ def main(argv=None) -> int:
                          "uses them (loaded after a second of large products in Python, the "
                          "loading timed with that formula), loaded before the first formula "
                          "(not timed; its time is printed), or never")
+    ap.add_argument("--forget-parts", action="store_true",
+                    help="translate each formula with hrspec's memory of the parts of earlier "
+                         "formulas emptied (as a process of its own would)")
     ap.add_argument("--check-lydia-syntax", action="store_true",
                     help="only check to_lydia on the formulas (no timing)")
     args = ap.parse_args(argv)
@@ -288,11 +310,16 @@ def main(argv=None) -> int:
     if args.check_lydia_syntax:
         return 1 if check_lydia_syntax(todo) else 0
     ltlf_to_dfa(parse_formula("F a & G b", logic="ltlf"))  # imports, managers
-    _kernels(args.kernels)
+    loads = _kernels(args.kernels)
+    if args.forget_parts:
+        from hrspec.translators import ltlf2dfa as translator
     print(" ".join(f"{h:>9}" if k else f"{h:20}" for k, h in enumerate(HEADER)) + "  note",
           flush=True)
     mona, lydia = Total("MONA"), Total("Lydia")
     for name, n, f in todo:
+        if args.forget_parts:
+            translator._PARTS.clear()
+        loaded = len(loads)
         t = time.process_time()
         dfa = ltlf_to_dfa(f)
         secs = time.process_time() - t
@@ -300,6 +327,8 @@ def main(argv=None) -> int:
         lst, lsecs, lnote = ((None, None, "") if not args.lydia
                              else lydia_time(f, args.lydia, args.timeout, args.lydia_mem))
         notes = [x for x in (note, lnote) if x]
+        if len(loads) > loaded:
+            notes.append(f"hrspec kernels loaded here ({loads[-1]:.2f} s CPU of it)")
         for tool, st in (("mona", mst), ("lydia", lst)):
             if st is not None and st != dfa.num_states:
                 notes.append(f"{tool} states differ ({st} vs {dfa.num_states})")
