@@ -793,8 +793,8 @@ def _minimal(formula: Formula, max_states: int, order: list[str], budget: int | 
 # budget too), with what their progression explored (for ``stats``).  Not for the result of
 # a translation, whose numbering depends on the names.
 _PARTS: dict[tuple, Any] = {}  # key -> ((nodes, roots, accepting) or None, progressions)
-_PARTS_MAX = 2048
-_PART_MAX_NODES = 512
+_PARTS_MAX = 512  # of at most _PART_MAX_NODES nodes each: some 10 MB at worst
+_PART_MAX_NODES = 256
 
 
 def _remember(key: tuple, value: Any) -> Any:
