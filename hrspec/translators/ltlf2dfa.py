@@ -801,7 +801,7 @@ def _remember(key: tuple, value: Any) -> Any:
     """Store ``value`` for ``key`` (the oldest entry dropped when full); returns it."""
     if _PARTS_MAX > 0:
         if len(_PARTS) >= _PARTS_MAX:
-            del _PARTS[next(iter(_PARTS))]
+            _PARTS.pop(next(iter(_PARTS), None), None)
         _PARTS[key] = value
     return value
 
