@@ -636,49 +636,25 @@ class _PairWalk:
                 if lu < 0:
                     leaf = memo[key] = ~number(None)
                     return leaf
-                x = alo[u]
-                k = x * width + v + off
-                r0 = get(k)
-                if r0 is None:
-                    r0 = go(x, v, k)
-                x = ahi[u]
-                k = x * width + v + off
-                r1 = get(k)
-                if r1 is None:
-                    r1 = go(x, v, k)
-                lev = lu
+                x0, x1, y0, y1, lev = alo[u], ahi[u], v, v, lu
             elif lv < lu:
                 if lv < 0:
                     leaf = memo[key] = ~number(None)
                     return leaf
-                y = blo[v]
-                k = key - v + y
-                r0 = get(k)
-                if r0 is None:
-                    r0 = go(u, y, k)
-                y = bhi[v]
-                k = key - v + y
-                r1 = get(k)
-                if r1 is None:
-                    r1 = go(u, y, k)
-                lev = lv
+                x0, x1, y0, y1, lev = u, u, blo[v], bhi[v], lv
             elif 0 <= lu < big:
-                x = alo[u]
-                y = blo[v]
-                k = x * width + y + off
-                r0 = get(k)
-                if r0 is None:
-                    r0 = go(x, y, k)
-                x = ahi[u]
-                y = bhi[v]
-                k = x * width + y + off
-                r1 = get(k)
-                if r1 is None:
-                    r1 = go(x, y, k)
-                lev = lu
+                x0, x1, y0, y1, lev = alo[u], ahi[u], blo[v], bhi[v], lu
             else:  # two leaves
                 leaf = memo[key] = ~number(None if lu < 0 else (~u, ~v))
                 return leaf
+            k = x0 * width + y0 + off
+            r0 = get(k)
+            if r0 is None:
+                r0 = go(x0, y0, k)
+            k = x1 * width + y1 + off
+            r1 = get(k)
+            if r1 is None:
+                r1 = go(x1, y1, k)
             if r0 == r1:
                 memo[key] = r0
                 return r0
