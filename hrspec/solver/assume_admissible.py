@@ -739,7 +739,7 @@ def solve_assume_admissible(arena: Arena, task, assumption=None, *, concept: str
              else _solve_zero_sum(game, concept, parity_algorithm))
     strategy = AAStrategy(game, found.table, found.switch, sys_adm.value, blocking)
     inits = _initial_memories(strategy, hists)
-    realizable = all(m not in found.env_region for m in inits)
+    realizable = found.env_region.isdisjoint(inits)
     reason = "" if realizable else _explain(game, concept, sys_adm, env_adm, inits,
                                             found.env_region, found.witness, task, dbas)
     stats.update(seconds_product=t1 - t0, seconds_values=t2 - t1,
@@ -751,10 +751,15 @@ def solve_assume_admissible(arena: Arena, task, assumption=None, *, concept: str
 def _initial_memories(strategy: AAStrategy, hists: list[tuple[int, ...]]) -> tuple[Memory, ...]:
     """``strategy.start(h)`` of every history (one-vertex histories read directly)."""
     get, at = strategy.game.initial.get, strategy._at
+    shared = _SHARED_MEMORIES.get
     out = []
     for h in hists:
         p = get(h[0]) if len(h) == 1 else None
-        out.append(strategy.start(h) if p is None else at(p, 0))
+        if p is None:
+            out.append(strategy.start(h))
+        else:  # the shared memory when there is one (what ``at`` returns)
+            mem = shared(2 * p) if type(p) is int and 0 <= 2 * p < _SHARED_KEYS else None
+            out.append(at(p, 0) if mem is None else mem)
     return tuple(out)
 
 

@@ -154,24 +154,47 @@ def _room(spec: LoadedSpec, room: str, targets: Sequence[str | None]
     atoms.update({at_atom(r): f"@at_{k}" for r, k in rooms.items()})
     atoms.update({context_atom(r): f"@ctx_{k}" for r, k in rooms.items()})
     inside = []
-    spots = {rel(c) for c in cells}  # the room's cells (all on its floor), as offsets
+    spots = frozenset(rel(c) for c in cells)  # the room's cells (all on its floor), as offsets
+    near_of = _near(spots)
     for c in cells:
-        r, k = rel(c)
-        near = sorted(("in", n) for n in ((r - 1, k), (r + 1, k), (r, k - 1), (r, k + 1))
-                      if n in spots)
+        near = near_of[rel(c)]
         ds, s, items = w.doors_at(c), w.stair_at(c), w.items_at(c)
         through = (tuple(sorted((atoms[open_atom(d)], keys[w.doors[d].other(c)]) for d in ds))
                    if ds else ())
-        inside.append((keys[c], tuple(near), through,
+        inside.append((keys[c], near, through,
                        keys[w.stairs[s].other(c)] if s is not None else None,
                        tuple(sorted(items)) if items else ()))
     outside = tuple((keys[c], rooms[w.room_of(c)]) for c in order)
-    room_part = _Part((tuple(inside), outside, len(doors), _specs(spec, 0, room, atoms)))
+    room_part = _interned(spec, _Part((tuple(inside), outside, len(doors),
+                                       _specs(spec, 0, room, atoms))))
     out = {}
     for target in targets:
         aim = None if target is None else rooms.get(target, ("?", target))
         out[target] = Congruence((0, room_part, aim), keys, atoms)
     return out
+
+
+@functools.lru_cache(maxsize=256)
+def _near(spots: frozenset[tuple[int, int]]) -> dict[tuple[int, int], tuple]:
+    """Per offset of a room's cells, its 4-neighbours among them as ``("in", offset)``,
+    sorted (rooms of one shape share the answer)."""
+    return {(r, k): tuple(sorted(("in", n) for n in ((r - 1, k), (r + 1, k), (r, k - 1),
+                                                     (r, k + 1)) if n in spots))
+            for r, k in spots}
+
+
+def _interned(spec: LoadedSpec, part: _Part) -> _Part:
+    """The first part equal to ``part`` of ``spec``'s rooms: congruent rooms share one object,
+    so comparing their signatures stops at ``is``."""
+    parts = _PARTS.get((id(spec),), (spec,))
+    if parts is MISSING:
+        parts = {}
+        _PARTS.put((id(spec),), (spec,), parts)
+    return parts.setdefault(part, part)
+
+
+#: Per spec, its rooms' distinct parts.
+_PARTS = IdentityMemo(16)
 
 
 class _Part:

@@ -441,6 +441,20 @@ def _retargeted(base: WorldStrategy, target: str | None) -> WorldStrategy:
                          base.vertices, base.semantics, base.cause, base._env_atoms)
 
 
+def _starts_and_exits(ids: dict, g) -> tuple[frozenset[int], list[int]]:
+    """The environment vertices of an explicit arena's vertex map where a local play may
+    start (inside states, not stay copies) and its exits, each in the map's order."""
+    is_exit = _per_object(g.is_exit)
+    starts, exits = [], []
+    for (kind, _, y), v in ids.items():
+        if kind == "env":
+            if is_exit(y):
+                exits.append(v)
+            elif not isinstance(y, Stay):
+                starts.append(v)
+    return frozenset(starts), exits
+
+
 def _per_object(fn: Callable[[Any], bool]) -> Callable[[Any], bool]:
     """``fn`` memoised per argument object (by id: for one pass over the keys of a vertex
     map, which keeps every argument alive; a state appears with many env states)."""
@@ -688,23 +702,17 @@ class WorldProblem:
             if doors is not None:
                 arena, vertices, g = marked_arena(self.world, layer, ctx, doors, task_atoms,
                                                   held=held, stays=True)
-                starts = vertices.starts
+                starts, exits = vertices.starts, _starts_and_exits(vertices.ids, g)[1]
             elif self._reduces(layer, ctx):
                 arena, vertices, g = reduced_arena(self.world, layer, ctx,
                                                    self._assumption(layer, ctx), task_atoms,
                                                    held=held, stays=True)
-                starts = vertices.starts
+                starts, exits = vertices.starts, _starts_and_exits(vertices.ids, g)[1]
             else:
                 arena, ids, g = local_arena(self.world, layer, ctx, held=held, stays=True)
                 vertices = ExplicitVertices(ids)
-                is_exit = _per_object(g.is_exit)
-                starts = frozenset(v for (kind, _, y), v in ids.items() if kind == "env"
-                                   and not isinstance(y, Stay) and not is_exit(y))
-            states = vertices.states
-            is_exit = _per_object(g.is_exit)
-            exits = [v for (kind, _, y), v in vertices.ids.items()
-                     if kind == "env" and is_exit(y)]
-            data = (arena, vertices, g, states, exits, starts)
+                starts, exits = _starts_and_exits(ids, g)
+            data = (arena, vertices, g, vertices.states, exits, starts)
             self._arenas[(layer, ctx, held)] = data
         return data
 

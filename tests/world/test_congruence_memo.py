@@ -26,12 +26,24 @@ def check(spec):
     warm = every_congruence(spec, list)
     C._FLOORS.clear()
     C._SHAPES.clear()
+    C._PARTS.clear()
     fresh = every_congruence(spec, lambda xs: list(reversed(list(xs))))
     assert warm == fresh
 
 
 def test_the_reference_specs_congruences_equal_fresh_ones():
     check(load_reference_spec())
+
+
+def test_congruent_rooms_share_one_part():
+    spec = building_spec(BuildingParams(3, 4, 2, seed=1))
+    parts = {}
+    for room in contexts(spec.world, 0):
+        part = C.congruence(spec, 0, room, None).signature[1]
+        for other in parts.values():
+            assert (part is other) == (part == other)
+        parts[room] = part
+    assert len({id(p) for p in parts.values()}) < len(parts)  # some rooms are congruent
 
 
 @settings(max_examples=6, deadline=None)
@@ -51,3 +63,13 @@ def test_a_kept_shape_is_the_shape_of_the_renamed_formula(f, names):
     renamed = {k: v + "'" for k, v in names.items()}
     if renamed != names and set(names) & set(map(str, C._sorted_atoms(f))):
         assert C._shape(f, renamed) == C._shape_of(f, renamed) != first
+
+
+@settings(max_examples=60, deadline=None)
+@given(spots=st.frozensets(st.tuples(st.integers(0, 4), st.integers(0, 4)), min_size=1))
+def test_kept_neighbours_are_the_4_neighbours_among_the_cells(spots):
+    near = C._near(spots)
+    assert set(near) == spots
+    for (r, k), got in near.items():
+        want = [("in", n) for n in spots if abs(n[0] - r) + abs(n[1] - k) == 1]
+        assert got == tuple(sorted(want))
