@@ -476,10 +476,12 @@ def load_kernels() -> Any:
     first time, which takes a while) and use them for large products and minimisations
     from now on; returns their module, or None without numba.
 
-    numba looks for a BLAS through scipy when it loads its first kernels (0.4-0.6 s); no
-    kernel of hrspec uses one, so scipy is hidden meanwhile unless imported already.  numba
-    decides then, once per process, that ``np.convolve`` and ``np.correlate`` in numba code
-    use its own inner product (``np.dot`` and ``np.linalg`` still find scipy later)."""
+    Kernels found in numba's cache are loaded without numba's compiler set-up, which only
+    compiling needs (:mod:`hrspec.automata._numba_cache`: 0.1-0.3 s less).  numba looks
+    for a BLAS through scipy when it sets its compiler up (0.4-0.6 s); no kernel of hrspec
+    uses one, so scipy is hidden meanwhile unless imported already.  numba decides then,
+    once per process, that ``np.convolve`` and ``np.correlate`` in numba code use its own
+    inner product (``np.dot`` and ``np.linalg`` still find scipy later)."""
     mod: Any
     with module_hidden("scipy"):  # numba imports scipy only to look for a BLAS: 0.4-0.6 s
         try:
@@ -487,7 +489,10 @@ def load_kernels() -> Any:
         except ImportError:  # pragma: no cover - numba is a dependency
             mod = None
         else:
-            mod.warm_up()
+            from hrspec.automata._numba_cache import cache_loads_only
+
+            with cache_loads_only((mod._product, mod._minimize)):
+                mod.warm_up()
     _JIT_STATE[:] = [mod]
     return mod
 
