@@ -511,8 +511,11 @@ def _scan(root: Formula) -> tuple[list[str], dict[Formula, bool], dict[Formula, 
             temporal[node] = node.op is Op.LAST
             size[node] = 1
             continue
-        temporal[node] = node.op in tops or any(temporal[k] for k in args)
-        size[node] = 1 + sum(size[k] for k in args)
+        t, n = node.op in tops, 1
+        for k in args:
+            t = t or temporal[k]
+            n += size[k]
+        temporal[node], size[node] = t, n
     first = list(seen)
     return (sorted(first) if len(first) <= _SORTED_MAX_ATOMS else first), temporal, size
 
