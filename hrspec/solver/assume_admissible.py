@@ -69,7 +69,7 @@ from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from itertools import compress
 
-from hrspec.automata.bdd import Guard, evaluate, manager
+from hrspec.automata.bdd import Guard, cube_literals, evaluate, manager
 from hrspec.automata.dfa import DBA
 from hrspec.errors import GameError
 from hrspec.memo import MISSING, IdentityMemo
@@ -150,18 +150,19 @@ _ALONE = IdentityMemo(64)
 def _environment_always_wins(arena: Arena, dbas: tuple, initial: tuple, exits: tuple,
                              read: str | Iterable[int]) -> bool:
     """:func:`environment_always_wins`, computed."""
-    good = [_accepting_letters(d) for d in dbas]
+    holds = [_letter_test(_accepting_letters(d), d.atoms) for d in dbas]
     rmask = read_mask(arena, read)
     seeds = set(exits)
     seen = frozenset(a for d in dbas for a in d.atoms)
     verdict: dict[frozenset[str], bool] = {}
+    labels = arena.labels
     for v in range(arena.num_vertices):
         if not rmask[v] or v in seeds:
             continue
-        lab = arena.labels[v] & seen
+        lab = labels[v] & seen
         ok = verdict.get(lab)
         if ok is None:
-            ok = verdict[lab] = all(evaluate(g, lab, d.atoms) for g, d in zip(good, dbas))
+            ok = verdict[lab] = all(h(lab) for h in holds)
         if ok:
             seeds.add(v)
     if not seeds:
@@ -173,6 +174,20 @@ def _environment_always_wins(arena: Arena, dbas: tuple, initial: tuple, exits: t
                                                                      None, None))
     return reach_within(arena, won, initial, set(exits))
 
+
+
+def _letter_test(guard: Guard, atoms: tuple[str, ...]) -> Callable[[frozenset[str]], bool]:
+    """``evaluate(guard, letter, atoms)`` as a function of the letter; a conjunction of
+    literals is read off its atoms."""
+    cube = cube_literals(guard)
+    if cube is None:
+        return lambda letter: evaluate(guard, letter, atoms)
+    own = frozenset(atoms)  # atoms outside ``atoms`` count as false
+    pos, neg = cube
+    if not pos <= own:
+        return lambda letter: False
+    neg = neg & own
+    return lambda letter: pos <= letter and neg.isdisjoint(letter)
 
 
 def _accepting_letters(dba: DBA) -> Guard:
