@@ -22,7 +22,7 @@ import numba
 import numpy as np
 
 from hrspec.automata.diagram import DiagramEdges
-from hrspec.automata.dfa import DFA
+from hrspec.automata.dfa import DFA, SymbolicAutomaton
 from hrspec.games.product import FrozenTask
 from hrspec.memo import MISSING, IdentityMemo
 
@@ -269,6 +269,8 @@ def _letter_table_of(aut, pid: list[int], read, size: int, classes: list) -> np.
     out = _LETTERS.get(key, (aut,))
     if out is MISSING:
         walked = _walked_table(aut, letters, size)
+        if walked is None:
+            walked = _cube_table(aut, letters, size)
         if walked is not None:
             out = walked
         else:
@@ -277,6 +279,32 @@ def _letter_table_of(aut, pid: list[int], read, size: int, classes: list) -> np.
                 for letter, c in first.items():
                     out[s, letter] = read(s, c)
         _LETTERS.put(key, (aut,), out)
+    return out
+
+
+def _cube_table(aut, letters: tuple, size: int) -> np.ndarray | None:
+    """:func:`_letter_table_of` for an automaton (a DBA, say) whose rows are tuples of
+    conjunctions of literals, read off the literals; None for other automata (or a row
+    with another guard)."""
+    if not isinstance(aut, SymbolicAutomaton) or isinstance(aut.edges, DiagramEdges):
+        return None
+    rows = [aut._row(s) for s in range(size)]
+    if any(guard is not None for row in rows for *_, guard in row):
+        return None
+    cols = []
+    for letter in letters:
+        col = []
+        for row in rows:
+            for target, pos, neg, _ in row:
+                if pos <= letter and neg.isdisjoint(letter):
+                    col.append(target)
+                    break
+            else:  # pragma: no cover - a complete automaton reads each letter
+                return None
+        cols.append(col)
+    out = np.empty((size, len(letters)), np.int64)
+    if letters:
+        out[:] = np.array(cols, np.int64).T
     return out
 
 

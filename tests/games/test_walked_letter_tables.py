@@ -35,6 +35,27 @@ def test_walked_tables_equal_the_steps(f, letter_list, frozen):
             assert got[s, i] == aut.step(s, x), (s, x)
 
 
-def test_other_automata_are_read_step_by_step():
+def test_other_automata_are_not_walked():
     dba = ltl_to_dba(A.always(A.eventually(A.atom("a"))))
     assert product_jit._walked_table(dba, (frozenset(),), dba.num_states) is None
+
+
+@settings(max_examples=60, deadline=None)
+@given(goals=st.lists(st.lists(st.tuples(st.sampled_from(("a", "b", "c")), st.booleans()),
+                               min_size=1, max_size=2), min_size=1, max_size=3),
+       letter_list=st.lists(letters(("a", "b", "c", "z")), min_size=0, max_size=8, unique=True))
+def test_cube_tables_equal_the_steps(goals, letter_list):
+    """G F of conjunctions of literals: DBAs whose rows are cubes."""
+    lit = {True: A.atom, False: lambda a: A.not_(A.atom(a))}
+    f = A.and_(*(A.always(A.eventually(A.and_(*(lit[p](a) for a, p in g)) if len(g) > 1
+                                       else lit[g[0][1]](g[0][0]))) for g in goals))
+    dba = ltl_to_dba(f)
+    keep = frozenset(dba.atoms)
+    restricted = tuple(dict.fromkeys(x & keep for x in letter_list))
+    got = product_jit._cube_table(dba, restricted, dba.num_states)
+    if got is None:  # some row is not a conjunction of literals
+        assert any(g is not None for s in range(dba.num_states) for *_, g in dba._row(s))
+        return
+    for s in range(dba.num_states):
+        for i, x in enumerate(restricted):
+            assert got[s, i] == dba.step(s, x), (s, x)
