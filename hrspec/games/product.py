@@ -507,7 +507,8 @@ class _StateTable:
     def __init__(self, aug: _Augmented, automata: tuple) -> None:
         self.automata = automata
         self.classes = aug.classes
-        projections = [_projection(aug.classes, a) for a in automata]
+        projections = [_projection(aug.classes, a) if type(a) is FrozenTask
+                       else _kept_projection(aug.classes, a) for a in automata]
         self.reads = [read for _, read in projections]
         self.pids = [pid for pid, _ in projections]
         merged: dict[tuple[int, ...], int] = {}
@@ -537,6 +538,21 @@ class _StateTable:
             self.qtuples.append(nxt)
         self.trans[q * self.ncls + c] = r
         return r
+
+
+def _kept_projection(classes: list[frozenset[str]], aut
+                     ) -> tuple[list[int], Callable[[int, int], int]]:
+    """:func:`_projection`, kept per automaton and list of label classes (the targets of one
+    context read the same assumption on the same arena); the memo holds both objects."""
+    key = (id(classes), id(aut))
+    out = _PROJECTIONS.get(key, (classes, aut))
+    if out is MISSING:
+        out = _projection(classes, aut)
+        _PROJECTIONS.put(key, (classes, aut), out)
+    return out
+
+
+_PROJECTIONS = IdentityMemo(64)
 
 
 def _projection(classes: list[frozenset[str]], aut) -> tuple[list[int], Callable[[int, int], int]]:
