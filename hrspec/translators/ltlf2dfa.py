@@ -803,8 +803,9 @@ _PART_MAX_NODES = 256
 def _remember(key: tuple, value: Any) -> Any:
     """Store ``value`` for ``key`` (the oldest entry dropped when full); returns it."""
     if _PARTS_MAX > 0:
-        if len(_PARTS) >= _PARTS_MAX:
-            _PARTS.pop(next(iter(_PARTS), None), None)
+        oldest = next(iter(_PARTS), None) if len(_PARTS) >= _PARTS_MAX else None
+        if oldest is not None:
+            _PARTS.pop(oldest, None)
         _PARTS[key] = value
     return value
 
@@ -820,7 +821,7 @@ def _shape(formula: Formula, order: list[str]) -> tuple[tuple, list[str]]:
     out: list[tuple] = []
     for n in nodes:
         pos[n] = len(out)
-        out.append((n.op, rank[n.name]) if n.op is Op.ATOM
+        out.append((n.op, rank[str(n.name)]) if n.op is Op.ATOM
                    else (n.op, *[pos[k] for k in n.args]))
     return tuple(out), levels
 
