@@ -63,5 +63,7 @@ def _load(load: Callable[[Any, Any], Any], guard: Callable[[], Any], sig: Any,
 
 
 def _restore(caches: list[Any]) -> None:
+    """numba's own ``load_overload`` back on each of ``caches``."""
     for cache in caches:
-        cache.__dict__.pop("load_overload", None)
+        with contextlib.suppress(AttributeError):
+            del cache.load_overload
