@@ -22,6 +22,7 @@ Modelling choices (documented in ``docs/semantics.md``):
 
 from __future__ import annotations
 
+import functools
 import itertools
 from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass, field
@@ -441,6 +442,10 @@ def _retargeted(base: WorldStrategy, target: str | None) -> WorldStrategy:
                          base.vertices, base.semantics, base.cause, base._env_atoms)
 
 
+#: :func:`~hrspec.logic.ast.atoms_of`, kept per formula (contexts share their formulas).
+_atoms = functools.lru_cache(maxsize=65536)(atoms_of)
+
+
 def _starts_and_exits(ids: dict, g) -> tuple[frozenset[int], list[int]]:
     """The environment vertices of an explicit arena's vertex map where a local play may
     start (inside states, not stay copies) and its exits, each in the map's order."""
@@ -630,9 +635,9 @@ class WorldProblem:
         if out is None:
             out = frozenset()
             if layer < TOP_LAYER:
-                read = set(atoms_of(self.compiled.task_formula(layer, ctx)))
+                read = set(_atoms(self.compiled.task_formula(layer, ctx)))
                 for f in self.compiled.local_assumptions(layer, ctx):
-                    read |= atoms_of(f)
+                    read |= _atoms(f)
                 rooms = [ctx] if layer == 0 else [str(r) for r in local_game(self.world, 1, ctx).inside]
                 here = {i for r in rooms for i in self.world.room_items(r)}
                 out = frozenset(i for i in self.world.items
@@ -698,7 +703,7 @@ class WorldProblem:
         data = self._arenas.get((layer, ctx, held))
         if data is None:
             doors = self._marked(layer, ctx)
-            task_atoms = frozenset(atoms_of(self.spec.task(ctx)))
+            task_atoms = _atoms(self.spec.task(ctx))
             if doors is not None:
                 arena, vertices, g = marked_arena(self.world, layer, ctx, doors, task_atoms,
                                                   held=held, stays=True)
