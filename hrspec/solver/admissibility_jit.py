@@ -126,6 +126,46 @@ def _regions(buchi, player, target, owner, soff, stgt, poff, psrc):
 
 
 @_jit
+def _judge(player, won, helped, owner, soff, stgt):
+    """``(values, dominated move sources, their targets, help states)`` from the regions:
+    value 1 won alone, 0 won with help, -1 lost; a move of ``player`` is dominated when it
+    enters a lower value; a help state is the other player's, of value 0, with at least two
+    successors of value 0 or 1.  Moves in successor order, states in increasing order."""
+    n = owner.shape[0]
+    val = np.empty(n, np.int8)
+    for v in range(n):
+        val[v] = 1 if won[v] else (0 if helped[v] else -1)
+    count = 0
+    for v in range(n):
+        if owner[v] == player:
+            for e in range(soff[v], soff[v + 1]):
+                if val[stgt[e]] < val[v]:
+                    count += 1
+    dsrc = np.empty(count, np.int64)
+    dtgt = np.empty(count, np.int64)
+    k = 0
+    for v in range(n):
+        if owner[v] == player:
+            for e in range(soff[v], soff[v + 1]):
+                if val[stgt[e]] < val[v]:
+                    dsrc[k] = v
+                    dtgt[k] = stgt[e]
+                    k += 1
+    helps = np.empty(n, np.int64)
+    h = 0
+    for v in range(n):
+        if owner[v] != player and val[v] == 0:
+            good = 0
+            for e in range(soff[v], soff[v + 1]):
+                if val[stgt[e]] >= 0:
+                    good += 1
+            if good >= 2:
+                helps[h] = v
+                h += 1
+    return val, dsrc, dtgt, helps[:h]
+
+
+@_jit
 def _reaches(seeds, initial, ends, owner, soff, stgt, poff, psrc):
     """Whether every vertex that plays from ``initial`` reach (``ends`` end them) is in the
     environment's attractor to ``seeds``."""
@@ -188,13 +228,8 @@ def admissibility_arrays(arena, target: frozenset[int], player: int, buchi: bool
     soff, stgt = _np(arena.succ_offsets), _np(arena.succ_targets)
     won, helped = _regions(buchi, player, mask, owner, soff, stgt, _np(arena.pred_offsets),
                            _np(arena.pred_sources))
-    val = np.where(won.astype(bool), 1, np.where(helped.astype(bool), 0, -1)).astype(np.int8)
-    src = np.repeat(np.arange(n, dtype=np.int64), np.diff(soff))
-    vs, vt = val[src], val[stgt]
-    bad = (owner[src] == player) & (vt < vs)
-    dominated = frozenset(zip(src[bad].tolist(), stgt[bad].tolist()))
-    good = np.bincount(src[vt >= 0], minlength=n)
-    helps = np.flatnonzero((owner != player) & (val == 0) & (good >= 2))
+    val, dsrc, dtgt, helps = _judge(player, won, helped, owner, soff, stgt)
+    dominated = frozenset(zip(dsrc.tolist(), dtgt.tolist()))
     out = array("b")
     out.frombytes(val.tobytes())
     return out, dominated, frozenset(helps.tolist())
@@ -202,7 +237,7 @@ def admissibility_arrays(arena, target: frozenset[int], player: int, buchi: bool
 
 def loaded() -> bool:
     """Whether the kernels' machine code is in this process (compiled or loaded)."""
-    if not _LOADED and all(k.signatures for k in (_regions, _reaches)):
+    if not _LOADED and all(k.signatures for k in (_regions, _reaches, _judge)):
         _LOADED.append(True)  # they stay loaded
     return bool(_LOADED)
 
