@@ -168,15 +168,22 @@ def test_long_chains_of_splits(n, copies, canonical):
     check(d, 0, acc, True, canonical)
 
 
-@SETTINGS
-@given(st.integers(0, 2 ** 32), st.integers(1, 12), st.integers(1, 12),
-       st.permutations(ATOMS), st.sampled_from(("and", "or", "xor")))
-def test_minimised_products_are_the_explicit_ones(seed, n, m, order, op):
+def random_operands(seed: int, n: int, m: int, order: tuple[str, ...]):
+    """Two random diagrams with ``n`` and ``m`` states over atoms ``abc`` and ``bcd`` (in
+    ``order``) and random accepting sets: ``(a, accepting of a, b, accepting of b)``."""
     rng = random.Random(seed)
     a = random_diagram(rng, tuple(x for x in order if x in "abc"), n, 3)
     b = random_diagram(rng, tuple(x for x in order if x in "bcd"), m, 2)
     acc_a = frozenset(q for q in range(n) if rng.random() < 0.5)
     acc_b = frozenset(q for q in range(m) if rng.random() < 0.5)
+    return a, acc_a, b, acc_b
+
+
+@SETTINGS
+@given(st.integers(0, 2 ** 32), st.integers(1, 12), st.integers(1, 12),
+       st.permutations(ATOMS), st.sampled_from(("and", "or", "xor")))
+def test_minimised_products_are_the_explicit_ones(seed, n, m, order, op):
+    a, acc_a, b, acc_b = random_operands(seed, n, m, order)
     atoms, b2 = D._product_levels(a, b, order)
     d, acc = D._product_pruned_py(a, acc_a, b2, acc_b, op, atoms, 10 ** 6)
     for canonical in (True, False):  # a product is numbered as its own minimisation
@@ -196,11 +203,7 @@ def accepts(d: D.Diagram, acc, word) -> bool:
 @given(st.integers(0, 2 ** 32), st.integers(1, 8), st.integers(1, 8),
        st.permutations(ATOMS), st.sampled_from(("and", "or", "xor")))
 def test_products_without_recursion_are_the_same(seed, n, m, order, op):
-    rng = random.Random(seed)
-    a = random_diagram(rng, tuple(x for x in order if x in "abc"), n, 3)
-    b = random_diagram(rng, tuple(x for x in order if x in "bcd"), m, 2)
-    acc_a = frozenset(q for q in range(n) if rng.random() < 0.5)
-    acc_b = frozenset(q for q in range(m) if rng.random() < 0.5)
+    a, acc_a, b, acc_b = random_operands(seed, n, m, order)
     atoms, b2 = D._product_levels(a, b, order)
     want = D._product_pruned_py(a, acc_a, b2, acc_b, op, atoms, 10 ** 6)
     saved = D._RECURSIVE_MAX_LEVELS
