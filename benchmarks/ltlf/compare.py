@@ -14,7 +14,9 @@ and from :mod:`generated`; they are printed in LTLf2DFA's syntax for MONA (``W``
 All formulas run in one hrspec process, which keeps what it keeps between translations (the
 minimal automata of parts of the same shape; ``--forget-parts`` empties that memory before
 each formula); with ``--kernels auto`` the row of the formula during which the process
-loaded the compiled kernels says so, with the CPU time of the loading (part of its time).
+loaded the compiled kernels says so, with the CPU time of the loading (part of its time)
+and the ratio without it.  The previous formula's automaton is freed before the clock
+starts (freeing a large one costs more than translating a small formula).
 
 Usage::
 
@@ -316,9 +318,11 @@ def main(argv=None) -> int:
     print(" ".join(f"{h:>9}" if k else f"{h:20}" for k, h in enumerate(HEADER)) + "  note",
           flush=True)
     mona, lydia = Total("MONA"), Total("Lydia")
+    dfa = None
     for name, n, f in todo:
         if args.forget_parts:
             translator._PARTS.clear()
+        dfa = None  # freeing the previous formula's automaton is not this one's time
         loaded = len(loads)
         t = time.process_time()
         dfa = ltlf_to_dfa(f)
@@ -328,7 +332,9 @@ def main(argv=None) -> int:
                              else lydia_time(f, args.lydia, args.timeout, args.lydia_mem))
         notes = [x for x in (note, lnote) if x]
         if len(loads) > loaded:
-            notes.append(f"hrspec kernels loaded here ({loads[-1]:.2f} s CPU of it)")
+            without = ("" if msecs is None else
+                       f"; ratio without it {(secs - loads[-1]) / max(msecs, 1e-3):.2f}")
+            notes.append(f"hrspec kernels loaded here ({loads[-1]:.2f} s CPU of it{without})")
         for tool, st in (("mona", mst), ("lydia", lst)):
             if st is not None and st != dfa.num_states:
                 notes.append(f"{tool} states differ ({st} vs {dfa.num_states})")

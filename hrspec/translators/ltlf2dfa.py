@@ -570,25 +570,34 @@ def _worth_trying(node: Formula, size: dict[Formula, int],
                   temporal: dict[Formula, bool]) -> bool:
     """Whether to try translating ``node`` (temporal) in one progression before its parts."""
     if node.op in _BOOL:
-        return size[node] <= _TRY_MAX_SIZE and not _likely_over(node, temporal)
+        # each explored state costs about the size times the atoms (composition, split),
+        # while parts of the same shape are translated once
+        return (size[node] <= _TRY_MAX_SIZE
+                and size[node] * len(A.atoms_of(node)) <= _TRY_MAX_WORK
+                and not _independent_product(node, temporal))
     if len(node.args) < 2 or not all(temporal[k] for k in node.args):
         return True
     # a binary operator over two temporal operands with many state variables mostly runs
-    # out of the budget; it is then built over its operands' automata, explored exactly
-    # (an attempt of a few states costs more than it saves: over the random formulas of
-    # benchmarks/ltlf, 16 states at most, halved, cost 4% more in all)
+    # out of the budget, or explores many more states than its minimal automaton's, each
+    # a composition over all of them; it is then built over its operands' automata,
+    # explored exactly (an attempt of a few states costs more than it saves: over the
+    # random formulas of benchmarks/ltlf, 16 states at most, halved, cost 4% more in all)
     return len(_plan(_encode_order(node), {})[0]) <= _TRY_MAX_VARS
 
 
-_TRY_MAX_VARS = 24
+# over the random formulas of benchmarks/ltlf, the parts cost less in all than the
+# attempts from 15 variables on (some formulas more, a few ms at most)
+_TRY_MAX_VARS = 14
 
 
-def _likely_over(node: Formula, temporal: dict[Formula, bool]) -> bool:
-    """Whether one progression of the ``&``/``|`` ``node`` would run over its budget, by
-    the groups of its temporal operands that share no atom (``F p1 & ... & F p7``): each
-    group at least doubles the states of the others', except invariants (``G`` of a
-    propositional formula under ``&``, ``F`` under ``|``) and conditions on the last letter
-    (``G F`` or ``F G`` of a propositional formula)."""
+def _independent_product(node: Formula, temporal: dict[Formula, bool]) -> bool:
+    """Whether one progression of the ``&``/``|`` ``node`` would explore the product of
+    at least ``_PRODUCT_MIN_GROUPS`` groups of temporal operands that share no atom
+    (``F p1 & F p2 & F p3``): each group at least doubles the states of the others', except
+    invariants (``G`` of a propositional formula under ``&``, ``F`` under ``|``) and
+    conditions on the last letter (``G F`` or ``F G`` of a propositional formula).
+    Products of the groups' automata build it for less (and the attempt often runs over
+    its budget)."""
     if node.op not in (Op.AND, Op.OR):
         return False
     neutral = Op.ALWAYS if node.op is Op.AND else Op.EVENTUALLY
@@ -610,13 +619,12 @@ def _likely_over(node: Formula, temporal: dict[Formula, bool]) -> bool:
             group[find(a)] = find(names[0])
         if names and not _keeps_states(k, neutral, temporal):
             doubling.append(names[0])
-    states = 2 ** len({find(a) for a in doubling})
-    if states <= _TRY_BUDGET // 2:
-        return False
-    budget = _TRY_BUDGET
-    if len(_plan(_encode_order(node), {})[0]) > _MANY_VARS:
-        budget //= 2
-    return states > budget
+    return len({find(a) for a in doubling}) >= _PRODUCT_MIN_GROUPS
+
+
+# over the families and random formulas of benchmarks/ltlf, the products cost less than
+# the attempt from three groups (eight states at least) on; from two, some cost more
+_PRODUCT_MIN_GROUPS = 3
 
 
 def _keeps_states(k: Formula, neutral: Op, temporal: dict[Formula, bool]) -> bool:
@@ -753,6 +761,7 @@ _TRY_BUDGET = 64
 _MANY_VARS = 24  # a translation with more state variables tries half the budget
 _SMALL_VARS = 16  # state variables of a translation with a small manager
 _TRY_MAX_SIZE = 60
+_TRY_MAX_WORK = 350  # size times atoms (over the families, the parts cost less beyond)
 _CHAIN_MIN_SIZE = 500
 
 
