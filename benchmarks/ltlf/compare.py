@@ -298,9 +298,10 @@ def main(argv=None) -> int:
     ap.add_argument("--lydia-mem", type=float, default=6.0,
                     help="address-space bound of a lydia process, GB")
     ap.add_argument("--kernels", choices=("auto", "loaded", "off"), default="auto",
-                    help="hrspec's compiled product and minimisation kernels: as a process "
-                         "uses them (loaded after a second of large products in Python, the "
-                         "loading timed with that formula), loaded before the first formula "
+                    help="hrspec's compiled product and minimisation kernels: as the "
+                         "translator uses them (loaded by a translation after 0.8 s of its own "
+                         "large products in Python, the loading timed with that formula), "
+                         "loaded before the first formula "
                          "(not timed; its time is printed), or never")
     ap.add_argument("--forget-parts", action="store_true",
                     help="translate each formula with hrspec's memory of the parts of earlier "

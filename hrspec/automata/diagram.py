@@ -31,7 +31,7 @@ from hrspec.errors import LimitExceededError
 from hrspec.imports import module_hidden
 
 __all__ = ["Diagram", "DiagramEdges", "NodeTable", "from_rows", "product", "product_pruned",
-           "minimize_diagram", "compiled_kernels", "load_kernels"]
+           "minimize_diagram", "compiled_kernels", "load_kernels", "new_python_work"]
 
 Node = tuple[int, int, int]
 
@@ -447,10 +447,22 @@ JIT_COUNT_NODES = 1500
 #: CPU seconds of large products and minimisations in Python after which a process loads
 #: the compiled kernels: about their loading time (numba and numpy included), so that they
 #: never cost more than the Python work they replace; ``JIT_LOAD_AFTER_NUMBA`` once numba
-#: runs in the process already (e.g. the games' kernels), when loading takes 0.1 s.
+#: runs in the process already (e.g. the games' kernels), when loading takes 0.1 s.  The
+#: work is counted from the last :func:`new_python_work` (the LTLf translator calls it for
+#: each formula).
 JIT_LOAD_AFTER = 0.8
 JIT_LOAD_AFTER_NUMBA = 0.1
 _PY_SECONDS = [0.0]
+
+
+def new_python_work() -> None:
+    """Count the large Python steps that decide when to load the kernels from zero again.
+
+    A translation calls it first, so that the kernels' loading falls only in a translation
+    whose own large steps have cost about as much in Python; many mid-size translations
+    together would load them in whichever one crosses the line, which then pays the whole
+    loading (a second or so) for the translations after it."""
+    _PY_SECONDS[0] = 0.0
 _JIT_STATE: list = []  # [module] once loaded, [None] when it cannot be
 
 
@@ -534,9 +546,9 @@ _PY_SECONDS_PER_NODE = 1.4e-6
 
 def _kernels(size: int, work: float | None = None) -> Any:
     """The kernels for a step on ``size`` nodes (``work``: the node count its Python cost
-    grows with, default ``size``), or None for the Python path.  A process loads them once
-    its large steps in Python have cost, or this one is sure to cost with them, about the
-    loading time."""
+    grows with, default ``size``), or None for the Python path.  They are loaded once the
+    large steps in Python since :func:`new_python_work` have cost, or would cost with this
+    one, about the loading time."""
     if size < JIT_MIN_NODES:
         return None
     if size < JIT_COUNT_NODES:

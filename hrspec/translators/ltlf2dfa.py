@@ -33,7 +33,8 @@ from hrspec.automata import bdd as _shared  # first: it imports dd without netwo
 from hrspec.automata.bdd import cudd_module
 from hrspec.automata.dfa import DFA
 from hrspec.automata.diagram import (Diagram, DiagramEdges, NodeTable,
-                                     acceptance_combinations, minimize_diagram, product_pruned)
+                                     acceptance_combinations, minimize_diagram, new_python_work,
+                                     product_pruned)
 from hrspec.automata.minimize import build_unchecked
 from hrspec.collector import collector_paused
 from hrspec.errors import LimitExceededError
@@ -474,6 +475,7 @@ def ltlf_to_dfa(formula: Formula, *, max_states: int = 10 ** 6, label: str | Non
     # collector would only walk all of the process's objects again and again (a third of
     # the time of some translations)
     with collector_paused():
+        new_python_work()
         order, temporal, size = _scan(formula)
         if minimal and compositional:
             final, accepting = _compositional(formula, max_states, order, temporal, size,

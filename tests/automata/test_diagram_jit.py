@@ -190,3 +190,31 @@ print(before, D._cache_ready(), "hrspec.automata.diagram_jit" in sys.modules, fi
     before, ready, after, same, scipy_ok = out
     assert before == "False" and same == "True" and scipy_ok == "True"
     assert after == ready  # loaded exactly when the cache makes loading cheap
+
+
+def test_work_counted_before_a_new_start_does_not_load_the_kernels():
+    import subprocess
+    import sys
+
+    code = """
+import random, sys
+from hrspec.automata import diagram as D
+from tests.automata.test_diagram_jit import random_diagram
+d = random_diagram(random.Random(5), ("a", "b", "c", "d", "e", "f", "g"), 400)
+D._PY_SECONDS[0] = D.JIT_LOAD_AFTER  # as after that much Python work in earlier formulas
+D.new_python_work()
+D.minimize_diagram(d, 0, lambda q: q % 2 == 0)
+print("hrspec.automata.diagram_jit" in sys.modules, 0 < D._PY_SECONDS[0] < D.JIT_LOAD_AFTER)
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == ["False", "True"]
+
+
+def test_each_translation_counts_its_own_python_work(monkeypatch):
+    from hrspec.grammar.formula import parse_formula
+    from hrspec.translators.ltlf2dfa import ltlf_to_dfa
+
+    monkeypatch.setattr(D, "_PY_SECONDS", [D.JIT_LOAD_AFTER / 2])
+    ltlf_to_dfa(parse_formula("F a & G b", logic="ltlf"))
+    assert D._PY_SECONDS == [0.0]  # started afresh; a small formula adds no large step
