@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Iterator, Sequence
 from typing import Any
 
 __all__ = ["cache_loads_only", "CHECKED_NUMBA"]
@@ -41,8 +41,10 @@ def cache_loads_only(dispatchers: Sequence[Any]) -> Iterator[bool]:
 
             for d in dispatchers:
                 cache = d._cache
-                load = functools.partial(_load, cache._load_overload,
-                                         cache._guard_against_spurious_io_errors)
+                load = functools.partial(_load, cache)
+                if not all(hasattr(cache, n) for n in ("_load_overload",
+                                                       "_guard_against_spurious_io_errors")):
+                    raise AttributeError("numba's cache is not as checked")
                 rtsys.initialize(d.targetctx)
                 cache.load_overload = load
                 patched.append(cache)
@@ -55,11 +57,14 @@ def cache_loads_only(dispatchers: Sequence[Any]) -> Iterator[bool]:
         _restore(patched)
 
 
-def _load(load: Callable[[Any, Any], Any], guard: Callable[[], Any], sig: Any,
-          target_context: Any) -> Any:
-    """numba's ``Cache.load_overload`` without its ``target_context.refresh()``."""
-    with guard():
-        return load(sig, target_context)
+def _load(cache: Any, sig: Any, target_context: Any) -> Any:
+    """numba's ``Cache.load_overload`` without its ``target_context.refresh()``; numba's own
+    (with the set-up) when loading that way fails."""
+    try:
+        with cache._guard_against_spurious_io_errors():
+            return cache._load_overload(sig, target_context)
+    except Exception:  # noqa: BLE001 - whatever went wrong, numba's loading decides
+        return type(cache).load_overload(cache, sig, target_context)
 
 
 def _restore(caches: list[Any]) -> None:

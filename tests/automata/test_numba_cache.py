@@ -4,6 +4,7 @@ own loading whenever the fast path does not apply."""
 
 from __future__ import annotations
 
+import contextlib
 import subprocess
 import sys
 import types
@@ -31,6 +32,47 @@ def test_unexpected_internals_load_as_numba_does():
     with C.cache_loads_only([odd]) as fast:
         assert not fast
     assert vars(odd._cache) == {}
+
+
+class _Context:
+    refreshed = False
+
+    def refresh(self):
+        self.refreshed = True
+
+
+class _Cache:
+    """numba's ``Cache`` as far as the fast loading uses it; loading fails before the
+    target context's set-up."""
+
+    def _guard_against_spurious_io_errors(self):
+        return contextlib.nullcontext()
+
+    def _load_overload(self, sig, target_context):
+        if not target_context.refreshed:
+            raise RuntimeError("a symbol the machine code needs is not registered")
+        return ("code for", sig)
+
+    def load_overload(self, sig, target_context):  # numba's own: the set-up first
+        target_context.refresh()
+        with self._guard_against_spurious_io_errors():
+            return self._load_overload(sig, target_context)
+
+
+def test_loading_that_fails_without_the_set_up_is_numbas_own_loading():
+    ctx = _Context()
+    assert C._load(_Cache(), "sig", ctx) == ("code for", "sig")
+    assert ctx.refreshed
+
+
+def test_loading_without_the_set_up_skips_it():
+    class Loads(_Cache):
+        def _load_overload(self, sig, target_context):
+            return ("code for", sig)
+
+    ctx = _Context()
+    assert C._load(Loads(), "sig", ctx) == ("code for", "sig")
+    assert not ctx.refreshed
 
 
 def test_cached_kernels_load_without_the_compiler_and_give_the_python_results():
