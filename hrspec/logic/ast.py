@@ -11,7 +11,7 @@ from __future__ import annotations
 import enum
 import re
 import threading
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Hashable, Iterable, Iterator
 from typing import TypeVar
 
 __all__ = [
@@ -38,6 +38,7 @@ __all__ = [
     "postorder",
     "fold",
     "atoms_of",
+    "shape",
     "size",
     "ATOM_RE",
     "TEMPORAL_OPS",
@@ -306,6 +307,21 @@ def fold(root: Formula, fn: Callable[[Formula, tuple[T, ...]], T],
 def atoms_of(root: Formula) -> frozenset[str]:
     """Names of the atoms occurring in ``root``."""
     return frozenset(n.name for n in postorder(root) if n.op is Op.ATOM)  # type: ignore[misc]
+
+
+def shape(root: Formula, rename: Callable[[str], Hashable]) -> tuple:
+    """``root``'s DAG as a flat tuple, children first: for each distinct node, its
+    operator's name, its atom's name mapped by ``rename`` (``""`` for other nodes) and its
+    children's positions.  Two formulas have equal shapes exactly when one is the other
+    with its atoms renamed, as far as ``rename`` tells atoms apart."""
+    at: dict[int, int] = {}
+    out: list[tuple[str, Hashable, tuple[int, ...]]] = []
+    for node in postorder(root):
+        name = node.name
+        at[id(node)] = len(out)
+        out.append((node.op.name, "" if name is None else rename(name),
+                    tuple(at[id(c)] for c in node.args)))
+    return tuple(out)
 
 
 def size(root: Formula) -> int:

@@ -822,19 +822,12 @@ def _remember(key: tuple, value: Any) -> Any:
 
 
 def _shape(formula: Formula, order: list[str]) -> tuple[tuple, list[str]]:
-    """``formula``'s nodes (children first) with operands by position and atoms by their
-    rank in its levels (``order`` restricted to its atoms), and those levels."""
-    nodes = list(A.postorder(formula))
-    present = {n.name for n in nodes if n.op is Op.ATOM}
+    """``formula``'s shape (:func:`hrspec.logic.ast.shape`) with atoms by their rank in its
+    levels (``order`` restricted to its atoms), and those levels."""
+    present = A.atoms_of(formula)
     levels = [a for a in order if a in present]
     rank = {a: i for i, a in enumerate(levels)}
-    pos: dict[Formula, int] = {}
-    out: list[tuple] = []
-    for n in nodes:
-        pos[n] = len(out)
-        out.append((n.op, rank[str(n.name)]) if n.op is Op.ATOM
-                   else (n.op, *[pos[k] for k in n.args]))
-    return tuple(out), levels
+    return A.shape(formula, rank.__getitem__), levels
 
 
 def _encode(formula: Formula, atom_order: list[str],

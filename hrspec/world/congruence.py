@@ -27,7 +27,7 @@ from hrspec.memo import MISSING, IdentityMemo
 from hrspec.world.arenas import local_assumptions
 from hrspec.hierarchy.specs import context_atom
 from hrspec.logic import ast as A
-from hrspec.logic.ast import Formula, Op
+from hrspec.logic.ast import Formula
 from hrspec.world.build import LoadedSpec
 from hrspec.world.layering import neighbour_rooms, other_room
 from hrspec.world.local_games import local_game
@@ -92,7 +92,7 @@ def _shape(formula: Formula, names: Mapping[str, str]) -> tuple:
     if out is None:
         if len(_SHAPES) >= _SHAPES_SIZE:
             _SHAPES.clear()
-        out = _SHAPES[key] = _shape_of(formula, names)
+        out = _SHAPES[key] = A.shape(formula, lambda a: names.get(a, a))
     return out
 
 
@@ -103,18 +103,6 @@ _SHAPES_SIZE = 4096
 @functools.lru_cache(maxsize=4096)
 def _sorted_atoms(formula: Formula) -> tuple[str, ...]:
     return tuple(sorted(A.atoms_of(formula)))
-
-
-def _shape_of(formula: Formula, names: Mapping[str, str]) -> tuple:
-    at: dict[int, int] = {}
-    out: list[tuple[str, str, tuple[int, ...]]] = []
-    for node in A.postorder(formula):
-        name = node.name
-        if node.op is Op.ATOM and name is not None:
-            name = names.get(name, name)
-        at[id(node)] = len(out)
-        out.append((node.op.name, "" if name is None else name, tuple(at[id(c)] for c in node.args)))
-    return tuple(out)
 
 
 def _specs(spec: LoadedSpec, layer: int, ctx: str, atoms: Mapping[str, str]) -> tuple:

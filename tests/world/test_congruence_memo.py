@@ -7,6 +7,7 @@ from __future__ import annotations
 from hypothesis import given, settings, strategies as st
 
 import hrspec.world.congruence as C
+from hrspec.logic import ast as A
 from hrspec.world import contexts, load_reference_spec, post
 from hrspec.world.generate import BuildingParams, building_spec
 from tests.strategies import formulas
@@ -58,11 +59,11 @@ def test_generated_buildings_congruences_equal_fresh_ones(floors, rooms, seed, m
        names=st.dictionaries(st.sampled_from("abc"), st.sampled_from(["@x", "@y", "a", "c"])))
 def test_a_kept_shape_is_the_shape_of_the_renamed_formula(f, names):
     first = C._shape(f, names)
-    assert first == C._shape_of(f, names)
+    assert first == A.shape(f, lambda a: names.get(a, a))
     assert C._shape(f, dict(names)) == first  # a hit, from an equal renaming
     renamed = {k: v + "'" for k, v in names.items()}
     if renamed != names and set(names) & set(map(str, C._sorted_atoms(f))):
-        assert C._shape(f, renamed) == C._shape_of(f, renamed) != first
+        assert C._shape(f, renamed) == A.shape(f, lambda a: renamed.get(a, a)) != first
 
 
 @settings(max_examples=60, deadline=None)
