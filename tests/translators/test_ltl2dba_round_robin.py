@@ -118,7 +118,7 @@ def test_generated_formulas_mostly_take_the_fast_path():
     """The property tests are not vacuous: most generated conjunctions hit the fast path."""
     hits = []
 
-    @settings(max_examples=100, deadline=None, database=None,
+    @settings(max_examples=100, deadline=None, database=None, derandomize=True,
               suppress_health_check=[HealthCheck.too_slow])
     @given(gf_conjunctions())
     def probe(case):
